@@ -1,0 +1,59 @@
+//! # fullcar: ride dynamics of a 14-degree-of-freedom full car with a passenger seat
+//!
+//! The model of Eroğlu's "Investigation of Lateral and Vertical Dynamic Responses of a Full
+//! Car Model Exposed to Sine Road Input", built from its energy functions and simulated exactly.
+//!
+//! The layers import only downwards:
+//!
+//! 1. physics — [`model`] (parameters, force elements, `M q̈ + C q̇ + K q = F r`) and
+//!    [`road`] (profiles the wheels meet);
+//! 2. numerics — [`numerics`] (state space, exact first-order-hold discretisation, stepping);
+//! 3. analysis — [`analysis`] (what is read off a run);
+//! 4. input/output — [`io`] (parameter files, CSV, tables, safe writing).
+//!
+//! ## From model to road to simulation
+//!
+//! ```
+//! use fullcar::model::{Coordinate, FullCar, Params};
+//! use fullcar::numerics::{RunSettings, simulate};
+//! use fullcar::road::PaperSine;
+//!
+//! let mut params = Params::default();
+//! params.set("m_c", 500.0)?;                       // the light car of the mass study
+//! let car = FullCar::new(&params)?;                // K, C symmetric by construction
+//! let road = PaperSine::for_car(&params);          // eq. 20, A = 0.1 m, λ = 5 m, L = 25 m
+//! let run = simulate(&car, &road, &RunSettings::default())?; // 20 m/s, 6.25 s, dt = 1 ms
+//! assert_eq!(run.len(), 6251);
+//!
+//! let peaks = fullcar::analysis::peaks(&run);
+//! let seat = peaks[Coordinate::r_dz.index()].acceleration.value;
+//! assert!(seat > 1.0, "the seat is shaken: {seat} m/s²");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod analysis;
+pub mod io;
+pub mod model;
+pub mod numerics;
+pub mod road;
+
+/// Every error the library reports; all of them are bad input of one kind or another.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A parameter name or value.
+    #[error(transparent)]
+    Param(#[from] model::ParamError),
+    /// A road setting.
+    #[error(transparent)]
+    Road(#[from] road::RoadError),
+    /// The settings of a run.
+    #[error(transparent)]
+    Run(#[from] numerics::RunError),
+    /// A parameter file or override.
+    #[error(transparent)]
+    Config(#[from] io::ConfigError),
+    /// An output file.
+    #[error(transparent)]
+    Output(#[from] io::OutputError),
+}

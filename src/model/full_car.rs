@@ -1,0 +1,112 @@
+//! The full car assembled from its force elements: `M q̈ + C q̇ + K q = F r`.
+
+use nalgebra::{SMatrix, SVector};
+
+use super::coordinates::{Coordinate, N_DOF, N_WHEELS};
+use super::elements::{ForceElement, paper_elements};
+use super::params::{ParamError, Params};
+
+/// The linear second-order model `M q̈ + C q̇ + K q = F r` of the 14-DOF car.
+///
+/// `K = Σ k g gᵀ` and `C = Σ c g gᵀ` over the force elements, so both are symmetric by
+/// construction; `F` collects `k g` of the tyres (column `i` is wheel `i`'s road height).
+/// This is Lagrange's equation (eq. 4) applied to the energies (eq. 1-3), and therefore the
+/// energy-consistent roll equation (see `shared/domain.md`, point 3).
+///
+/// ```
+/// use fullcar::model::{FullCar, Params};
+/// let car = FullCar::new(&Params::default()).unwrap();
+/// assert_eq!(car.stiffness, car.stiffness.transpose());
+/// assert_eq!(car.mass[2], 2000.0); // m_c on r_cz
+/// ```
+#[derive(Clone, Debug)]
+pub struct FullCar {
+    /// The parameters the model was built from.
+    pub params: Params,
+    /// The diagonal of the mass matrix `M` (kg, or kg·m² on the angles).
+    pub mass: SVector<f64, N_DOF>,
+    /// Stiffness matrix `K`, N/m (N·m/rad on the angles).
+    pub stiffness: SMatrix<f64, N_DOF, N_DOF>,
+    /// Damping matrix `C`, N·s/m.
+    pub damping: SMatrix<f64, N_DOF, N_DOF>,
+    /// Road-input matrix `F`, N/m: generalised force per metre of each wheel's road height.
+    pub road_input: SMatrix<f64, N_DOF, N_WHEELS>,
+    /// The force elements the matrices were assembled from.
+    pub elements: Vec<ForceElement>,
+}
+
+impl FullCar {
+    /// Validates the parameters and assembles the model from the paper's force elements.
+    pub fn new(params: &Params) -> Result<Self, ParamError> {
+        params.validate()?;
+        let p = params;
+        let mass = SVector::<f64, N_DOF>::from_column_slice(&[
+            p.m_d, p.m_d, p.m_c, p.m_c, p.I_cy, p.I_cx, p.m_w, p.m_w, p.m_w, p.m_w, p.m_w, p.m_w,
+            p.m_w, p.m_w,
+        ]);
+        let elements = paper_elements(p);
+        let mut stiffness = SMatrix::<f64, N_DOF, N_DOF>::zeros();
+        let mut damping = SMatrix::<f64, N_DOF, N_DOF>::zeros();
+        let mut road_input = SMatrix::<f64, N_DOF, N_WHEELS>::zeros();
+        for element in &elements {
+            let outer = element.g * element.g.transpose();
+            stiffness += element.stiffness * outer;
+            damping += element.damping * outer;
+            if let Some(wheel) = element.road {
+                // δ = gᵀq − r: the road term of ∂V/∂q is −k g r, moved to the right-hand side.
+                let mut column = road_input.column_mut(wheel);
+                column += element.stiffness * element.g;
+            }
+        }
+        Ok(Self {
+            params: params.clone(),
+            mass,
+            stiffness,
+            damping,
+            road_input,
+            elements,
+        })
+    }
+
+    /// Kinetic energy `½ q̇ᵀ M q̇`, J.
+    pub fn kinetic_energy(&self, q_dot: &SVector<f64, N_DOF>) -> f64 {
+        0.5 * q_dot.component_mul(q_dot).dot(&self.mass)
+    }
+
+    /// Potential energy stored in the springs, `Σ ½ k δ²`, J, tyres deflected by the road `r`.
+    pub fn potential_energy(&self, q: &SVector<f64, N_DOF>, r: &[f64; 4]) -> f64 {
+        self.elements
+            .iter()
+            .map(|e| 0.5 * e.stiffness * e.deflection(q, r).powi(2))
+            .sum()
+    }
+
+    /// Power dissipated in the dampers, `q̇ᵀ C q̇ = Σ c δ̇²`, W.
+    pub fn damping_power(&self, q_dot: &SVector<f64, N_DOF>) -> f64 {
+        self.elements
+            .iter()
+            .map(|e| e.damping * e.g.dot(q_dot).powi(2))
+            .sum()
+    }
+
+    /// Power the road puts into the car through the tyres, `Σ k_ri (r_i − r_wiz) ṙ_i`, W.
+    pub fn road_power(&self, q: &SVector<f64, N_DOF>, r: &[f64; 4], r_dot: &[f64; 4]) -> f64 {
+        self.elements
+            .iter()
+            .filter_map(|e| {
+                e.road
+                    .map(|wheel| -e.stiffness * e.deflection(q, r) * r_dot[wheel])
+            })
+            .sum()
+    }
+
+    /// The rigid lateral drift: every lateral coordinate moved by 1 m, nothing else. The
+    /// lateral subsystem is not tied to the ground, so this shape costs no strain energy.
+    pub fn lateral_drift_shape() -> SVector<f64, N_DOF> {
+        let mut shape = SVector::zeros();
+        for q in Coordinate::ALL.iter().filter(|q| q.is_lateral()) {
+            shape[q.index()] = 1.0;
+        }
+        shape
+    }
+}

@@ -1,0 +1,11 @@
+//! Physics: the parameters, the force elements and the assembled 14-DOF model.
+
+mod coordinates;
+mod elements;
+mod full_car;
+mod params;
+
+pub use coordinates::{Coordinate, N_DOF, N_WHEELS};
+pub use elements::{ForceElement, paper_elements};
+pub use full_car::FullCar;
+pub use params::{GROUPS, PARAMETERS, ParamError, ParamInfo, ParamKind, Params, param_info};

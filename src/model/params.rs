@@ -1,0 +1,373 @@
+//! The parameter set of the full car model, named after the paper's symbols.
+//!
+//! Defaults are the paper's Table 1, read with the corrections of `shared/domain.md`:
+//! `k_dy` is in N/m, `c` is 0.75 m, `e` is the seat's pitch lever and `f` its roll lever, and
+//! `h` (absent from Table 1) is our assumption of 0.5 m.
+
+use std::fmt;
+
+/// What kind of physical quantity a parameter is: decides its unit and what values are allowed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamKind {
+    /// A mass, kg; positive.
+    Mass,
+    /// A mass moment of inertia, kg·m²; positive.
+    Inertia,
+    /// A spring stiffness, N/m; zero or positive.
+    Stiffness,
+    /// A viscous damping coefficient, N·s/m; zero or positive.
+    Damping,
+    /// A distance from the centre of mass to an axle or a wheel track, m; positive.
+    Distance,
+    /// A signed lever arm of the seat, m; any finite value.
+    Offset,
+}
+
+impl ParamKind {
+    /// The SI unit of this kind of quantity.
+    pub fn unit(self) -> &'static str {
+        match self {
+            ParamKind::Mass => "kg",
+            ParamKind::Inertia => "kg·m²",
+            ParamKind::Stiffness => "N/m",
+            ParamKind::Damping => "N·s/m",
+            ParamKind::Distance | ParamKind::Offset => "m",
+        }
+    }
+
+    /// The rule a value of this kind must satisfy, in words, or `None` when it does.
+    fn violated_rule(self, value: f64) -> Option<&'static str> {
+        let ok = match self {
+            ParamKind::Mass | ParamKind::Inertia | ParamKind::Distance => {
+                value.is_finite() && value > 0.0
+            }
+            ParamKind::Stiffness | ParamKind::Damping => value.is_finite() && value >= 0.0,
+            ParamKind::Offset => value.is_finite(),
+        };
+        if ok {
+            return None;
+        }
+        Some(match self {
+            ParamKind::Mass => "a mass must be finite and greater than zero",
+            ParamKind::Inertia => "an inertia must be finite and greater than zero",
+            ParamKind::Stiffness => "a stiffness must be finite and zero or more",
+            ParamKind::Damping => "a damping coefficient must be finite and zero or more",
+            ParamKind::Distance => "a distance must be finite and greater than zero",
+            ParamKind::Offset => "an offset must be finite",
+        })
+    }
+}
+
+/// One parameter's name, kind and description, as listed in [`PARAMETERS`].
+#[derive(Clone, Copy, Debug)]
+pub struct ParamInfo {
+    /// The paper's symbol, as typed on the command line and in TOML files (`k_w1z`).
+    pub name: &'static str,
+    /// What kind of quantity it is.
+    pub kind: ParamKind,
+    /// One line saying what it is.
+    pub description: &'static str,
+}
+
+/// Why a parameter could not be set or is not allowed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    /// The name is neither a parameter nor a group of them.
+    #[error("unknown parameter `{name}`{}", suggestion_text(.suggestion))]
+    Unknown {
+        /// The name given.
+        name: String,
+        /// The nearest known name, if one is close.
+        suggestion: Option<&'static str>,
+    },
+    /// The value breaks the rule of the parameter's kind.
+    #[error("{name} = {value} is not allowed: {rule} ({unit})")]
+    Invalid {
+        /// The parameter.
+        name: &'static str,
+        /// The value it was given.
+        value: f64,
+        /// The rule broken, in words.
+        rule: &'static str,
+        /// The parameter's unit.
+        unit: &'static str,
+    },
+}
+
+fn suggestion_text(suggestion: &Option<&'static str>) -> String {
+    match suggestion {
+        Some(s) => format!(" (did you mean `{s}`?)"),
+        None => " (run `fullcar params --list` for the names)".to_string(),
+    }
+}
+
+/// Declares the parameter struct, its defaults and its name table from one list, so that a
+/// name, a field and a default can never drift apart.
+macro_rules! parameters {
+    ($( $name:ident : $kind:ident = $default:expr, $description:literal; )*) => {
+        /// The physical parameters of the 14-DOF full car model, in SI units.
+        ///
+        /// Field names are the paper's symbols. Wheels are numbered 1 right front, 2 left
+        /// front, 3 right rear, 4 left rear. `Default` is the paper's Table 1 with `h = 0.5 m`.
+        #[allow(non_snake_case)]
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct Params {
+            $(
+                #[doc = $description]
+                pub $name: f64,
+            )*
+        }
+
+        impl Default for Params {
+            fn default() -> Self {
+                Self { $( $name: $default, )* }
+            }
+        }
+
+        /// Every parameter, in the order `fullcar params` prints them.
+        pub const PARAMETERS: &[ParamInfo] = &[
+            $( ParamInfo { name: stringify!($name), kind: ParamKind::$kind, description: $description }, )*
+        ];
+
+        impl Params {
+            /// The value of the parameter called `name`, if there is one.
+            pub fn get(&self, name: &str) -> Option<f64> {
+                match name {
+                    $( stringify!($name) => Some(self.$name), )*
+                    _ => None,
+                }
+            }
+
+            fn slot(&mut self, name: &str) -> Option<&mut f64> {
+                match name {
+                    $( stringify!($name) => Some(&mut self.$name), )*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+parameters! {
+    m_d: Mass = 100.0, "Passenger (seat) mass `m_d`, kg. Table 1: 100 kg.";
+    m_c: Mass = 2000.0, "Car body mass `m_c`, kg. Table 1: 2000 kg.";
+    m_w: Mass = 45.0, "Mass of each wheel `m_w`, kg. Table 1: 45 kg.";
+    I_cy: Inertia = 1500.0, "Body pitch inertia `I_cy`, kg·m². Table 1: 1500 kg·m².";
+    I_cx: Inertia = 1680.0, "Body roll inertia `I_cx`, kg·m². Table 1: 1680 kg·m².";
+    k_dz: Stiffness = 8000.0, "Seat vertical stiffness `k_dz`, N/m. Table 1: 8000 N/m.";
+    k_dy: Stiffness = 14000.0, "Seat lateral stiffness `k_dy`, N/m. Table 1: 14000 N/m.";
+    c_dz: Damping = 600.0, "Seat vertical damping `c_dz`, N·s/m. Table 1: 600 N·s/m.";
+    c_dy: Damping = 1600.0, "Seat lateral damping `c_dy`, N·s/m. Table 1: 1600 N·s/m.";
+    k_w1z: Stiffness = 25000.0, "Vertical suspension stiffness, wheel 1 (right front), N/m. Table 1: 25000 N/m.";
+    k_w2z: Stiffness = 25000.0, "Vertical suspension stiffness, wheel 2 (left front), N/m. Table 1: 25000 N/m.";
+    k_w3z: Stiffness = 25000.0, "Vertical suspension stiffness, wheel 3 (right rear), N/m. Table 1: 25000 N/m.";
+    k_w4z: Stiffness = 25000.0, "Vertical suspension stiffness, wheel 4 (left rear), N/m. Table 1: 25000 N/m.";
+    k_w1y: Stiffness = 14000.0, "Lateral suspension stiffness, wheel 1 (right front), N/m. Table 1: 14000 N/m.";
+    k_w2y: Stiffness = 14000.0, "Lateral suspension stiffness, wheel 2 (left front), N/m. Table 1: 14000 N/m.";
+    k_w3y: Stiffness = 14000.0, "Lateral suspension stiffness, wheel 3 (right rear), N/m. Table 1: 14000 N/m.";
+    k_w4y: Stiffness = 14000.0, "Lateral suspension stiffness, wheel 4 (left rear), N/m. Table 1: 14000 N/m.";
+    c_w1z: Damping = 1000.0, "Vertical suspension damping, wheel 1 (right front), N·s/m. Table 1: 1000 N·s/m.";
+    c_w2z: Damping = 1000.0, "Vertical suspension damping, wheel 2 (left front), N·s/m. Table 1: 1000 N·s/m.";
+    c_w3z: Damping = 1000.0, "Vertical suspension damping, wheel 3 (right rear), N·s/m. Table 1: 1000 N·s/m.";
+    c_w4z: Damping = 1000.0, "Vertical suspension damping, wheel 4 (left rear), N·s/m. Table 1: 1000 N·s/m.";
+    c_w1y: Damping = 1600.0, "Lateral suspension damping, wheel 1 (right front), N·s/m. Table 1: 1600 N·s/m.";
+    c_w2y: Damping = 1600.0, "Lateral suspension damping, wheel 2 (left front), N·s/m. Table 1: 1600 N·s/m.";
+    c_w3y: Damping = 1600.0, "Lateral suspension damping, wheel 3 (right rear), N·s/m. Table 1: 1600 N·s/m.";
+    c_w4y: Damping = 1600.0, "Lateral suspension damping, wheel 4 (left rear), N·s/m. Table 1: 1600 N·s/m.";
+    k_r1: Stiffness = 150000.0, "Tyre stiffness, wheel 1 (right front), N/m. Table 1: 150000 N/m.";
+    k_r2: Stiffness = 150000.0, "Tyre stiffness, wheel 2 (left front), N/m. Table 1: 150000 N/m.";
+    k_r3: Stiffness = 150000.0, "Tyre stiffness, wheel 3 (right rear), N/m. Table 1: 150000 N/m.";
+    k_r4: Stiffness = 150000.0, "Tyre stiffness, wheel 4 (left rear), N/m. Table 1: 150000 N/m.";
+    a: Distance = 1.4, "Centre of mass to front axle `a`, m. Table 1: 1.4 m.";
+    b: Distance = 1.7, "Centre of mass to rear axle `b`, m. Table 1: 1.7 m.";
+    c: Distance = 0.75, "Centre of mass to right wheels `c`, m. Table 1: 0.75 m.";
+    d: Distance = 0.75, "Centre of mass to left wheels `d`, m. Table 1: 0.75 m.";
+    e: Offset = 0.5, "Seat pitch lever `e` (longitudinal offset from the centre of mass), m. Table 1: 0.5 m.";
+    f: Offset = 0.05, "Seat roll lever `f` (lateral offset from the centre of mass), m. Table 1: 0.05 m.";
+    h: Offset = 0.5, "Seat lateral-spring roll lever `h` (vertical offset), m. Not in Table 1: our assumption, 0.5 m.";
+}
+
+/// The wheel digit of a per-wheel name (`k_w3z` → 3), if it has one.
+fn wheel_digit(name: &str) -> Option<char> {
+    name.chars().find(|c| ('1'..='4').contains(c))
+}
+
+/// The group a per-wheel parameter belongs to: its name without the wheel digit (`k_w3z` →
+/// `k_wz`, `k_r2` → `k_r`).
+fn group_of(name: &str) -> Option<String> {
+    wheel_digit(name).map(|digit| name.replacen(digit, "", 1))
+}
+
+/// The per-wheel groups: each name sets all four wheels at once (`k_wz` sets `k_w1z`..`k_w4z`).
+pub const GROUPS: &[&str] = &["k_wz", "k_wy", "c_wz", "c_wy", "k_r"];
+
+/// Looks up a parameter's description by name.
+pub fn param_info(name: &str) -> Option<&'static ParamInfo> {
+    PARAMETERS.iter().find(|info| info.name == name)
+}
+
+impl Params {
+    /// Sets one parameter, or every wheel of a group (`k_wz` sets `k_w1z`..`k_w4z`).
+    ///
+    /// The value is checked later, by [`Params::validate`], so that a set of overrides can be
+    /// applied in any order.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+        if let Some(slot) = self.slot(name) {
+            *slot = value;
+            return Ok(());
+        }
+        let members: Vec<&'static str> = PARAMETERS
+            .iter()
+            .filter(|info| group_of(info.name).as_deref() == Some(name))
+            .map(|info| info.name)
+            .collect();
+        if members.is_empty() {
+            return Err(ParamError::Unknown {
+                name: name.to_string(),
+                suggestion: nearest_name(name),
+            });
+        }
+        for member in members {
+            *self.slot(member).expect("group members are parameters") = value;
+        }
+        Ok(())
+    }
+
+    /// Checks every value against the rule of its kind; the first offender is the error.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for info in PARAMETERS {
+            let value = self.get(info.name).expect("listed parameters exist");
+            if let Some(rule) = info.kind.violated_rule(value) {
+                return Err(ParamError::Invalid {
+                    name: info.name,
+                    value,
+                    rule,
+                    unit: info.kind.unit(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Vertical suspension stiffnesses `k_w1z..k_w4z`, N/m.
+    pub fn k_wz(&self) -> [f64; 4] {
+        [self.k_w1z, self.k_w2z, self.k_w3z, self.k_w4z]
+    }
+    /// Lateral suspension stiffnesses `k_w1y..k_w4y`, N/m.
+    pub fn k_wy(&self) -> [f64; 4] {
+        [self.k_w1y, self.k_w2y, self.k_w3y, self.k_w4y]
+    }
+    /// Vertical suspension damping `c_w1z..c_w4z`, N·s/m.
+    pub fn c_wz(&self) -> [f64; 4] {
+        [self.c_w1z, self.c_w2z, self.c_w3z, self.c_w4z]
+    }
+    /// Lateral suspension damping `c_w1y..c_w4y`, N·s/m.
+    pub fn c_wy(&self) -> [f64; 4] {
+        [self.c_w1y, self.c_w2y, self.c_w3y, self.c_w4y]
+    }
+    /// Tyre stiffnesses `k_r1..k_r4`, N/m.
+    pub fn k_r(&self) -> [f64; 4] {
+        [self.k_r1, self.k_r2, self.k_r3, self.k_r4]
+    }
+}
+
+impl fmt::Display for ParamKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.unit())
+    }
+}
+
+/// The known name (parameter or group) nearest to `name` by edit distance, if it is close
+/// enough to be a likely typo.
+fn nearest_name(name: &str) -> Option<&'static str> {
+    PARAMETERS
+        .iter()
+        .map(|info| info.name)
+        .chain(GROUPS.iter().copied())
+        .map(|candidate| (edit_distance(name, candidate), candidate))
+        .filter(|(distance, candidate)| *distance <= candidate.len().div_ceil(2).max(1))
+        .min_by_key(|(distance, _)| *distance)
+        .map(|(_, candidate)| candidate)
+}
+
+/// Levenshtein distance between two short names, case-insensitive.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.to_lowercase().chars().collect();
+    let b: Vec<char> = b.to_lowercase().chars().collect();
+    let mut previous: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut current = vec![i + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let substitution = previous[j] + usize::from(ca != cb);
+            current.push(substitution.min(previous[j + 1] + 1).min(current[j] + 1));
+        }
+        previous = current;
+    }
+    previous[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_match_table_1() {
+        let p = Params::default();
+        p.validate().unwrap();
+        assert_eq!(p.m_c, 2000.0);
+        assert_eq!(p.k_r(), [150000.0; 4]);
+        assert_eq!(PARAMETERS.len(), 36);
+    }
+
+    #[test]
+    fn group_sets_all_four_wheels() {
+        let mut p = Params::default();
+        p.set("k_wz", 30000.0).unwrap();
+        assert_eq!(p.k_wz(), [30000.0; 4]);
+        assert_eq!(p.k_wy(), [14000.0; 4], "other groups untouched");
+        for group in GROUPS {
+            let members = PARAMETERS
+                .iter()
+                .filter(|info| group_of(info.name).as_deref() == Some(*group))
+                .count();
+            assert_eq!(members, 4, "group {group}");
+        }
+    }
+
+    #[test]
+    fn unknown_name_suggests_the_nearest() {
+        let mut p = Params::default();
+        let err = p.set("k_w1", 1.0).unwrap_err();
+        assert!(err.to_string().contains("did you mean `k_w1z`"), "{err}");
+        let err = p.set("mc", 1.0).unwrap_err();
+        assert!(err.to_string().contains("`m_c`"), "{err}");
+        let err = p.set("zzzzzzzzzz", 1.0).unwrap_err();
+        assert!(err.to_string().contains("fullcar params --list"), "{err}");
+    }
+
+    #[test]
+    fn validation_rejects_each_kind_of_bad_value() {
+        for (name, value) in [
+            ("m_c", 0.0),
+            ("m_d", -1.0),
+            ("I_cx", f64::NAN),
+            ("k_w2z", -1.0),
+            ("c_dz", f64::INFINITY),
+            ("a", 0.0),
+            ("h", f64::NAN),
+        ] {
+            let mut p = Params::default();
+            p.set(name, value).unwrap();
+            let err = p.validate().unwrap_err();
+            assert!(
+                matches!(err, ParamError::Invalid { name: n, .. } if n == name),
+                "{err}"
+            );
+        }
+        let mut p = Params::default();
+        p.set("k_dz", 0.0).unwrap();
+        p.set("e", -0.3).unwrap();
+        p.validate()
+            .expect("zero stiffness and a negative offset are allowed");
+    }
+}

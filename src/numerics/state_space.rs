@@ -1,0 +1,68 @@
+//! The first-order form `ẋ = A x + B u` of the second-order model.
+
+use nalgebra::linalg::Schur;
+use nalgebra::{Complex, DMatrix, SMatrix, SVector};
+
+use crate::model::{FullCar, N_DOF, N_WHEELS};
+
+/// Number of states: displacements `q` then velocities `q̇`.
+pub const N_STATE: usize = 2 * N_DOF;
+
+/// A state vector `x = [q; q̇]`.
+pub type State = SVector<f64, N_STATE>;
+/// The four road heights `u = r`, m.
+pub type Input = SVector<f64, N_WHEELS>;
+
+/// `ẋ = A x + B u` with `x = [q; q̇]` and `u = r`:
+///
+/// `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`, `B = [[0], [M⁻¹F]]`.
+///
+/// `A` is singular: the lateral drift is a double zero eigenvalue (see `shared/domain.md`).
+#[derive(Clone, Debug)]
+pub struct StateSpace {
+    /// State matrix `A` (28 × 28), 1/s and 1/s².
+    pub a: SMatrix<f64, N_STATE, N_STATE>,
+    /// Input matrix `B` (28 × 4), 1/s².
+    pub b: SMatrix<f64, N_STATE, N_WHEELS>,
+}
+
+impl StateSpace {
+    /// The state-space form of an assembled car.
+    pub fn new(car: &FullCar) -> Self {
+        let mut a = SMatrix::<f64, N_STATE, N_STATE>::zeros();
+        let mut b = SMatrix::<f64, N_STATE, N_WHEELS>::zeros();
+        a.fixed_view_mut::<N_DOF, N_DOF>(0, N_DOF)
+            .copy_from(&SMatrix::<f64, N_DOF, N_DOF>::identity());
+        for i in 0..N_DOF {
+            let inverse_mass = 1.0 / car.mass[i];
+            for j in 0..N_DOF {
+                a[(N_DOF + i, j)] = -car.stiffness[(i, j)] * inverse_mass;
+                a[(N_DOF + i, N_DOF + j)] = -car.damping[(i, j)] * inverse_mass;
+            }
+            for w in 0..N_WHEELS {
+                b[(N_DOF + i, w)] = car.road_input[(i, w)] * inverse_mass;
+            }
+        }
+        Self { a, b }
+    }
+
+    /// The accelerations `q̈` the model gives at state `x` and input `u`: the lower half of
+    /// `A x + B u`.
+    pub fn accelerations(&self, x: &State, u: &Input) -> SVector<f64, N_DOF> {
+        let a_lower = self.a.fixed_view::<N_DOF, N_STATE>(N_DOF, 0);
+        let b_lower = self.b.fixed_view::<N_DOF, N_WHEELS>(N_DOF, 0);
+        a_lower * x + b_lower * u
+    }
+
+    /// The eigenvalues of `A` (from its real Schur form), in no particular order, 1/s;
+    /// `None` if the QR iteration does not converge.
+    ///
+    /// nalgebra's `complex_eigenvalues` iterates without limit to machine epsilon and never
+    /// stops on this matrix (its defective double zero); a tolerance of 1e-14 and a cap on the
+    /// iterations converge in well under a millisecond.
+    pub fn eigenvalues(&self) -> Option<Vec<Complex<f64>>> {
+        let a = DMatrix::from_column_slice(N_STATE, N_STATE, self.a.as_slice());
+        let schur = Schur::try_new(a, 1e-14, 10_000)?;
+        Some(schur.complex_eigenvalues().iter().copied().collect())
+    }
+}
