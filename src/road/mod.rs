@@ -6,7 +6,7 @@
 
 mod paper_sine;
 
-pub use paper_sine::PaperSine;
+pub use paper_sine::{PaperSine, SETTINGS as PAPER_SINE_SETTINGS};
 
 /// A road profile as the four wheels meet it.
 pub trait Road: Send + Sync {

@@ -64,7 +64,7 @@ impl PaperSine {
         Ok(())
     }
 
-    /// The settings with their values, in the order of [`SETTINGS`].
+    /// The settings with their values, in the order of [`super::PAPER_SINE_SETTINGS`].
     pub fn settings(&self) -> [(&'static str, f64); 7] {
         let [s1, s2, s3, s4] = self.lags;
         let values = [self.amplitude, self.lambda, self.length, s1, s2, s3, s4];
@@ -117,9 +117,9 @@ mod tests {
     #[test]
     fn each_wheel_sees_the_sine_after_its_lag_and_only_for_the_road_length() {
         let road = PaperSine::for_car(&Params::default());
-        assert_eq!(road.lags, [0.0, 2.5, 3.1, 5.6]);
+        assert_eq!(road.lags, [0.0, 2.5, 1.4 + 1.7, 1.4 + 1.7 + 2.5]);
         // Wheel 3 is a quarter half-wave in: sin(π/4).
-        let r = road.heights(3.1 + 1.25);
+        let r = road.heights(1.4 + 1.7 + 1.25);
         assert!((r[2] - 0.1 * std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-15);
         assert_eq!(road.heights(-1.0), [0.0; 4]);
         assert_eq!(road.heights(25.0 + 5.6 + 1e-9), [0.0; 4]);

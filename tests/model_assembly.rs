@@ -1,0 +1,179 @@
+//! The assembled matrices against the paper's printed equations and the properties an
+//! energy-derived model must have.
+//!
+//! `K = Σ k g gᵀ` and `C = Σ c g gᵀ` over the force elements of eq. 2-3. The printed equations
+//! 6-19 are typed here independently, bracket by bracket, from the paper's text; every row must
+//! agree except roll (eq. 11), which as printed leaves out the seat's lateral element
+//! (domain.md, point 3).
+
+mod common;
+
+use fullcar::model::{Coordinate, FullCar, N_DOF, Params};
+use nalgebra::{SMatrix, SVector, SymmetricEigen};
+use proptest::prelude::*;
+
+type Row = SVector<f64, N_DOF>;
+
+fn vector(terms: &[(Coordinate, f64)]) -> Row {
+    let mut v = Row::zeros();
+    for &(q, x) in terms {
+        v[q.index()] += x;
+    }
+    v
+}
+
+/// The brackets of eq. 2 and the printed equations 6-19, as rows of `K` (with stiffnesses) or
+/// `C` (with damping coefficients): `row[i] = Σ multiplier · coefficient · bracket`.
+fn printed_matrix(p: &Params, damping: bool) -> SMatrix<f64, N_DOF, N_DOF> {
+    use Coordinate::*;
+    let seat_z = vector(&[(r_dz, 1.0), (r_cz, -1.0), (theta_cy, p.e), (theta_cx, -p.f)]);
+    let seat_y = vector(&[(r_dy, 1.0), (r_cy, -1.0), (theta_cx, p.h)]);
+    let wz = [
+        vector(&[
+            (r_cz, 1.0),
+            (r_w1z, -1.0),
+            (theta_cy, -p.a),
+            (theta_cx, -p.c),
+        ]),
+        vector(&[
+            (r_cz, 1.0),
+            (r_w2z, -1.0),
+            (theta_cy, -p.a),
+            (theta_cx, p.d),
+        ]),
+        vector(&[
+            (r_cz, 1.0),
+            (r_w3z, -1.0),
+            (theta_cy, p.b),
+            (theta_cx, -p.c),
+        ]),
+        vector(&[(r_cz, 1.0), (r_w4z, -1.0), (theta_cy, p.b), (theta_cx, p.d)]),
+    ];
+    let wy = [r_w1y, r_w2y, r_w3y, r_w4y].map(|w| vector(&[(r_cy, 1.0), (w, -1.0)]));
+    let tyre = [r_w1z, r_w2z, r_w3z, r_w4z].map(|w| vector(&[(w, 1.0)]));
+    let (s_z, s_y, w_z, w_y, r) = if damping {
+        (p.c_dz, p.c_dy, p.c_wz(), p.c_wy(), [0.0; 4])
+    } else {
+        (p.k_dz, p.k_dy, p.k_wz(), p.k_wy(), p.k_r())
+    };
+    let mut rows = [Row::zeros(); N_DOF];
+    rows[0] = s_z * seat_z; // eq. 6
+    rows[1] = s_y * seat_y; // eq. 7
+    rows[2] = -s_z * seat_z + (0..4).map(|i| w_z[i] * wz[i]).sum::<Row>(); // eq. 8
+    rows[3] = -s_y * seat_y + (0..4).map(|i| w_y[i] * wy[i]).sum::<Row>(); // eq. 9
+    rows[4] = s_z * p.e * seat_z - w_z[0] * p.a * wz[0] - w_z[1] * p.a * wz[1]
+        + w_z[2] * p.b * wz[2]
+        + w_z[3] * p.b * wz[3]; // eq. 10
+    rows[5] = -s_z * p.f * seat_z - w_z[0] * p.c * wz[0] + w_z[1] * p.d * wz[1]
+        - w_z[2] * p.c * wz[2]
+        + w_z[3] * p.d * wz[3]; // eq. 11 as printed
+    for i in 0..4 {
+        rows[6 + i] = -w_z[i] * wz[i] + r[i] * tyre[i]; // eq. 12-15
+        rows[10 + i] = -w_y[i] * wy[i]; // eq. 16-19
+    }
+    SMatrix::from_rows(&rows.map(|r| r.transpose()))
+}
+
+#[test]
+fn stiffness_and_damping_rows_are_the_printed_equations_except_roll() {
+    let p = common::lopsided_params();
+    let car = FullCar::new(&p).unwrap();
+    let roll = Coordinate::theta_cx.index();
+    for (damping, model) in [(false, car.stiffness), (true, car.damping)] {
+        let printed = printed_matrix(&p, damping);
+        for i in (0..N_DOF).filter(|&i| i != roll) {
+            let difference = (model.row(i) - printed.row(i)).abs().max();
+            assert!(
+                difference < 1e-9,
+                "row {} ({}) of {} differs from the paper by {difference}",
+                i,
+                Coordinate::ALL[i].name(),
+                if damping { "C" } else { "K" }
+            );
+        }
+        // Roll: the energy adds k_dy·h·[r_dy − r_cy + h·θ_cx] (and the same with c_dy).
+        let coefficient = if damping { p.c_dy } else { p.k_dy };
+        let mut missing = Row::zeros();
+        missing[Coordinate::r_dy.index()] = coefficient * p.h;
+        missing[Coordinate::r_cy.index()] = -coefficient * p.h;
+        missing[roll] = coefficient * p.h * p.h;
+        let difference = (model.row(roll) - printed.row(roll) - missing.transpose())
+            .abs()
+            .max();
+        assert!(
+            difference < 1e-9,
+            "roll row differs beyond the seat-lateral terms by {difference}"
+        );
+        assert!(
+            (printed - printed.transpose()).abs().max() > 1.0,
+            "the as-printed matrix should be asymmetric (domain.md point 3)"
+        );
+    }
+}
+
+#[test]
+fn road_input_is_the_tyre_stiffness_on_its_own_wheel() {
+    let p = common::lopsided_params();
+    let car = FullCar::new(&p).unwrap();
+    for (wheel, q) in Coordinate::WHEEL_Z.iter().enumerate() {
+        for i in 0..N_DOF {
+            let expected = if i == q.index() { p.k_r()[wheel] } else { 0.0 };
+            assert_eq!(car.road_input[(i, wheel)], expected, "F[{i}, {wheel}]");
+        }
+    }
+}
+
+#[test]
+fn mass_matrix_is_the_kinetic_energy_of_eq_1() {
+    let p = common::lopsided_params();
+    let car = FullCar::new(&p).unwrap();
+    let expected = [
+        p.m_d, p.m_d, p.m_c, p.m_c, p.I_cy, p.I_cx, p.m_w, p.m_w, p.m_w, p.m_w, p.m_w, p.m_w,
+        p.m_w, p.m_w,
+    ];
+    assert_eq!(car.mass.as_slice(), expected);
+}
+
+/// Smallest eigenvalue of a symmetric matrix, relative to its largest.
+fn smallest_relative_eigenvalue(m: &SMatrix<f64, N_DOF, N_DOF>) -> f64 {
+    let eigen = SymmetricEigen::new(*m);
+    eigen.eigenvalues.min() / eigen.eigenvalues.abs().max()
+}
+
+#[test]
+fn lateral_drift_costs_no_energy_and_nothing_else_does() {
+    let car = FullCar::new(&Params::default()).unwrap();
+    let drift = FullCar::lateral_drift_shape();
+    assert!((car.stiffness * drift).abs().max() < 1e-9);
+    assert!((car.damping * drift).abs().max() < 1e-9);
+    // Exactly one zero eigenvalue of K: the drift is the only shape that strains nothing.
+    let eigen = SymmetricEigen::new(car.stiffness);
+    let scale = eigen.eigenvalues.abs().max();
+    let zeros = eigen
+        .eigenvalues
+        .iter()
+        .filter(|l| l.abs() < 1e-10 * scale)
+        .count();
+    assert_eq!(zeros, 1, "eigenvalues of K: {}", eigen.eigenvalues);
+}
+
+proptest! {
+    /// Symmetry is exact by construction; positive semidefiniteness holds to rounding, so the
+    /// smallest eigenvalue may be negative by about 1e-15 of the largest, never more than 1e-12.
+    #[test]
+    fn stiffness_and_damping_are_symmetric_positive_semidefinite(
+        scale in prop::collection::vec(0.2f64..5.0, 36),
+    ) {
+        let mut p = Params::default();
+        for (info, s) in fullcar::model::PARAMETERS.iter().zip(&scale) {
+            let value = p.get(info.name).unwrap() * s;
+            p.set(info.name, value).unwrap();
+        }
+        let car = FullCar::new(&p).unwrap();
+        prop_assert_eq!(car.stiffness, car.stiffness.transpose());
+        prop_assert_eq!(car.damping, car.damping.transpose());
+        prop_assert!(smallest_relative_eigenvalue(&car.stiffness) > -1e-12);
+        prop_assert!(smallest_relative_eigenvalue(&car.damping) > -1e-12);
+        prop_assert!(car.mass.iter().all(|&m| m > 0.0));
+    }
+}
