@@ -50,6 +50,9 @@ pub enum Error {
     /// The settings of a run.
     #[error(transparent)]
     Run(#[from] numerics::RunError),
+    /// A sweep's values or settings.
+    #[error(transparent)]
+    Sweep(#[from] analysis::SweepError),
     /// A parameter file or override.
     #[error(transparent)]
     Config(#[from] io::ConfigError),

@@ -2,12 +2,15 @@
 
 mod params;
 mod simulate;
+mod sweep;
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use fullcar::io::{parse_assignment, read_params_file};
 use fullcar::model::Params;
+use fullcar::numerics::Method;
+use fullcar::road::PaperSine;
 
 /// Ride dynamics of a 14-DOF full car with a passenger seat, simulated exactly.
 #[derive(Debug, Parser)]
@@ -22,6 +25,9 @@ enum Command {
     /// Drive the car over the paper's sine road and write the time history.
     #[command(after_help = simulate::EXAMPLES)]
     Simulate(simulate::SimulateArgs),
+    /// Peaks of every response as one parameter, or the speed, takes a range of values.
+    #[command(after_help = sweep::EXAMPLES)]
+    Sweep(sweep::SweepArgs),
     /// Print the parameters in force, as TOML that `--config` loads back unchanged.
     #[command(after_help = params::EXAMPLES)]
     Params(params::ParamsArgs),
@@ -59,10 +65,80 @@ impl ModelArgs {
     }
 }
 
+/// The discretisation methods, as the command line names them.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum MethodArg {
+    /// First-order hold from one matrix exponential: exact for the sampled road.
+    Exact,
+    /// Forward Euler, as the paper; first order and only conditionally stable.
+    Euler,
+    /// Classic fourth-order Runge-Kutta.
+    Rk4,
+}
+
+impl From<MethodArg> for Method {
+    fn from(method: MethodArg) -> Self {
+        match method {
+            MethodArg::Exact => Method::Exact,
+            MethodArg::Euler => Method::Euler,
+            MethodArg::Rk4 => Method::Rk4,
+        }
+    }
+}
+
+/// The options of a run other than its length: speed, step, method and road.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Constant speed v, m/s.
+    #[arg(
+        long,
+        default_value_t = 20.0,
+        value_name = "M_PER_S",
+        allow_negative_numbers = true
+    )]
+    speed: f64,
+    /// Step and sample interval, s.
+    #[arg(
+        long,
+        default_value_t = 0.001,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
+    dt: f64,
+    /// Discretisation method.
+    #[arg(long, value_enum, default_value_t = MethodArg::Exact)]
+    method: MethodArg,
+    /// Change a setting of the sine road (eq. 20): amplitude, lambda (half-wavelength),
+    /// length, s_1..s_4 (wheel lags); m, repeatable.
+    #[arg(long = "road-set", value_name = "KEY=VALUE")]
+    road_set: Vec<String>,
+}
+
+impl RunArgs {
+    /// The `--road-set` assignments, parsed.
+    fn road_settings(&self) -> Result<Vec<(String, f64)>, fullcar::Error> {
+        self.road_set
+            .iter()
+            .map(|text| Ok(parse_assignment(text, "--road-set")?))
+            .collect()
+    }
+
+    /// The paper's road for this car with the `--road-set` changes, checked.
+    fn road(&self, params: &Params) -> Result<PaperSine, fullcar::Error> {
+        let mut road = PaperSine::for_car(params);
+        for (name, value) in self.road_settings()? {
+            road.set(&name, value)?;
+        }
+        road.validate()?;
+        Ok(road)
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Simulate(args) => simulate::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Params(args) => params::run(&args),
     }
 }

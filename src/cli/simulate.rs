@@ -3,14 +3,13 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 use fullcar::analysis::peaks;
-use fullcar::io::{parse_assignment, peaks_table, write_atomically, write_trajectory_csv};
+use fullcar::io::{peaks_table, write_atomically, write_trajectory_csv};
 use fullcar::model::FullCar;
-use fullcar::numerics::{Method, RunSettings, simulate};
-use fullcar::road::PaperSine;
+use fullcar::numerics::{RunSettings, simulate};
 
-use super::ModelArgs;
+use super::{ModelArgs, RunArgs};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar simulate --out run.csv                    # the paper's run: 20 m/s, 6.25 s, dt = 1 ms
@@ -18,39 +17,12 @@ pub const EXAMPLES: &str = "Examples:
   fullcar simulate --method euler --dt 0.001        # the paper's forward Euler, for comparison
   fullcar simulate --road-set amplitude=0.05 --road-set lambda=2.5";
 
-/// The discretisation methods, as the command line names them.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum MethodArg {
-    /// First-order hold from one matrix exponential: exact for the sampled road.
-    Exact,
-    /// Forward Euler, as the paper; first order and only conditionally stable.
-    Euler,
-    /// Classic fourth-order Runge-Kutta.
-    Rk4,
-}
-
-impl From<MethodArg> for Method {
-    fn from(method: MethodArg) -> Self {
-        match method {
-            MethodArg::Exact => Method::Exact,
-            MethodArg::Euler => Method::Euler,
-            MethodArg::Rk4 => Method::Rk4,
-        }
-    }
-}
-
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     #[command(flatten)]
     model: ModelArgs,
-    /// Constant speed v, m/s.
-    #[arg(
-        long,
-        default_value_t = 20.0,
-        value_name = "M_PER_S",
-        allow_negative_numbers = true
-    )]
-    speed: f64,
+    #[command(flatten)]
+    run: RunArgs,
     /// Duration of the run, s; a whole number of steps of --dt.
     #[arg(
         long,
@@ -59,21 +31,6 @@ pub struct SimulateArgs {
         allow_negative_numbers = true
     )]
     duration: f64,
-    /// Step and sample interval, s.
-    #[arg(
-        long,
-        default_value_t = 0.001,
-        value_name = "S",
-        allow_negative_numbers = true
-    )]
-    dt: f64,
-    /// Discretisation method.
-    #[arg(long, value_enum, default_value_t = MethodArg::Exact)]
-    method: MethodArg,
-    /// Change a setting of the sine road (eq. 20): amplitude, lambda (half-wavelength),
-    /// length, s_1..s_4 (wheel lags); m, repeatable.
-    #[arg(long = "road-set", value_name = "KEY=VALUE")]
-    road_set: Vec<String>,
     /// Write the time history here as CSV (t, x, r_1..r_4, then q, q_dot, q_ddot of each
     /// coordinate); written whole or not at all.
     #[arg(long, value_name = "FILE")]
@@ -83,17 +40,12 @@ pub struct SimulateArgs {
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let params = args.model.params()?;
     let car = FullCar::new(&params).map_err(fullcar::Error::from)?;
-    let mut road = PaperSine::for_car(&params);
-    for text in &args.road_set {
-        let (name, value) = parse_assignment(text, "--road-set")?;
-        road.set(&name, value).map_err(fullcar::Error::from)?;
-    }
-    road.validate().map_err(fullcar::Error::from)?;
+    let road = args.run.road(&params)?;
     let settings = RunSettings {
-        speed: args.speed,
+        speed: args.run.speed,
         duration: args.duration,
-        dt: args.dt,
-        method: args.method.into(),
+        dt: args.run.dt,
+        method: args.run.method.into(),
     };
     let trajectory = simulate(&car, &road, &settings).map_err(fullcar::Error::from)?;
     if let Some(path) = &args.out {

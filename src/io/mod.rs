@@ -11,5 +11,5 @@ pub use atomic::{OutputError, write_atomically};
 pub use config::{
     ConfigError, params_from_toml, params_to_toml, parse_assignment, read_params_file,
 };
-pub use csv_out::{trajectory_header, write_trajectory_csv};
+pub use csv_out::{sweep_header, trajectory_header, write_sweep_csv, write_trajectory_csv};
 pub use table::peaks_table;

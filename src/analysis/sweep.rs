@@ -1,0 +1,304 @@
+//! Sweeps: the peaks of every response as one parameter, or the speed, takes a list of values.
+
+use rayon::prelude::*;
+
+use crate::model::{FullCar, ParamError, Params};
+use crate::numerics::{
+    BatchRun, Discrete, MaxAbs, Method, RunError, RunSettings, StateSpace, batch_peaks, simulate,
+};
+use crate::road::{PaperSine, RoadError};
+
+/// How long each run of a sweep lasts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RunLength {
+    /// The same time for every run, s (the paper's 6.25 s; see `shared/domain.md`, point 7).
+    Duration(f64),
+    /// The same road distance for every run, m; each run's duration is `distance / v`,
+    /// rounded to the nearest step.
+    Distance(f64),
+}
+
+/// What a sweep holds fixed: the car, the road's settings, the run's length, step and method.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepBase {
+    /// Parameters of the car (the swept one is overwritten).
+    pub params: Params,
+    /// Settings of the paper's sine road applied over its defaults (`amplitude`, `s_1`, …).
+    pub road_settings: Vec<(String, f64)>,
+    /// Speed for sweeps of a model parameter, m/s.
+    pub speed: f64,
+    /// Length of each run.
+    pub length: RunLength,
+    /// Step, s.
+    pub dt: f64,
+    /// Discretisation method.
+    pub method: Method,
+}
+
+/// Why a sweep cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SweepError {
+    /// The swept name is neither `speed` nor a parameter.
+    #[error("--param: {0}")]
+    UnknownParam(ParamError),
+    /// A value would make the car invalid.
+    #[error("sweep value {value} of {name}: {source}")]
+    InvalidValue {
+        /// The swept name.
+        name: String,
+        /// The offending value.
+        value: f64,
+        /// Why it is not allowed.
+        source: ParamError,
+    },
+    /// The sweep has no values.
+    #[error("the sweep has no values")]
+    Empty,
+    /// `--step` is zero or not finite.
+    #[error("--step {0} is not allowed: it must be a finite number other than zero")]
+    BadStep(f64),
+    /// A bound is not finite.
+    #[error("--{name} {value} is not allowed: it must be a finite number")]
+    BadBound {
+        /// `from` or `to`.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The step goes away from `to`.
+    #[error("--step {step} goes the wrong way from --from {from} to --to {to}: use --step {}", -step)]
+    WrongSign {
+        /// Start.
+        from: f64,
+        /// End.
+        to: f64,
+        /// Step.
+        step: f64,
+    },
+    /// A run-length distance with a speed of zero never ends.
+    #[error("--distance {distance} m at speed {speed} m/s: the speed must be greater than zero")]
+    ZeroSpeedDistance {
+        /// The distance, m.
+        distance: f64,
+        /// The speed, m/s.
+        speed: f64,
+    },
+    /// `--distance` not positive.
+    #[error(
+        "--distance {0} is not allowed: it must be a finite number of metres greater than zero"
+    )]
+    BadDistance(f64),
+    /// The fixed parameters are not valid.
+    #[error(transparent)]
+    Params(#[from] ParamError),
+    /// The road's settings.
+    #[error(transparent)]
+    Road(#[from] RoadError),
+    /// One run's settings.
+    #[error("at {name} = {value}: {source}")]
+    Run {
+        /// The swept name.
+        name: String,
+        /// The value.
+        value: f64,
+        /// Why the run cannot be done.
+        source: RunError,
+    },
+}
+
+/// The values `from, from + step, …` up to `to`, inclusive when `to` is on the grid (to 1e-9
+/// of a step). Each value is rounded to the decimals of `from` and `step`, so 3 to 50 by 0.1
+/// gives exactly 471 values 3, 3.1, …, 50 with no floating drift.
+pub fn range(from: f64, to: f64, step: f64) -> Result<Vec<f64>, SweepError> {
+    for (name, value) in [("from", from), ("to", to)] {
+        if !value.is_finite() {
+            return Err(SweepError::BadBound { name, value });
+        }
+    }
+    if !step.is_finite() || step == 0.0 {
+        return Err(SweepError::BadStep(step));
+    }
+    let intervals = (to - from) / step;
+    if intervals < -1e-9 {
+        return Err(SweepError::WrongSign { from, to, step });
+    }
+    let count = (intervals + 1e-9).floor() as usize + 1;
+    let decimals = decimals(from).max(decimals(step));
+    Ok((0..count)
+        .map(|i| {
+            let value = from + i as f64 * step;
+            match decimals {
+                Some(d) => format!("{value:.d$}")
+                    .parse()
+                    .expect("a formatted float parses"),
+                None => value,
+            }
+        })
+        .collect())
+}
+
+/// Digits after the decimal point in the shortest form of `x`; `None` for exponent forms.
+fn decimals(x: f64) -> Option<usize> {
+    let text = x.to_string();
+    if text.contains('e') {
+        return None;
+    }
+    Some(
+        text.split_once('.')
+            .map_or(0, |(_, fraction)| fraction.len()),
+    )
+}
+
+/// The steps of a run at `speed` of the sweep's length.
+fn steps_at(base: &SweepBase, name: &str, value: f64, speed: f64) -> Result<usize, SweepError> {
+    let duration = match base.length {
+        RunLength::Duration(duration) => duration,
+        RunLength::Distance(distance) => {
+            if !(distance.is_finite() && distance > 0.0) {
+                return Err(SweepError::BadDistance(distance));
+            }
+            if speed <= 0.0 {
+                return Err(SweepError::ZeroSpeedDistance { distance, speed });
+            }
+            // Rounded to the nearest step, then checked like any run.
+            (distance / speed / base.dt).round().max(1.0) * base.dt
+        }
+    };
+    let settings = RunSettings {
+        speed,
+        duration,
+        dt: base.dt,
+        method: base.method,
+    };
+    settings.steps().map_err(|source| SweepError::Run {
+        name: name.to_string(),
+        value,
+        source,
+    })
+}
+
+fn road_for(params: &Params, settings: &[(String, f64)]) -> Result<PaperSine, RoadError> {
+    let mut road = PaperSine::for_car(params);
+    for (name, value) in settings {
+        road.set(name, *value)?;
+    }
+    road.validate()?;
+    Ok(road)
+}
+
+/// The peaks of every response at each value of `name` (`speed`, a parameter, or a group).
+///
+/// Every value is checked before any run starts. A speed sweep shares one model and one
+/// discretisation and goes through the batched kernel; a parameter sweep builds and
+/// discretises the car once per value and runs the values in parallel. `progress` is called
+/// with the number of runs finished since the last call.
+pub fn sweep(
+    base: &SweepBase,
+    name: &str,
+    values: &[f64],
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<MaxAbs>, SweepError> {
+    if values.is_empty() {
+        return Err(SweepError::Empty);
+    }
+    let car_at = |value: f64| -> Result<(Params, f64), SweepError> {
+        let mut params = base.params.clone();
+        if name == "speed" {
+            return Ok((params, value));
+        }
+        params.set(name, value).map_err(SweepError::UnknownParam)?;
+        params
+            .validate()
+            .map_err(|source| SweepError::InvalidValue {
+                name: name.to_string(),
+                value,
+                source,
+            })?;
+        Ok((params, base.speed))
+    };
+    let mut cars = Vec::with_capacity(values.len());
+    for &value in values {
+        let (params, speed) = car_at(value)?;
+        let steps = steps_at(base, name, value, speed)?;
+        cars.push((params, speed, steps));
+    }
+
+    if name == "speed" {
+        let car = FullCar::new(&base.params)?;
+        let road = road_for(&base.params, &base.road_settings)?;
+        let ss = StateSpace::new(&car);
+        let discrete = Discrete::new(&ss, base.dt, base.method).map_err(|e| SweepError::Run {
+            name: name.to_string(),
+            value: values[0],
+            source: e.into(),
+        })?;
+        let runs: Vec<BatchRun> = cars
+            .iter()
+            .map(|&(_, speed, steps)| BatchRun { speed, steps })
+            .collect();
+        return Ok(batch_peaks(&ss, &discrete, &road, &runs, progress));
+    }
+
+    // Roads first (they may depend on the swept geometry), so that a bad one stops the sweep
+    // before any run.
+    let roads = cars
+        .iter()
+        .map(|(params, _, _)| road_for(params, &base.road_settings))
+        .collect::<Result<Vec<_>, _>>()?;
+    cars.par_iter()
+        .zip(roads.par_iter())
+        .zip(values.par_iter())
+        .map(|(((params, speed, steps), road), &value)| {
+            let car = FullCar::new(params).expect("validated above");
+            let settings = RunSettings {
+                speed: *speed,
+                duration: *steps as f64 * base.dt,
+                dt: base.dt,
+                method: base.method,
+            };
+            let run = simulate(&car, road, &settings).map_err(|source| SweepError::Run {
+                name: name.to_string(),
+                value,
+                source,
+            })?;
+            progress(1);
+            Ok(MaxAbs::of(&run))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_s_speed_range_has_471_clean_values() {
+        let speeds = range(3.0, 50.0, 0.1).unwrap();
+        assert_eq!(speeds.len(), 471);
+        assert_eq!(speeds[0], 3.0);
+        assert_eq!(speeds[70], 10.0);
+        assert_eq!(speeds[7], 3.7);
+        assert_eq!(*speeds.last().unwrap(), 50.0);
+    }
+
+    #[test]
+    fn ranges_count_inclusively_and_refuse_bad_steps() {
+        assert_eq!(
+            range(500.0, 3000.0, 500.0).unwrap(),
+            [500.0, 1000.0, 1500.0, 2000.0, 2500.0, 3000.0]
+        );
+        assert_eq!(range(1.0, 2.0, 0.3).unwrap(), [1.0, 1.3, 1.6, 1.9]);
+        assert_eq!(range(5.0, 5.0, 1.0).unwrap(), [5.0]);
+        assert_eq!(range(2.0, 1.0, -0.5).unwrap(), [2.0, 1.5, 1.0]);
+        assert_eq!(range(0.0, 1e-3, 2.5e-4).unwrap().len(), 5);
+        assert!(matches!(range(1.0, 2.0, 0.0), Err(SweepError::BadStep(_))));
+        assert!(matches!(
+            range(1.0, 2.0, -0.1),
+            Err(SweepError::WrongSign { .. })
+        ));
+        assert!(matches!(
+            range(1.0, f64::NAN, 0.1),
+            Err(SweepError::BadBound { .. })
+        ));
+    }
+}
