@@ -39,13 +39,25 @@ fn clap_exit(error: clap::Error) -> ExitCode {
             ExitCode::SUCCESS
         }
         _ => {
+            // clap's message is its first line plus, for missing arguments, the indented lines
+            // that name them; the usage block and tips follow. Keep all but the usage, on one line.
             let rendered = error.render().to_string();
-            let mut lines = rendered.lines().map(str::trim).filter(|l| !l.is_empty());
-            let first = lines.next().unwrap_or("error: bad usage");
-            let first = first.strip_prefix("error: ").unwrap_or(first);
-            match lines.find(|l| l.starts_with("tip:")) {
-                Some(tip) => eprintln!("fullcar: error: {first} ({tip}; see --help)"),
-                None => eprintln!("fullcar: error: {first} (see --help)"),
+            let mut message = Vec::new();
+            let mut tip = None;
+            for line in rendered.lines().map(str::trim).filter(|l| !l.is_empty()) {
+                if line.starts_with("Usage:") || line.starts_with("For more information") {
+                    break;
+                }
+                if line.starts_with("tip:") {
+                    tip = Some(line.to_string());
+                } else {
+                    message.push(line.strip_prefix("error: ").unwrap_or(line).to_string());
+                }
+            }
+            let message = message.join(" ");
+            match tip {
+                Some(tip) => eprintln!("fullcar: error: {message} ({tip}; see --help)"),
+                None => eprintln!("fullcar: error: {message} (see --help)"),
             }
             ExitCode::from(2)
         }

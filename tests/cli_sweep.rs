@@ -1,0 +1,141 @@
+//! Black-box tests of `fullcar sweep`.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+
+fn fullcar(dir: &Path) -> Command {
+    let mut command = Command::cargo_bin("fullcar").unwrap();
+    command.current_dir(dir);
+    command
+}
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let header = reader.headers().unwrap().iter().map(String::from).collect();
+    let rows = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn the_paper_s_speed_sweep_has_471_rows_and_the_documented_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args([
+            "sweep", "--param", "speed", "--from", "3", "--to", "50", "--step", "0.1",
+        ])
+        .args(["--duration", "0.2", "--out", "speed.csv"])
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(output.stderr.is_empty(), "no progress noise off a terminal");
+    let (header, rows) = read_csv(&dir.path().join("speed.csv"));
+    assert_eq!(header.len(), 1 + 28);
+    assert_eq!(header[..3], ["speed", "max_abs_r_dz", "max_abs_r_dz_ddot"]);
+    assert_eq!(header[28], "max_abs_r_w4y_ddot");
+    assert_eq!(rows.len(), 471);
+    assert_eq!(rows[0][0], 3.0);
+    assert_eq!(rows[70][0], 10.0);
+    assert_eq!(rows[470][0], 50.0);
+}
+
+#[test]
+fn a_sweep_row_equals_the_peaks_of_a_separate_simulate_run() {
+    let dir = tempfile::tempdir().unwrap();
+    fullcar(dir.path())
+        .args([
+            "sweep", "--param", "m_c", "--values", "700,1500", "--speed", "12",
+        ])
+        .args(["--set", "h=0.4", "--out", "mass.csv"])
+        .assert()
+        .success();
+    fullcar(dir.path())
+        .args([
+            "simulate", "--set", "m_c=1500", "--speed", "12", "--set", "h=0.4",
+        ])
+        .args(["--out", "run.csv"])
+        .assert()
+        .success();
+    let (sweep_header, sweep_rows) = read_csv(&dir.path().join("mass.csv"));
+    let (run_header, run_rows) = read_csv(&dir.path().join("run.csv"));
+    let row = &sweep_rows[1];
+    assert_eq!(row[0], 1500.0);
+    for (column, name) in sweep_header.iter().enumerate().skip(1) {
+        let signal = name.strip_prefix("max_abs_").unwrap();
+        let index = run_header.iter().position(|h| h == signal).unwrap();
+        let peak = run_rows.iter().map(|r| r[index].abs()).fold(0.0, f64::max);
+        // Both files hold shortest round-trip floats of the same computation.
+        assert_eq!(row[column], peak, "{name}");
+    }
+}
+
+fn assert_refused(args: &[&str], needle: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .arg("sweep")
+        .args(args)
+        .args(["--out", "out.csv"])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+    assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
+    assert!(
+        message.contains(needle),
+        "{args:?}: `{needle}` not in {message}"
+    );
+    assert!(
+        !dir.path().join("out.csv").exists(),
+        "{args:?} wrote output"
+    );
+}
+
+#[test]
+fn bad_sweeps_are_refused() {
+    assert_refused(
+        &["--param", "mass", "--values", "1"],
+        "unknown parameter `mass`",
+    );
+    assert_refused(
+        &["--param", "k_w1", "--values", "1"],
+        "did you mean `k_w1z`",
+    );
+    assert_refused(
+        &[
+            "--param", "speed", "--from", "3", "--to", "5", "--step", "0",
+        ],
+        "--step 0",
+    );
+    assert_refused(
+        &[
+            "--param", "speed", "--from", "5", "--to", "3", "--step", "0.5",
+        ],
+        "wrong way",
+    );
+    assert_refused(&["--param", "speed", "--from", "3", "--to", "5"], "--step");
+    assert_refused(&["--param", "speed", "--values", ""], "");
+    assert_refused(&["--param", "m_c", "--values", "500,-1"], "m_c = -1");
+    assert_refused(
+        &[
+            "--param", "c_wz", "--from", "1000", "--to", "-1000", "--step", "-500",
+        ],
+        "c_w1z = -500",
+    );
+    assert_refused(&["--param", "speed", "--values", "10,-3"], "-3");
+    assert_refused(
+        &["--param", "speed", "--values", "10", "--distance", "-5"],
+        "--distance -5",
+    );
+    assert_refused(
+        &["--param", "speed", "--values", "10", "--dt", "0"],
+        "--dt 0",
+    );
+    assert_refused(&["--param", "m_c"], "--values");
+}
