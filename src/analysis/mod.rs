@@ -1,7 +1,12 @@
 //! Analysis: what is read off runs — peaks, and sweeps of peaks over a parameter.
 
 mod peaks;
+mod studies;
 mod sweep;
 
 pub use peaks::{Peak, ResponsePeaks, peaks};
+pub use studies::{
+    Finding, ISO_2631_LEVEL, MassStudy, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS,
+    SpeedStudy, StudySettings, findings, mass_study, settling_distance, speed_study,
+};
 pub use sweep::{RunLength, SweepBase, SweepError, range, sweep};

@@ -1,6 +1,7 @@
 //! The command line: flags parsed by clap, validated into the library's settings, then run.
 
 mod params;
+mod reproduce;
 mod simulate;
 mod sweep;
 
@@ -28,6 +29,9 @@ enum Command {
     /// Peaks of every response as one parameter, or the speed, takes a range of values.
     #[command(after_help = sweep::EXAMPLES)]
     Sweep(sweep::SweepArgs),
+    /// Every study of the paper, as data, figures and a summary, from one command.
+    #[command(after_help = reproduce::EXAMPLES)]
+    Reproduce(reproduce::ReproduceArgs),
     /// Print the parameters in force, as TOML that `--config` loads back unchanged.
     #[command(after_help = params::EXAMPLES)]
     Params(params::ParamsArgs),
@@ -139,6 +143,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Simulate(args) => simulate::run(&args),
         Command::Sweep(args) => sweep::run(&args),
+        Command::Reproduce(args) => reproduce::run(&args),
         Command::Params(args) => params::run(&args),
     }
 }

@@ -23,6 +23,14 @@ pub struct SimulateArgs {
     model: ModelArgs,
     #[command(flatten)]
     run: RunArgs,
+    /// Constant speed v, m/s.
+    #[arg(
+        long,
+        default_value_t = 20.0,
+        value_name = "M_PER_S",
+        allow_negative_numbers = true
+    )]
+    speed: f64,
     /// Duration of the run, s; a whole number of steps of --dt.
     #[arg(
         long,
@@ -42,7 +50,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let car = FullCar::new(&params).map_err(fullcar::Error::from)?;
     let road = args.run.road(&params)?;
     let settings = RunSettings {
-        speed: args.run.speed,
+        speed: args.speed,
         duration: args.duration,
         dt: args.run.dt,
         method: args.run.method.into(),

@@ -25,6 +25,14 @@ pub struct SweepArgs {
     model: ModelArgs,
     #[command(flatten)]
     run: RunArgs,
+    /// Constant speed v for sweeps of a parameter, m/s.
+    #[arg(
+        long,
+        default_value_t = 20.0,
+        value_name = "M_PER_S",
+        allow_negative_numbers = true
+    )]
+    speed: f64,
     /// What to sweep: `speed` (m/s), a parameter name, or a group of four wheels (k_wz, …).
     #[arg(long, value_name = "NAME")]
     param: String,
@@ -110,7 +118,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let base = SweepBase {
         params: args.model.params()?,
         road_settings: args.run.road_settings()?,
-        speed: args.run.speed,
+        speed: args.speed,
         length: match args.distance {
             Some(distance) => RunLength::Distance(distance),
             None => RunLength::Duration(args.duration),

@@ -5,11 +5,20 @@
 mod atomic;
 mod config;
 mod csv_out;
+mod figure;
+mod paper_figures;
+mod report;
 mod table;
 
-pub use atomic::{OutputError, write_atomically};
+pub use atomic::{OutputError, StagedDirectory, write_atomically};
 pub use config::{
     ConfigError, params_from_toml, params_to_toml, parse_assignment, read_params_file,
 };
 pub use csv_out::{sweep_header, trajectory_header, write_sweep_csv, write_trajectory_csv};
+pub use figure::{
+    FIGURE_SIZE, Figure, Panel, Series, Threshold, draw_figure, register_embedded_font, render_png,
+    render_svg, write_figure_csv,
+};
+pub use paper_figures::paper_figures;
+pub use report::summary_markdown;
 pub use table::peaks_table;

@@ -1,0 +1,125 @@
+//! `summary.md` of `fullcar reproduce`: the paper's findings beside ours, and the assumptions
+//! in force. Formatting only: every number comes from the analysis.
+
+use std::fmt::Write as _;
+
+use crate::analysis::{
+    Finding, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, StudySettings,
+};
+use crate::model::{PARAMETERS, Params};
+use crate::road::PaperSine;
+
+/// The summary as Markdown.
+pub fn summary_markdown(
+    findings: &[Finding],
+    settings: &StudySettings,
+    files: &[String],
+) -> String {
+    let mut md = String::new();
+    let agreed = findings.iter().filter(|f| f.agrees).count();
+    let p = &settings.params;
+    let _ = writeln!(md, "# Reproduction of the paper's studies\n");
+    let _ = writeln!(
+        md,
+        "Computed by fullcar {} from the 14-DOF model assembled from the paper's energy \
+         functions. **{agreed} of {} findings agree** within the stated tolerance.\n",
+        env!("CARGO_PKG_VERSION"),
+        findings.len()
+    );
+    let _ = writeln!(md, "## Findings\n");
+    let _ = writeln!(
+        md,
+        "| figure | the paper says | paper | computed | tolerance | agrees |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    for f in findings {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            f.figure,
+            f.claim,
+            f.paper,
+            f.computed,
+            f.tolerance,
+            if f.agrees { "yes" } else { "**no**" }
+        );
+    }
+
+    let _ = writeln!(md, "\n## Assumptions in force\n");
+    let _ = writeln!(
+        md,
+        "- `h = {} m`, the seat lateral spring's roll lever, is not in Table 1: our assumption.",
+        p.h
+    );
+    let _ = writeln!(
+        md,
+        "- Mass study: only `m_c` changes ({}); the inertias stay at `I_cy = {} kg·m²`, \
+         `I_cx = {} kg·m²` (the paper does not say they change). {} m/s for {} s.",
+        STUDY_MASSES.map(|m| format!("{m} kg")).join(", "),
+        p.I_cy,
+        p.I_cx,
+        STUDY_SPEED,
+        STUDY_DURATION
+    );
+    let (from, to, step) = STUDY_SPEEDS;
+    let _ = writeln!(
+        md,
+        "- Speed sweep: {from} to {to} m/s by {step}; every run lasts {STUDY_DURATION} s (the \
+         time is kept, not the distance), so a slow run sees less road than a fast one."
+    );
+    let _ = writeln!(
+        md,
+        "- Method `{}`, `dt = {} s`; the road is sampled every step and linear in between.",
+        settings.method, settings.dt
+    );
+    let _ = writeln!(
+        md,
+        "- The roll equation is the energy-consistent one: eq. 11 plus the seat's lateral \
+         element, `k_dy·h·[r_dy − r_cy + h·θ_cx]` and its damping term."
+    );
+    let mut road = PaperSine::for_car(p);
+    for (name, value) in &settings.road_settings {
+        let _ = road.set(name, *value);
+    }
+    let road_text: Vec<String> = road
+        .settings()
+        .iter()
+        .map(|(name, value)| format!("{name} = {value} m"))
+        .collect();
+    let _ = writeln!(md, "- Road (eq. 20): {}.", road_text.join(", "));
+    let changed = changed_parameters(p);
+    if changed.is_empty() {
+        let _ = writeln!(md, "- All other parameters: Table 1.");
+    } else {
+        let _ = writeln!(md, "- Changed from Table 1: {}.", changed.join(", "));
+    }
+    let _ = writeln!(
+        md,
+        "- The ISO 2631 level of {} m/s² is the paper's quotation, drawn on the linear \
+         acceleration panels of Figures 5 and 6 for comparison; it is not a frequency-weighted \
+         ISO 2631-1 assessment.",
+        crate::analysis::ISO_2631_LEVEL
+    );
+    let _ = writeln!(md, "\n## Files\n");
+    for file in files {
+        let _ = writeln!(md, "- `{file}`");
+    }
+    md
+}
+
+/// `name = value` for every parameter that differs from Table 1's default.
+fn changed_parameters(p: &Params) -> Vec<String> {
+    let defaults = Params::default();
+    PARAMETERS
+        .iter()
+        .filter(|info| p.get(info.name) != defaults.get(info.name))
+        .map(|info| {
+            format!(
+                "`{} = {} {}`",
+                info.name,
+                p.get(info.name).unwrap_or(f64::NAN),
+                info.kind.unit()
+            )
+        })
+        .collect()
+}
