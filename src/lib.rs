@@ -8,8 +8,8 @@
 //! 1. physics — [`model`] (parameters, force elements, `M q̈ + C q̇ + K q = F r`) and
 //!    [`road`] (profiles the wheels meet);
 //! 2. numerics — [`numerics`] (state space, exact first-order-hold discretisation, stepping);
-//! 3. analysis — [`analysis`] (what is read off a run);
-//! 4. input/output — [`io`] (parameter files, CSV, tables, safe writing).
+//! 3. analysis — [`analysis`] (peaks, sweeps, the paper's studies and findings);
+//! 4. input/output — [`io`] (parameter files, CSV, figures, the summary, safe writing).
 //!
 //! ## From model to road to simulation
 //!
@@ -29,6 +29,33 @@
 //! let seat = peaks[Coordinate::r_dz.index()].acceleration.value;
 //! assert!(seat > 1.0, "the seat is shaken: {seat} m/s²");
 //! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! ## Studies
+//!
+//! A sweep runs one parameter, or the speed, over a list of values and keeps the peak of every
+//! response. Speed sweeps share one discretisation and are stepped together, many runs per
+//! matrix product; the paper's own studies are [`analysis::mass_study`] and
+//! [`analysis::speed_study`], and [`io::paper_figures`] lays them out as Figures 3-7.
+//!
+//! ```
+//! use fullcar::analysis::{RunLength, SweepBase, range, sweep};
+//! use fullcar::model::{Coordinate, Params};
+//! use fullcar::numerics::Method;
+//!
+//! let base = SweepBase {
+//!     params: Params::default(),
+//!     road_settings: vec![],
+//!     speed: 20.0,
+//!     length: RunLength::Duration(2.0),
+//!     dt: 0.001,
+//!     method: Method::Exact,
+//! };
+//! let speeds = range(5.0, 15.0, 5.0)?;                 // 5, 10, 15 m/s
+//! let peaks = sweep(&base, "speed", &speeds, &|_| {})?;
+//! let seat = Coordinate::r_dz.index();
+//! assert!(peaks[1].displacement[seat] > peaks[0].displacement[seat]); // nearer resonance
+//! # Ok::<(), fullcar::Error>(())
 //! ```
 #![warn(missing_docs)]
 
