@@ -90,17 +90,9 @@ impl From<MethodArg> for Method {
     }
 }
 
-/// The options of a run other than its length: speed, step, method and road.
+/// The options of a run other than its speed and length: step, method and road.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Constant speed v, m/s.
-    #[arg(
-        long,
-        default_value_t = 20.0,
-        value_name = "M_PER_S",
-        allow_negative_numbers = true
-    )]
-    speed: f64,
     /// Step and sample interval, s.
     #[arg(
         long,
@@ -145,5 +137,17 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(args) => sweep::run(&args),
         Command::Reproduce(args) => reproduce::run(&args),
         Command::Params(args) => params::run(&args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        // clap checks duplicate names, conflicts and requirements only when asked, or at run
+        // time in debug builds; this catches them for every subcommand at once.
+        super::Cli::command().debug_assert();
     }
 }
