@@ -4,7 +4,7 @@
 
 use fullcar::analysis::{StudySettings, findings, mass_study, speed_study};
 use fullcar::io::{paper_figures, render_png, render_svg, summary_markdown, write_figure_csv};
-use fullcar::model::Params;
+use fullcar::model::{ModelVariant, Params};
 use fullcar::numerics::Method;
 
 fn main() {
@@ -17,6 +17,7 @@ fn settings() -> StudySettings {
         road_settings: Vec::new(),
         dt: 0.001,
         method: Method::Exact,
+        variant: ModelVariant::Energy,
     }
 }
 

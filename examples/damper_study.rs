@@ -4,7 +4,7 @@
 //! Run with `cargo run --release --example damper_study`.
 
 use fullcar::analysis::{RunLength, SweepBase, range, sweep};
-use fullcar::model::{Coordinate, Params};
+use fullcar::model::{Coordinate, ModelVariant, Params};
 use fullcar::numerics::Method;
 
 fn main() -> Result<(), fullcar::Error> {
@@ -15,6 +15,7 @@ fn main() -> Result<(), fullcar::Error> {
         length: RunLength::Duration(6.25),
         dt: 0.001,
         method: Method::Exact,
+        variant: ModelVariant::Energy,
     };
     let dampings = range(250.0, 4000.0, 250.0)?;
     let peaks = sweep(&base, "c_wz", &dampings, &|_| {})?;

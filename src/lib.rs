@@ -40,7 +40,7 @@
 //!
 //! ```
 //! use fullcar::analysis::{RunLength, SweepBase, range, sweep};
-//! use fullcar::model::{Coordinate, Params};
+//! use fullcar::model::{Coordinate, ModelVariant, Params};
 //! use fullcar::numerics::Method;
 //!
 //! let base = SweepBase {
@@ -50,6 +50,7 @@
 //!     length: RunLength::Duration(2.0),
 //!     dt: 0.001,
 //!     method: Method::Exact,
+//!     variant: ModelVariant::Energy,
 //! };
 //! let speeds = range(5.0, 15.0, 5.0)?;                 // 5, 10, 15 m/s
 //! let peaks = sweep(&base, "speed", &speeds, &|_| {})?;

@@ -4,7 +4,7 @@
 mod common;
 
 use fullcar::analysis::{RunLength, SweepBase, SweepError, sweep};
-use fullcar::model::{FullCar, N_DOF, Params};
+use fullcar::model::{FullCar, ModelVariant, N_DOF, Params};
 use fullcar::numerics::{MaxAbs, Method, RunSettings, simulate};
 use fullcar::road::PaperSine;
 
@@ -16,6 +16,7 @@ fn base(params: Params) -> SweepBase {
         length: RunLength::Duration(6.25),
         dt: 0.001,
         method: Method::Exact,
+        variant: ModelVariant::Energy,
     }
 }
 

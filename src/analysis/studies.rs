@@ -1,7 +1,7 @@
 //! The paper's two studies — the mass study (Figures 3-4) and the speed sweep (Figures 5-7) —
 //! and the findings the paper states about them, checked against what we compute.
 
-use crate::model::{Coordinate, FullCar, Params};
+use crate::model::{Coordinate, FullCar, ModelVariant, Params};
 use crate::numerics::{MaxAbs, Method, RunSettings, Trajectory, simulate};
 use crate::road::PaperSine;
 
@@ -30,6 +30,8 @@ pub struct StudySettings {
     pub dt: f64,
     /// Discretisation method.
     pub method: Method,
+    /// Which equations the car follows.
+    pub variant: ModelVariant,
 }
 
 /// Figures 3-4: one run per body mass at 20 m/s for 6.25 s.
@@ -56,7 +58,7 @@ pub fn mass_study(settings: &StudySettings) -> Result<MassStudy, SweepError> {
     for m_c in STUDY_MASSES {
         let mut params = settings.params.clone();
         params.m_c = m_c;
-        let car = FullCar::new(&params)?;
+        let car = FullCar::with_variant(&params, settings.variant)?;
         let mut road = PaperSine::for_car(&params);
         for (name, value) in &settings.road_settings {
             road.set(name, *value)?;
@@ -95,6 +97,7 @@ pub fn speed_study(
         length: RunLength::Duration(STUDY_DURATION),
         dt: settings.dt,
         method: settings.method,
+        variant: settings.variant,
     };
     let peaks = sweep(&base, "speed", &speeds, progress)?;
     Ok(SpeedStudy { speeds, peaks })

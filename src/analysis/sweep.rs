@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use crate::model::{FullCar, ParamError, Params};
+use crate::model::{FullCar, ModelVariant, ParamError, Params};
 use crate::numerics::{
     BatchRun, Discrete, MaxAbs, Method, RunError, RunSettings, StateSpace, batch_peaks, simulate,
 };
@@ -33,6 +33,8 @@ pub struct SweepBase {
     pub dt: f64,
     /// Discretisation method.
     pub method: Method,
+    /// Which equations the car follows.
+    pub variant: ModelVariant,
 }
 
 /// Why a sweep cannot run.
@@ -224,7 +226,7 @@ pub fn sweep(
     }
 
     if name == "speed" {
-        let car = FullCar::new(&base.params)?;
+        let car = FullCar::with_variant(&base.params, base.variant)?;
         let road = road_for(&base.params, &base.road_settings)?;
         let ss = StateSpace::new(&car);
         let discrete = Discrete::new(&ss, base.dt, base.method).map_err(|e| SweepError::Run {
@@ -249,7 +251,7 @@ pub fn sweep(
         .zip(roads.par_iter())
         .zip(values.par_iter())
         .map(|(((params, speed, steps), road), &value)| {
-            let car = FullCar::new(params).expect("validated above");
+            let car = FullCar::with_variant(params, base.variant).expect("validated above");
             let settings = RunSettings {
                 speed: *speed,
                 duration: *steps as f64 * base.dt,

@@ -1,5 +1,6 @@
 //! The command line: flags parsed by clap, validated into the library's settings, then run.
 
+mod equations;
 mod params;
 mod reproduce;
 mod simulate;
@@ -9,7 +10,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use fullcar::io::{parse_assignment, read_params_file};
-use fullcar::model::Params;
+use fullcar::model::{ModelVariant, Params};
 use fullcar::numerics::Method;
 use fullcar::road::PaperSine;
 
@@ -32,6 +33,9 @@ enum Command {
     /// Every study of the paper, as data, figures and a summary, from one command.
     #[command(after_help = reproduce::EXAMPLES)]
     Reproduce(reproduce::ReproduceArgs),
+    /// The 14 equations of motion written out from the model, symbolically.
+    #[command(after_help = equations::EXAMPLES)]
+    Equations(equations::EquationsArgs),
     /// Print the parameters in force, as TOML that `--config` loads back unchanged.
     #[command(after_help = params::EXAMPLES)]
     Params(params::ParamsArgs),
@@ -90,9 +94,31 @@ impl From<MethodArg> for Method {
     }
 }
 
-/// The options of a run other than its speed and length: step, method and road.
+/// The model variants, as the command line names them.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ModelArg {
+    /// Lagrange's equations of the paper's energies: the model.
+    Energy,
+    /// Eq. 6-19 as printed, whose roll equation leaves out the seat's lateral element; for
+    /// comparison only.
+    PaperPrinted,
+}
+
+impl From<ModelArg> for ModelVariant {
+    fn from(model: ModelArg) -> Self {
+        match model {
+            ModelArg::Energy => ModelVariant::Energy,
+            ModelArg::PaperPrinted => ModelVariant::PaperPrinted,
+        }
+    }
+}
+
+/// The options of a run other than its speed and length: model, step, method and road.
 #[derive(Debug, Args)]
 pub struct RunArgs {
+    /// Which equations: the energy-consistent model, or the paper's as printed.
+    #[arg(long, value_enum, default_value_t = ModelArg::Energy)]
+    model: ModelArg,
     /// Step and sample interval, s.
     #[arg(
         long,
@@ -136,6 +162,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate(args) => simulate::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Reproduce(args) => reproduce::run(&args),
+        Command::Equations(args) => equations::run(&args),
         Command::Params(args) => params::run(&args),
     }
 }

@@ -37,6 +37,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         road_settings: args.run.road_settings()?,
         dt: args.run.dt,
         method: args.run.method.into(),
+        variant: args.run.model.into(),
     };
     let mass = mass_study(&settings).map_err(fullcar::Error::from)?;
     let speed = speed_study(&settings, &|_| {}).map_err(fullcar::Error::from)?;

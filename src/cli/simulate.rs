@@ -47,7 +47,8 @@ pub struct SimulateArgs {
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let params = args.model.params()?;
-    let car = FullCar::new(&params).map_err(fullcar::Error::from)?;
+    let variant = args.run.model.into();
+    let car = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
     let road = args.run.road(&params)?;
     let settings = RunSettings {
         speed: args.speed,
@@ -64,8 +65,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
-        "fullcar simulate: {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
+        "fullcar simulate: {} model, {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
          m_c = {} kg, h = {} m (h is our assumption, not in Table 1)",
+        car.variant,
         settings.method,
         settings.dt,
         trajectory.len(),

@@ -125,6 +125,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         },
         dt: args.run.dt,
         method: args.run.method.into(),
+        variant: args.run.model.into(),
     };
     let progress = Progress::new(values.len());
     let start = Instant::now();

@@ -5,6 +5,7 @@
 mod atomic;
 mod config;
 mod csv_out;
+mod equations;
 mod figure;
 mod paper_figures;
 mod report;
@@ -15,6 +16,7 @@ pub use config::{
     ConfigError, params_from_toml, params_to_toml, parse_assignment, read_params_file,
 };
 pub use csv_out::{sweep_header, trajectory_header, write_sweep_csv, write_trajectory_csv};
+pub use equations::{EquationFormat, equation_line, equations_document};
 pub use figure::{
     FIGURE_SIZE, Figure, Panel, Series, Threshold, draw_figure, register_embedded_font, render_png,
     render_svg, write_figure_csv,

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use crate::analysis::{
     Finding, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, StudySettings,
 };
-use crate::model::{PARAMETERS, Params};
+use crate::model::{ModelVariant, PARAMETERS, Params};
 use crate::road::PaperSine;
 
 /// The summary as Markdown.
@@ -72,11 +72,18 @@ pub fn summary_markdown(
         "- Method `{}`, `dt = {} s`; the road is sampled every step and linear in between.",
         settings.method, settings.dt
     );
-    let _ = writeln!(
-        md,
-        "- The roll equation is the energy-consistent one: eq. 11 plus the seat's lateral \
-         element, `k_dy·h·[r_dy − r_cy + h·θ_cx]` and its damping term."
-    );
+    let _ = match settings.variant {
+        ModelVariant::Energy => writeln!(
+            md,
+            "- Model `energy`: the roll equation is the energy-consistent one, eq. 11 plus the \
+             seat's lateral element, `k_dy·h·[r_dy − r_cy + h·θ_cx]` and its damping term."
+        ),
+        ModelVariant::PaperPrinted => writeln!(
+            md,
+            "- Model `paper-printed`: eq. 6-19 as printed, whose roll equation leaves out the \
+             seat's lateral element; not energy-consistent, for comparison only."
+        ),
+    };
     let mut road = PaperSine::for_car(p);
     for (name, value) in &settings.road_settings {
         let _ = road.set(name, *value);

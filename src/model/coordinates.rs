@@ -89,6 +89,27 @@ impl Coordinate {
         NAMES[self.index()]
     }
 
+    /// What the coordinate's motion is called, in a mode label (`"body bounce"`).
+    pub fn motion(self) -> &'static str {
+        const MOTIONS: [&str; N_DOF] = [
+            "seat vertical",
+            "seat lateral",
+            "body bounce",
+            "body lateral",
+            "body pitch",
+            "body roll",
+            "wheel 1 hop",
+            "wheel 2 hop",
+            "wheel 3 hop",
+            "wheel 4 hop",
+            "wheel 1 lateral",
+            "wheel 2 lateral",
+            "wheel 3 lateral",
+            "wheel 4 lateral",
+        ];
+        MOTIONS[self.index()]
+    }
+
     /// The SI unit of the coordinate: `m` or `rad`.
     pub fn unit(self) -> &'static str {
         match self {

@@ -2,13 +2,35 @@
 //!
 //! Every term of the paper's potential energy (eq. 2) and dissipation function (eq. 3) is
 //! `k/2 · δ²` or `c/2 · δ̇²` with `δ = gᵀ q − r`, where `g` is a constant vector over the 14
-//! coordinates and `r` is a road height (tyres only). This module lists those elements; the
-//! matrices are assembled from them in [`super::FullCar`].
+//! coordinates and `r` is a road height (tyres only). Each element keeps its deflection both
+//! symbolically (the terms of eq. 2, for printing the equations) and as numbers (`g`, for the
+//! matrices); the numbers are computed from the symbols, so the two cannot disagree.
 
 use nalgebra::SVector;
 
 use super::coordinates::{Coordinate, N_DOF};
 use super::params::Params;
+
+/// One term of a deflection: `sign · lever · q`, the lever a length parameter or 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Term {
+    /// The coordinate.
+    pub coordinate: Coordinate,
+    /// +1 or −1.
+    pub sign: f64,
+    /// The parameter multiplying the coordinate (`"a"`), or `None` for 1.
+    pub lever: Option<&'static str>,
+}
+
+impl Term {
+    /// The term's numerical coefficient for the parameters `p`.
+    pub fn coefficient(&self, p: &Params) -> f64 {
+        self.sign
+            * self
+                .lever
+                .map_or(1.0, |lever| p.get(lever).expect("levers are parameters"))
+    }
+}
 
 /// A linear spring-damper on the deflection `δ = gᵀ q − r_road`.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,6 +45,8 @@ pub struct ForceElement {
     pub stiffness: f64,
     /// Damping `c`, N·s/m.
     pub damping: f64,
+    /// The deflection's terms, as written in eq. 2.
+    pub terms: Vec<Term>,
     /// The deflection's coefficients `g` over the coordinates (dimensionless or m).
     pub g: SVector<f64, N_DOF>,
     /// The wheel (0-based) whose road height is subtracted from the deflection, for tyres.
@@ -36,13 +60,40 @@ impl ForceElement {
     }
 }
 
-/// Builds a deflection vector from `(coordinate, coefficient)` terms.
-fn deflection(terms: &[(Coordinate, f64)]) -> SVector<f64, N_DOF> {
+/// Shorthand for a term: `(coordinate, sign, lever)`.
+type Spec = (Coordinate, f64, Option<&'static str>);
+
+fn element(
+    p: &Params,
+    label: String,
+    stiffness_name: &'static str,
+    damping_name: Option<&'static str>,
+    specs: &[Spec],
+    road: Option<usize>,
+) -> ForceElement {
+    let terms: Vec<Term> = specs
+        .iter()
+        .map(|&(coordinate, sign, lever)| Term {
+            coordinate,
+            sign,
+            lever,
+        })
+        .collect();
     let mut g = SVector::zeros();
-    for &(q, coefficient) in terms {
-        g[q.index()] += coefficient;
+    for term in &terms {
+        g[term.coordinate.index()] += term.coefficient(p);
     }
-    g
+    let value = |name: &str| p.get(name).expect("element coefficients are parameters");
+    ForceElement {
+        label,
+        stiffness_name,
+        damping_name,
+        stiffness: value(stiffness_name),
+        damping: damping_name.map_or(0.0, value),
+        terms,
+        g,
+        road,
+    }
 }
 
 /// The names of the per-wheel parameters, indexed by wheel.
@@ -57,67 +108,80 @@ const K_R: [&str; 4] = ["k_r1", "k_r2", "k_r3", "k_r4"];
 pub fn paper_elements(p: &Params) -> Vec<ForceElement> {
     use Coordinate::*;
     let mut elements = vec![
-        ForceElement {
-            label: "seat vertical".into(),
-            stiffness_name: "k_dz",
-            damping_name: Some("c_dz"),
-            stiffness: p.k_dz,
-            damping: p.c_dz,
-            g: deflection(&[(r_dz, 1.0), (r_cz, -1.0), (theta_cy, p.e), (theta_cx, -p.f)]),
-            road: None,
-        },
-        ForceElement {
-            label: "seat lateral".into(),
-            stiffness_name: "k_dy",
-            damping_name: Some("c_dy"),
-            stiffness: p.k_dy,
-            damping: p.c_dy,
-            g: deflection(&[(r_dy, 1.0), (r_cy, -1.0), (theta_cx, p.h)]),
-            road: None,
-        },
+        element(
+            p,
+            "seat vertical".into(),
+            "k_dz",
+            Some("c_dz"),
+            &[
+                (r_dz, 1.0, None),
+                (r_cz, -1.0, None),
+                (theta_cy, 1.0, Some("e")),
+                (theta_cx, -1.0, Some("f")),
+            ],
+            None,
+        ),
+        element(
+            p,
+            "seat lateral".into(),
+            "k_dy",
+            Some("c_dy"),
+            &[
+                (r_dy, 1.0, None),
+                (r_cy, -1.0, None),
+                (theta_cx, 1.0, Some("h")),
+            ],
+            None,
+        ),
     ];
     // Where each wheel's suspension meets the body: pitch lever (front −a, rear +b) and roll
     // lever (right −c, left +d), the signs of eq. 2.
-    let pitch_lever = [-p.a, -p.a, p.b, p.b];
-    let roll_lever = [-p.c, p.d, -p.c, p.d];
-    let (k_wz, c_wz, k_wy, c_wy, k_r) = (p.k_wz(), p.c_wz(), p.k_wy(), p.c_wy(), p.k_r());
+    let pitch: [Spec; 4] = [
+        (theta_cy, -1.0, Some("a")),
+        (theta_cy, -1.0, Some("a")),
+        (theta_cy, 1.0, Some("b")),
+        (theta_cy, 1.0, Some("b")),
+    ];
+    let roll: [Spec; 4] = [
+        (theta_cx, -1.0, Some("c")),
+        (theta_cx, 1.0, Some("d")),
+        (theta_cx, -1.0, Some("c")),
+        (theta_cx, 1.0, Some("d")),
+    ];
     for wheel in 0..4 {
-        elements.push(ForceElement {
-            label: format!("suspension vertical, wheel {}", wheel + 1),
-            stiffness_name: K_WZ[wheel],
-            damping_name: Some(C_WZ[wheel]),
-            stiffness: k_wz[wheel],
-            damping: c_wz[wheel],
-            g: deflection(&[
-                (r_cz, 1.0),
-                (Coordinate::WHEEL_Z[wheel], -1.0),
-                (theta_cy, pitch_lever[wheel]),
-                (theta_cx, roll_lever[wheel]),
-            ]),
-            road: None,
-        });
+        elements.push(element(
+            p,
+            format!("suspension vertical, wheel {}", wheel + 1),
+            K_WZ[wheel],
+            Some(C_WZ[wheel]),
+            &[
+                (r_cz, 1.0, None),
+                (Coordinate::WHEEL_Z[wheel], -1.0, None),
+                pitch[wheel],
+                roll[wheel],
+            ],
+            None,
+        ));
     }
     for wheel in 0..4 {
-        elements.push(ForceElement {
-            label: format!("suspension lateral, wheel {}", wheel + 1),
-            stiffness_name: K_WY[wheel],
-            damping_name: Some(C_WY[wheel]),
-            stiffness: k_wy[wheel],
-            damping: c_wy[wheel],
-            g: deflection(&[(r_cy, 1.0), (Coordinate::WHEEL_Y[wheel], -1.0)]),
-            road: None,
-        });
+        elements.push(element(
+            p,
+            format!("suspension lateral, wheel {}", wheel + 1),
+            K_WY[wheel],
+            Some(C_WY[wheel]),
+            &[(r_cy, 1.0, None), (Coordinate::WHEEL_Y[wheel], -1.0, None)],
+            None,
+        ));
     }
-    for wheel in 0..4 {
-        elements.push(ForceElement {
-            label: format!("tyre, wheel {}", wheel + 1),
-            stiffness_name: K_R[wheel],
-            damping_name: None,
-            stiffness: k_r[wheel],
-            damping: 0.0,
-            g: deflection(&[(Coordinate::WHEEL_Z[wheel], 1.0)]),
-            road: Some(wheel),
-        });
+    for (wheel, k_r) in K_R.into_iter().enumerate() {
+        elements.push(element(
+            p,
+            format!("tyre, wheel {}", wheel + 1),
+            k_r,
+            None,
+            &[(Coordinate::WHEEL_Z[wheel], 1.0, None)],
+            Some(wheel),
+        ));
     }
     elements
 }

@@ -4,6 +4,7 @@ use nalgebra::{SMatrix, SVector};
 
 use super::coordinates::{Coordinate, N_DOF, N_WHEELS};
 use super::elements::{ForceElement, paper_elements};
+use super::equations::{ModelVariant, equations};
 use super::params::{ParamError, Params};
 
 /// The linear second-order model `M q̈ + C q̇ + K q = F r` of the 14-DOF car.
@@ -33,11 +34,21 @@ pub struct FullCar {
     pub road_input: SMatrix<f64, N_DOF, N_WHEELS>,
     /// The force elements the matrices were assembled from.
     pub elements: Vec<ForceElement>,
+    /// Which equations the matrices follow.
+    pub variant: ModelVariant,
 }
 
 impl FullCar {
-    /// Validates the parameters and assembles the model from the paper's force elements.
+    /// Validates the parameters and assembles the energy-consistent model from the paper's
+    /// force elements.
     pub fn new(params: &Params) -> Result<Self, ParamError> {
+        Self::with_variant(params, ModelVariant::Energy)
+    }
+
+    /// Assembles the model of a variant. [`ModelVariant::Energy`] sums `k g gᵀ` over the
+    /// elements; [`ModelVariant::PaperPrinted`] builds each row of `K` and `C` from the
+    /// equations as printed, which are not symmetric.
+    pub fn with_variant(params: &Params, variant: ModelVariant) -> Result<Self, ParamError> {
         params.validate()?;
         let p = params;
         let mass = SVector::<f64, N_DOF>::from_column_slice(&[
@@ -58,6 +69,32 @@ impl FullCar {
                 column += element.stiffness * element.g;
             }
         }
+        if variant != ModelVariant::Energy {
+            // Row by row from the equations: term `s·l·k·[δ]` adds `s·l·k·g` to row i.
+            stiffness = SMatrix::zeros();
+            damping = SMatrix::zeros();
+            for equation in equations(&elements, variant) {
+                let i = equation.coordinate.index();
+                for term in &equation.terms {
+                    let element = &elements[term.element];
+                    let lever = term
+                        .lever
+                        .map_or(1.0, |l| p.get(l).expect("levers are parameters"));
+                    let target = if term.rate {
+                        &mut damping
+                    } else {
+                        &mut stiffness
+                    };
+                    let value = if term.rate {
+                        element.damping
+                    } else {
+                        element.stiffness
+                    };
+                    let mut row = target.row_mut(i);
+                    row += (term.sign * lever * value) * element.g.transpose();
+                }
+            }
+        }
         Ok(Self {
             params: params.clone(),
             mass,
@@ -65,6 +102,7 @@ impl FullCar {
             damping,
             road_input,
             elements,
+            variant,
         })
     }
 
