@@ -1,9 +1,14 @@
 //! Analysis: what is read off runs — peaks, and sweeps of peaks over a parameter.
 
+mod modes;
 mod peaks;
 mod studies;
 mod sweep;
 
+pub use modes::{
+    DampedKind, DampedMode, Shares, UndampedMode, damped_modes, mode_label, resonant_speed,
+    undamped_modes,
+};
 pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use studies::{
     Finding, ISO_2631_LEVEL, MassStudy, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS,

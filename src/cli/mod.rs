@@ -1,6 +1,7 @@
 //! The command line: flags parsed by clap, validated into the library's settings, then run.
 
 mod equations;
+mod modes;
 mod params;
 mod reproduce;
 mod simulate;
@@ -33,6 +34,9 @@ enum Command {
     /// Every study of the paper, as data, figures and a summary, from one command.
     #[command(after_help = reproduce::EXAMPLES)]
     Reproduce(reproduce::ReproduceArgs),
+    /// Natural frequencies, damping ratios and mode shapes, and the speeds they make peaks at.
+    #[command(after_help = modes::EXAMPLES)]
+    Modes(modes::ModesArgs),
     /// The 14 equations of motion written out from the model, symbolically.
     #[command(after_help = equations::EXAMPLES)]
     Equations(equations::EquationsArgs),
@@ -163,6 +167,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(args) => sweep::run(&args),
         Command::Reproduce(args) => reproduce::run(&args),
         Command::Equations(args) => equations::run(&args),
+        Command::Modes(args) => modes::run(&args),
         Command::Params(args) => params::run(&args),
     }
 }

@@ -7,6 +7,7 @@ mod config;
 mod csv_out;
 mod equations;
 mod figure;
+mod modes_out;
 mod paper_figures;
 mod report;
 mod table;
@@ -21,6 +22,7 @@ pub use figure::{
     FIGURE_SIZE, Figure, Panel, Series, Threshold, draw_figure, register_embedded_font, render_png,
     render_svg, write_figure_csv,
 };
+pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
 pub use paper_figures::paper_figures;
 pub use report::summary_markdown;
 pub use table::peaks_table;
