@@ -184,20 +184,20 @@ pub fn damped_modes(car: &FullCar) -> Option<Vec<DampedMode>> {
         let residual = (&a * &v - &v * lambda).norm() / (a.norm() * v.norm());
         let shares = normalised(std::array::from_fn(|i| car.mass[i] * v[i].norm_sqr()));
         found.push((lambda, v));
-        if !same.is_empty() {
-            if let Some(mode) = modes
+        // A repeated eigenvalue is one mode of higher multiplicity.
+        if !same.is_empty()
+            && let Some(mode) = modes
                 .iter_mut()
                 .rev()
                 .find(|m| (m.eigenvalue - lambda).norm() < 1e-6 * lambda.norm())
-            {
-                mode.multiplicity += 1;
-                for (total, extra) in mode.shares.iter_mut().zip(shares) {
-                    *total += extra;
-                }
-                mode.shares = normalised(mode.shares);
-                mode.residual = mode.residual.max(residual);
-                continue;
+        {
+            mode.multiplicity += 1;
+            for (total, extra) in mode.shares.iter_mut().zip(shares) {
+                *total += extra;
             }
+            mode.shares = normalised(mode.shares);
+            mode.residual = mode.residual.max(residual);
+            continue;
         }
         let oscillatory = lambda.im > 0.0;
         modes.push(DampedMode {

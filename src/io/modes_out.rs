@@ -88,8 +88,8 @@ pub fn modes_table(rows: &[ModeRow], lambda: f64) -> String {
     );
     let _ = writeln!(
         text,
-        "{:>3} {:>9} {:>9}  {}",
-        "#", "f (Hz)", "v (m/s)", "mode (share of kinetic energy)"
+        "{:>3} {:>9} {:>9}  mode (share of kinetic energy)",
+        "#", "f (Hz)", "v (m/s)"
     );
     for row in rows.iter().filter(|r| r.kind == "undamped") {
         let (f, v) = match row.resonant_speed_m_per_s {
@@ -109,8 +109,8 @@ pub fn modes_table(rows: &[ModeRow], lambda: f64) -> String {
     );
     let _ = writeln!(
         text,
-        "{:>3} {:>22} {:>8} {:>8} {:>6} {:>8}  {}",
-        "#", "λ (1/s)", "f_d (Hz)", "f_n (Hz)", "ζ", "v (m/s)", "mode"
+        "{:>3} {:>22} {:>8} {:>8} {:>6} {:>8}  mode",
+        "#", "λ (1/s)", "f_d (Hz)", "f_n (Hz)", "ζ", "v (m/s)"
     );
     for row in rows.iter().filter(|r| r.kind == "damped") {
         let eigenvalue = format!("{:.3} {:+.3}i", row.eigenvalue_re, row.eigenvalue_im);
