@@ -2,7 +2,7 @@
 //! of all 28 responses; target ≤ 0.25 s on 2 cores) and everything `reproduce` does, figures
 //! included (target ≤ 2 s).
 
-use fullcar::analysis::{StudySettings, findings, mass_study, speed_study};
+use fullcar::analysis::{StudySettings, explain_peaks, findings, mass_study, speed_study};
 use fullcar::io::{paper_figures, render_png, render_svg, summary_markdown, write_figure_csv};
 use fullcar::model::{ModelVariant, Params};
 use fullcar::numerics::Method;
@@ -43,6 +43,7 @@ fn reproduce_everything(bencher: divan::Bencher) {
             render_png(&figure, &stem.with_extension("png")).unwrap();
             render_svg(&figure, &stem.with_extension("svg")).unwrap();
         }
-        summary_markdown(&results, &settings, &[])
+        let explanations = explain_peaks(&settings, &speed).unwrap();
+        summary_markdown(&results, &explanations, &settings, &[])
     });
 }

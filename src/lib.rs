@@ -63,6 +63,7 @@
 pub mod analysis;
 pub mod io;
 pub mod model;
+mod names;
 pub mod numerics;
 pub mod road;
 
@@ -78,6 +79,9 @@ pub enum Error {
     /// The settings of a run.
     #[error(transparent)]
     Run(#[from] numerics::RunError),
+    /// A frequency response's settings.
+    #[error(transparent)]
+    Frf(#[from] analysis::FrfError),
     /// A sweep's values or settings.
     #[error(transparent)]
     Sweep(#[from] analysis::SweepError),

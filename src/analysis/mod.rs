@@ -1,17 +1,23 @@
 //! Analysis: what is read off runs — peaks, and sweeps of peaks over a parameter.
 
+mod frf;
 mod modes;
 mod peaks;
 mod studies;
 mod sweep;
 
+pub use frf::{
+    Derivative, FrfError, Response, RoadInput, frequency_response, log_frequencies,
+    steady_state_against_speed, unwrapped_phase_deg,
+};
 pub use modes::{
     DampedKind, DampedMode, Shares, UndampedMode, damped_modes, mode_label, resonant_speed,
     undamped_modes,
 };
 pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use studies::{
-    Finding, ISO_2631_LEVEL, MassStudy, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS,
-    SpeedStudy, StudySettings, findings, mass_study, settling_distance, speed_study,
+    Finding, ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
+    STUDY_SPEEDS, SpeedStudy, StudySettings, explain_peaks, findings, mass_study,
+    settling_distance, speed_study,
 };
 pub use sweep::{RunLength, SweepBase, SweepError, range, sweep};

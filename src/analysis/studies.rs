@@ -362,3 +362,60 @@ pub fn findings(mass: &MassStudy, speed: &SpeedStudy) -> Vec<Finding> {
     }
     out
 }
+
+/// A peak of the speed sweep beside the lightly damped mode the sine road meets nearest to it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PeakExplanation {
+    /// The response whose peak it is (`r_dz`).
+    pub response: Coordinate,
+    /// The speed of its largest peak, m/s.
+    pub peak_speed: f64,
+    /// The mode, in words (`body bounce 84 %, seat vertical 15 %`).
+    pub mode: String,
+    /// The mode's damped frequency, Hz.
+    pub frequency_hz: f64,
+    /// Its damping ratio.
+    pub damping_ratio: f64,
+    /// The speed at which the road meets it head on, `v = 2 λ f_d`, m/s.
+    pub mode_speed: f64,
+}
+
+/// For the displacement peak of each body and seat coordinate, the oscillatory mode with
+/// damping ratio below 0.5 whose resonant speed `2 λ f_d` is nearest the peak's speed.
+pub fn explain_peaks(
+    settings: &StudySettings,
+    speed: &SpeedStudy,
+) -> Result<Vec<PeakExplanation>, SweepError> {
+    use Coordinate::*;
+    let car = FullCar::with_variant(&settings.params, settings.variant)?;
+    let mut road = PaperSine::for_car(&settings.params);
+    for (name, value) in &settings.road_settings {
+        road.set(name, *value)?;
+    }
+    let modes = super::damped_modes(&car).unwrap_or_default();
+    let candidates: Vec<_> = modes
+        .iter()
+        .filter(|m| m.kind == super::DampedKind::Oscillatory && m.damping_ratio < 0.5)
+        .collect();
+    let mut out = Vec::new();
+    for q in [r_dz, r_dy, r_cz, r_cy, theta_cy, theta_cx] {
+        let i = q.index();
+        let (peak_speed, _) = speed_of_largest(speed, |p| p.displacement[i]);
+        let nearest = candidates.iter().min_by(|a, b| {
+            let da = (super::resonant_speed(a.frequency_hz, road.lambda) - peak_speed).abs();
+            let db = (super::resonant_speed(b.frequency_hz, road.lambda) - peak_speed).abs();
+            da.total_cmp(&db)
+        });
+        if let Some(mode) = nearest {
+            out.push(PeakExplanation {
+                response: q,
+                peak_speed,
+                mode: super::mode_label(&mode.shares),
+                frequency_hz: mode.frequency_hz,
+                damping_ratio: mode.damping_ratio,
+                mode_speed: super::resonant_speed(mode.frequency_hz, road.lambda),
+            });
+        }
+    }
+    Ok(out)
+}

@@ -35,6 +35,9 @@ pub struct EquationsArgs {
     /// After the equations, list the terms that eq. 6-19 as printed leave out.
     #[arg(long)]
     compare_paper: bool,
+    /// Write to this file instead of standard output (whole or not at all).
+    #[arg(long, value_name = "FILE")]
+    out: Option<std::path::PathBuf>,
 }
 
 pub fn run(args: &EquationsArgs) -> anyhow::Result<()> {
@@ -50,6 +53,10 @@ pub fn run(args: &EquationsArgs) -> anyhow::Result<()> {
         format,
         args.compare_paper,
     );
-    std::io::stdout().lock().write_all(text.as_bytes())?;
+    match &args.out {
+        Some(path) => fullcar::io::write_atomically(path, |w| w.write_all(text.as_bytes()))
+            .map_err(fullcar::Error::from)?,
+        None => std::io::stdout().lock().write_all(text.as_bytes())?,
+    }
     Ok(())
 }

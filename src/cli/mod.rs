@@ -1,6 +1,7 @@
 //! The command line: flags parsed by clap, validated into the library's settings, then run.
 
 mod equations;
+mod frf;
 mod modes;
 mod params;
 mod reproduce;
@@ -37,6 +38,9 @@ enum Command {
     /// Natural frequencies, damping ratios and mode shapes, and the speeds they make peaks at.
     #[command(after_help = modes::EXAMPLES)]
     Modes(modes::ModesArgs),
+    /// Steady-state frequency response from the road to any response, or against speed.
+    #[command(after_help = frf::EXAMPLES)]
+    Frf(frf::FrfArgs),
     /// The 14 equations of motion written out from the model, symbolically.
     #[command(after_help = equations::EXAMPLES)]
     Equations(equations::EquationsArgs),
@@ -168,6 +172,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reproduce(args) => reproduce::run(&args),
         Command::Equations(args) => equations::run(&args),
         Command::Modes(args) => modes::run(&args),
+        Command::Frf(args) => frf::run(&args),
         Command::Params(args) => params::run(&args),
     }
 }

@@ -34,6 +34,9 @@ pub struct ModesArgs {
     /// Half-wavelength λ of the sine road, for the speed v = 2λf at which it meets each mode, m.
     #[arg(long, default_value_t = 5.0, value_name = "M")]
     lambda: f64,
+    /// Write to this file instead of standard output (whole or not at all).
+    #[arg(long, value_name = "FILE")]
+    out: Option<std::path::PathBuf>,
 }
 
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
@@ -56,6 +59,10 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
         FormatArg::Json => modes_json(&rows),
         FormatArg::Csv => modes_csv(&rows),
     };
-    std::io::stdout().lock().write_all(text.as_bytes())?;
+    match &args.out {
+        Some(path) => fullcar::io::write_atomically(path, |w| w.write_all(text.as_bytes()))
+            .map_err(fullcar::Error::from)?,
+        None => std::io::stdout().lock().write_all(text.as_bytes())?,
+    }
     Ok(())
 }

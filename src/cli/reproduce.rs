@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use fullcar::analysis::{StudySettings, findings, mass_study, speed_study};
+use fullcar::analysis::{StudySettings, explain_peaks, findings, mass_study, speed_study};
 use fullcar::io::{
     OutputError, StagedDirectory, paper_figures, render_png, render_svg, summary_markdown,
     write_atomically, write_figure_csv,
@@ -43,6 +43,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     let speed = speed_study(&settings, &|_| {}).map_err(fullcar::Error::from)?;
     let computed = start.elapsed();
     let results = findings(&mass, &speed);
+    let explanations = explain_peaks(&settings, &speed).map_err(fullcar::Error::from)?;
     let figures = paper_figures(&mass, &speed);
 
     let mut staged = StagedDirectory::new(&args.out).map_err(fullcar::Error::from)?;
@@ -66,7 +67,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     }
     let mut files = staged.files().to_vec();
     files.push("summary.md".into());
-    let summary = summary_markdown(&results, &settings, &files);
+    let summary = summary_markdown(&results, &explanations, &settings, &files);
     let path = staged.file("summary.md");
     write_atomically(&path, |out| out.write_all(summary.as_bytes()))
         .map_err(fullcar::Error::from)?;

@@ -6,6 +6,7 @@ use std::path::Path;
 use std::sync::Once;
 
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
 /// One line of a panel.
@@ -39,6 +40,8 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// An optional reference line.
     pub threshold: Option<Threshold>,
+    /// A logarithmic y axis (for magnitudes spanning decades).
+    pub log_y: bool,
 }
 
 /// A figure: a title, up to four panels in a 2 × 2 grid, one shared x axis.
@@ -54,8 +57,10 @@ pub struct Figure {
     pub x_column: String,
     /// The shared x values.
     pub x: Vec<f64>,
-    /// The panels, drawn left to right, top to bottom.
+    /// The panels: one fills the figure, two are stacked, three or four make a 2 × 2 grid.
     pub panels: Vec<Panel>,
+    /// A logarithmic x axis (for frequencies).
+    pub log_x: bool,
 }
 
 /// Size of the rendered figures, pixels.
@@ -129,58 +134,116 @@ pub fn draw_figure<DB: DrawingBackend>(
     register_embedded_font();
     root.fill(&WHITE)?;
     let body = root.titled(&figure.title, ("sans-serif", 28).into_font().color(&BLACK))?;
-    let areas = body.split_evenly((2, 2));
+    let grid = match figure.panels.len() {
+        0 | 1 => (1, 1),
+        2 => (2, 1),
+        _ => (2, 2),
+    };
+    let areas = body.split_evenly(grid);
     let x_lo = figure.x.first().copied().unwrap_or(0.0);
     let x_hi = figure.x.last().copied().unwrap_or(1.0).max(x_lo + 1e-12);
     for (area, panel) in areas.iter().zip(&figure.panels) {
         let (y_lo, y_hi) = y_range(panel);
-        let mut chart = ChartBuilder::on(area)
-            .caption(&panel.title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(80)
-            .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)?;
-        chart
-            .configure_mesh()
-            .x_desc(&figure.x_label)
-            .y_desc(&panel.y_label)
-            .label_style(("sans-serif", 14))
-            .x_label_formatter(&tick)
-            .y_label_formatter(&tick)
-            .axis_desc_style(("sans-serif", 16))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
-        for (k, series) in panel.series.iter().enumerate() {
-            let colour = COLOURS[k % COLOURS.len()];
-            let points = figure.x.iter().copied().zip(series.y.iter().copied());
-            chart
-                .draw_series(LineSeries::new(points, colour.stroke_width(2)))?
-                .label(&series.label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
-                });
+        // Each combination of axis kinds is its own coordinate type in plotters.
+        match (figure.log_x, panel.log_y) {
+            (false, false) => draw_panel(area, figure, panel, x_lo..x_hi, y_lo..y_hi)?,
+            (true, false) => draw_panel(area, figure, panel, (x_lo..x_hi).log_scale(), y_lo..y_hi)?,
+            (false, true) => {
+                let (lo, hi) = positive_range(panel);
+                draw_panel(area, figure, panel, x_lo..x_hi, (lo..hi).log_scale())?
+            }
+            (true, true) => {
+                let (lo, hi) = positive_range(panel);
+                draw_panel(
+                    area,
+                    figure,
+                    panel,
+                    (x_lo..x_hi).log_scale(),
+                    (lo..hi).log_scale(),
+                )?
+            }
         }
-        if let Some(threshold) = &panel.threshold {
-            let style = BLACK.stroke_width(1);
-            chart
-                .draw_series(DashedLineSeries::new(
-                    [(x_lo, threshold.value), (x_hi, threshold.value)],
-                    8,
-                    6,
-                    style,
-                ))?
-                .label(&threshold.label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .label_font(("sans-serif", 14))
-            .draw()?;
     }
     root.present()
+}
+
+/// The range of the positive values of a panel, a little wider, for a logarithmic axis.
+fn positive_range(panel: &Panel) -> (f64, f64) {
+    let (lo, hi) = panel
+        .series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .filter(|y| y.is_finite() && *y > 0.0)
+        .fold((f64::MAX, f64::MIN), |(lo, hi), y| (lo.min(y), hi.max(y)));
+    if lo > hi {
+        (1e-3, 1.0)
+    } else {
+        (lo / 1.5, hi * 1.5)
+    }
+}
+
+fn draw_panel<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    figure: &Figure,
+    panel: &Panel,
+    x_spec: X,
+    y_spec: Y,
+) -> DrawResult<(), DB>
+where
+    DB: DrawingBackend,
+    X: AsRangedCoord<Value = f64>,
+    Y: AsRangedCoord<Value = f64>,
+    X::CoordDescType: ValueFormatter<f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
+    let x_lo = figure.x.first().copied().unwrap_or(0.0);
+    let x_hi = figure.x.last().copied().unwrap_or(1.0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x_spec, y_spec)?;
+    chart
+        .configure_mesh()
+        .x_desc(&figure.x_label)
+        .y_desc(&panel.y_label)
+        .label_style(("sans-serif", 14))
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .axis_desc_style(("sans-serif", 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (k, series) in panel.series.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let points = figure.x.iter().copied().zip(series.y.iter().copied());
+        chart
+            .draw_series(LineSeries::new(points, colour.stroke_width(2)))?
+            .label(&series.label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
+            });
+    }
+    if let Some(threshold) = &panel.threshold {
+        let style = BLACK.stroke_width(1);
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(x_lo, threshold.value), (x_hi, threshold.value)],
+                8,
+                6,
+                style,
+            ))?
+            .label(&threshold.label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    Ok(())
 }
 
 /// Renders the figure as PNG at `path`.
@@ -193,6 +256,49 @@ pub fn render_png(figure: &Figure, path: &Path) -> Result<(), String> {
 pub fn render_svg(figure: &Figure, path: &Path) -> Result<(), String> {
     let root = SVGBackend::new(path, FIGURE_SIZE).into_drawing_area();
     draw_figure(&root, figure).map_err(|e| e.to_string())
+}
+
+/// Renders the figure to `path` as PNG or SVG (by its extension) through a temporary file
+/// beside it, so that a failure leaves nothing behind and overwrites nothing.
+pub fn save_figure(figure: &Figure, path: &Path) -> Result<(), super::OutputError> {
+    let error = |source| super::OutputError {
+        path: path.to_path_buf(),
+        source,
+    };
+    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if extension != "png" && extension != "svg" {
+        return Err(error(std::io::Error::other(
+            "a figure file must end in .png or .svg",
+        )));
+    }
+    let directory = match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => Path::new("."),
+    };
+    if !directory.is_dir() {
+        let missing = format!("its directory {} does not exist", directory.display());
+        return Err(error(std::io::Error::other(missing)));
+    }
+    // The bitmap encoder picks the format from the extension, so the temporary keeps it.
+    let temporary = tempfile::Builder::new()
+        .prefix(".fullcar-")
+        .suffix(&format!(".{extension}"))
+        .tempfile_in(directory)
+        .map_err(|e| error(std::io::Error::from(e.kind())))?;
+    let drawn = if extension == "png" {
+        render_png(figure, temporary.path())
+    } else {
+        render_svg(figure, temporary.path())
+    };
+    drawn.map_err(|message| error(std::io::Error::other(message)))?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(temporary.path(), std::fs::Permissions::from_mode(0o644))
+            .map_err(error)?;
+    }
+    temporary.persist(path).map_err(|e| error(e.error))?;
+    Ok(())
 }
 
 /// Writes the data behind the figure: the x column, then every series of every panel.
@@ -232,6 +338,7 @@ mod tests {
                 value: 0.49,
                 label: "level".into(),
             }),
+            log_y: n == 4,
         };
         Figure {
             name: "test".into(),
@@ -240,6 +347,7 @@ mod tests {
             x_column: "t".into(),
             panels: (1..=4).map(panel).collect(),
             x,
+            log_x: false,
         }
     }
 

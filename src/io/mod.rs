@@ -7,6 +7,7 @@ mod config;
 mod csv_out;
 mod equations;
 mod figure;
+mod frf_out;
 mod modes_out;
 mod paper_figures;
 mod report;
@@ -20,8 +21,9 @@ pub use csv_out::{sweep_header, trajectory_header, write_sweep_csv, write_trajec
 pub use equations::{EquationFormat, equation_line, equations_document};
 pub use figure::{
     FIGURE_SIZE, Figure, Panel, Series, Threshold, draw_figure, register_embedded_font, render_png,
-    render_svg, write_figure_csv,
+    render_svg, save_figure, write_figure_csv,
 };
+pub use frf_out::{frf_figure, speed_response_figure};
 pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
 pub use paper_figures::paper_figures;
 pub use report::summary_markdown;

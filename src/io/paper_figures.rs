@@ -75,6 +75,7 @@ fn mass_figure(
                 })
                 .collect(),
             threshold: None,
+            log_y: false,
         })
         .collect();
     Figure {
@@ -87,6 +88,7 @@ fn mass_figure(
         x_column: "t".into(),
         x,
         panels,
+        log_x: false,
     }
 }
 
@@ -121,6 +123,7 @@ fn speed_figure(
                     value: ISO_2631_LEVEL,
                     label: format!("ISO 2631 level quoted by the paper, {ISO_2631_LEVEL} m/s²"),
                 }),
+                log_y: false,
             }
         })
         .collect();
@@ -131,6 +134,7 @@ fn speed_figure(
         x_column: "speed".into(),
         x: study.speeds.clone(),
         panels,
+        log_x: false,
     }
 }
 

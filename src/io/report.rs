@@ -4,7 +4,8 @@
 use std::fmt::Write as _;
 
 use crate::analysis::{
-    Finding, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, StudySettings,
+    Finding, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS,
+    StudySettings,
 };
 use crate::model::{ModelVariant, PARAMETERS, Params};
 use crate::road::PaperSine;
@@ -12,6 +13,7 @@ use crate::road::PaperSine;
 /// The summary as Markdown.
 pub fn summary_markdown(
     findings: &[Finding],
+    explanations: &[PeakExplanation],
     settings: &StudySettings,
     files: &[String],
 ) -> String {
@@ -45,6 +47,30 @@ pub fn summary_markdown(
         );
     }
 
+    let _ = writeln!(md, "\n## Which mode makes each peak of the speed sweep\n");
+    let _ = writeln!(
+        md,
+        "The sine road of half-wavelength λ meets a mode of damped frequency f_d head on at \
+         v = 2 λ f_d. For each response, the lightly damped mode (ζ < 0.5) nearest its largest \
+         peak (`fullcar modes` lists them all):\n"
+    );
+    let _ = writeln!(
+        md,
+        "| response | largest peak at | mode | f_d | ζ | v = 2λf_d |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    for e in explanations {
+        let _ = writeln!(
+            md,
+            "| `{}` | {} m/s | {} | {:.3} Hz | {:.3} | {:.1} m/s |",
+            e.response.name(),
+            e.peak_speed,
+            e.mode,
+            e.frequency_hz,
+            e.damping_ratio,
+            e.mode_speed
+        );
+    }
     let _ = writeln!(md, "\n## Assumptions in force\n");
     let _ = writeln!(
         md,

@@ -277,33 +277,16 @@ impl fmt::Display for ParamKind {
     }
 }
 
-/// The known name (parameter or group) nearest to `name` by edit distance, if it is close
-/// enough to be a likely typo.
+/// The known name (parameter or group) nearest to `name`, if it is close enough to be a
+/// likely typo.
 fn nearest_name(name: &str) -> Option<&'static str> {
-    PARAMETERS
-        .iter()
-        .map(|info| info.name)
-        .chain(GROUPS.iter().copied())
-        .map(|candidate| (edit_distance(name, candidate), candidate))
-        .filter(|(distance, candidate)| *distance <= candidate.len().div_ceil(2).max(1))
-        .min_by_key(|(distance, _)| *distance)
-        .map(|(_, candidate)| candidate)
-}
-
-/// Levenshtein distance between two short names, case-insensitive.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.to_lowercase().chars().collect();
-    let b: Vec<char> = b.to_lowercase().chars().collect();
-    let mut previous: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.iter().enumerate() {
-        let mut current = vec![i + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let substitution = previous[j] + usize::from(ca != cb);
-            current.push(substitution.min(previous[j + 1] + 1).min(current[j] + 1));
-        }
-        previous = current;
-    }
-    previous[b.len()]
+    crate::names::nearest(
+        name,
+        PARAMETERS
+            .iter()
+            .map(|info| info.name)
+            .chain(GROUPS.iter().copied()),
+    )
 }
 
 #[cfg(test)]

@@ -1,0 +1,253 @@
+//! Steady-state frequency responses from the road to any response:
+//! `H(ω) = (iω)ⁿ e_qᵀ (K − ω² M + iω C)⁻¹ F u(ω)`, `n` = 0, 1, 2 for displacement, velocity,
+//! acceleration.
+
+use nalgebra::{Complex, DMatrix, DVector};
+
+use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
+use crate::road::PaperSine;
+
+/// Which derivative of a coordinate a response is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Derivative {
+    /// `q`, m or rad.
+    Displacement,
+    /// `q̇`, m/s or rad/s.
+    Velocity,
+    /// `q̈`, m/s² or rad/s².
+    Acceleration,
+}
+
+/// A response, named as in the `simulate` CSV: `r_dz`, `r_dz_dot`, `r_dz_ddot`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Response {
+    /// The coordinate.
+    pub coordinate: Coordinate,
+    /// The derivative.
+    pub derivative: Derivative,
+}
+
+/// Why a frequency response cannot be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FrfError {
+    /// The response name is not a column of the simulate CSV.
+    #[error("unknown response `{name}`{}: use a coordinate name, optionally with _dot or _ddot (r_dz, r_dz_dot, r_dz_ddot, …)", suggestion.as_ref().map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default())]
+    UnknownResponse {
+        /// The name given.
+        name: String,
+        /// The nearest valid name.
+        suggestion: Option<String>,
+    },
+    /// The frequency range is empty or not positive.
+    #[error(
+        "frequency range --from {from} --to {to} Hz is not allowed: both must be finite and greater than zero, with --from below --to"
+    )]
+    BadRange {
+        /// Lowest frequency, Hz.
+        from: f64,
+        /// Highest frequency, Hz.
+        to: f64,
+    },
+    /// Too few points.
+    #[error("--points {0} is not allowed: at least 2")]
+    TooFewPoints(usize),
+    /// A wheel number outside 1-4.
+    #[error(
+        "wheel {0} does not exist: wheels are 1 (right front), 2 (left front), 3 (right rear), 4 (left rear)"
+    )]
+    BadWheel(usize),
+    /// A speed that is not positive.
+    #[error(
+        "--speed {0} is not allowed: the paper's road needs a finite speed greater than zero (m/s)"
+    )]
+    BadSpeed(f64),
+}
+
+impl Response {
+    /// Every response name, in the order of the simulate CSV.
+    pub fn names() -> Vec<String> {
+        Coordinate::ALL
+            .iter()
+            .flat_map(|q| {
+                [
+                    q.name().to_string(),
+                    format!("{}_dot", q.name()),
+                    format!("{}_ddot", q.name()),
+                ]
+            })
+            .collect()
+    }
+
+    /// Parses a simulate-CSV column name.
+    pub fn parse(name: &str) -> Result<Self, FrfError> {
+        let (base, derivative) = if let Some(base) = name.strip_suffix("_ddot") {
+            (base, Derivative::Acceleration)
+        } else if let Some(base) = name.strip_suffix("_dot") {
+            (base, Derivative::Velocity)
+        } else {
+            (name, Derivative::Displacement)
+        };
+        match Coordinate::ALL.iter().find(|q| q.name() == base) {
+            Some(&coordinate) => Ok(Self {
+                coordinate,
+                derivative,
+            }),
+            None => {
+                let names = Self::names();
+                let suggestion =
+                    crate::names::nearest(name, names.iter().map(String::as_str)).map(String::from);
+                Err(FrfError::UnknownResponse {
+                    name: name.to_string(),
+                    suggestion,
+                })
+            }
+        }
+    }
+
+    /// The name, as in the simulate CSV.
+    pub fn name(&self) -> String {
+        match self.derivative {
+            Derivative::Displacement => self.coordinate.name().to_string(),
+            Derivative::Velocity => format!("{}_dot", self.coordinate.name()),
+            Derivative::Acceleration => format!("{}_ddot", self.coordinate.name()),
+        }
+    }
+
+    /// The response's SI unit.
+    pub fn unit(&self) -> String {
+        let unit = self.coordinate.unit();
+        match self.derivative {
+            Derivative::Displacement => unit.to_string(),
+            Derivative::Velocity => format!("{unit}/s"),
+            Derivative::Acceleration => format!("{unit}/s²"),
+        }
+    }
+}
+
+/// Where the road input acts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RoadInput {
+    /// One wheel (0-based), the others on a level road.
+    Wheel(usize),
+    /// All four wheels together, in phase.
+    InPhase,
+    /// All four wheels with the delays of the paper's road at a speed: wheel `i` meets the road
+    /// `s_i / v` later (s).
+    Delayed([f64; N_WHEELS]),
+}
+
+impl RoadInput {
+    /// The paper's road pattern at speed `v`: delays `s_i / v` from its lags.
+    pub fn paper_road(road: &PaperSine, speed: f64) -> Result<Self, FrfError> {
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(FrfError::BadSpeed(speed));
+        }
+        Ok(RoadInput::Delayed(road.lags.map(|s| s / speed)))
+    }
+
+    /// The complex road heights per unit amplitude at angular frequency `ω`.
+    fn heights(&self, omega: f64) -> [Complex<f64>; N_WHEELS] {
+        match *self {
+            RoadInput::Wheel(w) => {
+                std::array::from_fn(|i| Complex::new(f64::from(u8::from(i == w)), 0.0))
+            }
+            RoadInput::InPhase => [Complex::new(1.0, 0.0); N_WHEELS],
+            RoadInput::Delayed(delays) => delays.map(|tau| Complex::from_polar(1.0, -omega * tau)),
+        }
+    }
+}
+
+/// The steady-state complex amplitude of every coordinate's displacement for a road of unit
+/// amplitude at angular frequency `ω` (rad/s): `(K − ω² M + iω C)⁻¹ F u`.
+fn displacements(car: &FullCar, input: &RoadInput, omega: f64) -> Option<DVector<Complex<f64>>> {
+    let z = DMatrix::from_fn(N_DOF, N_DOF, |i, j| {
+        let mass = if i == j { car.mass[i] } else { 0.0 };
+        Complex::new(
+            car.stiffness[(i, j)] - omega * omega * mass,
+            omega * car.damping[(i, j)],
+        )
+    });
+    let u = input.heights(omega);
+    let force = DVector::from_fn(N_DOF, |i, _| {
+        (0..N_WHEELS)
+            .map(|w| u[w] * car.road_input[(i, w)])
+            .sum::<Complex<f64>>()
+    });
+    z.lu().solve(&force)
+}
+
+/// The frequency response `H` of `response` to `input` at frequency `f` (Hz), per metre of road.
+///
+/// At `f = 0` the lateral drift makes the system singular; the value is then `NaN`.
+pub fn frequency_response(
+    car: &FullCar,
+    response: Response,
+    input: &RoadInput,
+    f: f64,
+) -> Complex<f64> {
+    let omega = std::f64::consts::TAU * f;
+    let Some(q) = displacements(car, input, omega) else {
+        return Complex::new(f64::NAN, f64::NAN);
+    };
+    let iw = Complex::new(0.0, omega);
+    let factor = match response.derivative {
+        Derivative::Displacement => Complex::new(1.0, 0.0),
+        Derivative::Velocity => iw,
+        Derivative::Acceleration => iw * iw,
+    };
+    q[response.coordinate.index()] * factor
+}
+
+/// `points` frequencies from `from` to `to` (Hz), equally spaced on a log scale, both ends
+/// included.
+pub fn log_frequencies(from: f64, to: f64, points: usize) -> Result<Vec<f64>, FrfError> {
+    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > from) {
+        return Err(FrfError::BadRange { from, to });
+    }
+    if points < 2 {
+        return Err(FrfError::TooFewPoints(points));
+    }
+    let ratio = (to / from).ln();
+    Ok((0..points)
+        .map(|k| match k {
+            0 => from,
+            k if k == points - 1 => to,
+            k => from * (ratio * k as f64 / (points - 1) as f64).exp(),
+        })
+        .collect())
+}
+
+/// The steady-state amplitude of `response` on the paper's endless sine road at each speed: the
+/// road's frequency is `f = v / 2λ`, each wheel delayed by `s_i / v`, scaled by the amplitude.
+/// The paper's road is only `L` long, so this is what a long enough road would settle to.
+pub fn steady_state_against_speed(
+    car: &FullCar,
+    road: &PaperSine,
+    response: Response,
+    speeds: &[f64],
+) -> Result<Vec<f64>, FrfError> {
+    speeds
+        .iter()
+        .map(|&v| {
+            let input = RoadInput::paper_road(road, v)?;
+            let f = v / (2.0 * road.lambda);
+            Ok(road.amplitude.abs() * frequency_response(car, response, &input, f).norm())
+        })
+        .collect()
+}
+
+/// The phases of a response along increasing frequency, in degrees, unwrapped: each step
+/// chooses the multiple of 360° that keeps it within 180° of the previous one.
+pub fn unwrapped_phase_deg(values: &[Complex<f64>]) -> Vec<f64> {
+    let mut phases = Vec::with_capacity(values.len());
+    let mut previous: Option<f64> = None;
+    for h in values {
+        let mut phase = h.arg().to_degrees();
+        if let Some(p) = previous {
+            phase += 360.0 * ((p - phase) / 360.0).round();
+        }
+        phases.push(phase);
+        previous = Some(phase);
+    }
+    phases
+}
