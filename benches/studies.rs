@@ -18,6 +18,7 @@ fn settings() -> StudySettings {
         dt: 0.001,
         method: Method::Exact,
         variant: ModelVariant::Energy,
+        comfort: Default::default(),
     }
 }
 

@@ -51,11 +51,13 @@
 //!     dt: 0.001,
 //!     method: Method::Exact,
 //!     variant: ModelVariant::Energy,
+//!     comfort: Default::default(),
 //! };
 //! let speeds = range(5.0, 15.0, 5.0)?;                 // 5, 10, 15 m/s
 //! let peaks = sweep(&base, "speed", &speeds, &|_| {})?;
 //! let seat = Coordinate::r_dz.index();
-//! assert!(peaks[1].displacement[seat] > peaks[0].displacement[seat]); // nearer resonance
+//! assert!(peaks[1].peaks().displacement[seat] > peaks[0].peaks().displacement[seat]); // nearer resonance
+//! assert!(peaks[1].metrics.seat_z.rms > 0.0); // ISO 2631-1 weighted r.m.s., m/s²
 //! # Ok::<(), fullcar::Error>(())
 //! ```
 #![warn(missing_docs)]
@@ -79,6 +81,9 @@ pub enum Error {
     /// The settings of a run.
     #[error(transparent)]
     Run(#[from] numerics::RunError),
+    /// Comfort settings.
+    #[error(transparent)]
+    Comfort(#[from] analysis::ComfortError),
     /// A frequency response's settings.
     #[error(transparent)]
     Frf(#[from] analysis::FrfError),

@@ -35,6 +35,17 @@ fn simulate_writes_the_documented_csv() {
     for q in coordinates {
         expected.extend([q.to_string(), format!("{q}_dot"), format!("{q}_ddot")]);
     }
+    expected.extend(
+        [
+            "a_wz",
+            "a_wy",
+            "tyre_load_1",
+            "tyre_load_2",
+            "tyre_load_3",
+            "tyre_load_4",
+        ]
+        .map(String::from),
+    );
     assert_eq!(header, expected);
     let rows: Vec<Vec<f64>> = reader
         .records()
@@ -47,7 +58,7 @@ fn simulate_writes_the_documented_csv() {
     assert!((last[1] - 125.0).abs() < 1e-9, "x = v t");
     assert!(
         rows.iter()
-            .all(|r| r.len() == 48 && r.iter().all(|v| v.is_finite()))
+            .all(|r| r.len() == 54 && r.iter().all(|v| v.is_finite()))
     );
     // Standard output: a header line, a column line and one line per coordinate.
     let stdout = String::from_utf8(output.stdout).unwrap();
@@ -57,6 +68,62 @@ fn simulate_writes_the_documented_csv() {
             "{q} in\n{stdout}"
         );
     }
+}
+
+#[test]
+fn simulate_prints_and_writes_the_comfort_and_road_holding_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args([
+            "simulate",
+            "--set",
+            "m_c=500",
+            "--metrics",
+            "m.json",
+            "--out",
+            "run.csv",
+        ])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert!(text.contains("(Wk) a_w ="), "{text}");
+    assert!(
+        text.contains("leaves the road"),
+        "the light car's wheels lift: {text}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("m.json")).unwrap()).unwrap();
+    let rms = json["comfort"]["seat_z"]["a_w_rms"].as_f64().unwrap();
+    // The JSON's r.m.s. is the r.m.s. of the CSV's a_wz column.
+    let mut reader = csv::Reader::from_path(dir.path().join("run.csv")).unwrap();
+    let column = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "a_wz")
+        .unwrap();
+    let values: Vec<f64> = reader
+        .records()
+        .map(|r| r.unwrap()[column].parse().unwrap())
+        .collect();
+    let from_csv = (values.iter().map(|a| a * a).sum::<f64>() / values.len() as f64).sqrt();
+    assert!((rms / from_csv - 1.0).abs() < 1e-12, "{rms} vs {from_csv}");
+    assert!(
+        json["road_holding"]["leaves_road"]["wheel"]
+            .as_u64()
+            .is_some()
+    );
+    let loads: Vec<f64> = json["road_holding"]["static_load_n"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!(
+        (loads.iter().sum::<f64>() - 780.0 * 9.80665).abs() < 1e-6,
+        "{loads:?}"
+    );
 }
 
 #[test]
@@ -229,6 +296,10 @@ fn bad_run_settings_are_refused() {
     assert_refused(&["--duration", "1", "--dt", "2"], "larger than --duration");
     assert_refused(&["--duration", "1", "--dt", "0.3"], "not a whole number");
     assert_refused(&["--speed", "-20"], "--speed -20");
+    assert_refused(&["--k-z", "-1"], "--k-z -1");
+    assert_refused(&["--k-y", "nan"], "--k-y NaN");
+    assert_refused(&["--window", "7"], "--window 7");
+    assert_refused(&["--window", "0"], "--window 0");
     assert_refused(&["--dt", "abc"], "'abc'");
     assert_refused(&["--method", "heun"], "'heun'");
     assert_refused(&["--duration", "1e6", "--dt", "1e-5"], "more than");

@@ -37,7 +37,11 @@ fn the_paper_s_speed_sweep_has_471_rows_and_the_documented_columns() {
     );
     assert!(output.stderr.is_empty(), "no progress noise off a terminal");
     let (header, rows) = read_csv(&dir.path().join("speed.csv"));
-    assert_eq!(header.len(), 1 + 28);
+    // The swept name, 28 peaks, then 30 comfort, road-holding and working-space metrics.
+    assert_eq!(header.len(), 1 + 28 + 30);
+    assert!(
+        header.contains(&"a_wz_rms".to_string()) && header.contains(&"leaves_road".to_string())
+    );
     assert_eq!(header[..3], ["speed", "max_abs_r_dz", "max_abs_r_dz_ddot"]);
     assert_eq!(header[28], "max_abs_r_w4y_ddot");
     assert_eq!(rows.len(), 471);
@@ -68,7 +72,9 @@ fn a_sweep_row_equals_the_peaks_of_a_separate_simulate_run() {
     let row = &sweep_rows[1];
     assert_eq!(row[0], 1500.0);
     for (column, name) in sweep_header.iter().enumerate().skip(1) {
-        let signal = name.strip_prefix("max_abs_").unwrap();
+        let Some(signal) = name.strip_prefix("max_abs_") else {
+            continue; // the metric columns are checked against the library in tests/sweep.rs
+        };
         let index = run_header.iter().position(|h| h == signal).unwrap();
         let peak = run_rows.iter().map(|r| r[index].abs()).fold(0.0, f64::max);
         // Both files hold shortest round-trip floats of the same computation.

@@ -154,8 +154,10 @@ fn a_symmetric_car_on_a_road_level_across_has_no_roll_and_no_lateral_motion() {
             .iter()
             .filter(|q| q.is_lateral() || **q == Coordinate::theta_cx)
         {
+            // Exactly zero in exact arithmetic; rounding in the matrix exponential leaves
+            // about 1e-15, far below 1e-12 of the vertical motion.
             assert!(
-                x[q.index()].abs() < 1e-15,
+                x[q.index()].abs() < 1e-12 * vertical,
                 "{} = {}",
                 q.name(),
                 x[q.index()]

@@ -1,11 +1,16 @@
 //! Analysis: what is read off runs — peaks, and sweeps of peaks over a parameter.
 
+mod comfort;
 mod frf;
 mod modes;
 mod peaks;
 mod studies;
 mod sweep;
 
+pub use comfort::{
+    AxisComfort, COMFORT_BANDS, CREST_LIMIT, ComfortError, ComfortSettings, GRAVITY, Metrics,
+    comfort_band, static_tyre_loads,
+};
 pub use frf::{
     Derivative, FrfError, Response, RoadInput, frequency_response, log_frequencies,
     steady_state_against_speed, unwrapped_phase_deg,
@@ -20,4 +25,4 @@ pub use studies::{
     STUDY_SPEEDS, SpeedStudy, StudySettings, explain_peaks, findings, mass_study,
     settling_distance, speed_study,
 };
-pub use sweep::{RunLength, SweepBase, SweepError, range, sweep};
+pub use sweep::{RunLength, RunSummary, SweepBase, SweepError, range, sweep};

@@ -1,8 +1,9 @@
 //! The paper's two studies — the mass study (Figures 3-4) and the speed sweep (Figures 5-7) —
 //! and the findings the paper states about them, checked against what we compute.
 
+use super::comfort::{ComfortSettings, Metrics};
 use crate::model::{Coordinate, FullCar, ModelVariant, Params};
-use crate::numerics::{MaxAbs, Method, RunSettings, Trajectory, simulate};
+use crate::numerics::{MaxAbs, Method, RunSettings, RunStats, Trajectory, simulate};
 use crate::road::PaperSine;
 
 use super::sweep::{RunLength, SweepBase, SweepError, range, sweep};
@@ -32,6 +33,8 @@ pub struct StudySettings {
     pub method: Method,
     /// Which equations the car follows.
     pub variant: ModelVariant,
+    /// How comfort is evaluated.
+    pub comfort: ComfortSettings,
 }
 
 /// Figures 3-4: one run per body mass at 20 m/s for 6.25 s.
@@ -41,6 +44,8 @@ pub struct MassStudy {
     pub masses: Vec<f64>,
     /// One run per mass, in the same order.
     pub runs: Vec<Trajectory>,
+    /// Comfort, road holding and working space of each run.
+    pub metrics: Vec<Metrics>,
 }
 
 /// Figures 5-7: the peaks of every response at each speed.
@@ -50,11 +55,14 @@ pub struct SpeedStudy {
     pub speeds: Vec<f64>,
     /// The peaks at each speed.
     pub peaks: Vec<MaxAbs>,
+    /// Comfort, road holding and working space at each speed.
+    pub metrics: Vec<Metrics>,
 }
 
 /// Runs the mass study.
 pub fn mass_study(settings: &StudySettings) -> Result<MassStudy, SweepError> {
     let mut runs = Vec::with_capacity(STUDY_MASSES.len());
+    let mut metrics = Vec::with_capacity(STUDY_MASSES.len());
     for m_c in STUDY_MASSES {
         let mut params = settings.params.clone();
         params.m_c = m_c;
@@ -75,11 +83,22 @@ pub fn mass_study(settings: &StudySettings) -> Result<MassStudy, SweepError> {
             value: m_c,
             source,
         })?;
+        let config = settings
+            .comfort
+            .stats_config(&car, STUDY_DURATION, settings.dt)?;
+        let stats = RunStats::of(&car, &run, &config);
+        metrics.push(Metrics::from_stats(
+            &stats,
+            &car,
+            settings.dt,
+            &settings.comfort,
+        ));
         runs.push(run);
     }
     Ok(MassStudy {
         masses: STUDY_MASSES.to_vec(),
         runs,
+        metrics,
     })
 }
 
@@ -98,9 +117,14 @@ pub fn speed_study(
         dt: settings.dt,
         method: settings.method,
         variant: settings.variant,
+        comfort: settings.comfort,
     };
-    let peaks = sweep(&base, "speed", &speeds, progress)?;
-    Ok(SpeedStudy { speeds, peaks })
+    let summaries = sweep(&base, "speed", &speeds, progress)?;
+    Ok(SpeedStudy {
+        speeds,
+        peaks: summaries.iter().map(|s| s.stats.peaks).collect(),
+        metrics: summaries.iter().map(|s| s.metrics).collect(),
+    })
 }
 
 /// One statement of the paper beside what we computed.

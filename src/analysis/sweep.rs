@@ -2,9 +2,11 @@
 
 use rayon::prelude::*;
 
+use super::comfort::{ComfortError, ComfortSettings, Metrics};
 use crate::model::{FullCar, ModelVariant, ParamError, Params};
 use crate::numerics::{
-    BatchRun, Discrete, MaxAbs, Method, RunError, RunSettings, StateSpace, batch_peaks, simulate,
+    BatchRun, Discrete, MaxAbs, Method, RunError, RunSettings, RunStats, StateSpace, batch_stats,
+    simulate,
 };
 use crate::road::{PaperSine, RoadError};
 
@@ -35,6 +37,24 @@ pub struct SweepBase {
     pub method: Method,
     /// Which equations the car follows.
     pub variant: ModelVariant,
+    /// How comfort is evaluated.
+    pub comfort: ComfortSettings,
+}
+
+/// What a sweep keeps of each run: its accumulated statistics and the metrics read off them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunSummary {
+    /// Peaks, weighted accelerations, tyre loads and deflections as accumulated.
+    pub stats: RunStats,
+    /// Comfort, road holding and working space.
+    pub metrics: Metrics,
+}
+
+impl RunSummary {
+    /// The peaks of every displacement, velocity and acceleration.
+    pub fn peaks(&self) -> &MaxAbs {
+        &self.stats.peaks
+    }
 }
 
 /// Why a sweep cannot run.
@@ -96,6 +116,9 @@ pub enum SweepError {
     /// The road's settings.
     #[error(transparent)]
     Road(#[from] RoadError),
+    /// The comfort settings.
+    #[error(transparent)]
+    Comfort(#[from] ComfortError),
     /// One run's settings.
     #[error("at {name} = {value}: {source}")]
     Run {
@@ -199,7 +222,7 @@ pub fn sweep(
     name: &str,
     values: &[f64],
     progress: &(dyn Fn(usize) + Sync),
-) -> Result<Vec<MaxAbs>, SweepError> {
+) -> Result<Vec<RunSummary>, SweepError> {
     if values.is_empty() {
         return Err(SweepError::Empty);
     }
@@ -238,19 +261,38 @@ pub fn sweep(
             .iter()
             .map(|&(_, speed, steps)| BatchRun { speed, steps })
             .collect();
-        return Ok(batch_peaks(&ss, &discrete, &road, &runs, progress));
+        let shortest = runs.iter().map(|r| r.steps).min().unwrap_or(0) as f64 * base.dt;
+        let config = base.comfort.stats_config(&car, shortest, base.dt)?;
+        let stats = batch_stats(&car, &discrete, &road, &runs, &config, progress);
+        return Ok(stats
+            .into_iter()
+            .map(|stats| RunSummary {
+                metrics: Metrics::from_stats(&stats, &car, base.dt, &base.comfort),
+                stats,
+            })
+            .collect());
     }
 
-    // Roads first (they may depend on the swept geometry), so that a bad one stops the sweep
-    // before any run.
+    // Roads and comfort settings first (they may depend on the swept values), so that a bad
+    // one stops the sweep before any run.
     let roads = cars
         .iter()
         .map(|(params, _, _)| road_for(params, &base.road_settings))
         .collect::<Result<Vec<_>, _>>()?;
+    let configs = cars
+        .iter()
+        .map(|(params, _, steps)| {
+            let car = FullCar::with_variant(params, base.variant)?;
+            Ok(base
+                .comfort
+                .stats_config(&car, *steps as f64 * base.dt, base.dt)?)
+        })
+        .collect::<Result<Vec<_>, SweepError>>()?;
     cars.par_iter()
         .zip(roads.par_iter())
+        .zip(configs.par_iter())
         .zip(values.par_iter())
-        .map(|(((params, speed, steps), road), &value)| {
+        .map(|((((params, speed, steps), road), config), &value)| {
             let car = FullCar::with_variant(params, base.variant).expect("validated above");
             let settings = RunSettings {
                 speed: *speed,
@@ -264,7 +306,11 @@ pub fn sweep(
                 source,
             })?;
             progress(1);
-            Ok(MaxAbs::of(&run))
+            let stats = RunStats::of(&car, &run, config);
+            Ok(RunSummary {
+                metrics: Metrics::from_stats(&stats, &car, base.dt, &base.comfort),
+                stats,
+            })
         })
         .collect()
 }

@@ -98,15 +98,16 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             dt: args.run.dt,
             method: args.run.method.into(),
             variant: args.run.model.into(),
+            comfort: Default::default(),
         };
         let peaks = sweep(&base, "speed", &speeds, &|_| {}).map_err(fullcar::Error::from)?;
         let i = response.coordinate.index();
         let transient: Vec<f64> = peaks
             .iter()
             .map(|p| match response.derivative {
-                Derivative::Displacement => p.displacement[i],
-                Derivative::Velocity => p.velocity[i],
-                Derivative::Acceleration => p.acceleration[i],
+                Derivative::Displacement => p.stats.peaks.displacement[i],
+                Derivative::Velocity => p.stats.peaks.velocity[i],
+                Derivative::Acceleration => p.stats.peaks.acceleration[i],
             })
             .collect();
         let largest = |values: &[f64]| {

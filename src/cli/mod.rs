@@ -164,6 +164,31 @@ impl RunArgs {
     }
 }
 
+/// How comfort is evaluated (ISO 2631-1).
+#[derive(Debug, Args)]
+pub struct ComfortArgs {
+    /// Comfort factor k_z of the seat's vertical axis in the total value a_v (seat surface: 1).
+    #[arg(long = "k-z", default_value_t = 1.0, allow_negative_numbers = true)]
+    k_z: f64,
+    /// Comfort factor k_y of the seat's lateral axis (seat surface: 1).
+    #[arg(long = "k-y", default_value_t = 1.0, allow_negative_numbers = true)]
+    k_y: f64,
+    /// Integration time of the running r.m.s. for MTVV, s [default: ISO 2631-1's 1 s, or the
+    /// whole run if shorter].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    window: Option<f64>,
+}
+
+impl ComfortArgs {
+    fn settings(&self) -> fullcar::analysis::ComfortSettings {
+        fullcar::analysis::ComfortSettings {
+            k_z: self.k_z,
+            k_y: self.k_y,
+            window: self.window,
+        }
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {

@@ -11,7 +11,7 @@ use fullcar::io::{
     write_atomically, write_figure_csv,
 };
 
-use super::{ModelArgs, RunArgs};
+use super::{ComfortArgs, ModelArgs, RunArgs};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar reproduce                          # everything into results/
@@ -24,6 +24,8 @@ pub struct ReproduceArgs {
     model: ModelArgs,
     #[command(flatten)]
     run: RunArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
     /// Directory for the figures (PNG, SVG), their data (CSV) and summary.md; created if
     /// needed, written only when everything has been computed and drawn.
     #[arg(long, value_name = "DIR", default_value = "results")]
@@ -38,6 +40,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         dt: args.run.dt,
         method: args.run.method.into(),
         variant: args.run.model.into(),
+        comfort: args.comfort.settings(),
     };
     let mass = mass_study(&settings).map_err(fullcar::Error::from)?;
     let speed = speed_study(&settings, &|_| {}).map_err(fullcar::Error::from)?;

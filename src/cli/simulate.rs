@@ -4,12 +4,15 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use fullcar::analysis::peaks;
-use fullcar::io::{peaks_table, write_atomically, write_trajectory_csv};
+use fullcar::analysis::{Metrics, peaks};
+use fullcar::io::{
+    metrics_json, metrics_text, peaks_table, write_atomically, write_trajectory_csv,
+};
 use fullcar::model::FullCar;
+use fullcar::numerics::RunStats;
 use fullcar::numerics::{RunSettings, simulate};
 
-use super::{ModelArgs, RunArgs};
+use super::{ComfortArgs, ModelArgs, RunArgs};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar simulate --out run.csv                    # the paper's run: 20 m/s, 6.25 s, dt = 1 ms
@@ -23,6 +26,8 @@ pub struct SimulateArgs {
     model: ModelArgs,
     #[command(flatten)]
     run: RunArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
     /// Constant speed v, m/s.
     #[arg(
         long,
@@ -39,6 +44,9 @@ pub struct SimulateArgs {
         allow_negative_numbers = true
     )]
     duration: f64,
+    /// Write the comfort, road-holding and working-space metrics here as JSON.
+    #[arg(long, value_name = "FILE")]
+    metrics: Option<PathBuf>,
     /// Write the time history here as CSV (t, x, r_1..r_4, then q, q_dot, q_ddot of each
     /// coordinate); written whole or not at all.
     #[arg(long, value_name = "FILE")]
@@ -57,8 +65,25 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         method: args.run.method.into(),
     };
     let trajectory = simulate(&car, &road, &settings).map_err(fullcar::Error::from)?;
+    let comfort = args.comfort.settings();
+    let config = comfort
+        .stats_config(&car, settings.duration, settings.dt)
+        .map_err(fullcar::Error::from)?;
+    let metrics = Metrics::from_stats(
+        &RunStats::of(&car, &trajectory, &config),
+        &car,
+        settings.dt,
+        &comfort,
+    );
     if let Some(path) = &args.out {
-        write_atomically(path, |out| write_trajectory_csv(out, &trajectory))
+        write_atomically(path, |out| {
+            write_trajectory_csv(out, &trajectory, params.k_r())
+        })
+        .map_err(fullcar::Error::from)?;
+    }
+
+    if let Some(path) = &args.metrics {
+        write_atomically(path, |out| out.write_all(metrics_json(&metrics).as_bytes()))
             .map_err(fullcar::Error::from)?;
     }
 
@@ -78,8 +103,12 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         params.h,
     )?;
     out.write_all(peaks_table(&peaks(&trajectory)).as_bytes())?;
+    out.write_all(metrics_text(&metrics).as_bytes())?;
     if let Some(path) = &args.out {
         writeln!(out, "time history written to {}", path.display())?;
+    }
+    if let Some(path) = &args.metrics {
+        writeln!(out, "metrics written to {}", path.display())?;
     }
     Ok(())
 }

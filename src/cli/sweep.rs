@@ -11,7 +11,7 @@ use fullcar::io::{write_atomically, write_sweep_csv};
 use fullcar::model::Coordinate;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::{ModelArgs, RunArgs};
+use super::{ComfortArgs, ModelArgs, RunArgs};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar sweep --param speed --from 3 --to 50 --step 0.1 --out speed.csv   # the paper's sweep
@@ -25,6 +25,8 @@ pub struct SweepArgs {
     model: ModelArgs,
     #[command(flatten)]
     run: RunArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
     /// Constant speed v for sweeps of a parameter, m/s.
     #[arg(
         long,
@@ -126,6 +128,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         dt: args.run.dt,
         method: args.run.method.into(),
         variant: args.run.model.into(),
+        comfort: args.comfort.settings(),
     };
     let progress = Progress::new(values.len());
     let start = Instant::now();
@@ -170,8 +173,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                     |best, next| if next.0 > best.0 { next } else { best },
                 )
             };
-        let (d, d_at) = largest(&|k| peaks[k].displacement[i]);
-        let (a, a_at) = largest(&|k| peaks[k].acceleration[i]);
+        let (d, d_at) = largest(&|k| peaks[k].stats.peaks.displacement[i]);
+        let (a, a_at) = largest(&|k| peaks[k].stats.peaks.acceleration[i]);
         writeln!(
             out,
             "{:<9} {d:>12.5e} {d_at:>12} {a:>12.5e} {a_at:>12}",

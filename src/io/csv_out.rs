@@ -1,11 +1,15 @@
-//! The time-history CSV of `fullcar simulate`.
+//! The time-history CSV of `fullcar simulate` and the peaks CSV of `fullcar sweep`.
 
 use std::io::Write;
 
+use super::metrics_out::metric_columns;
+use crate::analysis::{Metrics, RunSummary};
 use crate::model::{Coordinate, N_DOF, N_WHEELS};
-use crate::numerics::{MaxAbs, Trajectory};
+use crate::numerics::Trajectory;
 
-/// The columns: `t,x,r_1..r_4`, then `<q>,<q>_dot,<q>_ddot` for each coordinate of eq. 5.
+/// The columns: `t,x,r_1..r_4`, then `<q>,<q>_dot,<q>_ddot` for each coordinate of eq. 5,
+/// then the ISO 2631-1 weighted seat accelerations `a_wz,a_wy` and the dynamic tyre loads
+/// `tyre_load_1..4` (N, positive when the tyre is compressed more than at rest).
 pub fn trajectory_header() -> Vec<String> {
     let mut header = vec!["t".to_string(), "x".to_string()];
     header.extend((1..=N_WHEELS).map(|i| format!("r_{i}")));
@@ -17,11 +21,18 @@ pub fn trajectory_header() -> Vec<String> {
             format!("{name}_ddot"),
         ]);
     }
+    header.extend(["a_wz", "a_wy"].map(String::from));
+    header.extend((1..=N_WHEELS).map(|i| format!("tyre_load_{i}")));
     header
 }
 
-/// Writes one row per sample, SI units and radians, floats in shortest round-trip form.
-pub fn write_trajectory_csv(out: &mut dyn Write, trajectory: &Trajectory) -> std::io::Result<()> {
+/// Writes one row per sample, SI units and radians, floats in shortest round-trip form; the
+/// dynamic tyre loads `k_ri (r_i − r_wiz)` use the tyre stiffnesses `k_r` (N/m).
+pub fn write_trajectory_csv(
+    out: &mut dyn Write,
+    trajectory: &Trajectory,
+    k_r: [f64; N_WHEELS],
+) -> std::io::Result<()> {
     let mut writer = csv::Writer::from_writer(out);
     writer.write_record(trajectory_header())?;
     let mut row = Vec::with_capacity(2 + N_WHEELS + 3 * N_DOF);
@@ -37,6 +48,10 @@ pub fn write_trajectory_csv(out: &mut dyn Write, trajectory: &Trajectory) -> std
         for i in 0..N_DOF {
             row.extend([x[i], x[N_DOF + i], a[i]]);
         }
+        row.extend(trajectory.weighted[k]);
+        for (w, q) in Coordinate::WHEEL_Z.iter().enumerate() {
+            row.push(k_r[w] * (u[w] - x[q.index()]));
+        }
         writer
             .serialize(row.as_slice())
             .map_err(std::io::Error::other)?;
@@ -45,13 +60,18 @@ pub fn write_trajectory_csv(out: &mut dyn Write, trajectory: &Trajectory) -> std
 }
 
 /// The columns of a sweep: the swept name, then `max_abs_<q>` and `max_abs_<q>_ddot` for each
-/// coordinate of eq. 5.
+/// coordinate of eq. 5, then the comfort, road-holding and working-space metrics.
 pub fn sweep_header(name: &str) -> Vec<String> {
     let mut header = vec![name.to_string()];
     for q in Coordinate::ALL {
         let q = q.name();
         header.extend([format!("max_abs_{q}"), format!("max_abs_{q}_ddot")]);
     }
+    header.extend(
+        metric_columns(&Metrics::default())
+            .into_iter()
+            .map(|(name, _)| name),
+    );
     header
 }
 
@@ -60,17 +80,19 @@ pub fn write_sweep_csv(
     out: &mut dyn Write,
     name: &str,
     values: &[f64],
-    peaks: &[MaxAbs],
+    summaries: &[RunSummary],
 ) -> std::io::Result<()> {
     let mut writer = csv::Writer::from_writer(out);
     writer.write_record(sweep_header(name))?;
-    let mut row = Vec::with_capacity(1 + 2 * N_DOF);
-    for (value, peak) in values.iter().zip(peaks) {
+    let mut row = Vec::new();
+    for (value, summary) in values.iter().zip(summaries) {
         row.clear();
         row.push(*value);
+        let peak = &summary.stats.peaks;
         for i in 0..N_DOF {
             row.extend([peak.displacement[i], peak.acceleration[i]]);
         }
+        row.extend(metric_columns(&summary.metrics).into_iter().map(|(_, v)| v));
         writer
             .serialize(row.as_slice())
             .map_err(std::io::Error::other)?;

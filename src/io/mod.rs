@@ -8,6 +8,7 @@ mod csv_out;
 mod equations;
 mod figure;
 mod frf_out;
+mod metrics_out;
 mod modes_out;
 mod paper_figures;
 mod report;
@@ -24,6 +25,7 @@ pub use figure::{
     render_svg, save_figure, write_figure_csv,
 };
 pub use frf_out::{frf_figure, speed_response_figure};
+pub use metrics_out::{metric_columns, metrics_json, metrics_text};
 pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
 pub use paper_figures::paper_figures;
 pub use report::summary_markdown;

@@ -10,7 +10,8 @@ use std::str::FromStr;
 use nalgebra::{DMatrix, SMatrix};
 
 use super::state_space::{N_STATE, StateSpace};
-use crate::model::N_WHEELS;
+use super::weighting::Weighting;
+use crate::model::{Coordinate, N_DOF, N_WHEELS};
 
 /// How the continuous model is turned into a step-to-step map.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -97,6 +98,74 @@ pub struct Discrete {
     pub gamma0: SMatrix<f64, N_STATE, N_WHEELS>,
     /// Weight of the input at the end of the step, `Γ1` (28 × 4).
     pub gamma1: SMatrix<f64, N_STATE, N_WHEELS>,
+    /// The ISO 2631-1 weighting filters on the seat accelerations, discretised with the car.
+    pub filters: FilterBlock,
+}
+
+/// The seat's ISO 2631-1 weighting filters (`Wk` on `r̈_dz`, `Wd` on `r̈_dy`), appended to the
+/// car's state space and discretised with it by one exact matrix exponential:
+/// `x_f[k+1] = Φ_x x[k] + Φ_f x_f[k] + Γ0 u[k] + Γ1 u[k+1]`, `a_w = C x_f`.
+///
+/// The block is always exact (first-order hold of the whole augmented system); with `euler` or
+/// `rk4` it is driven by that method's vehicle states.
+#[derive(Clone, Debug)]
+pub struct FilterBlock {
+    /// Number of filter states.
+    pub order: usize,
+    /// Coupling from the vehicle state, `order × 28`.
+    pub phi_x: DMatrix<f64>,
+    /// Filter state transition, `order × order`.
+    pub phi_f: DMatrix<f64>,
+    /// Weight of `u[k]`, `order × 4`.
+    pub gamma0: DMatrix<f64>,
+    /// Weight of `u[k+1]`, `order × 4`.
+    pub gamma1: DMatrix<f64>,
+    /// Outputs `a_wz`, `a_wy` from the filter states, `2 × order` (the filters have no
+    /// feedthrough, their low-pass factor being strictly proper).
+    pub c: DMatrix<f64>,
+}
+
+/// The weighted seat axes: `(coordinate, weighting)`, in the order of `a_w`.
+pub const SEAT_WEIGHTINGS: [(Coordinate, Weighting); 2] = [
+    (Coordinate::r_dz, Weighting::Wk),
+    (Coordinate::r_dy, Weighting::Wd),
+];
+
+/// The car's state space with the seat filters appended: `(A_aug, B_aug, C_out, order)`.
+fn augmented(ss: &StateSpace) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, usize) {
+    let filters: Vec<_> = SEAT_WEIGHTINGS
+        .iter()
+        .map(|(q, w)| (*q, w.filter()))
+        .collect();
+    let order: usize = filters.iter().map(|(_, f)| f.order()).sum();
+    let n = N_STATE + order;
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    a.view_mut((0, 0), (N_STATE, N_STATE)).copy_from(&ss.a);
+    let mut b = DMatrix::<f64>::zeros(n, N_WHEELS);
+    b.view_mut((0, 0), (N_STATE, N_WHEELS)).copy_from(&ss.b);
+    let mut c = DMatrix::<f64>::zeros(filters.len(), order);
+    let mut offset = N_STATE;
+    for (axis, (q, filter)) in filters.iter().enumerate() {
+        let k = filter.order();
+        // The filter's input is the seat acceleration: row N_DOF + q of A x + B u.
+        let row = N_DOF + q.index();
+        let a_row = ss.a.row(row);
+        let b_row = ss.b.row(row);
+        a.view_mut((offset, offset), (k, k)).copy_from(&filter.a);
+        for i in 0..k {
+            for j in 0..N_STATE {
+                a[(offset + i, j)] = filter.b[i] * a_row[j];
+            }
+            for j in 0..N_WHEELS {
+                b[(offset + i, j)] = filter.b[i] * b_row[j];
+            }
+        }
+        assert_eq!(filter.d, 0.0, "ISO weightings are strictly proper");
+        c.view_mut((axis, offset - N_STATE), (1, k))
+            .copy_from(&filter.c);
+        offset += k;
+    }
+    (a, b, c, order)
 }
 
 impl Discrete {
@@ -104,8 +173,29 @@ impl Discrete {
     ///
     /// For `euler`, fails when `dt` is at or beyond the stability limit.
     pub fn new(ss: &StateSpace, dt: f64, method: Method) -> Result<Self, DiscretiseError> {
+        let (a_aug, b_aug, c_out, order) = augmented(ss);
+        let (phi_aug, gamma0_aug, gamma1_aug) = first_order_hold(&a_aug, &b_aug, dt);
+        let filters = FilterBlock {
+            order,
+            phi_x: phi_aug.view((N_STATE, 0), (order, N_STATE)).into_owned(),
+            phi_f: phi_aug
+                .view((N_STATE, N_STATE), (order, order))
+                .into_owned(),
+            gamma0: gamma0_aug.rows(N_STATE, order).into_owned(),
+            gamma1: gamma1_aug.rows(N_STATE, order).into_owned(),
+            c: c_out,
+        };
         let (phi, gamma0, gamma1) = match method {
-            Method::Exact => first_order_hold(ss, dt),
+            // The vehicle block of the augmented exponential is the vehicle's own exponential.
+            Method::Exact => (
+                phi_aug.fixed_view::<N_STATE, N_STATE>(0, 0).into_owned(),
+                gamma0_aug
+                    .fixed_view::<N_STATE, N_WHEELS>(0, 0)
+                    .into_owned(),
+                gamma1_aug
+                    .fixed_view::<N_STATE, N_WHEELS>(0, 0)
+                    .into_owned(),
+            ),
             Method::Euler => {
                 let limit = euler_stability_limit(ss).ok_or(DiscretiseError::EigenvaluesFailed)?;
                 if limit == 0.0 {
@@ -124,6 +214,7 @@ impl Discrete {
             phi,
             gamma0,
             gamma1,
+            filters,
         })
     }
 }
@@ -150,21 +241,22 @@ fn split(row: &DMatrix<f64>) -> Blocks {
 ///
 /// where `Θ1 = ∫₀^dt e^{A(dt−s)} B ds` and `Θ2 = ∫₀^dt e^{A(dt−s)} B s/dt ds`, so
 /// `Γ0 = Θ1 − Θ2` and `Γ1 = Θ2`. No inverse of `A` is needed, which matters: `A` is singular.
-fn first_order_hold(ss: &StateSpace, dt: f64) -> Blocks {
-    let n = N_STATE + 2 * N_WHEELS;
-    let mut augmented = DMatrix::<f64>::zeros(n, n);
-    augmented
-        .view_mut((0, 0), (N_STATE, N_STATE))
-        .copy_from(&(ss.a * dt));
-    augmented
-        .view_mut((0, N_STATE), (N_STATE, N_WHEELS))
-        .copy_from(&(ss.b * dt));
-    augmented
-        .view_mut((N_STATE, N_STATE + N_WHEELS), (N_WHEELS, N_WHEELS))
-        .fill_with_identity();
+pub fn first_order_hold(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    dt: f64,
+) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    let (n, m) = (a.nrows(), b.ncols());
+    let size = n + 2 * m;
+    let mut augmented = DMatrix::<f64>::zeros(size, size);
+    augmented.view_mut((0, 0), (n, n)).copy_from(&(a * dt));
+    augmented.view_mut((0, n), (n, m)).copy_from(&(b * dt));
+    augmented.view_mut((n, n + m), (m, m)).fill_with_identity();
     let exponential = augmented.exp();
-    let (phi, theta1, theta2) = split(&exponential.rows(0, N_STATE).into_owned());
-    (phi, theta1 - theta2, theta2)
+    let phi = exponential.view((0, 0), (n, n)).into_owned();
+    let theta1 = exponential.view((0, n), (n, m)).into_owned();
+    let theta2 = exponential.view((0, n + m), (n, m)).into_owned();
+    (phi, &theta1 - &theta2, theta2)
 }
 
 /// Classic RK4 on `ẋ = A x + B u(t)` with `u` linear over the step, written as matrices by

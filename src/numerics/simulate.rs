@@ -1,6 +1,6 @@
 //! Stepping: a run of the car over a road at constant speed, sampled every `dt`.
 
-use nalgebra::SVector;
+use nalgebra::{DVector, DVectorView, SVector};
 
 use super::discretise::{Discrete, DiscretiseError, Method};
 use super::state_space::{Input, State, StateSpace};
@@ -138,6 +138,8 @@ pub struct Trajectory {
     pub states: Vec<State>,
     /// Accelerations `q̈ = (A x + B u)` lower half, at each sample (m/s², rad/s²).
     pub accelerations: Vec<SVector<f64, N_DOF>>,
+    /// The seat accelerations weighted by ISO 2631-1, `[a_wz (Wk), a_wy (Wd)]`, m/s².
+    pub weighted: Vec<[f64; 2]>,
 }
 
 impl Trajectory {
@@ -190,6 +192,35 @@ pub fn step(discrete: &Discrete, x0: State, inputs: &[Input]) -> Vec<State> {
     states
 }
 
+/// The ISO 2631-1 weighted seat accelerations at every sample: the filter block of `discrete`
+/// stepped alongside the vehicle states, from rest.
+pub fn weighted_accelerations(
+    discrete: &Discrete,
+    states: &[State],
+    inputs: &[Input],
+) -> Vec<[f64; 2]> {
+    let filters = &discrete.filters;
+    let mut xf = DVector::<f64>::zeros(filters.order);
+    let mut next = DVector::<f64>::zeros(filters.order);
+    let mut out = Vec::with_capacity(states.len());
+    for k in 0..states.len() {
+        let a_w = &filters.c * &xf;
+        out.push([a_w[0], a_w[1]]);
+        if k + 1 == states.len() {
+            break;
+        }
+        let x = DVectorView::from_slice(states[k].as_slice(), states[k].len());
+        let u0 = DVectorView::from_slice(inputs[k].as_slice(), inputs[k].len());
+        let u1 = DVectorView::from_slice(inputs[k + 1].as_slice(), inputs[k + 1].len());
+        next.gemv(1.0, &filters.phi_x, &x, 0.0);
+        next.gemv(1.0, &filters.phi_f, &xf, 1.0);
+        next.gemv(1.0, &filters.gamma0, &u0, 1.0);
+        next.gemv(1.0, &filters.gamma1, &u1, 1.0);
+        std::mem::swap(&mut xf, &mut next);
+    }
+    out
+}
+
 /// Runs the car over the road from rest at static equilibrium (`x = 0`): discretises, samples
 /// the road, steps, and evaluates the accelerations at every sample.
 pub fn simulate(
@@ -207,11 +238,13 @@ pub fn simulate(
         .zip(&inputs)
         .map(|(x, u)| ss.accelerations(x, u))
         .collect();
+    let weighted = weighted_accelerations(&discrete, &states, &inputs);
     Ok(Trajectory {
         dt: settings.dt,
         speed: settings.speed,
         inputs,
         states,
         accelerations,
+        weighted,
     })
 }

@@ -1,0 +1,237 @@
+//! Comfort and road holding as engineers measure them: ISO 2631-1 weighted r.m.s., running
+//! r.m.s. (MTVV), vibration dose value, crest factor and comfort band of the seat; dynamic tyre
+//! loads against the static ones; suspension and seat working space.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
+use crate::numerics::{N_DEFLECTIONS, RunStats, StatsConfig};
+
+/// Standard gravity, m/s² (only the static loads use it; the model is about equilibrium).
+pub const GRAVITY: f64 = 9.80665;
+
+/// The crest factor above which ISO 2631-1 says the basic r.m.s. method may underestimate
+/// the vibration (clause 6.2.1), so MTVV or VDV should be reported too.
+pub const CREST_LIMIT: f64 = 9.0;
+
+/// The running r.m.s. integration time of ISO 2631-1, s.
+pub const ISO_WINDOW: f64 = 1.0;
+
+/// How comfort is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ComfortSettings {
+    /// Multiplying factor `k_z` of the vertical axis for the total value (seat surface: 1).
+    pub k_z: f64,
+    /// Multiplying factor `k_y` of the lateral axis (seat surface: 1).
+    pub k_y: f64,
+    /// Integration time `τ` of the running r.m.s., s; `None` for ISO 2631-1's 1 s, or the
+    /// whole run when that is shorter.
+    pub window: Option<f64>,
+}
+
+impl Default for ComfortSettings {
+    fn default() -> Self {
+        Self {
+            k_z: 1.0,
+            k_y: 1.0,
+            window: None,
+        }
+    }
+}
+
+/// Why comfort cannot be evaluated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ComfortError {
+    /// A comfort factor is negative or not finite.
+    #[error("--{name} {value} is not allowed: a comfort factor must be finite and zero or more")]
+    BadFactor {
+        /// `k-z` or `k-y`.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The running-r.m.s. window is not positive or longer than the run.
+    #[error(
+        "--window {window} s is not allowed: it must be greater than zero and no longer than the run ({duration} s)"
+    )]
+    BadWindow {
+        /// The window, s.
+        window: f64,
+        /// The run's duration, s.
+        duration: f64,
+    },
+}
+
+impl ComfortSettings {
+    /// The accumulation settings for a car and a run of `duration` s at step `dt`: the window
+    /// in samples and each tyre's unloading threshold (minus its static load).
+    pub fn stats_config(
+        &self,
+        car: &FullCar,
+        duration: f64,
+        dt: f64,
+    ) -> Result<StatsConfig, ComfortError> {
+        for (name, value) in [("k-z", self.k_z), ("k-y", self.k_y)] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ComfortError::BadFactor { name, value });
+            }
+        }
+        let window = match self.window {
+            None => ISO_WINDOW.min(duration),
+            Some(window) => {
+                if !(window.is_finite() && window > 0.0 && window <= duration * (1.0 + 1e-9)) {
+                    return Err(ComfortError::BadWindow { window, duration });
+                }
+                window
+            }
+        };
+        let window = ((window / dt).round() as usize).max(1);
+        Ok(StatsConfig {
+            window,
+            unload_threshold: static_tyre_loads(car).map(|load| -load),
+        })
+    }
+}
+
+/// The static tyre loads, N: the model's deflection under gravity, `K q = −M g` on the vertical
+/// coordinates, read through the tyre springs. The four supports make the split statically
+/// indeterminate; the springs decide it, as they do on the real car. They sum to the weight.
+pub fn static_tyre_loads(car: &FullCar) -> [f64; N_WHEELS] {
+    let k = DMatrix::from_column_slice(N_DOF, N_DOF, car.stiffness.as_slice());
+    let gravity = DVector::from_fn(N_DOF, |i, _| {
+        if Coordinate::ALL[i].is_vertical() {
+            -car.mass[i] * GRAVITY
+        } else {
+            0.0
+        }
+    });
+    // K is singular (the lateral drift), but gravity has no lateral part: the least-squares
+    // solution is the exact one with no drift.
+    let q = k
+        .svd(true, true)
+        .solve(&gravity, 1e-12)
+        .expect("the SVD was computed with both factors");
+    let k_r = car.params.k_r();
+    std::array::from_fn(|w| -k_r[w] * q[Coordinate::WHEEL_Z[w].index()])
+}
+
+/// The comfort metrics of one weighted axis.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct AxisComfort {
+    /// Weighted r.m.s. `a_w`, m/s².
+    pub rms: f64,
+    /// Maximum transient vibration value: the largest running r.m.s., m/s².
+    pub mtvv: f64,
+    /// Vibration dose value `(∫ a_w⁴ dt)^¼`, m/s^1.75.
+    pub vdv: f64,
+    /// Peak `|a_w|`, m/s².
+    pub peak: f64,
+    /// Crest factor `peak / rms`.
+    pub crest: f64,
+}
+
+/// Comfort, road holding and working space of one run.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Metrics {
+    /// Seat vertical (Wk).
+    pub seat_z: AxisComfort,
+    /// Seat lateral (Wd).
+    pub seat_y: AxisComfort,
+    /// Total value `a_v = √((k_z a_wz)² + (k_y a_wy)²)`, m/s².
+    pub a_v: f64,
+    /// Static tyre loads, N.
+    pub static_loads: [f64; N_WHEELS],
+    /// Largest `|dynamic load|` per wheel, N.
+    pub peak_dynamic_load: [f64; N_WHEELS],
+    /// Largest unloading per wheel as a share of its static load (1 = the wheel leaves).
+    pub unloading_ratio: [f64; N_WHEELS],
+    /// The first wheel (0-based) to leave the road and when, s; `None` if none does.
+    pub leaves_road: Option<(usize, f64)>,
+    /// `(peak, r.m.s.)` deflection of each suspension corner, then the seat vertical and
+    /// lateral, m.
+    pub deflections: [(f64, f64); N_DEFLECTIONS],
+}
+
+impl Metrics {
+    /// The metrics from a run's accumulated statistics.
+    pub fn from_stats(
+        stats: &RunStats,
+        car: &FullCar,
+        dt: f64,
+        settings: &ComfortSettings,
+    ) -> Self {
+        let n = stats.samples.max(1) as f64;
+        let axis = |i: usize| {
+            let w = &stats.weighted[i];
+            let rms = (w.sum_squares / n).sqrt();
+            AxisComfort {
+                rms,
+                mtvv: w.max_window_mean_square.sqrt(),
+                vdv: (w.sum_fourth * dt).powf(0.25),
+                peak: w.peak,
+                crest: if rms > 0.0 { w.peak / rms } else { 0.0 },
+            }
+        };
+        let (seat_z, seat_y) = (axis(0), axis(1));
+        let static_loads = static_tyre_loads(car);
+        let mut leaves_road: Option<(usize, f64)> = None;
+        for (wheel, tyre) in stats.tyres.iter().enumerate() {
+            if let Some(k) = tyre.first_unloaded {
+                let t = k as f64 * dt;
+                if leaves_road.is_none_or(|(_, first)| t < first) {
+                    leaves_road = Some((wheel, t));
+                }
+            }
+        }
+        Metrics {
+            seat_z,
+            seat_y,
+            a_v: (settings.k_z * seat_z.rms).hypot(settings.k_y * seat_y.rms),
+            static_loads,
+            peak_dynamic_load: std::array::from_fn(|w| stats.tyres[w].max.max(-stats.tyres[w].min)),
+            unloading_ratio: std::array::from_fn(|w| {
+                (-stats.tyres[w].min).max(0.0) / static_loads[w]
+            }),
+            leaves_road,
+            deflections: stats
+                .deflections
+                .map(|(peak, squares)| (peak, (squares / n).sqrt())),
+        }
+    }
+}
+
+/// The comfort reaction bands of ISO 2631-1 Annex C (public transport), m/s²: they overlap.
+pub const COMFORT_BANDS: [(f64, f64, &str); 6] = [
+    (0.0, 0.315, "not uncomfortable"),
+    (0.315, 0.63, "a little uncomfortable"),
+    (0.5, 1.0, "fairly uncomfortable"),
+    (0.8, 1.6, "uncomfortable"),
+    (1.25, 2.5, "very uncomfortable"),
+    (2.0, f64::INFINITY, "extremely uncomfortable"),
+];
+
+/// The Annex C reaction for a total value, naming both bands where two overlap.
+pub fn comfort_band(a_v: f64) -> String {
+    let bands: Vec<&str> = COMFORT_BANDS
+        .iter()
+        .filter(|(lo, hi, _)| a_v >= *lo && a_v < *hi)
+        .map(|(_, _, name)| *name)
+        .collect();
+    bands.join(" to ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bands_overlap_as_annex_c_says() {
+        assert_eq!(comfort_band(0.2), "not uncomfortable");
+        assert_eq!(
+            comfort_band(0.55),
+            "a little uncomfortable to fairly uncomfortable"
+        );
+        assert_eq!(comfort_band(1.3), "uncomfortable to very uncomfortable");
+        assert_eq!(comfort_band(3.0), "extremely uncomfortable");
+    }
+}

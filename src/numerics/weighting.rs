@@ -1,0 +1,107 @@
+//! The frequency weightings of ISO 2631-1 (Annex A) for whole-body vibration, as analog
+//! filters: `W = H_h · H_l · H_t · H_s` (band-limiting high- and low-pass, acceleration-velocity
+//! transition, upward step), with the ISO 2631-1 / ISO 8041 parameters.
+
+use std::f64::consts::{FRAC_1_SQRT_2, TAU};
+
+use nalgebra::Complex;
+
+use super::lti::Siso;
+
+/// A frequency weighting of ISO 2631-1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Weighting {
+    /// `Wk`: vertical (z) acceleration, seated, for comfort and health.
+    Wk,
+    /// `Wd`: horizontal (x, y) acceleration.
+    Wd,
+}
+
+/// The parameters of a weighting, Hz (and quality factors).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WeightingParameters {
+    /// High-pass corner `f1`, Hz.
+    pub f1: f64,
+    /// Low-pass corner `f2`, Hz.
+    pub f2: f64,
+    /// Acceleration-velocity transition `f3`, Hz.
+    pub f3: f64,
+    /// Transition pole `f4`, Hz.
+    pub f4: f64,
+    /// Transition quality `Q4`.
+    pub q4: f64,
+    /// Upward step `(f5, Q5, f6, Q6)`, if the weighting has one.
+    pub step: Option<(f64, f64, f64, f64)>,
+}
+
+impl Weighting {
+    /// The ISO 2631-1 parameters (Table A.2 of ISO 2631-1:1997, as in ISO 8041).
+    pub fn parameters(self) -> WeightingParameters {
+        match self {
+            Weighting::Wk => WeightingParameters {
+                f1: 0.4,
+                f2: 100.0,
+                f3: 12.5,
+                f4: 12.5,
+                q4: 0.63,
+                step: Some((2.37, 0.91, 3.35, 0.91)),
+            },
+            Weighting::Wd => WeightingParameters {
+                f1: 0.4,
+                f2: 100.0,
+                f3: 2.0,
+                f4: 2.0,
+                q4: 0.63,
+                step: None,
+            },
+        }
+    }
+
+    /// The factors `(numerator, denominator)` in descending powers of `s`.
+    fn factors(self) -> Vec<(Vec<f64>, Vec<f64>)> {
+        let p = self.parameters();
+        let w = |f: f64| TAU * f;
+        let (w1, w2, w3, w4) = (w(p.f1), w(p.f2), w(p.f3), w(p.f4));
+        let q1 = FRAC_1_SQRT_2;
+        let mut factors = vec![
+            // High-pass: s² / (s² + ω1 s / Q1 + ω1²).
+            (vec![1.0, 0.0, 0.0], vec![1.0, w1 / q1, w1 * w1]),
+            // Low-pass: ω2² / (s² + ω2 s / Q1 + ω2²).
+            (vec![w2 * w2], vec![1.0, w2 / q1, w2 * w2]),
+            // Transition: (1 + s/ω3) / (1 + s/(Q4 ω4) + s²/ω4²), times ω4²/ω4².
+            (vec![w4 * w4 / w3, w4 * w4], vec![1.0, w4 / p.q4, w4 * w4]),
+        ];
+        if let Some((f5, q5, f6, q6)) = p.step {
+            let (w5, w6) = (w(f5), w(f6));
+            // Upward step: (s² + ω5 s/Q5 + ω5²) / (s² + ω6 s/Q6 + ω6²), unity at high
+            // frequency and (f5/f6)² below the step. This is the gain that gives the standard's
+            // tabulated Wk (0.482 at 1 Hz, 1.054 at 6.3 Hz, 0.768 at 16 Hz).
+            factors.push((vec![1.0, w5 / q5, w5 * w5], vec![1.0, w6 / q6, w6 * w6]));
+        }
+        factors
+    }
+
+    /// The weighting as one state-space filter, its factors in series.
+    pub fn filter(self) -> Siso {
+        let mut factors = self.factors().into_iter();
+        let (num, den) = factors.next().expect("at least one factor");
+        factors.fold(Siso::from_transfer(&num, &den), |filter, (num, den)| {
+            filter.series(&Siso::from_transfer(&num, &den))
+        })
+    }
+
+    /// `|W(f)|`, from the factors.
+    pub fn magnitude(self, f: f64) -> f64 {
+        let s = Complex::new(0.0, TAU * f);
+        let eval = |coefficients: &[f64]| {
+            coefficients
+                .iter()
+                .fold(Complex::new(0.0, 0.0), |acc, c| acc * s + c)
+        };
+        self.factors()
+            .iter()
+            .map(|(num, den)| eval(num) / eval(den))
+            .product::<Complex<f64>>()
+            .norm()
+    }
+}
