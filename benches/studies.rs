@@ -3,7 +3,9 @@
 //! included (target ≤ 2 s).
 
 use fullcar::analysis::{StudySettings, explain_peaks, findings, mass_study, speed_study};
-use fullcar::io::{paper_figures, render_png, render_svg, summary_markdown, write_figure_csv};
+use fullcar::io::{
+    comfort_figure, paper_figures, render_png, render_svg, summary_markdown, write_figure_csv,
+};
 use fullcar::model::{ModelVariant, Params};
 use fullcar::numerics::Method;
 
@@ -36,7 +38,9 @@ fn reproduce_everything(bencher: divan::Bencher) {
         let mass = mass_study(&settings).unwrap();
         let speed = speed_study(&settings, &|_| {}).unwrap();
         let results = findings(&mass, &speed);
-        for figure in paper_figures(&mass, &speed) {
+        let mut figures = paper_figures(&mass, &speed);
+        figures.push(comfort_figure(&speed));
+        for figure in figures {
             let stem = dir.path().join(&figure.name);
             let mut csv =
                 std::io::BufWriter::new(std::fs::File::create(stem.with_extension("csv")).unwrap());
@@ -45,6 +49,6 @@ fn reproduce_everything(bencher: divan::Bencher) {
             render_svg(&figure, &stem.with_extension("svg")).unwrap();
         }
         let explanations = explain_peaks(&settings, &speed).unwrap();
-        summary_markdown(&results, &explanations, &settings, &[])
+        summary_markdown(&results, &explanations, &mass, &speed, &settings, &[])
     });
 }

@@ -10,7 +10,7 @@ fn fullcar(dir: &Path) -> Command {
     command
 }
 
-const FIGURES: [&str; 5] = ["fig3", "fig4", "fig5", "fig6", "fig7"];
+const FIGURES: [&str; 6] = ["fig3", "fig4", "fig5", "fig6", "fig7", "fig8"];
 
 #[test]
 fn reproduce_writes_every_figure_its_data_and_a_computed_summary() {
@@ -60,6 +60,15 @@ fn reproduce_writes_every_figure_its_data_and_a_computed_summary() {
     );
     // The light car's seat acceleration is computed, not typed: 17.92 m/s² with Table 1.
     assert!(summary.contains("17.92 m/s²"), "{summary}");
+    // The paper's 500 kg run at 20 m/s: does a wheel leave the road? The summary says.
+    let light = summary
+        .lines()
+        .find(|l| l.starts_with("| 500 kg |"))
+        .expect("the 500 kg comfort row");
+    assert!(
+        light.contains("leaves") || light.contains("**yes**") || light.ends_with("| no |"),
+        "{light}"
+    );
 }
 
 #[test]

@@ -7,8 +7,8 @@ use std::time::Instant;
 use clap::Args;
 use fullcar::analysis::{StudySettings, explain_peaks, findings, mass_study, speed_study};
 use fullcar::io::{
-    OutputError, StagedDirectory, paper_figures, render_png, render_svg, summary_markdown,
-    write_atomically, write_figure_csv,
+    OutputError, StagedDirectory, comfort_figure, paper_figures, render_png, render_svg,
+    summary_markdown, write_atomically, write_figure_csv,
 };
 
 use super::{ComfortArgs, ModelArgs, RunArgs};
@@ -47,7 +47,8 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     let computed = start.elapsed();
     let results = findings(&mass, &speed);
     let explanations = explain_peaks(&settings, &speed).map_err(fullcar::Error::from)?;
-    let figures = paper_figures(&mass, &speed);
+    let mut figures = paper_figures(&mass, &speed);
+    figures.push(comfort_figure(&speed));
 
     let mut staged = StagedDirectory::new(&args.out).map_err(fullcar::Error::from)?;
     for figure in &figures {
@@ -70,7 +71,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     }
     let mut files = staged.files().to_vec();
     files.push("summary.md".into());
-    let summary = summary_markdown(&results, &explanations, &settings, &files);
+    let summary = summary_markdown(&results, &explanations, &mass, &speed, &settings, &files);
     let path = staged.file("summary.md");
     write_atomically(&path, |out| out.write_all(summary.as_bytes()))
         .map_err(fullcar::Error::from)?;

@@ -174,6 +174,70 @@ pub fn paper_figures(mass: &MassStudy, speed: &SpeedStudy) -> Vec<Figure> {
     ]
 }
 
+/// Figure 8 (ours, not the paper's): the seat's ISO 2631-1 weighted r.m.s. and the peak
+/// dynamic tyre load against speed.
+pub fn comfort_figure(speed: &SpeedStudy) -> Figure {
+    let series = |label: &str, column: &str, y: Vec<f64>| Series {
+        label: label.to_string(),
+        column: column.to_string(),
+        y,
+    };
+    let m = &speed.metrics;
+    let weighted = Panel {
+        title: "(a) seat weighted r.m.s. acceleration (ISO 2631-1)".into(),
+        y_label: "a_w (m/s²)".into(),
+        series: vec![
+            series(
+                "a_wz, vertical (Wk)",
+                "a_wz_rms",
+                m.iter().map(|x| x.seat_z.rms).collect(),
+            ),
+            series(
+                "a_wy, lateral (Wd)",
+                "a_wy_rms",
+                m.iter().map(|x| x.seat_y.rms).collect(),
+            ),
+            series("a_v, total", "a_v", m.iter().map(|x| x.a_v).collect()),
+        ],
+        threshold: Some(Threshold {
+            value: 0.315,
+            label: "0.315 m/s²: below it, not uncomfortable (Annex C)".into(),
+        }),
+        log_y: false,
+    };
+    let tyres = Panel {
+        title: "(b) peak dynamic tyre load".into(),
+        y_label: "max |k_r (r − r_wz)| (N)".into(),
+        series: (0..4)
+            .map(|w| {
+                series(
+                    &format!("wheel {}", w + 1),
+                    &format!("tyre_load_peak_w{}", w + 1),
+                    m.iter().map(|x| x.peak_dynamic_load[w]).collect(),
+                )
+            })
+            .chain([series(
+                "smallest static load",
+                "static_load_min",
+                m.iter()
+                    .map(|x| x.static_loads.iter().copied().fold(f64::MAX, f64::min))
+                    .collect(),
+            )])
+            .collect(),
+        threshold: None,
+        log_y: false,
+    };
+    Figure {
+        name: "fig8".into(),
+        title: "Figure 8 (beyond the paper): comfort and road holding against speed".into(),
+        x_label: "v (m/s)".into(),
+        x_column: "speed".into(),
+        x: speed.speeds.clone(),
+        panels: vec![weighted, tyres],
+        log_x: false,
+    }
+}
+
 impl Figure {
     /// Puts `who` into the panel titles after the peak word (`peak passenger vertical …`).
     fn with_prefix(mut self, who: &str) -> Self {

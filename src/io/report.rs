@@ -4,8 +4,8 @@
 use std::fmt::Write as _;
 
 use crate::analysis::{
-    Finding, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS,
-    StudySettings,
+    CREST_LIMIT, Finding, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
+    STUDY_SPEEDS, SpeedStudy, StudySettings, comfort_band,
 };
 use crate::model::{ModelVariant, PARAMETERS, Params};
 use crate::road::PaperSine;
@@ -14,6 +14,8 @@ use crate::road::PaperSine;
 pub fn summary_markdown(
     findings: &[Finding],
     explanations: &[PeakExplanation],
+    mass: &MassStudy,
+    speed: &SpeedStudy,
     settings: &StudySettings,
     files: &[String],
 ) -> String {
@@ -71,6 +73,67 @@ pub fn summary_markdown(
             e.mode_speed
         );
     }
+    let _ = writeln!(
+        md,
+        "\n## Comfort and road holding of the paper's runs (beyond the paper)\n"
+    );
+    let _ = writeln!(
+        md,
+        "ISO 2631-1 frequency-weighted seat accelerations (Wk vertical, Wd lateral), seat-surface \
+         comfort factors k_z = {}, k_y = {}; dynamic tyre load `k_r (r − r_wz)` against the static \
+         load from the model under gravity. The mass study, 20 m/s for 6.25 s:\n",
+        settings.comfort.k_z, settings.comfort.k_y
+    );
+    let _ = writeln!(
+        md,
+        "| m_c | a_wz | a_wy | a_v | Annex C | MTVV z | VDV z | crest z | worst unloading | leaves the road |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
+    for (m_c, m) in mass.masses.iter().zip(&mass.metrics) {
+        let unloading = m.unloading_ratio.iter().copied().fold(0.0, f64::max);
+        let leaves = match m.leaves_road {
+            Some((w, t)) => format!("**yes**: wheel {} at {t:.3} s", w + 1),
+            None => "no".to_string(),
+        };
+        let crest = if m.seat_z.crest > CREST_LIMIT {
+            format!("**{:.1}** (> 9)", m.seat_z.crest)
+        } else {
+            format!("{:.1}", m.seat_z.crest)
+        };
+        let _ = writeln!(
+            md,
+            "| {m_c} kg | {:.3} m/s² | {:.3} m/s² | {:.3} m/s² | {} | {:.3} m/s² | {:.3} m/s^1.75 | {crest} | {:.0} % | {leaves} |",
+            m.seat_z.rms,
+            m.seat_y.rms,
+            m.a_v,
+            comfort_band(m.a_v),
+            m.seat_z.mtvv,
+            m.seat_z.vdv,
+            unloading * 100.0
+        );
+    }
+    let leaving: Vec<f64> = speed
+        .speeds
+        .iter()
+        .zip(&speed.metrics)
+        .filter(|(_, m)| m.leaves_road.is_some())
+        .map(|(v, _)| *v)
+        .collect();
+    let _ = match (leaving.first(), leaving.last()) {
+        (Some(lo), Some(hi)) => writeln!(
+            md,
+            "\nIn the speed sweep ({} kg), a wheel leaves the road at {} of {} speeds, between {lo} and {hi} m/s: \
+             there the linear model, which lets a tyre pull on the road, no longer holds.",
+            settings.params.m_c,
+            leaving.len(),
+            speed.speeds.len()
+        ),
+        _ => writeln!(
+            md,
+            "\nIn the speed sweep ({} kg), no wheel leaves the road.",
+            settings.params.m_c
+        ),
+    };
     let _ = writeln!(md, "\n## Assumptions in force\n");
     let _ = writeln!(
         md,

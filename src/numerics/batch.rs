@@ -167,10 +167,13 @@ pub struct BatchRun {
     pub steps: usize,
 }
 
-/// Columns of the kernel's per-run variables: `[x (28) | u[k] (4) | u[k+1] (4) | x_f]`.
-const U0: usize = N_STATE;
-const U1: usize = N_STATE + N_WHEELS;
-const XF: usize = N_STATE + 2 * N_WHEELS;
+/// Columns of the kernel's per-run variables: `[u[k] (4) | u[k+1] (4) | x (28) | x_f]`. The
+/// inputs come first so that, once the road is behind every run of a chunk, the products can
+/// skip them by starting at column `X`.
+const U0: usize = 0;
+const U1: usize = N_WHEELS;
+const X: usize = 2 * N_WHEELS;
+const XF: usize = X + N_STATE;
 
 /// A linear output as sparse `(column, coefficient)` terms over the kernel's variables.
 type Sparse = Vec<(usize, f64)>;
@@ -199,7 +202,7 @@ pub fn batch_stats(
     let order = filters.order;
     let mut step_t = DMatrix::<f64>::zeros(XF, N_STATE);
     step_t
-        .view_mut((0, 0), (N_STATE, N_STATE))
+        .view_mut((X, 0), (N_STATE, N_STATE))
         .copy_from(&discrete.phi.transpose());
     step_t
         .view_mut((U0, 0), (N_WHEELS, N_STATE))
@@ -209,7 +212,7 @@ pub fn batch_stats(
         .copy_from(&discrete.gamma1.transpose());
     let mut filter_t = DMatrix::<f64>::zeros(XF + order, order);
     filter_t
-        .view_mut((0, 0), (N_STATE, order))
+        .view_mut((X, 0), (N_STATE, order))
         .copy_from(&filters.phi_x.transpose());
     filter_t
         .view_mut((U0, 0), (N_WHEELS, order))
@@ -223,7 +226,7 @@ pub fn batch_stats(
 
     let accelerations: Vec<Sparse> = (0..N_DOF)
         .map(|i| {
-            let a = (0..N_STATE).map(|j| (j, ss.a[(N_DOF + i, j)]));
+            let a = (0..N_STATE).map(|j| (X + j, ss.a[(N_DOF + i, j)]));
             let b = (0..N_WHEELS).map(|w| (U0 + w, ss.b[(N_DOF + i, w)]));
             sparse(a.chain(b))
         })
@@ -233,11 +236,11 @@ pub fn batch_stats(
         .collect();
     let k_r = car.params.k_r();
     let tyres: Vec<Sparse> = (0..N_WHEELS)
-        .map(|w| sparse([(6 + w, -k_r[w]), (U0 + w, k_r[w])]))
+        .map(|w| sparse([(X + 6 + w, -k_r[w]), (U0 + w, k_r[w])]))
         .collect();
     let deflections: Vec<Sparse> = deflection_rows(car)
         .iter()
-        .map(|g| sparse((0..N_DOF).map(|j| (j, g[j]))))
+        .map(|g| sparse((0..N_DOF).map(|j| (X + j, g[j]))))
         .collect();
     let kernel = Kernel {
         step_t,
@@ -250,9 +253,11 @@ pub fn batch_stats(
         config: *config,
     };
 
-    // One chunk per core: each product stays large enough to be efficient.
+    // One chunk per core, a multiple of the product's eight-run micro-kernel: the products stay
+    // large and efficient. (Smaller chunks, which would let fast runs skip the road inputs
+    // sooner, measured slower.)
     let threads = rayon::current_num_threads().max(1);
-    let chunk = runs.len().div_ceil(threads).max(16);
+    let chunk = (runs.len().div_ceil(threads).div_ceil(8) * 8).max(8);
     runs.par_chunks(chunk)
         .flat_map_iter(|chunk| {
             let stats = kernel.run(road, chunk);
@@ -276,6 +281,7 @@ struct Kernel {
 }
 
 /// `out = Σ c · column(j)` over the terms, for the runs `rows`; columns of length `n` in `z`.
+#[inline(always)]
 fn evaluate(out: &mut [f64], z: &[f64], n: usize, terms: &Sparse, rows: std::ops::Range<usize>) {
     let out = &mut out[rows.clone()];
     out.fill(0.0);
@@ -301,6 +307,19 @@ struct Accumulators {
 
 impl Kernel {
     fn run(&self, road: &dyn Road, runs: &[BatchRun]) -> Vec<RunStats> {
+        // The product's micro-kernel takes runs eight at a time: pad with runs standing still
+        // (speed 0, as long as the longest) so that no ragged edge is left, and drop them after.
+        let wanted = runs.len();
+        let longest = runs.iter().map(|r| r.steps).max().unwrap_or(0);
+        let mut padded = runs.to_vec();
+        padded.resize(
+            wanted.div_ceil(8) * 8,
+            BatchRun {
+                speed: 0.0,
+                steps: longest,
+            },
+        );
+        let runs = &padded[..];
         let n = runs.len();
         let order = self.filter_t.ncols();
         let columns = XF + order;
@@ -339,19 +358,34 @@ impl Kernel {
                     z[(r, U1 + wheel)] = u1[wheel];
                 }
             }
-            z_next
-                .columns_mut(0, N_STATE)
-                .gemm(1.0, &z.columns(0, XF), &self.step_t, 0.0);
-            z_next
-                .columns_mut(XF, order)
-                .gemm(1.0, &z, &self.filter_t, 0.0);
+            // Once the road is behind every run of the chunk, the input columns are zero and
+            // the products start at the state columns.
+            let first = if z.columns(U0, X).iter().all(|u| *u == 0.0) {
+                X
+            } else {
+                U0
+            };
+            z_next.columns_mut(X, N_STATE).gemm(
+                1.0,
+                &z.columns(first, XF - first),
+                &self.step_t.rows(first, XF - first),
+                0.0,
+            );
+            z_next.columns_mut(XF, order).gemm(
+                1.0,
+                &z.columns(first, columns - first),
+                &self.filter_t.rows(first, columns - first),
+                0.0,
+            );
             // u[k+1] becomes the next step's u[k].
             let (from, to) = (U1 * n, U0 * n);
             z_next.as_mut_slice()[to..to + N_WHEELS * n]
                 .copy_from_slice(&z.as_slice()[from..from + N_WHEELS * n]);
             std::mem::swap(&mut z, &mut z_next);
         }
-        (0..n).map(|r| acc.stats(r, runs[r].steps + 1)).collect()
+        (0..wanted)
+            .map(|r| acc.stats(r, runs[r].steps + 1))
+            .collect()
     }
 
     /// Adds sample `k` of every run still running to the accumulators.
@@ -378,6 +412,10 @@ impl Kernel {
     }
 
     /// Adds sample `k` of the runs `rows` (a range of runs) to the accumulators.
+    ///
+    /// These column loops are most of the kernel's instructions. The crate is built for the
+    /// baseline x86-64 (two doubles per instruction); where the processor has AVX2 and FMA, a
+    /// copy compiled for them does four. Both copies do the same arithmetic in the same order.
     fn accumulate_columns(
         &self,
         k: usize,
@@ -387,14 +425,51 @@ impl Kernel {
         acc: &mut Accumulators,
         buffer: &mut [f64],
     ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the features the copy was compiled for were just detected.
+            unsafe { self.accumulate_columns_avx2(k, rows, z, n, acc, buffer) };
+            return;
+        }
+        self.accumulate_columns_body(k, rows, z, n, acc, buffer);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn accumulate_columns_avx2(
+        &self,
+        k: usize,
+        rows: std::ops::Range<usize>,
+        z: &[f64],
+        n: usize,
+        acc: &mut Accumulators,
+        buffer: &mut [f64],
+    ) {
+        self.accumulate_columns_body(k, rows, z, n, acc, buffer);
+    }
+
+    #[inline(always)]
+    fn accumulate_columns_body(
+        &self,
+        k: usize,
+        rows: std::ops::Range<usize>,
+        z: &[f64],
+        n: usize,
+        acc: &mut Accumulators,
+        buffer: &mut [f64],
+    ) {
         let r = rows.clone();
-        let raise = |peak: &mut [f64], values: &[f64]| {
-            for (p, v) in peak[r.clone()].iter_mut().zip(&values[r.clone()]) {
-                *p = p.max(v.abs());
+        #[inline(always)]
+        fn raise_range(peak: &mut [f64], values: &[f64], r: std::ops::Range<usize>) {
+            for (p, v) in peak[r.clone()].iter_mut().zip(&values[r]) {
+                // Finite values: a plain comparison, which maps onto one max instruction.
+                let a = v.abs();
+                *p = if a > *p { a } else { *p };
             }
-        };
+        }
+        let raise = |peak: &mut [f64], values: &[f64]| raise_range(peak, values, r.clone());
         for (j, peak) in acc.state_peak.iter_mut().enumerate() {
-            raise(peak, &z[j * n..(j + 1) * n]);
+            raise(peak, &z[(X + j) * n..(X + j + 1) * n]);
         }
         for (i, terms) in self.accelerations.iter().enumerate() {
             evaluate(buffer, z, n, terms, r.clone());
