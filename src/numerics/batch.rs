@@ -462,9 +462,9 @@ impl Kernel {
         #[inline(always)]
         fn raise_range(peak: &mut [f64], values: &[f64], r: std::ops::Range<usize>) {
             for (p, v) in peak[r.clone()].iter_mut().zip(&values[r]) {
-                // Finite values: a plain comparison, which maps onto one max instruction.
-                let a = v.abs();
-                *p = if a > *p { a } else { *p };
+                // `max` and an unconditional store: a conditional assignment compiles to
+                // masked stores, which are slow.
+                *p = p.max(v.abs());
             }
         }
         let raise = |peak: &mut [f64], values: &[f64]| raise_range(peak, values, r.clone());
@@ -484,14 +484,28 @@ impl Kernel {
             let [_, squares, fourth, max_ms] = &mut acc.weighted[axis];
             let ring = &mut acc.window[axis][slot * n..(slot + 1) * n];
             let sums = &mut acc.window_sum[axis];
-            for i in r.clone() {
-                let a = buffer[i];
-                let a2 = a * a;
-                squares[i] += a2;
-                fourth[i] += a2 * a2;
-                let old = if leaving { ring[i] * ring[i] } else { 0.0 };
-                sums[i] += a2 - old;
-                ring[i] = a;
+            // Two copies of the loop, so that neither tests `leaving` per run and both vectorise.
+            let samples = buffer[r.clone()]
+                .iter()
+                .zip(&mut squares[r.clone()])
+                .zip(&mut fourth[r.clone()]);
+            let running = samples.zip(&mut sums[r.clone()]).zip(&mut ring[r.clone()]);
+            if leaving {
+                for ((((a, square), fourth), sum), slot) in running {
+                    let a2 = a * a;
+                    *square += a2;
+                    *fourth += a2 * a2;
+                    *sum += a2 - *slot * *slot;
+                    *slot = *a;
+                }
+            } else {
+                for ((((a, square), fourth), sum), slot) in running {
+                    let a2 = a * a;
+                    *square += a2;
+                    *fourth += a2 * a2;
+                    *sum += a2 - 0.0;
+                    *slot = *a;
+                }
             }
             if full {
                 for (m, sum) in max_ms[r.clone()].iter_mut().zip(&sums[r.clone()]) {
