@@ -1,15 +1,10 @@
 //! Black-box tests of the built `fullcar` binary: what it writes, and how it refuses bad input.
 
-use std::path::Path;
 use std::process::Output;
 
-use assert_cmd::Command;
+mod common;
 
-fn fullcar(dir: &Path) -> Command {
-    let mut command = Command::cargo_bin("fullcar").unwrap();
-    command.current_dir(dir);
-    command
-}
+use common::fullcar;
 
 fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()

@@ -2,13 +2,9 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
+mod common;
 
-fn fullcar(dir: &Path) -> Command {
-    let mut command = Command::cargo_bin("fullcar").unwrap();
-    command.current_dir(dir);
-    command
-}
+use common::{assert_refused_without_output as assert_refused, fullcar};
 
 fn stdout(dir: &Path, args: &[&str]) -> String {
     let output = fullcar(dir).args(args).output().unwrap();
@@ -18,23 +14,6 @@ fn stdout(dir: &Path, args: &[&str]) -> String {
         String::from_utf8_lossy(&output.stderr)
     );
     String::from_utf8(output.stdout).unwrap()
-}
-
-fn assert_refused(args: &[&str], needle: &str) {
-    let dir = tempfile::tempdir().unwrap();
-    let output = fullcar(dir.path())
-        .args(args)
-        .args(["--out", "x.csv"])
-        .output()
-        .unwrap();
-    let message = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
-    assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
-    assert!(
-        message.contains(needle),
-        "{args:?}: `{needle}` not in {message}"
-    );
-    assert!(!dir.path().join("x.csv").exists());
 }
 
 #[test]

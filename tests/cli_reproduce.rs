@@ -1,14 +1,8 @@
 //! Black-box tests of `fullcar reproduce`: every file, computed summaries, and no partial output.
 
-use std::path::Path;
+mod common;
 
-use assert_cmd::Command;
-
-fn fullcar(dir: &Path) -> Command {
-    let mut command = Command::cargo_bin("fullcar").unwrap();
-    command.current_dir(dir);
-    command
-}
+use common::fullcar;
 
 const FIGURES: [&str; 6] = ["fig3", "fig4", "fig5", "fig6", "fig7", "fig8"];
 

@@ -2,13 +2,9 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
+mod common;
 
-fn fullcar(dir: &Path) -> Command {
-    let mut command = Command::cargo_bin("fullcar").unwrap();
-    command.current_dir(dir);
-    command
-}
+use common::fullcar;
 
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut reader = csv::Reader::from_path(path).unwrap();
@@ -82,29 +78,13 @@ fn a_sweep_row_equals_the_peaks_of_a_separate_simulate_run() {
     }
 }
 
-fn assert_refused(args: &[&str], needle: &str) {
-    let dir = tempfile::tempdir().unwrap();
-    let output = fullcar(dir.path())
-        .arg("sweep")
-        .args(args)
-        .args(["--out", "out.csv"])
-        .output()
-        .unwrap();
-    let message = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
-    assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
-    assert!(
-        message.contains(needle),
-        "{args:?}: `{needle}` not in {message}"
-    );
-    assert!(
-        !dir.path().join("out.csv").exists(),
-        "{args:?} wrote output"
-    );
-}
-
 #[test]
 fn bad_sweeps_are_refused() {
+    let assert_refused = |args: &[&str], needle: &str| {
+        let mut full = vec!["sweep"];
+        full.extend_from_slice(args);
+        common::assert_refused_without_output(&full, needle);
+    };
     assert_refused(
         &["--param", "mass", "--values", "1"],
         "unknown parameter `mass`",

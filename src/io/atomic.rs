@@ -20,6 +20,20 @@ pub fn write_atomically<F>(path: &Path, write: F) -> Result<(), OutputError>
 where
     F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
 {
+    write_beside(path, ".partial", |temporary| {
+        let mut writer = BufWriter::new(std::fs::File::create(temporary)?);
+        write(&mut writer)?;
+        writer.flush()
+    })
+}
+
+/// The mechanism under every output file: `write` fills a temporary file beside `path` (named
+/// with `suffix`, which some writers need, as the bitmap encoder needs `.png`), which is then
+/// made readable and renamed onto `path`. Any failure removes the temporary file.
+pub(crate) fn write_beside<F>(path: &Path, suffix: &str, write: F) -> Result<(), OutputError>
+where
+    F: FnOnce(&Path) -> std::io::Result<()>,
+{
     let error = |source| OutputError {
         path: path.to_path_buf(),
         source,
@@ -38,14 +52,10 @@ where
     // tempfile's errors name its temporary path, which means nothing to the user: keep the kind.
     let temporary = tempfile::Builder::new()
         .prefix(".fullcar-")
-        .suffix(".partial")
+        .suffix(suffix)
         .tempfile_in(directory)
         .map_err(|e| error(std::io::Error::from(e.kind())))?;
-    {
-        let mut writer = BufWriter::new(temporary.as_file());
-        write(&mut writer).map_err(error)?;
-        writer.flush().map_err(error)?;
-    }
+    write(temporary.path()).map_err(error)?;
     // A temporary file is private (0600); a result file should be readable like any other.
     #[cfg(unix)]
     {

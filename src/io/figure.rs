@@ -261,44 +261,21 @@ pub fn render_svg(figure: &Figure, path: &Path) -> Result<(), String> {
 /// Renders the figure to `path` as PNG or SVG (by its extension) through a temporary file
 /// beside it, so that a failure leaves nothing behind and overwrites nothing.
 pub fn save_figure(figure: &Figure, path: &Path) -> Result<(), super::OutputError> {
-    let error = |source| super::OutputError {
-        path: path.to_path_buf(),
-        source,
-    };
     let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     if extension != "png" && extension != "svg" {
-        return Err(error(std::io::Error::other(
-            "a figure file must end in .png or .svg",
-        )));
+        return Err(super::OutputError {
+            path: path.to_path_buf(),
+            source: std::io::Error::other("a figure file must end in .png or .svg"),
+        });
     }
-    let directory = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent,
-        _ => Path::new("."),
-    };
-    if !directory.is_dir() {
-        let missing = format!("its directory {} does not exist", directory.display());
-        return Err(error(std::io::Error::other(missing)));
-    }
-    // The bitmap encoder picks the format from the extension, so the temporary keeps it.
-    let temporary = tempfile::Builder::new()
-        .prefix(".fullcar-")
-        .suffix(&format!(".{extension}"))
-        .tempfile_in(directory)
-        .map_err(|e| error(std::io::Error::from(e.kind())))?;
-    let drawn = if extension == "png" {
-        render_png(figure, temporary.path())
-    } else {
-        render_svg(figure, temporary.path())
-    };
-    drawn.map_err(|message| error(std::io::Error::other(message)))?;
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(temporary.path(), std::fs::Permissions::from_mode(0o644))
-            .map_err(error)?;
-    }
-    temporary.persist(path).map_err(|e| error(e.error))?;
-    Ok(())
+    super::atomic::write_beside(path, &format!(".{extension}"), |temporary| {
+        let drawn = if extension == "png" {
+            render_png(figure, temporary)
+        } else {
+            render_svg(figure, temporary)
+        };
+        drawn.map_err(std::io::Error::other)
+    })
 }
 
 /// Writes the data behind the figure: the x column, then every series of every panel.

@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+use std::path::Path;
+
 use fullcar::model::{Coordinate, N_DOF, Params};
 use nalgebra::{SMatrix, SVector};
 
@@ -106,4 +108,30 @@ pub fn printed_matrix(p: &Params, damping: bool) -> SMatrix<f64, N_DOF, N_DOF> {
         rows[10 + i] = -w_y[i] * wy[i]; // eq. 16-19
     }
     SMatrix::from_rows(&rows.map(|r| r.transpose()))
+}
+
+/// The built `fullcar` binary, run in `dir`.
+pub fn fullcar(dir: &Path) -> assert_cmd::Command {
+    let mut command = assert_cmd::Command::cargo_bin("fullcar").unwrap();
+    command.current_dir(dir);
+    command
+}
+
+/// Runs `fullcar ARGS --out x.csv` in a fresh directory and checks the refusal: exit code 2,
+/// one line on standard error containing `needle`, and no output file.
+pub fn assert_refused_without_output(args: &[&str], needle: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args(args)
+        .args(["--out", "x.csv"])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+    assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
+    assert!(
+        message.contains(needle),
+        "{args:?}: `{needle}` not in {message}"
+    );
+    assert!(!dir.path().join("x.csv").exists(), "{args:?} wrote output");
 }
