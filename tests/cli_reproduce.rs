@@ -95,6 +95,17 @@ fn changing_a_parameter_changes_the_summary() {
 }
 
 #[test]
+fn reproduce_runs_with_the_paper_s_forward_euler() {
+    let dir = tempfile::tempdir().unwrap();
+    fullcar(dir.path())
+        .args(["reproduce", "--method", "euler", "--out", "euler"])
+        .assert()
+        .success();
+    let summary = std::fs::read_to_string(dir.path().join("euler/summary.md")).unwrap();
+    assert!(summary.contains("Method `euler`"), "{summary}");
+}
+
+#[test]
 fn a_failing_reproduce_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("old")).unwrap();

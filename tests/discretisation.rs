@@ -225,3 +225,39 @@ fn accelerations_are_the_model_s_own() {
     }
     assert!(worst < 1e-6, "equation residual {worst} N");
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    /// The eigenvalues (and so Euler's limit) are found for any sensible car, not only Table 1's:
+    /// the unbalanced, defective state matrix once made the QR iteration fail at m_c = 500 kg.
+    #[test]
+    fn eigenvalues_converge_for_cars_far_from_table_1(
+        scale in proptest::collection::vec(0.2f64..5.0, 36),
+    ) {
+        let mut p = Params::default();
+        for (info, s) in fullcar::model::PARAMETERS.iter().zip(&scale) {
+            let value = p.get(info.name).unwrap() * s;
+            p.set(info.name, value).unwrap();
+        }
+        let ss = StateSpace::new(&FullCar::new(&p).unwrap());
+        let eigenvalues = ss.eigenvalues();
+        proptest::prop_assert!(eigenvalues.is_some(), "no convergence for {p:?}");
+        let eigenvalues = eigenvalues.unwrap();
+        proptest::prop_assert_eq!(eigenvalues.len(), N_STATE);
+        let scale = ss.a.abs().max();
+        let drift = eigenvalues.iter().filter(|l| l.norm() < 1e-7 * scale).count();
+        proptest::prop_assert_eq!(drift, 2);
+        proptest::prop_assert!(euler_stability_limit(&ss).unwrap() > 0.0);
+    }
+}
+
+#[test]
+fn the_mass_study_cars_all_have_an_euler_limit() {
+    for m_c in [500.0, 1000.0, 2000.0, 3000.0] {
+        let mut p = Params::default();
+        p.m_c = m_c;
+        let ss = StateSpace::new(&FullCar::new(&p).unwrap());
+        let limit = euler_stability_limit(&ss).expect("eigenvalues converge");
+        assert!((0.004..0.007).contains(&limit), "m_c = {m_c}: {limit}");
+    }
+}

@@ -57,12 +57,27 @@ impl StateSpace {
     /// The eigenvalues of `A` (from its real Schur form), in no particular order, 1/s;
     /// `None` if the QR iteration does not converge.
     ///
-    /// nalgebra's `complex_eigenvalues` iterates without limit to machine epsilon and never
-    /// stops on this matrix (its defective double zero); a tolerance of 1e-14 and a cap on the
-    /// iterations converge in well under a millisecond.
+    /// `A` is badly scaled (ones above, stiffness over mass of order 10⁴ 1/s² below) and has a
+    /// defective double zero, on which nalgebra's `complex_eigenvalues` iterates for ever. So
+    /// the velocities are first rescaled by `w = √max(K_ii/M_ii)`, a similarity transform that
+    /// keeps the eigenvalues and balances the blocks, and the Schur iteration is capped, from a
+    /// tolerance of 1e-14 up to 1e-11 if the tighter one does not converge.
     pub fn eigenvalues(&self) -> Option<Vec<Complex<f64>>> {
-        let a = DMatrix::from_column_slice(N_STATE, N_STATE, self.a.as_slice());
-        let schur = Schur::try_new(a, 1e-14, 10_000)?;
-        Some(schur.complex_eigenvalues().iter().copied().collect())
+        let w = (0..N_DOF)
+            .map(|i| -self.a[(N_DOF + i, i)])
+            .fold(1.0, f64::max)
+            .sqrt();
+        let balanced = DMatrix::from_fn(N_STATE, N_STATE, |i, j| {
+            let scale = match (i < N_DOF, j < N_DOF) {
+                (true, false) => w,
+                (false, true) => 1.0 / w,
+                _ => 1.0,
+            };
+            self.a[(i, j)] * scale
+        });
+        [1e-14, 1e-13, 1e-12, 1e-11].iter().find_map(|&tolerance| {
+            Schur::try_new(balanced.clone(), tolerance, 10_000)
+                .map(|schur| schur.complex_eigenvalues().iter().copied().collect())
+        })
     }
 }
