@@ -254,8 +254,10 @@ proptest::proptest! {
 #[test]
 fn the_mass_study_cars_all_have_an_euler_limit() {
     for m_c in [500.0, 1000.0, 2000.0, 3000.0] {
-        let mut p = Params::default();
-        p.m_c = m_c;
+        let p = Params {
+            m_c,
+            ..Params::default()
+        };
         let ss = StateSpace::new(&FullCar::new(&p).unwrap());
         let limit = euler_stability_limit(&ss).expect("eigenvalues converge");
         assert!((0.004..0.007).contains(&limit), "m_c = {m_c}: {limit}");
