@@ -79,6 +79,23 @@ fn a_sweep_row_equals_the_peaks_of_a_separate_simulate_run() {
 }
 
 #[test]
+fn a_list_may_start_with_a_negative_value() {
+    let dir = tempfile::tempdir().unwrap();
+    fullcar(dir.path())
+        .args([
+            "sweep",
+            "--param",
+            "h",
+            "--values",
+            "-0.5,0,0.5",
+            "--duration",
+            "0.5",
+        ])
+        .assert()
+        .success();
+}
+
+#[test]
 fn bad_sweeps_are_refused() {
     let assert_refused = |args: &[&str], needle: &str| {
         let mut full = vec!["sweep"];
@@ -124,4 +141,5 @@ fn bad_sweeps_are_refused() {
         "--dt 0",
     );
     assert_refused(&["--param", "m_c"], "--values");
+    assert_refused(&["--param", "h", "--values", "-0.5,abc"], "'abc'");
 }

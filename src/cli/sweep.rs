@@ -51,7 +51,7 @@ pub struct SweepArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         required_unless_present = "from"
     )]
     values: Vec<f64>,

@@ -112,8 +112,14 @@ pub fn modes_table(rows: &[ModeRow], lambda: f64) -> String {
         "{:>3} {:>22} {:>8} {:>8} {:>6} {:>8}  mode",
         "#", "λ (1/s)", "f_d (Hz)", "f_n (Hz)", "ζ", "v (m/s)"
     );
+    // Three decimals are shown: a rounding-sized value prints as 0, not as "-0.000".
+    let shown = |x: f64| if x.abs() < 5e-4 { 0.0 } else { x };
     for row in rows.iter().filter(|r| r.kind == "damped") {
-        let eigenvalue = format!("{:.3} {:+.3}i", row.eigenvalue_re, row.eigenvalue_im);
+        let eigenvalue = format!(
+            "{:.3} {:+.3}i",
+            shown(row.eigenvalue_re),
+            shown(row.eigenvalue_im)
+        );
         let v = row
             .resonant_speed_m_per_s
             .map_or("—".to_string(), |v| format!("{v:.1}"));
@@ -130,7 +136,10 @@ pub fn modes_table(rows: &[ModeRow], lambda: f64) -> String {
         let _ = writeln!(
             text,
             "{:>3} {eigenvalue:>22} {:>8.3} {:>8.3} {:>6.3} {v:>8}  {label}",
-            row.number, row.frequency_hz, row.natural_frequency_hz, row.damping_ratio
+            row.number,
+            row.frequency_hz,
+            row.natural_frequency_hz,
+            shown(row.damping_ratio)
         );
     }
     text
