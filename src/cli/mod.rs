@@ -5,6 +5,7 @@ mod frf;
 mod modes;
 mod params;
 mod reproduce;
+mod road;
 mod simulate;
 mod sweep;
 
@@ -44,6 +45,9 @@ enum Command {
     /// The 14 equations of motion written out from the model, symbolically.
     #[command(after_help = equations::EXAMPLES)]
     Equations(equations::EquationsArgs),
+    /// Print a road's settings as TOML, and draw or write its profile.
+    #[command(after_help = road::EXAMPLES)]
+    Road(road::RoadCommandArgs),
     /// Print the parameters in force, as TOML that `--config` loads back unchanged.
     #[command(after_help = params::EXAMPLES)]
     Params(params::ParamsArgs),
@@ -189,6 +193,52 @@ impl ComfortArgs {
     }
 }
 
+/// The options that choose a road other than the paper's sine (`simulate` and `road`).
+#[derive(Debug, Args)]
+pub struct RoadArgs {
+    /// The road: paper-sine (eq. 20), bump, step, pothole, iso8608, measured; its settings go
+    /// in --road-set KEY=VALUE (`fullcar road --road NAME` lists them).
+    #[arg(long, default_value = "paper-sine", value_name = "NAME")]
+    road: String,
+    /// A TOML road file instead: `type = "bump"` and its settings.
+    #[arg(long, value_name = "FILE", conflicts_with = "road")]
+    road_file: Option<PathBuf>,
+    /// The profile of --road measured: CSV with a header and columns distance, right, left (m).
+    #[arg(long, value_name = "FILE")]
+    road_csv: Option<PathBuf>,
+    /// Seed of the random phases of --road iso8608.
+    #[arg(long)]
+    seed: Option<u64>,
+}
+
+impl RoadArgs {
+    /// The road chosen, with the `--road-set` settings (as text) after the file's.
+    fn spec(&self, road_set: &[String]) -> Result<fullcar::road::RoadSpec, fullcar::Error> {
+        let mut spec = match &self.road_file {
+            Some(path) => fullcar::io::read_road_file(path)?,
+            None => fullcar::road::RoadSpec::new(&self.road)?,
+        };
+        for text in road_set {
+            let Some((key, value)) = text.split_once('=') else {
+                return Err(fullcar::io::ConfigError::BadAssignment {
+                    flag: "--road-set",
+                    text: text.clone(),
+                }
+                .into());
+            };
+            spec.settings
+                .push((key.trim().to_string(), value.trim().to_string()));
+        }
+        if let Some(seed) = self.seed {
+            spec.settings.push(("seed".into(), seed.to_string()));
+        }
+        if let Some(path) = &self.road_csv {
+            spec.samples = Some(fullcar::io::read_profile_csv(path)?);
+        }
+        Ok(spec)
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
@@ -198,6 +248,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Equations(args) => equations::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::Frf(args) => frf::run(&args),
+        Command::Road(args) => road::run(&args),
         Command::Params(args) => params::run(&args),
     }
 }

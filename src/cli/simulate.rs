@@ -12,13 +12,15 @@ use fullcar::model::FullCar;
 use fullcar::numerics::RunStats;
 use fullcar::numerics::{RunSettings, simulate};
 
-use super::{ComfortArgs, ModelArgs, RunArgs};
+use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar simulate --out run.csv                    # the paper's run: 20 m/s, 6.25 s, dt = 1 ms
   fullcar simulate --set m_c=500 --speed 10 --out light.csv
   fullcar simulate --method euler --dt 0.001        # the paper's forward Euler, for comparison
-  fullcar simulate --road-set amplitude=0.05 --road-set lambda=2.5";
+  fullcar simulate --road-set amplitude=0.05 --road-set lambda=2.5
+  fullcar simulate --road bump --road-set height=0.08 --road-set side=left --speed 5
+  fullcar simulate --road iso8608 --road-set class=D --seed 7 --duration 10";
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -28,6 +30,8 @@ pub struct SimulateArgs {
     run: RunArgs,
     #[command(flatten)]
     comfort: ComfortArgs,
+    #[command(flatten)]
+    road: RoadArgs,
     /// Constant speed v, m/s.
     #[arg(
         long,
@@ -57,14 +61,26 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let params = args.model.params()?;
     let variant = args.run.model.into();
     let car = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
-    let road = args.run.road(&params)?;
+    let spec = args.road.spec(&args.run.road_set)?;
+    let road = spec
+        .build(&params, args.speed.max(0.0) * args.duration)
+        .map_err(fullcar::Error::from)?;
+    if let Some(n) = road.max_wavenumber() {
+        let spacing = args.speed * args.run.dt;
+        if spacing > 0.0 && n > 1.0 / (2.0 * spacing) {
+            eprintln!(
+                "fullcar: warning: the road has content up to {n:.3} cycles/m, but samples {spacing} m apart (v·dt) resolve only {:.3}: use a smaller --dt",
+                1.0 / (2.0 * spacing)
+            );
+        }
+    }
     let settings = RunSettings {
         speed: args.speed,
         duration: args.duration,
         dt: args.run.dt,
         method: args.run.method.into(),
     };
-    let trajectory = simulate(&car, &road, &settings).map_err(fullcar::Error::from)?;
+    let trajectory = simulate(&car, road.as_ref(), &settings).map_err(fullcar::Error::from)?;
     let comfort = args.comfort.settings();
     let config = comfort
         .stats_config(&car, settings.duration, settings.dt)
@@ -90,8 +106,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
-        "fullcar simulate: {} model, {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
+        "fullcar simulate: {} road, {} model, {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
          m_c = {} kg, h = {} m (h is our assumption, not in Table 1)",
+        spec.name,
         car.variant,
         settings.method,
         settings.dt,

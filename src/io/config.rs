@@ -44,6 +44,14 @@ pub enum ConfigError {
         /// The parameter error.
         source: ParamError,
     },
+    /// A road file or profile cannot be used.
+    #[error("{origin}: {message}")]
+    Road {
+        /// The file.
+        origin: String,
+        /// What is wrong, with the line where there is one.
+        message: String,
+    },
     /// An override is not of the form `NAME=VALUE` with a number for `VALUE`.
     #[error("{flag} `{text}` is not NAME=VALUE with a number for VALUE")]
     BadAssignment {

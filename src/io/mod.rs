@@ -12,6 +12,7 @@ mod metrics_out;
 mod modes_out;
 mod paper_figures;
 mod report;
+mod road_in;
 mod table;
 
 pub use atomic::{OutputError, StagedDirectory, write_atomically};
@@ -29,4 +30,5 @@ pub use metrics_out::{metric_columns, metrics_json, metrics_text};
 pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
 pub use paper_figures::{comfort_figure, paper_figures};
 pub use report::summary_markdown;
+pub use road_in::{read_profile_csv, read_road_file};
 pub use table::peaks_table;

@@ -1,0 +1,214 @@
+//! Random roads of ISO 8608: a displacement PSD `Gd(n) = Gd(n0) (n/n0)^-2`, `n0 = 0.1
+//! cycles/m`, synthesised as a sum of cosines with random phases.
+
+use std::f64::consts::TAU;
+
+use super::{Road, RoadError};
+
+/// The reference wavenumber of ISO 8608, cycles/m.
+pub const N0: f64 = 0.1;
+
+/// `Gd(n0)` of a class A-H: the geometric mean of the class, m³ (16e-6 for A, ×4 per class).
+pub fn class_gd_n0(class: char) -> Option<f64> {
+    let index = "ABCDEFGH".find(class.to_ascii_uppercase())?;
+    Some(16e-6 * 4f64.powi(index as i32))
+}
+
+/// SplitMix64: a small, well-known generator, so that a seed gives the same road on every
+/// machine and every version of every dependency.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    fn uniform(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The settings of a random road.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Iso8608Settings {
+    /// Road class, A (best) to H.
+    pub class: char,
+    /// Seed of the random phases.
+    pub seed: u64,
+    /// Lowest wavenumber, cycles/m (default 0.01).
+    pub n_min: f64,
+    /// Highest wavenumber, cycles/m (default 10).
+    pub n_max: f64,
+    /// Number of cosines, log-spaced over the band (default 1000).
+    pub components: usize,
+    /// Correlation of the left track with the right, 0 to 1 (default 0: independent).
+    pub correlation: f64,
+}
+
+impl Default for Iso8608Settings {
+    fn default() -> Self {
+        Self {
+            class: 'C',
+            seed: 0,
+            n_min: 0.01,
+            n_max: 10.0,
+            components: 1000,
+            correlation: 0.0,
+        }
+    }
+}
+
+/// A random road of both tracks, sampled on a fine grid and interpolated linearly.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Iso8608 {
+    /// Its settings.
+    pub settings: Iso8608Settings,
+    /// Wheelbase `a + b`, m: the rear wheels see the front track this much later.
+    pub wheelbase: f64,
+    dx: f64,
+    right: Vec<f64>,
+    left: Vec<f64>,
+}
+
+/// One track as `(amplitude, wavenumber, phase)` cosines.
+fn track(settings: &Iso8608Settings, rng: &mut SplitMix64) -> Vec<(f64, f64, f64)> {
+    let gd0 = class_gd_n0(settings.class).expect("validated");
+    let k = settings.components;
+    let ratio = (settings.n_max / settings.n_min).powf(1.0 / k as f64);
+    (0..k)
+        .map(|i| {
+            // Band i spans [n_min r^i, n_min r^(i+1)]; its cosine sits at the geometric centre
+            // and carries the band's variance: A² / 2 = Gd(n) Δn.
+            let lo = settings.n_min * ratio.powi(i as i32);
+            let hi = lo * ratio;
+            let n = (lo * hi).sqrt();
+            let gd = gd0 * (n / N0).powi(-2);
+            let amplitude = (2.0 * gd * (hi - lo)).sqrt();
+            (amplitude, n, TAU * rng.uniform())
+        })
+        .collect()
+}
+
+/// Samples a sum of cosines on `0, dx, 2dx, …` by rotating each one's phasor along the grid.
+fn sample(cosines: &[(f64, f64, f64)], dx: f64, points: usize) -> Vec<f64> {
+    let mut values = vec![0.0; points];
+    for &(amplitude, n, phase) in cosines {
+        let (step_sin, step_cos) = (TAU * n * dx).sin_cos();
+        let (mut s, mut c) = phase.sin_cos();
+        for (j, value) in values.iter_mut().enumerate() {
+            // Re-anchor every 1024 points so rounding in the rotation cannot accumulate.
+            if j % 1024 == 0 {
+                (s, c) = (TAU * n * dx * j as f64 + phase).sin_cos();
+            }
+            *value += amplitude * c;
+            (s, c) = (s * step_cos + c * step_sin, c * step_cos - s * step_sin);
+        }
+    }
+    values
+}
+
+impl Iso8608 {
+    /// Synthesises the road over `extent` metres (the run's distance plus the wheelbase).
+    pub fn new(settings: Iso8608Settings, wheelbase: f64, extent: f64) -> Result<Self, RoadError> {
+        let invalid = |name: &str, value: f64, rule| RoadError::Invalid {
+            name: name.to_string(),
+            value,
+            rule,
+        };
+        if class_gd_n0(settings.class).is_none() {
+            return Err(RoadError::BadClass(settings.class.to_string()));
+        }
+        if !(settings.n_min.is_finite() && settings.n_min > 0.0) {
+            return Err(invalid(
+                "n_min",
+                settings.n_min,
+                "the band must start above 0 cycles/m",
+            ));
+        }
+        if !(settings.n_max.is_finite() && settings.n_max > settings.n_min) {
+            return Err(invalid(
+                "n_max",
+                settings.n_max,
+                "the band must end above n_min (cycles/m)",
+            ));
+        }
+        if settings.components == 0 || settings.components > 100_000 {
+            return Err(invalid(
+                "components",
+                settings.components as f64,
+                "between 1 and 100000 cosines",
+            ));
+        }
+        if !(0.0..=1.0).contains(&settings.correlation) {
+            return Err(invalid(
+                "correlation",
+                settings.correlation,
+                "a correlation between 0 and 1",
+            ));
+        }
+        // Twenty points per shortest wavelength: linear interpolation then errs by under 1 %.
+        let dx = 1.0 / (20.0 * settings.n_max);
+        let points = (extent.max(0.0) / dx).ceil() as usize + 2;
+        let mut rng = SplitMix64(settings.seed);
+        let right = sample(&track(&settings, &mut rng), dx, points);
+        let independent = sample(&track(&settings, &mut rng), dx, points);
+        // Mixing keeps the PSD and gives the left track correlation ρ with the right.
+        let (rho, rest) = (
+            settings.correlation,
+            (1.0 - settings.correlation.powi(2)).sqrt(),
+        );
+        let mut left: Vec<f64> = right
+            .iter()
+            .zip(&independent)
+            .map(|(r, i)| rho * r + rest * i)
+            .collect();
+        let mut right = right;
+        // Each track starts at zero height, so the car, at rest at zero, starts in equilibrium
+        // (a constant shift of a track changes nothing else).
+        for track in [&mut right, &mut left] {
+            let first = track[0];
+            track.iter_mut().for_each(|h| *h -= first);
+        }
+        Ok(Self {
+            settings,
+            wheelbase,
+            dx,
+            right,
+            left,
+        })
+    }
+
+    /// The right and left tracks at distance `s` from the start, m (0 before it).
+    pub fn tracks(&self, s: f64) -> (f64, f64) {
+        if s < 0.0 {
+            return (0.0, 0.0);
+        }
+        let position = s / self.dx;
+        let j = (position.floor() as usize).min(self.right.len() - 2);
+        let t = position - j as f64;
+        let at = |v: &[f64]| v[j] + t * (v[j + 1] - v[j]);
+        (at(&self.right), at(&self.left))
+    }
+
+    /// The grid spacing of the synthesised tracks, m.
+    pub fn spacing(&self) -> f64 {
+        self.dx
+    }
+}
+
+impl Road for Iso8608 {
+    fn heights(&self, x: f64) -> [f64; 4] {
+        let (r1, l1) = self.tracks(x);
+        let (r3, l3) = self.tracks(x - self.wheelbase);
+        [r1, l1, r3, l3]
+    }
+
+    fn max_wavenumber(&self) -> Option<f64> {
+        Some(self.settings.n_max)
+    }
+}
