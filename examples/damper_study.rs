@@ -7,11 +7,12 @@
 use fullcar::analysis::{ComfortSettings, RunLength, SweepBase, range, sweep};
 use fullcar::model::{Coordinate, ModelVariant, Params};
 use fullcar::numerics::Method;
+use fullcar::road::RoadSpec;
 
 fn main() -> Result<(), fullcar::Error> {
     let base = SweepBase {
         params: Params::default(),
-        road_settings: Vec::new(),
+        road: RoadSpec::new("paper-sine")?,
         speed: 10.0,
         length: RunLength::Duration(6.25),
         dt: 0.001,

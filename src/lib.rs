@@ -45,7 +45,7 @@
 //!
 //! let base = SweepBase {
 //!     params: Params::default(),
-//!     road_settings: vec![],
+//!     road: fullcar::road::RoadSpec::new("paper-sine")?,
 //!     speed: 20.0,
 //!     length: RunLength::Duration(2.0),
 //!     dt: 0.001,

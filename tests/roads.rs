@@ -321,3 +321,83 @@ fn road_settings_print_as_a_file_that_loads_back() {
             == 7
     );
 }
+
+#[test]
+fn a_sweep_over_random_roads_reports_the_mean_and_spread_over_seeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let output = common::fullcar(dir.path())
+            .arg("sweep")
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    };
+    let base = [
+        "--param",
+        "speed",
+        "--values",
+        "10,20",
+        "--duration",
+        "2",
+        "--road",
+        "iso8608",
+    ];
+    run(&[
+        &base[..],
+        &["--seeds", "3", "--seed", "4", "--out", "all.csv"],
+    ]
+    .concat());
+    for seed in ["4", "5", "6"] {
+        run(&[
+            &base[..],
+            &["--seed", seed, "--out", &format!("s{seed}.csv")],
+        ]
+        .concat());
+    }
+    let read = |name: &str| -> (Vec<String>, Vec<Vec<f64>>) {
+        let mut reader = csv::Reader::from_path(dir.path().join(name)).unwrap();
+        let header = reader.headers().unwrap().iter().map(String::from).collect();
+        let rows = reader
+            .records()
+            .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+            .collect();
+        (header, rows)
+    };
+    let (header, all) = read("all.csv");
+    assert_eq!(header[1], "max_abs_r_dz_mean");
+    assert_eq!(header[2], "max_abs_r_dz_std");
+    let singles: Vec<Vec<Vec<f64>>> = ["s4.csv", "s5.csv", "s6.csv"]
+        .iter()
+        .map(|f| read(f).1)
+        .collect();
+    for (row, values) in all.iter().enumerate() {
+        // Column 1 of a single sweep is max_abs_r_dz; its mean and sample deviation by hand.
+        let x: Vec<f64> = singles.iter().map(|s| s[row][1]).collect();
+        let mean = x.iter().sum::<f64>() / 3.0;
+        let std = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+        assert!(
+            (values[1] - mean).abs() <= 1e-12 * mean,
+            "mean {} vs {mean}",
+            values[1]
+        );
+        assert!(
+            (values[2] - std).abs() <= 1e-9 * mean,
+            "std {} vs {std}",
+            values[2]
+        );
+        assert!(std > 0.0, "different roads give different peaks");
+    }
+    let output = common::fullcar(dir.path())
+        .args([
+            "sweep", "--param", "speed", "--values", "10", "--seeds", "2",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--seeds needs --road iso8608"));
+}

@@ -7,12 +7,15 @@ mod common;
 use fullcar::analysis::{ComfortSettings, RunLength, SweepBase, SweepError, sweep};
 use fullcar::model::{FullCar, ModelVariant, N_DOF, Params};
 use fullcar::numerics::{Method, RunSettings, RunStats, simulate};
-use fullcar::road::PaperSine;
+use fullcar::road::{PaperSine, RoadSpec};
 
 fn base(params: Params) -> SweepBase {
     SweepBase {
         params,
-        road_settings: vec![("amplitude".into(), 0.08)],
+        road: RoadSpec {
+            settings: vec![("amplitude".into(), "0.08".into())],
+            ..RoadSpec::new("paper-sine").unwrap()
+        },
         speed: 20.0,
         length: RunLength::Duration(6.25),
         dt: 0.001,

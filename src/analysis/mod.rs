@@ -25,4 +25,6 @@ pub use studies::{
     STUDY_SPEEDS, SpeedStudy, StudySettings, explain_peaks, findings, mass_study,
     settling_distance, speed_study,
 };
-pub use sweep::{RunLength, RunSummary, SweepBase, SweepError, range, sweep};
+pub use sweep::{
+    RunLength, RunSummary, SweepBase, SweepError, mean_and_spread, range, sweep, sweep_seeds,
+};

@@ -4,7 +4,7 @@
 use super::comfort::{ComfortSettings, Metrics};
 use crate::model::{Coordinate, FullCar, ModelVariant, Params};
 use crate::numerics::{MaxAbs, Method, RunSettings, RunStats, Trajectory, simulate};
-use crate::road::PaperSine;
+use crate::road::{PaperSine, RoadSpec};
 
 use super::sweep::{RunLength, SweepBase, SweepError, range, sweep};
 
@@ -111,7 +111,15 @@ pub fn speed_study(
     let speeds = range(from, to, step)?;
     let base = SweepBase {
         params: settings.params.clone(),
-        road_settings: settings.road_settings.clone(),
+        road: RoadSpec {
+            name: "paper-sine".into(),
+            settings: settings
+                .road_settings
+                .iter()
+                .map(|(k, v)| (k.clone(), v.to_string()))
+                .collect(),
+            samples: None,
+        },
         speed: STUDY_SPEED,
         length: RunLength::Duration(STUDY_DURATION),
         dt: settings.dt,

@@ -8,7 +8,7 @@ use crate::numerics::{
     BatchRun, Discrete, MaxAbs, Method, RunError, RunSettings, RunStats, StateSpace, batch_stats,
     simulate,
 };
-use crate::road::{PaperSine, RoadError};
+use crate::road::{Road, RoadError, RoadSpec};
 
 /// How long each run of a sweep lasts.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,8 +25,8 @@ pub enum RunLength {
 pub struct SweepBase {
     /// Parameters of the car (the swept one is overwritten).
     pub params: Params,
-    /// Settings of the paper's sine road applied over its defaults (`amplitude`, `s_1`, …).
-    pub road_settings: Vec<(String, f64)>,
+    /// The road, by name and settings (the paper's sine: `RoadSpec::new("paper-sine")`).
+    pub road: RoadSpec,
     /// Speed for sweeps of a model parameter, m/s.
     pub speed: f64,
     /// Length of each run.
@@ -119,6 +119,12 @@ pub enum SweepError {
     /// The comfort settings.
     #[error(transparent)]
     Comfort(#[from] ComfortError),
+    /// `--seeds 0`.
+    #[error("--seeds 0 is not allowed: at least one road")]
+    NoSeeds,
+    /// Several seeds asked for on a road that is not random.
+    #[error("--seeds needs --road iso8608: the road `{0}` has no seed")]
+    SeedsNeedRandomRoad(String),
     /// One run's settings.
     #[error("at {name} = {value}: {source}")]
     Run {
@@ -202,13 +208,8 @@ fn steps_at(base: &SweepBase, name: &str, value: f64, speed: f64) -> Result<usiz
     })
 }
 
-fn road_for(params: &Params, settings: &[(String, f64)]) -> Result<PaperSine, RoadError> {
-    let mut road = PaperSine::for_car(params);
-    for (name, value) in settings {
-        road.set(name, *value)?;
-    }
-    road.validate()?;
-    Ok(road)
+fn road_for(params: &Params, spec: &RoadSpec, extent: f64) -> Result<Box<dyn Road>, RoadError> {
+    spec.build(params, extent)
 }
 
 /// The peaks of every response at each value of `name` (`speed`, a parameter, or a group).
@@ -248,9 +249,14 @@ pub fn sweep(
         cars.push((params, speed, steps));
     }
 
+    // The longest distance any run covers: a random road is synthesised that far.
+    let extent = cars
+        .iter()
+        .map(|(_, speed, steps)| speed * *steps as f64 * base.dt)
+        .fold(0.0, f64::max);
     if name == "speed" {
         let car = FullCar::with_variant(&base.params, base.variant)?;
-        let road = road_for(&base.params, &base.road_settings)?;
+        let road = road_for(&base.params, &base.road, extent)?;
         let ss = StateSpace::new(&car);
         let discrete = Discrete::new(&ss, base.dt, base.method).map_err(|e| SweepError::Run {
             name: name.to_string(),
@@ -263,7 +269,7 @@ pub fn sweep(
             .collect();
         let shortest = runs.iter().map(|r| r.steps).min().unwrap_or(0) as f64 * base.dt;
         let config = base.comfort.stats_config(&car, shortest, base.dt)?;
-        let stats = batch_stats(&car, &discrete, &road, &runs, &config, progress);
+        let stats = batch_stats(&car, &discrete, road.as_ref(), &runs, &config, progress);
         return Ok(stats
             .into_iter()
             .map(|stats| RunSummary {
@@ -277,7 +283,7 @@ pub fn sweep(
     // one stops the sweep before any run.
     let roads = cars
         .iter()
-        .map(|(params, _, _)| road_for(params, &base.road_settings))
+        .map(|(params, _, _)| road_for(params, &base.road, extent))
         .collect::<Result<Vec<_>, _>>()?;
     let configs = cars
         .iter()
@@ -300,11 +306,12 @@ pub fn sweep(
                 dt: base.dt,
                 method: base.method,
             };
-            let run = simulate(&car, road, &settings).map_err(|source| SweepError::Run {
-                name: name.to_string(),
-                value,
-                source,
-            })?;
+            let run =
+                simulate(&car, road.as_ref(), &settings).map_err(|source| SweepError::Run {
+                    name: name.to_string(),
+                    value,
+                    source,
+                })?;
             progress(1);
             let stats = RunStats::of(&car, &run, config);
             Ok(RunSummary {
@@ -313,6 +320,52 @@ pub fn sweep(
             })
         })
         .collect()
+}
+
+/// The same sweep on one random road per seed (the road's `seed` setting replaced by each):
+/// one list of summaries per seed.
+pub fn sweep_seeds(
+    base: &SweepBase,
+    name: &str,
+    values: &[f64],
+    seeds: &[u64],
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<Vec<RunSummary>>, SweepError> {
+    if seeds.is_empty() {
+        return Err(SweepError::NoSeeds);
+    }
+    if seeds.len() > 1 && base.road.name != "iso8608" {
+        return Err(SweepError::SeedsNeedRandomRoad(base.road.name.clone()));
+    }
+    seeds
+        .iter()
+        .map(|seed| {
+            let mut seeded = base.clone();
+            if base.road.name == "iso8608" {
+                seeded.road.settings.push(("seed".into(), seed.to_string()));
+            }
+            sweep(&seeded, name, values, progress)
+        })
+        .collect()
+}
+
+/// The mean and the (sample) standard deviation of each column over rows, one row per seed.
+pub fn mean_and_spread(rows: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
+    let n = rows.len() as f64;
+    let width = rows.first().map_or(0, Vec::len);
+    let mean: Vec<f64> = (0..width)
+        .map(|j| rows.iter().map(|r| r[j]).sum::<f64>() / n)
+        .collect();
+    let spread = (0..width)
+        .map(|j| {
+            if rows.len() < 2 {
+                return 0.0;
+            }
+            let ss: f64 = rows.iter().map(|r| (r[j] - mean[j]).powi(2)).sum();
+            (ss / (n - 1.0)).sqrt()
+        })
+        .collect();
+    (mean, spread)
 }
 
 #[cfg(test)]

@@ -92,7 +92,17 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             .map_err(fullcar::Error::from)?;
         let base = SweepBase {
             params: params.clone(),
-            road_settings: args.run.road_settings()?,
+            road: {
+                let mut spec =
+                    fullcar::road::RoadSpec::new("paper-sine").map_err(fullcar::Error::from)?;
+                spec.settings = args
+                    .run
+                    .road_settings()?
+                    .into_iter()
+                    .map(|(k, v)| (k, v.to_string()))
+                    .collect();
+                spec
+            },
             speed: args.speed,
             length: RunLength::Duration(6.25),
             dt: args.run.dt,

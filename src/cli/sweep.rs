@@ -6,18 +6,19 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use fullcar::analysis::{RunLength, SweepBase, range, sweep};
-use fullcar::io::{write_atomically, write_sweep_csv};
+use fullcar::analysis::{RunLength, SweepBase, mean_and_spread, range, sweep_seeds};
+use fullcar::io::{sweep_row, write_atomically, write_sweep_csv, write_sweep_spread_csv};
 use fullcar::model::Coordinate;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::{ComfortArgs, ModelArgs, RunArgs};
+use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar sweep --param speed --from 3 --to 50 --step 0.1 --out speed.csv   # the paper's sweep
   fullcar sweep --param m_c --values 500,1000,2000,3000 --out mass.csv
   fullcar sweep --param k_wz --from 15000 --to 40000 --step 5000 --speed 10
-  fullcar sweep --param speed --from 3 --to 50 --step 1 --distance 125      # same road length";
+  fullcar sweep --param speed --from 3 --to 50 --step 1 --distance 125      # same road length
+  fullcar sweep --param speed --from 5 --to 40 --step 5 --road iso8608 --road-set class=C --seeds 8 --out c.csv";
 
 #[derive(Debug, Args)]
 pub struct SweepArgs {
@@ -27,6 +28,12 @@ pub struct SweepArgs {
     run: RunArgs,
     #[command(flatten)]
     comfort: ComfortArgs,
+    #[command(flatten)]
+    road: RoadArgs,
+    /// With --road iso8608: repeat the sweep on this many random roads (seeds --seed, --seed+1,
+    /// …) and report the mean and the standard deviation of every column over them.
+    #[arg(long, default_value_t = 1)]
+    seeds: u64,
     /// Constant speed v for sweeps of a parameter, m/s.
     #[arg(
         long,
@@ -119,7 +126,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     };
     let base = SweepBase {
         params: args.model.params()?,
-        road_settings: args.run.road_settings()?,
+        road: args.road.spec(&args.run.road_set)?,
         speed: args.speed,
         length: match args.distance {
             Some(distance) => RunLength::Distance(distance),
@@ -130,17 +137,53 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         variant: args.run.model.into(),
         comfort: args.comfort.settings(),
     };
-    let progress = Progress::new(values.len());
+    // The fastest run samples the road most coarsely: warn if it cannot resolve the profile.
+    let fastest = if args.param == "speed" {
+        values.iter().copied().fold(0.0, f64::max)
+    } else {
+        args.speed
+    };
+    if let Ok(probe) = base.road.build(&base.params, 1.0)
+        && let Some(n) = probe.max_wavenumber()
+    {
+        let spacing = fastest * base.dt;
+        if spacing > 0.0 && n > 1.0 / (2.0 * spacing) {
+            eprintln!(
+                "fullcar: warning: the road has content up to {n:.3} cycles/m, but at {fastest} m/s samples {spacing} m apart resolve only {:.3}: use a smaller --dt",
+                1.0 / (2.0 * spacing)
+            );
+        }
+    }
+    let first_seed = args.road.seed.unwrap_or(0);
+    let seeds: Vec<u64> = (first_seed..first_seed + args.seeds).collect();
+    let progress = Progress::new(values.len() * seeds.len());
     let start = Instant::now();
-    let peaks = sweep(&base, &args.param, &values, &|runs| progress.advance(runs))
-        .map_err(fullcar::Error::from)?;
+    let per_seed = sweep_seeds(&base, &args.param, &values, &seeds, &|runs| {
+        progress.advance(runs)
+    })
+    .map_err(fullcar::Error::from)?;
     let elapsed = start.elapsed();
     progress.bar.finish_and_clear();
+    let peaks = &per_seed[0];
     if let Some(path) = &args.out {
-        write_atomically(path, |out| {
-            write_sweep_csv(out, &args.param, &values, &peaks)
-        })
-        .map_err(fullcar::Error::from)?;
+        if seeds.len() == 1 {
+            write_atomically(path, |out| {
+                write_sweep_csv(out, &args.param, &values, peaks)
+            })
+            .map_err(fullcar::Error::from)?;
+        } else {
+            let (means, spreads): (Vec<_>, Vec<_>) = (0..values.len())
+                .map(|k| {
+                    let rows: Vec<Vec<f64>> =
+                        per_seed.iter().map(|runs| sweep_row(&runs[k])).collect();
+                    mean_and_spread(&rows)
+                })
+                .unzip();
+            write_atomically(path, |out| {
+                write_sweep_spread_csv(out, &args.param, &values, &means, &spreads)
+            })
+            .map_err(fullcar::Error::from)?;
+        }
     }
 
     let mut out = std::io::stdout().lock();
@@ -182,7 +225,16 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         )?;
     }
     if let Some(path) = &args.out {
-        writeln!(out, "peaks written to {}", path.display())?;
+        if seeds.len() > 1 {
+            writeln!(
+                out,
+                "(the table is seed {first_seed}'s; mean and standard deviation over {} seeds written to {})",
+                seeds.len(),
+                path.display()
+            )?;
+        } else {
+            writeln!(out, "peaks written to {}", path.display())?;
+        }
     }
     Ok(())
 }

@@ -75,6 +75,43 @@ pub fn sweep_header(name: &str) -> Vec<String> {
     header
 }
 
+/// The numbers of one sweep row after the swept value: the peaks, then the metrics.
+pub fn sweep_row(summary: &RunSummary) -> Vec<f64> {
+    let peak = &summary.stats.peaks;
+    let mut row: Vec<f64> = (0..N_DOF)
+        .flat_map(|i| [peak.displacement[i], peak.acceleration[i]])
+        .collect();
+    row.extend(metric_columns(&summary.metrics).into_iter().map(|(_, v)| v));
+    row
+}
+
+/// Writes a sweep over several random roads: the swept name, then `<column>_mean` and
+/// `<column>_std` for every column of a single sweep.
+pub fn write_sweep_spread_csv(
+    out: &mut dyn Write,
+    name: &str,
+    values: &[f64],
+    means: &[Vec<f64>],
+    spreads: &[Vec<f64>],
+) -> std::io::Result<()> {
+    let mut writer = csv::Writer::from_writer(out);
+    let mut header = vec![name.to_string()];
+    for column in sweep_header(name).into_iter().skip(1) {
+        header.extend([format!("{column}_mean"), format!("{column}_std")]);
+    }
+    writer.write_record(&header)?;
+    for ((value, mean), spread) in values.iter().zip(means).zip(spreads) {
+        let mut row = vec![*value];
+        for (m, s) in mean.iter().zip(spread) {
+            row.extend([*m, *s]);
+        }
+        writer
+            .serialize(row.as_slice())
+            .map_err(std::io::Error::other)?;
+    }
+    writer.flush()
+}
+
 /// Writes one row per swept value.
 pub fn write_sweep_csv(
     out: &mut dyn Write,
@@ -84,15 +121,9 @@ pub fn write_sweep_csv(
 ) -> std::io::Result<()> {
     let mut writer = csv::Writer::from_writer(out);
     writer.write_record(sweep_header(name))?;
-    let mut row = Vec::new();
     for (value, summary) in values.iter().zip(summaries) {
-        row.clear();
-        row.push(*value);
-        let peak = &summary.stats.peaks;
-        for i in 0..N_DOF {
-            row.extend([peak.displacement[i], peak.acceleration[i]]);
-        }
-        row.extend(metric_columns(&summary.metrics).into_iter().map(|(_, v)| v));
+        let mut row = vec![*value];
+        row.extend(sweep_row(summary));
         writer
             .serialize(row.as_slice())
             .map_err(std::io::Error::other)?;

@@ -19,7 +19,10 @@ pub use atomic::{OutputError, StagedDirectory, write_atomically};
 pub use config::{
     ConfigError, params_from_toml, params_to_toml, parse_assignment, read_params_file,
 };
-pub use csv_out::{sweep_header, trajectory_header, write_sweep_csv, write_trajectory_csv};
+pub use csv_out::{
+    sweep_header, sweep_row, trajectory_header, write_sweep_csv, write_sweep_spread_csv,
+    write_trajectory_csv,
+};
 pub use equations::{EquationFormat, equation_line, equations_document};
 pub use figure::{
     FIGURE_SIZE, Figure, Panel, Series, Threshold, draw_figure, register_embedded_font, render_png,
