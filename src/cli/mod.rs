@@ -239,6 +239,21 @@ impl RoadArgs {
     }
 }
 
+/// Warns on standard error when a run at `speed` with step `dt` samples the road too coarsely
+/// for its content: samples `v·dt` apart resolve wavenumbers up to `1 / (2 v dt)`.
+fn warn_if_undersampled(road: &dyn fullcar::road::Road, speed: f64, dt: f64) {
+    let spacing = speed * dt;
+    if let Some(n) = road.max_wavenumber()
+        && spacing > 0.0
+        && n > 1.0 / (2.0 * spacing)
+    {
+        eprintln!(
+            "fullcar: warning: the road has content up to {n:.3} cycles/m, but at {speed} m/s samples {spacing} m apart resolve only {:.3}: use a smaller --dt",
+            1.0 / (2.0 * spacing)
+        );
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {

@@ -65,15 +65,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let road = spec
         .build(&params, args.speed.max(0.0) * args.duration)
         .map_err(fullcar::Error::from)?;
-    if let Some(n) = road.max_wavenumber() {
-        let spacing = args.speed * args.run.dt;
-        if spacing > 0.0 && n > 1.0 / (2.0 * spacing) {
-            eprintln!(
-                "fullcar: warning: the road has content up to {n:.3} cycles/m, but samples {spacing} m apart (v·dt) resolve only {:.3}: use a smaller --dt",
-                1.0 / (2.0 * spacing)
-            );
-        }
-    }
+    super::warn_if_undersampled(road.as_ref(), args.speed, args.run.dt);
+
     let settings = RunSettings {
         speed: args.speed,
         duration: args.duration,

@@ -143,16 +143,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     } else {
         args.speed
     };
-    if let Ok(probe) = base.road.build(&base.params, 1.0)
-        && let Some(n) = probe.max_wavenumber()
-    {
-        let spacing = fastest * base.dt;
-        if spacing > 0.0 && n > 1.0 / (2.0 * spacing) {
-            eprintln!(
-                "fullcar: warning: the road has content up to {n:.3} cycles/m, but at {fastest} m/s samples {spacing} m apart resolve only {:.3}: use a smaller --dt",
-                1.0 / (2.0 * spacing)
-            );
-        }
+    if let Ok(probe) = base.road.build(&base.params, 1.0) {
+        super::warn_if_undersampled(probe.as_ref(), fastest, base.dt);
     }
     let first_seed = args.road.seed.unwrap_or(0);
     let seeds: Vec<u64> = (first_seed..first_seed + args.seeds).collect();
