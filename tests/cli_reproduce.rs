@@ -59,10 +59,24 @@ fn reproduce_writes_every_figure_its_data_and_a_computed_summary() {
         .lines()
         .find(|l| l.starts_with("| 500 kg |"))
         .expect("the 500 kg comfort row");
-    assert!(
-        light.contains("leaves") || light.contains("**yes**") || light.ends_with("| no |"),
-        "{light}"
-    );
+    // Whether a wheel lifts is decided independently here, from the library's own run of the
+    // 500 kg car, and the summary must say the same.
+    let mut params = fullcar::model::Params::default();
+    params.set("m_c", 500.0).unwrap();
+    let car = fullcar::model::FullCar::new(&params).unwrap();
+    let road = fullcar::road::PaperSine::for_car(&params);
+    let run = fullcar::numerics::simulate(&car, &road, &Default::default()).unwrap();
+    let comfort = fullcar::analysis::ComfortSettings::default();
+    let config = comfort.stats_config(&car, 6.25, 0.001).unwrap();
+    let stats = fullcar::numerics::RunStats::of(&car, &run, &config);
+    let metrics = fullcar::analysis::Metrics::from_stats(&stats, &car, 0.001, &comfort);
+    match metrics.leaves_road {
+        Some((wheel, t)) => assert!(
+            light.contains(&format!("**yes**: wheel {} at {t:.3} s", wheel + 1)),
+            "{light}"
+        ),
+        None => assert!(light.ends_with("| no |"), "{light}"),
+    }
 }
 
 #[test]

@@ -1,20 +1,8 @@
 //! Black-box tests of `fullcar sweep`.
 
-use std::path::Path;
-
 mod common;
 
-use common::fullcar;
-
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut reader = csv::Reader::from_path(path).unwrap();
-    let header = reader.headers().unwrap().iter().map(String::from).collect();
-    let rows = reader
-        .records()
-        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
-}
+use common::{fullcar, read_csv};
 
 #[test]
 fn the_paper_s_speed_sweep_has_471_rows_and_the_documented_columns() {

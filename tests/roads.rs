@@ -267,20 +267,7 @@ fn bad_roads_are_refused_with_the_value_or_line() {
         (&["--road", "speedbump"], "unknown road `speedbump`"),
     ];
     for (args, needle) in cases {
-        let output = common::fullcar(dir.path())
-            .arg("simulate")
-            .args(args)
-            .args(["--out", "x.csv"])
-            .output()
-            .unwrap();
-        let message = String::from_utf8_lossy(&output.stderr);
-        assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
-        assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
-        assert!(
-            message.contains(needle),
-            "{args:?}: `{needle}` not in {message}"
-        );
-        assert!(!dir.path().join("x.csv").exists());
+        common::assert_refused_in(dir.path(), &[&["simulate"], args].concat(), needle);
     }
 }
 
@@ -359,15 +346,7 @@ fn a_sweep_over_random_roads_reports_the_mean_and_spread_over_seeds() {
         ]
         .concat());
     }
-    let read = |name: &str| -> (Vec<String>, Vec<Vec<f64>>) {
-        let mut reader = csv::Reader::from_path(dir.path().join(name)).unwrap();
-        let header = reader.headers().unwrap().iter().map(String::from).collect();
-        let rows = reader
-            .records()
-            .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
-            .collect();
-        (header, rows)
-    };
+    let read = |name: &str| common::read_csv(&dir.path().join(name));
     let (header, all) = read("all.csv");
     assert_eq!(header[1], "max_abs_r_dz_mean");
     assert_eq!(header[2], "max_abs_r_dz_std");

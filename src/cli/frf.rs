@@ -92,17 +92,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             .map_err(fullcar::Error::from)?;
         let base = SweepBase {
             params: params.clone(),
-            road: {
-                let mut spec =
-                    fullcar::road::RoadSpec::new("paper-sine").map_err(fullcar::Error::from)?;
-                spec.settings = args
-                    .run
-                    .road_settings()?
-                    .into_iter()
-                    .map(|(k, v)| (k, v.to_string()))
-                    .collect();
-                spec
-            },
+            road: args.run.paper_sine_spec()?,
             speed: args.speed,
             length: RunLength::Duration(6.25),
             dt: args.run.dt,

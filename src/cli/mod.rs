@@ -157,6 +157,13 @@ impl RunArgs {
             .collect()
     }
 
+    /// The paper's sine road by name, with the `--road-set` changes.
+    fn paper_sine_spec(&self) -> Result<fullcar::road::RoadSpec, fullcar::Error> {
+        let mut spec = fullcar::road::RoadSpec::new("paper-sine")?;
+        spec.settings = road_assignments(&self.road_set)?;
+        Ok(spec)
+    }
+
     /// The paper's road for this car with the `--road-set` changes, checked.
     fn road(&self, params: &Params) -> Result<PaperSine, fullcar::Error> {
         let mut road = PaperSine::for_car(params);
@@ -211,6 +218,22 @@ pub struct RoadArgs {
     seed: Option<u64>,
 }
 
+/// The `--road-set KEY=VALUE` texts as `(key, value)`, values kept as text: each road parses
+/// its own (`side=left`, `height=0.1`).
+fn road_assignments(road_set: &[String]) -> Result<Vec<(String, String)>, fullcar::Error> {
+    road_set
+        .iter()
+        .map(|text| match text.split_once('=') {
+            Some((key, value)) => Ok((key.trim().to_string(), value.trim().to_string())),
+            None => Err(fullcar::io::ConfigError::BadAssignment {
+                flag: "--road-set",
+                text: text.clone(),
+            }
+            .into()),
+        })
+        .collect()
+}
+
 impl RoadArgs {
     /// The road chosen, with the `--road-set` settings (as text) after the file's.
     fn spec(&self, road_set: &[String]) -> Result<fullcar::road::RoadSpec, fullcar::Error> {
@@ -218,17 +241,7 @@ impl RoadArgs {
             Some(path) => fullcar::io::read_road_file(path)?,
             None => fullcar::road::RoadSpec::new(&self.road)?,
         };
-        for text in road_set {
-            let Some((key, value)) = text.split_once('=') else {
-                return Err(fullcar::io::ConfigError::BadAssignment {
-                    flag: "--road-set",
-                    text: text.clone(),
-                }
-                .into());
-            };
-            spec.settings
-                .push((key.trim().to_string(), value.trim().to_string()));
-        }
+        spec.settings.extend(road_assignments(road_set)?);
         if let Some(seed) = self.seed {
             spec.settings.push(("seed".into(), seed.to_string()));
         }

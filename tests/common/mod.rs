@@ -121,7 +121,12 @@ pub fn fullcar(dir: &Path) -> assert_cmd::Command {
 /// one line on standard error containing `needle`, and no output file.
 pub fn assert_refused_without_output(args: &[&str], needle: &str) {
     let dir = tempfile::tempdir().unwrap();
-    let output = fullcar(dir.path())
+    assert_refused_in(dir.path(), args, needle);
+}
+
+/// The same in `dir`, which may hold the input files the arguments name.
+pub fn assert_refused_in(dir: &Path, args: &[&str], needle: &str) {
+    let output = fullcar(dir)
         .args(args)
         .args(["--out", "x.csv"])
         .output()
@@ -133,5 +138,16 @@ pub fn assert_refused_without_output(args: &[&str], needle: &str) {
         message.contains(needle),
         "{args:?}: `{needle}` not in {message}"
     );
-    assert!(!dir.path().join("x.csv").exists(), "{args:?} wrote output");
+    assert!(!dir.join("x.csv").exists(), "{args:?} wrote output");
+}
+
+/// A CSV of numbers: its header and rows.
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let header = reader.headers().unwrap().iter().map(String::from).collect();
+    let rows = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
 }
