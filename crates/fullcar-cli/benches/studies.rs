@@ -1,0 +1,54 @@
+//! Benchmarks of the paper's studies: the 471-speed sweep (6.25 s at dt = 1 ms, `exact`, peaks
+//! of all 28 responses; target ≤ 0.25 s on 2 cores) and everything `reproduce` does, figures
+//! included (target ≤ 2 s).
+
+use fullcar::analysis::{StudySettings, explain_peaks, findings, mass_study, speed_study};
+use fullcar::model::{ModelVariant, Params};
+use fullcar::numerics::Method;
+use fullcar_cli::output::{
+    comfort_figure, paper_figures, render_png, render_svg, summary_markdown, write_figure_csv,
+};
+
+fn main() {
+    divan::main();
+}
+
+fn settings() -> StudySettings {
+    StudySettings {
+        params: Params::default(),
+        road_settings: Vec::new(),
+        dt: 0.001,
+        method: Method::Exact,
+        variant: ModelVariant::Energy,
+        comfort: Default::default(),
+    }
+}
+
+#[divan::bench(sample_count = 20)]
+fn speed_sweep_471(bencher: divan::Bencher) {
+    let settings = settings();
+    bencher.bench(|| speed_study(divan::black_box(&settings), &|_| {}).unwrap());
+}
+
+#[divan::bench(sample_count = 10)]
+fn reproduce_everything(bencher: divan::Bencher) {
+    let settings = settings();
+    let dir = tempfile::tempdir().unwrap();
+    bencher.bench(|| {
+        let mass = mass_study(&settings).unwrap();
+        let speed = speed_study(&settings, &|_| {}).unwrap();
+        let results = findings(&mass, &speed);
+        let mut figures = paper_figures(&mass, &speed);
+        figures.push(comfort_figure(&speed));
+        for figure in figures {
+            let stem = dir.path().join(&figure.name);
+            let mut csv =
+                std::io::BufWriter::new(std::fs::File::create(stem.with_extension("csv")).unwrap());
+            write_figure_csv(&mut csv, &figure).unwrap();
+            render_png(&figure, &stem.with_extension("png")).unwrap();
+            render_svg(&figure, &stem.with_extension("svg")).unwrap();
+        }
+        let explanations = explain_peaks(&settings, &speed).unwrap();
+        summary_markdown(&results, &explanations, &mass, &speed, &settings, &[])
+    });
+}

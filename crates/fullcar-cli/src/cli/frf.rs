@@ -1,0 +1,204 @@
+//! `fullcar frf`: steady-state frequency responses, and the steady state against speed.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use crate::output::{
+    Figure, frf_figure, save_figure, speed_response_figure, write_atomically, write_figure_csv,
+};
+use clap::{Args, ValueEnum};
+use fullcar::analysis::{
+    Derivative, Response, RoadInput, RunLength, SweepBase, frequency_response, log_frequencies,
+    range, steady_state_against_speed, sweep,
+};
+use fullcar::model::FullCar;
+
+use super::{ModelArgs, RunArgs};
+
+pub const EXAMPLES: &str = "Examples:
+  fullcar frf --output r_dz_ddot --plot seat             # seat acceleration per metre of road, wheel 1
+  fullcar frf --output theta_cx --input paper-road --speed 10 --out roll.csv
+  fullcar frf --output r_cz_ddot --input in-phase --from 0.5 --to 20 --points 200
+  fullcar frf --output r_dz_ddot --against-speed --plot seat_speed   # steady state vs the sweep's peaks";
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum InputArg {
+    /// Wheel 1 (right front) alone.
+    Wheel1,
+    /// Wheel 2 (left front) alone.
+    Wheel2,
+    /// Wheel 3 (right rear) alone.
+    Wheel3,
+    /// Wheel 4 (left rear) alone.
+    Wheel4,
+    /// All four wheels in phase.
+    InPhase,
+    /// The paper's road pattern at --speed: each wheel delayed by its lag / v.
+    PaperRoad,
+}
+
+#[derive(Debug, Args)]
+pub struct FrfArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    run: RunArgs,
+    /// The response, named as in the simulate CSV: r_dz, r_dz_dot, r_dz_ddot, theta_cx, …
+    #[arg(long, value_name = "NAME")]
+    output: String,
+    /// Where the road acts.
+    #[arg(long, value_enum, default_value_t = InputArg::Wheel1)]
+    input: InputArg,
+    /// Speed for --input paper-road, m/s.
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
+    speed: f64,
+    /// Lowest frequency, Hz (default 0.1); with --against-speed, the lowest speed, m/s (default 3).
+    #[arg(long, allow_negative_numbers = true)]
+    from: Option<f64>,
+    /// Highest frequency, Hz (default 30); with --against-speed, the highest speed, m/s (default 50).
+    #[arg(long, allow_negative_numbers = true)]
+    to: Option<f64>,
+    /// Number of log-spaced frequencies.
+    #[arg(long, default_value_t = 400)]
+    points: usize,
+    /// Instead: the steady-state amplitude on the endless paper road against speed, beside the
+    /// transient peak of the sweep over the finite road.
+    #[arg(long)]
+    against_speed: bool,
+    /// Speed step with --against-speed, m/s.
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    step: f64,
+    /// Write the data here as CSV (f_hz, magnitude, phase_deg; or speed, steady_amplitude,
+    /// transient_peak).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Draw the figure to STEM.png and STEM.svg.
+    #[arg(long, value_name = "STEM")]
+    plot: Option<PathBuf>,
+}
+
+pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
+    let response = Response::parse(&args.output).map_err(fullcar::Error::from)?;
+    let params = args.model.params()?;
+    let car =
+        FullCar::with_variant(&params, args.run.model.into()).map_err(fullcar::Error::from)?;
+    let road = args.run.road(&params)?;
+    let mut out = std::io::stdout().lock();
+
+    let figure: Figure = if args.against_speed {
+        let speeds = range(args.from.unwrap_or(3.0), args.to.unwrap_or(50.0), args.step)
+            .map_err(fullcar::Error::from)?;
+        let steady = steady_state_against_speed(&car, &road, response, &speeds)
+            .map_err(fullcar::Error::from)?;
+        let base = SweepBase {
+            params: params.clone(),
+            road: args.run.paper_sine_spec()?,
+            speed: args.speed,
+            length: RunLength::Duration(6.25),
+            dt: args.run.dt,
+            method: args.run.method.into(),
+            variant: args.run.model.into(),
+            comfort: Default::default(),
+        };
+        let peaks = sweep(&base, "speed", &speeds, &|_| {}).map_err(fullcar::Error::from)?;
+        let i = response.coordinate.index();
+        let transient: Vec<f64> = peaks
+            .iter()
+            .map(|p| match response.derivative {
+                Derivative::Displacement => p.stats.peaks.displacement[i],
+                Derivative::Velocity => p.stats.peaks.velocity[i],
+                Derivative::Acceleration => p.stats.peaks.acceleration[i],
+            })
+            .collect();
+        let largest = |values: &[f64]| {
+            values
+                .iter()
+                .zip(&speeds)
+                .fold(
+                    (0.0, speeds[0]),
+                    |best, (&y, &v)| if y > best.0 { (y, v) } else { best },
+                )
+        };
+        let (s_max, s_at) = largest(&steady);
+        let (t_max, t_at) = largest(&transient);
+        writeln!(
+            out,
+            "fullcar frf: {} against speed ({} speeds), sine road A = {} m, λ = {} m",
+            response.name(),
+            speeds.len(),
+            road.amplitude,
+            road.lambda
+        )?;
+        writeln!(
+            out,
+            "  steady state on an endless sine: largest {s_max:.5e} {} at {s_at} m/s",
+            response.unit()
+        )?;
+        writeln!(
+            out,
+            "  transient peak over the finite road (6.25 s runs): largest {t_max:.5e} {} at {t_at} m/s",
+            response.unit()
+        )?;
+        speed_response_figure(response, &speeds, &steady, &transient)
+    } else {
+        let (input, description) = match args.input {
+            InputArg::Wheel1 => (RoadInput::Wheel(0), "wheel 1 (right front)".to_string()),
+            InputArg::Wheel2 => (RoadInput::Wheel(1), "wheel 2 (left front)".to_string()),
+            InputArg::Wheel3 => (RoadInput::Wheel(2), "wheel 3 (right rear)".to_string()),
+            InputArg::Wheel4 => (RoadInput::Wheel(3), "wheel 4 (left rear)".to_string()),
+            InputArg::InPhase => (RoadInput::InPhase, "all four wheels in phase".to_string()),
+            InputArg::PaperRoad => (
+                RoadInput::paper_road(&road, args.speed).map_err(fullcar::Error::from)?,
+                format!("the paper's road pattern at {} m/s", args.speed),
+            ),
+        };
+        let frequencies = log_frequencies(
+            args.from.unwrap_or(0.1),
+            args.to.unwrap_or(30.0),
+            args.points,
+        )
+        .map_err(fullcar::Error::from)?;
+        let values: Vec<_> = frequencies
+            .iter()
+            .map(|&f| frequency_response(&car, response, &input, f))
+            .collect();
+        let (peak, at) =
+            values
+                .iter()
+                .zip(&frequencies)
+                .fold((0.0, frequencies[0]), |best, (h, &f)| {
+                    if h.norm() > best.0 {
+                        (h.norm(), f)
+                    } else {
+                        best
+                    }
+                });
+        writeln!(
+            out,
+            "fullcar frf: {} per metre of road at {description}, {} to {} Hz ({} points)",
+            response.name(),
+            frequencies[0],
+            frequencies[frequencies.len() - 1],
+            frequencies.len()
+        )?;
+        writeln!(
+            out,
+            "  largest |H| = {peak:.5e} ({})/m at {at:.4} Hz",
+            response.unit()
+        )?;
+        frf_figure(response, &description, &frequencies, &values)
+    };
+
+    if let Some(path) = &args.out {
+        write_atomically(path, |w| write_figure_csv(w, &figure))?;
+        writeln!(out, "data written to {}", path.display())?;
+    }
+    if let Some(stem) = &args.plot {
+        for extension in ["png", "svg"] {
+            let path = stem.with_extension(extension);
+            save_figure(&figure, &path)?;
+            writeln!(out, "figure written to {}", path.display())?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,294 @@
+//! The command line: flags parsed by clap, validated into the library's settings, then run.
+
+mod equations;
+mod frf;
+mod modes;
+mod params;
+mod reproduce;
+mod road;
+mod simulate;
+mod sweep;
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use fullcar::config::{parse_assignment, read_params_file};
+use fullcar::model::{ModelVariant, Params};
+use fullcar::numerics::Method;
+use fullcar::road::PaperSine;
+
+/// Ride dynamics of a 14-DOF full car with a passenger seat, simulated exactly.
+#[derive(Debug, Parser)]
+#[command(name = "fullcar", version, about, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Drive the car over the paper's sine road and write the time history.
+    #[command(after_help = simulate::EXAMPLES)]
+    Simulate(simulate::SimulateArgs),
+    /// Peaks of every response as one parameter, or the speed, takes a range of values.
+    #[command(after_help = sweep::EXAMPLES)]
+    Sweep(sweep::SweepArgs),
+    /// Every study of the paper, as data, figures and a summary, from one command.
+    #[command(after_help = reproduce::EXAMPLES)]
+    Reproduce(reproduce::ReproduceArgs),
+    /// Natural frequencies, damping ratios and mode shapes, and the speeds they make peaks at.
+    #[command(after_help = modes::EXAMPLES)]
+    Modes(modes::ModesArgs),
+    /// Steady-state frequency response from the road to any response, or against speed.
+    #[command(after_help = frf::EXAMPLES)]
+    Frf(frf::FrfArgs),
+    /// The 14 equations of motion written out from the model, symbolically.
+    #[command(after_help = equations::EXAMPLES)]
+    Equations(equations::EquationsArgs),
+    /// Print a road's settings as TOML, and draw or write its profile.
+    #[command(after_help = road::EXAMPLES)]
+    Road(road::RoadCommandArgs),
+    /// Print the parameters in force, as TOML that `--config` loads back unchanged.
+    #[command(after_help = params::EXAMPLES)]
+    Params(params::ParamsArgs),
+}
+
+/// The options that choose the car: a parameter file and single overrides.
+#[derive(Debug, Args)]
+pub struct ModelArgs {
+    /// TOML file of parameters (names as in `fullcar params`); unlisted ones keep Table 1 values.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Override one parameter, or a group of four wheels (k_wz, k_wy, c_wz, c_wy, k_r);
+    /// repeatable, applied after --config. SI units.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+}
+
+impl ModelArgs {
+    /// The parameters: Table 1, then the file, then each `--set` in order; not yet validated.
+    fn params(&self) -> Result<Params, fullcar::Error> {
+        let mut params = match &self.config {
+            Some(path) => read_params_file(path)?,
+            None => Params::default(),
+        };
+        for text in &self.set {
+            let (name, value) = parse_assignment(text, "--set")?;
+            params
+                .set(&name, value)
+                .map_err(|source| fullcar::config::ConfigError::Param {
+                    origin: "--set".to_string(),
+                    source,
+                })?;
+        }
+        Ok(params)
+    }
+}
+
+/// The discretisation methods, as the command line names them.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum MethodArg {
+    /// First-order hold from one matrix exponential: exact for the sampled road.
+    Exact,
+    /// Forward Euler, as the paper; first order and only conditionally stable.
+    Euler,
+    /// Classic fourth-order Runge-Kutta.
+    Rk4,
+}
+
+impl From<MethodArg> for Method {
+    fn from(method: MethodArg) -> Self {
+        match method {
+            MethodArg::Exact => Method::Exact,
+            MethodArg::Euler => Method::Euler,
+            MethodArg::Rk4 => Method::Rk4,
+        }
+    }
+}
+
+/// The model variants, as the command line names them.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ModelArg {
+    /// Lagrange's equations of the paper's energies: the model.
+    Energy,
+    /// Eq. 6-19 as printed, whose roll equation leaves out the seat's lateral element; for
+    /// comparison only.
+    PaperPrinted,
+}
+
+impl From<ModelArg> for ModelVariant {
+    fn from(model: ModelArg) -> Self {
+        match model {
+            ModelArg::Energy => ModelVariant::Energy,
+            ModelArg::PaperPrinted => ModelVariant::PaperPrinted,
+        }
+    }
+}
+
+/// The options of a run other than its speed and length: model, step, method and road.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Which equations: the energy-consistent model, or the paper's as printed.
+    #[arg(long, value_enum, default_value_t = ModelArg::Energy)]
+    model: ModelArg,
+    /// Step and sample interval, s.
+    #[arg(
+        long,
+        default_value_t = 0.001,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
+    dt: f64,
+    /// Discretisation method.
+    #[arg(long, value_enum, default_value_t = MethodArg::Exact)]
+    method: MethodArg,
+    /// Change a setting of the sine road (eq. 20): amplitude, lambda (half-wavelength),
+    /// length, s_1..s_4 (wheel lags); m, repeatable.
+    #[arg(long = "road-set", value_name = "KEY=VALUE")]
+    road_set: Vec<String>,
+}
+
+impl RunArgs {
+    /// The `--road-set` assignments, parsed.
+    fn road_settings(&self) -> Result<Vec<(String, f64)>, fullcar::Error> {
+        self.road_set
+            .iter()
+            .map(|text| Ok(parse_assignment(text, "--road-set")?))
+            .collect()
+    }
+
+    /// The paper's sine road by name, with the `--road-set` changes.
+    fn paper_sine_spec(&self) -> Result<fullcar::road::RoadSpec, fullcar::Error> {
+        let mut spec = fullcar::road::RoadSpec::new("paper-sine")?;
+        spec.settings = road_assignments(&self.road_set)?;
+        Ok(spec)
+    }
+
+    /// The paper's road for this car with the `--road-set` changes, checked.
+    fn road(&self, params: &Params) -> Result<PaperSine, fullcar::Error> {
+        let mut road = PaperSine::for_car(params);
+        for (name, value) in self.road_settings()? {
+            road.set(&name, value)?;
+        }
+        road.validate()?;
+        Ok(road)
+    }
+}
+
+/// How comfort is evaluated (ISO 2631-1).
+#[derive(Debug, Args)]
+pub struct ComfortArgs {
+    /// Comfort factor k_z of the seat's vertical axis in the total value a_v (seat surface: 1).
+    #[arg(long = "k-z", default_value_t = 1.0, allow_negative_numbers = true)]
+    k_z: f64,
+    /// Comfort factor k_y of the seat's lateral axis (seat surface: 1).
+    #[arg(long = "k-y", default_value_t = 1.0, allow_negative_numbers = true)]
+    k_y: f64,
+    /// Integration time of the running r.m.s. for MTVV, s [default: ISO 2631-1's 1 s, or the
+    /// whole run if shorter].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    window: Option<f64>,
+}
+
+impl ComfortArgs {
+    fn settings(&self) -> fullcar::analysis::ComfortSettings {
+        fullcar::analysis::ComfortSettings {
+            k_z: self.k_z,
+            k_y: self.k_y,
+            window: self.window,
+        }
+    }
+}
+
+/// The options that choose a road other than the paper's sine (`simulate` and `road`).
+#[derive(Debug, Args)]
+pub struct RoadArgs {
+    /// The road: paper-sine (eq. 20), bump, step, pothole, iso8608, measured; its settings go
+    /// in --road-set KEY=VALUE (`fullcar road --road NAME` lists them).
+    #[arg(long, default_value = "paper-sine", value_name = "NAME")]
+    road: String,
+    /// A TOML road file instead: `type = "bump"` and its settings.
+    #[arg(long, value_name = "FILE", conflicts_with = "road")]
+    road_file: Option<PathBuf>,
+    /// The profile of --road measured: CSV with a header and columns distance, right, left (m).
+    #[arg(long, value_name = "FILE")]
+    road_csv: Option<PathBuf>,
+    /// Seed of the random phases of --road iso8608.
+    #[arg(long)]
+    seed: Option<u64>,
+}
+
+/// The `--road-set KEY=VALUE` texts as `(key, value)`, values kept as text: each road parses
+/// its own (`side=left`, `height=0.1`).
+fn road_assignments(road_set: &[String]) -> Result<Vec<(String, String)>, fullcar::Error> {
+    road_set
+        .iter()
+        .map(|text| match text.split_once('=') {
+            Some((key, value)) => Ok((key.trim().to_string(), value.trim().to_string())),
+            None => Err(fullcar::config::ConfigError::BadAssignment {
+                flag: "--road-set",
+                text: text.clone(),
+            }
+            .into()),
+        })
+        .collect()
+}
+
+impl RoadArgs {
+    /// The road chosen, with the `--road-set` settings (as text) after the file's.
+    fn spec(&self, road_set: &[String]) -> Result<fullcar::road::RoadSpec, fullcar::Error> {
+        let mut spec = match &self.road_file {
+            Some(path) => fullcar::config::read_road_file(path)?,
+            None => fullcar::road::RoadSpec::new(&self.road)?,
+        };
+        spec.settings.extend(road_assignments(road_set)?);
+        if let Some(seed) = self.seed {
+            spec.settings.push(("seed".into(), seed.to_string()));
+        }
+        if let Some(path) = &self.road_csv {
+            spec.samples = Some(fullcar::config::read_profile_csv(path)?);
+        }
+        Ok(spec)
+    }
+}
+
+/// Warns on standard error when a run at `speed` with step `dt` samples the road too coarsely
+/// for its content: samples `v·dt` apart resolve wavenumbers up to `1 / (2 v dt)`.
+fn warn_if_undersampled(road: &dyn fullcar::road::Road, speed: f64, dt: f64) {
+    let spacing = speed * dt;
+    if let Some(n) = road.max_wavenumber()
+        && spacing > 0.0
+        && n > 1.0 / (2.0 * spacing)
+    {
+        eprintln!(
+            "fullcar: warning: the road has content up to {n:.3} cycles/m, but at {speed} m/s samples {spacing} m apart resolve only {:.3}: use a smaller --dt",
+            1.0 / (2.0 * spacing)
+        );
+    }
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Simulate(args) => simulate::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
+        Command::Reproduce(args) => reproduce::run(&args),
+        Command::Equations(args) => equations::run(&args),
+        Command::Modes(args) => modes::run(&args),
+        Command::Frf(args) => frf::run(&args),
+        Command::Road(args) => road::run(&args),
+        Command::Params(args) => params::run(&args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        // clap checks duplicate names, conflicts and requirements only when asked, or at run
+        // time in debug builds; this catches them for every subcommand at once.
+        super::Cli::command().debug_assert();
+    }
+}

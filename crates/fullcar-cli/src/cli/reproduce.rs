@@ -1,0 +1,106 @@
+//! `fullcar reproduce`: the mass study and the speed sweep, as CSV, PNG, SVG and a summary.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use crate::output::{
+    OutputError, StagedDirectory, comfort_figure, paper_figures, render_png, render_svg,
+    summary_markdown, write_atomically, write_figure_csv,
+};
+use clap::Args;
+use fullcar::analysis::{StudySettings, explain_peaks, findings, mass_study, speed_study};
+
+use super::{ComfortArgs, ModelArgs, RunArgs};
+
+pub const EXAMPLES: &str = "Examples:
+  fullcar reproduce                          # everything into results/
+  fullcar reproduce --out paper --set h=0.3  # the same with another seat lever
+  fullcar reproduce --method euler           # as the paper computed it";
+
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    run: RunArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
+    /// Directory for the figures (PNG, SVG), their data (CSV) and summary.md; created if
+    /// needed, written only when everything has been computed and drawn.
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    out: PathBuf,
+}
+
+pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let settings = StudySettings {
+        params: args.model.params()?,
+        road_settings: args.run.road_settings()?,
+        dt: args.run.dt,
+        method: args.run.method.into(),
+        variant: args.run.model.into(),
+        comfort: args.comfort.settings(),
+    };
+    let mass = mass_study(&settings).map_err(fullcar::Error::from)?;
+    let speed = speed_study(&settings, &|_| {}).map_err(fullcar::Error::from)?;
+    let computed = start.elapsed();
+    let results = findings(&mass, &speed);
+    let explanations = explain_peaks(&settings, &speed).map_err(fullcar::Error::from)?;
+    let mut figures = paper_figures(&mass, &speed);
+    figures.push(comfort_figure(&speed));
+
+    let mut staged = StagedDirectory::new(&args.out)?;
+    for figure in &figures {
+        let csv = staged.file(&format!("{}.csv", figure.name));
+        write_atomically(&csv, |out| write_figure_csv(out, figure))?;
+        for extension in ["png", "svg"] {
+            let path = staged.file(&format!("{}.{extension}", figure.name));
+            let drawn = match extension {
+                "png" => render_png(figure, &path),
+                _ => render_svg(figure, &path),
+            };
+            drawn.map_err(|message| OutputError {
+                path: args.out.join(format!("{}.{extension}", figure.name)),
+                source: std::io::Error::other(message),
+            })?;
+        }
+    }
+    let mut files = staged.files().to_vec();
+    files.push("summary.md".into());
+    let summary = summary_markdown(&results, &explanations, &mass, &speed, &settings, &files);
+    let path = staged.file("summary.md");
+    write_atomically(&path, |out| out.write_all(summary.as_bytes()))?;
+    staged.commit()?;
+
+    let mut out = std::io::stdout().lock();
+    let agreed = results.iter().filter(|f| f.agrees).count();
+    writeln!(
+        out,
+        "fullcar reproduce: mass study (4 runs) and speed sweep ({} speeds) in {:.2} s, \
+         figures drawn, {:.2} s in all",
+        speed.speeds.len(),
+        computed.as_secs_f64(),
+        start.elapsed().as_secs_f64()
+    )?;
+    writeln!(
+        out,
+        "{agreed} of {} findings of the paper agree:",
+        results.len()
+    )?;
+    for f in &results {
+        let mark = if f.agrees { "agrees " } else { "DIFFERS" };
+        writeln!(
+            out,
+            "  {mark} {:<8} {}: paper {}, computed {}",
+            f.figure, f.claim, f.paper, f.computed
+        )?;
+    }
+    writeln!(
+        out,
+        "written to {}/ ({} files)",
+        args.out.display(),
+        files.len()
+    )?;
+    Ok(())
+}

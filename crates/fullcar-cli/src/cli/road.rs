@@ -1,0 +1,108 @@
+//! `fullcar road`: a road's settings as TOML, and its profile as CSV or a figure.
+
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::PathBuf;
+
+use crate::output::{Figure, Panel, Series, save_figure, write_atomically, write_figure_csv};
+use clap::Args;
+
+use super::{ModelArgs, RoadArgs};
+
+pub const EXAMPLES: &str = "Examples:
+  fullcar road --road bump                          # the settings of a bump, as a road file
+  fullcar road --road iso8608 --road-set class=D --seed 3 --plot road_d
+  fullcar road --road-file bump.toml --length 20 --out profile.csv";
+
+#[derive(Debug, Args)]
+pub struct RoadCommandArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    road: RoadArgs,
+    /// Change a setting of the road, KEY=VALUE; repeatable.
+    #[arg(long = "road-set", value_name = "KEY=VALUE")]
+    road_set: Vec<String>,
+    /// Length of road to write or draw, m.
+    #[arg(long, default_value_t = 30.0, value_name = "M")]
+    length: f64,
+    /// Write the heights under the four wheels every 1 cm as CSV (x, r_1..r_4).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Draw the profile to STEM.png and STEM.svg.
+    #[arg(long, value_name = "STEM")]
+    plot: Option<PathBuf>,
+}
+
+pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
+    let params = args.model.params()?;
+    params.validate().map_err(fullcar::Error::from)?;
+    let spec = args.road.spec(&args.road_set)?;
+    if !(args.length.is_finite() && args.length > 0.0) {
+        return Err(fullcar::Error::from(fullcar::road::RoadError::Invalid {
+            name: "--length".into(),
+            value: args.length,
+            rule: "must be finite and greater than zero (m)",
+        })
+        .into());
+    }
+    let road = spec
+        .build(&params, args.length)
+        .map_err(fullcar::Error::from)?;
+    let mut text = format!(
+        "# fullcar road. Load with `--road-file FILE`.\ntype = \"{}\"\n",
+        spec.name
+    );
+    for (key, value) in spec.resolved(&params).map_err(fullcar::Error::from)? {
+        let quoted = if value.parse::<f64>().is_ok() {
+            value
+        } else {
+            format!("\"{value}\"")
+        };
+        let _ = writeln!(text, "{key} = {quoted}");
+    }
+    std::io::stdout().lock().write_all(text.as_bytes())?;
+
+    let x: Vec<f64> = (0..=(args.length * 100.0).round() as usize)
+        .map(|k| k as f64 * 0.01)
+        .collect();
+    let heights: Vec<[f64; 4]> = x.iter().map(|&d| road.heights(d)).collect();
+    let wheel = |w: usize, label: &str| Series {
+        label: label.to_string(),
+        column: format!("r_{}", w + 1),
+        y: heights.iter().map(|h| h[w]).collect(),
+    };
+    let figure = Figure {
+        name: "road".into(),
+        title: format!("Road `{}`: heights under the wheels", spec.name),
+        x_label: "x, distance travelled by the front axle (m)".into(),
+        x_column: "x".into(),
+        x,
+        panels: vec![
+            Panel {
+                title: "front wheels".into(),
+                y_label: "height (m)".into(),
+                series: vec![wheel(0, "r_1, right front"), wheel(1, "r_2, left front")],
+                threshold: None,
+                log_y: false,
+            },
+            Panel {
+                title: "rear wheels (one wheelbase later)".into(),
+                y_label: "height (m)".into(),
+                series: vec![wheel(2, "r_3, right rear"), wheel(3, "r_4, left rear")],
+                threshold: None,
+                log_y: false,
+            },
+        ],
+        log_x: false,
+    };
+    if let Some(path) = &args.out {
+        write_atomically(path, |w| write_figure_csv(w, &figure))?;
+    }
+    if let Some(stem) = &args.plot {
+        for extension in ["png", "svg"] {
+            save_figure(&figure, &stem.with_extension(extension))?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,122 @@
+//! `fullcar simulate`: one run over the paper's sine road.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use crate::output::{
+    metrics_json, metrics_text, peaks_table, write_atomically, write_trajectory_csv,
+};
+use clap::Args;
+use fullcar::analysis::{Metrics, peaks};
+use fullcar::model::FullCar;
+use fullcar::numerics::RunStats;
+use fullcar::numerics::{RunSettings, simulate};
+
+use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
+
+pub const EXAMPLES: &str = "Examples:
+  fullcar simulate --out run.csv                    # the paper's run: 20 m/s, 6.25 s, dt = 1 ms
+  fullcar simulate --set m_c=500 --speed 10 --out light.csv
+  fullcar simulate --method euler --dt 0.001        # the paper's forward Euler, for comparison
+  fullcar simulate --road-set amplitude=0.05 --road-set lambda=2.5
+  fullcar simulate --road bump --road-set height=0.08 --road-set side=left --speed 5
+  fullcar simulate --road iso8608 --road-set class=D --seed 7 --duration 10";
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    run: RunArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
+    #[command(flatten)]
+    road: RoadArgs,
+    /// Constant speed v, m/s.
+    #[arg(
+        long,
+        default_value_t = 20.0,
+        value_name = "M_PER_S",
+        allow_negative_numbers = true
+    )]
+    speed: f64,
+    /// Duration of the run, s; a whole number of steps of --dt.
+    #[arg(
+        long,
+        default_value_t = 6.25,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
+    duration: f64,
+    /// Write the comfort, road-holding and working-space metrics here as JSON.
+    #[arg(long, value_name = "FILE")]
+    metrics: Option<PathBuf>,
+    /// Write the time history here as CSV (t, x, r_1..r_4, then q, q_dot, q_ddot of each
+    /// coordinate); written whole or not at all.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
+    let params = args.model.params()?;
+    let variant = args.run.model.into();
+    let car = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
+    let spec = args.road.spec(&args.run.road_set)?;
+    let road = spec
+        .build(&params, args.speed.max(0.0) * args.duration)
+        .map_err(fullcar::Error::from)?;
+    super::warn_if_undersampled(road.as_ref(), args.speed, args.run.dt);
+
+    let settings = RunSettings {
+        speed: args.speed,
+        duration: args.duration,
+        dt: args.run.dt,
+        method: args.run.method.into(),
+    };
+    let trajectory = simulate(&car, road.as_ref(), &settings).map_err(fullcar::Error::from)?;
+    let comfort = args.comfort.settings();
+    let config = comfort
+        .stats_config(&car, settings.duration, settings.dt)
+        .map_err(fullcar::Error::from)?;
+    let metrics = Metrics::from_stats(
+        &RunStats::of(&car, &trajectory, &config),
+        &car,
+        settings.dt,
+        &comfort,
+    );
+    if let Some(path) = &args.out {
+        write_atomically(path, |out| {
+            write_trajectory_csv(out, &trajectory, params.k_r())
+        })?;
+    }
+
+    if let Some(path) = &args.metrics {
+        write_atomically(path, |out| out.write_all(metrics_json(&metrics).as_bytes()))?;
+    }
+
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "fullcar simulate: {} road, {} model, {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
+         m_c = {} kg, h = {} m (h is our assumption, not in Table 1)",
+        spec.name,
+        car.variant,
+        settings.method,
+        settings.dt,
+        trajectory.len(),
+        settings.speed,
+        settings.duration,
+        settings.speed * settings.duration,
+        params.m_c,
+        params.h,
+    )?;
+    out.write_all(peaks_table(&peaks(&trajectory)).as_bytes())?;
+    out.write_all(metrics_text(&metrics).as_bytes())?;
+    if let Some(path) = &args.out {
+        writeln!(out, "time history written to {}", path.display())?;
+    }
+    if let Some(path) = &args.metrics {
+        writeln!(out, "metrics written to {}", path.display())?;
+    }
+    Ok(())
+}

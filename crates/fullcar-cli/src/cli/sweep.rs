@@ -1,0 +1,230 @@
+//! `fullcar sweep`: peaks of every response over a range of one parameter or the speed.
+
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use crate::output::{sweep_row, write_atomically, write_sweep_csv, write_sweep_spread_csv};
+use clap::Args;
+use fullcar::analysis::{RunLength, SweepBase, mean_and_spread, range, sweep_seeds};
+use fullcar::model::Coordinate;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
+
+pub const EXAMPLES: &str = "Examples:
+  fullcar sweep --param speed --from 3 --to 50 --step 0.1 --out speed.csv   # the paper's sweep
+  fullcar sweep --param m_c --values 500,1000,2000,3000 --out mass.csv
+  fullcar sweep --param k_wz --from 15000 --to 40000 --step 5000 --speed 10
+  fullcar sweep --param speed --from 3 --to 50 --step 1 --distance 125      # same road length
+  fullcar sweep --param speed --from 5 --to 40 --step 5 --road iso8608 --road-set class=C --seeds 8 --out c.csv";
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    run: RunArgs,
+    #[command(flatten)]
+    comfort: ComfortArgs,
+    #[command(flatten)]
+    road: RoadArgs,
+    /// With --road iso8608: repeat the sweep on this many random roads (seeds --seed, --seed+1,
+    /// …) and report the mean and the standard deviation of every column over them.
+    #[arg(long, default_value_t = 1)]
+    seeds: u64,
+    /// Constant speed v for sweeps of a parameter, m/s.
+    #[arg(
+        long,
+        default_value_t = 20.0,
+        value_name = "M_PER_S",
+        allow_negative_numbers = true
+    )]
+    speed: f64,
+    /// What to sweep: `speed` (m/s), a parameter name, or a group of four wheels (k_wz, …).
+    #[arg(long, value_name = "NAME")]
+    param: String,
+    /// First value of the range.
+    #[arg(long, allow_negative_numbers = true, requires_all = ["to", "step"], conflicts_with = "values")]
+    from: Option<f64>,
+    /// Last value of the range, included when it is on the grid of --step.
+    #[arg(long, allow_negative_numbers = true, requires_all = ["from", "step"])]
+    to: Option<f64>,
+    /// Step of the range; its sign must lead from --from to --to.
+    #[arg(long, allow_negative_numbers = true, requires_all = ["from", "to"])]
+    step: Option<f64>,
+    /// The values as a list instead of a range: v1,v2,…
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        required_unless_present = "from"
+    )]
+    values: Vec<f64>,
+    /// Duration of each run, s (the paper keeps the time: 6.25 s).
+    #[arg(
+        long,
+        default_value_t = 6.25,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
+    duration: f64,
+    /// Length of road for each run instead, m: each run lasts distance / v.
+    #[arg(
+        long,
+        value_name = "M",
+        conflicts_with = "duration",
+        allow_negative_numbers = true
+    )]
+    distance: Option<f64>,
+    /// Write the peaks here as CSV: the swept name, then max_abs_<q> and max_abs_<q>_ddot.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+/// A progress bar on standard error that appears only when it is a terminal and the sweep has
+/// already taken more than a second.
+struct Progress {
+    bar: ProgressBar,
+    start: Instant,
+    shown: AtomicBool,
+    terminal: bool,
+}
+
+impl Progress {
+    fn new(total: usize) -> Self {
+        let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::hidden());
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {eta} left") {
+            bar.set_style(style);
+        }
+        Self {
+            bar,
+            start: Instant::now(),
+            shown: AtomicBool::new(false),
+            terminal: std::io::stderr().is_terminal(),
+        }
+    }
+
+    fn advance(&self, runs: usize) {
+        self.bar.inc(runs as u64);
+        if self.terminal
+            && self.start.elapsed() > Duration::from_secs(1)
+            && !self.shown.swap(true, Ordering::Relaxed)
+        {
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+    }
+}
+
+pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
+    let values = match (args.from, args.to, args.step) {
+        (Some(from), Some(to), Some(step)) => {
+            range(from, to, step).map_err(fullcar::Error::from)?
+        }
+        _ => args.values.clone(),
+    };
+    let base = SweepBase {
+        params: args.model.params()?,
+        road: args.road.spec(&args.run.road_set)?,
+        speed: args.speed,
+        length: match args.distance {
+            Some(distance) => RunLength::Distance(distance),
+            None => RunLength::Duration(args.duration),
+        },
+        dt: args.run.dt,
+        method: args.run.method.into(),
+        variant: args.run.model.into(),
+        comfort: args.comfort.settings(),
+    };
+    // The fastest run samples the road most coarsely: warn if it cannot resolve the profile.
+    let fastest = if args.param == "speed" {
+        values.iter().copied().fold(0.0, f64::max)
+    } else {
+        args.speed
+    };
+    if let Ok(probe) = base.road.build(&base.params, 1.0) {
+        super::warn_if_undersampled(probe.as_ref(), fastest, base.dt);
+    }
+    let first_seed = args.road.seed.unwrap_or(0);
+    let seeds: Vec<u64> = (first_seed..first_seed + args.seeds).collect();
+    let progress = Progress::new(values.len() * seeds.len());
+    let start = Instant::now();
+    let per_seed = sweep_seeds(&base, &args.param, &values, &seeds, &|runs| {
+        progress.advance(runs)
+    })
+    .map_err(fullcar::Error::from)?;
+    let elapsed = start.elapsed();
+    progress.bar.finish_and_clear();
+    let peaks = &per_seed[0];
+    if let Some(path) = &args.out {
+        if seeds.len() == 1 {
+            write_atomically(path, |out| {
+                write_sweep_csv(out, &args.param, &values, peaks)
+            })?;
+        } else {
+            let (means, spreads): (Vec<_>, Vec<_>) = (0..values.len())
+                .map(|k| {
+                    let rows: Vec<Vec<f64>> =
+                        per_seed.iter().map(|runs| sweep_row(&runs[k])).collect();
+                    mean_and_spread(&rows)
+                })
+                .unzip();
+            write_atomically(path, |out| {
+                write_sweep_spread_csv(out, &args.param, &values, &means, &spreads)
+            })?;
+        }
+    }
+
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "fullcar sweep: {} over {} values ({} to {}), {} method, dt = {} s, in {:.3} s",
+        args.param,
+        values.len(),
+        values[0],
+        values[values.len() - 1],
+        base.method,
+        base.dt,
+        elapsed.as_secs_f64(),
+    )?;
+    writeln!(
+        out,
+        "{:<9} {:>12} {:>12} {:>12} {:>12}",
+        "response",
+        "largest |q|",
+        &format!("at {}", args.param),
+        "largest |q̈|",
+        &format!("at {}", args.param)
+    )?;
+    for q in Coordinate::ALL {
+        let i = q.index();
+        let largest =
+            |get: &dyn Fn(usize) -> f64| {
+                (0..values.len()).map(|k| (get(k), values[k])).fold(
+                    (0.0, values[0]),
+                    |best, next| if next.0 > best.0 { next } else { best },
+                )
+            };
+        let (d, d_at) = largest(&|k| peaks[k].stats.peaks.displacement[i]);
+        let (a, a_at) = largest(&|k| peaks[k].stats.peaks.acceleration[i]);
+        writeln!(
+            out,
+            "{:<9} {d:>12.5e} {d_at:>12} {a:>12.5e} {a_at:>12}",
+            q.name()
+        )?;
+    }
+    if let Some(path) = &args.out {
+        if seeds.len() > 1 {
+            writeln!(
+                out,
+                "(the table is seed {first_seed}'s; mean and standard deviation over {} seeds written to {})",
+                seeds.len(),
+                path.display()
+            )?;
+        } else {
+            writeln!(out, "peaks written to {}", path.display())?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,71 @@
+//! The `fullcar` command. Thin by design: parse, run, report the error and pick the exit code
+//! (0 ok, 1 failure at run time, 2 bad usage or bad input; a closed pipe counts as success).
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use clap::error::ErrorKind;
+
+fn main() -> ExitCode {
+    let arguments = match fullcar_cli::cli::Cli::try_parse() {
+        Ok(arguments) => arguments,
+        Err(error) => return clap_exit(error),
+    };
+    match fullcar_cli::cli::run(arguments) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            if is_broken_pipe(&error) {
+                return ExitCode::SUCCESS;
+            }
+            // Each error of ours already names its cause in its message, so the chain is not repeated.
+            eprintln!("fullcar: error: {error}");
+            if error.downcast_ref::<fullcar::Error>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+    }
+}
+
+/// Help and version go to standard output as clap renders them; a usage error becomes one
+/// line (clap's first line, plus its tip when it has one) and exit code 2.
+fn clap_exit(error: clap::Error) -> ExitCode {
+    match error.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            let _ = error.print();
+            ExitCode::SUCCESS
+        }
+        _ => {
+            // clap's message is its first line plus, for missing arguments, the indented lines
+            // that name them; the usage block and tips follow. Keep all but the usage, on one line.
+            let rendered = error.render().to_string();
+            let mut message = Vec::new();
+            let mut tip = None;
+            for line in rendered.lines().map(str::trim).filter(|l| !l.is_empty()) {
+                if line.starts_with("Usage:") || line.starts_with("For more information") {
+                    break;
+                }
+                if line.starts_with("tip:") {
+                    tip = Some(line.to_string());
+                } else {
+                    message.push(line.strip_prefix("error: ").unwrap_or(line).to_string());
+                }
+            }
+            let message = message.join(" ");
+            match tip {
+                Some(tip) => eprintln!("fullcar: error: {message} ({tip}; see --help)"),
+                None => eprintln!("fullcar: error: {message} (see --help)"),
+            }
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn is_broken_pipe(error: &anyhow::Error) -> bool {
+    error.chain().any(|cause| {
+        cause
+            .downcast_ref::<std::io::Error>()
+            .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}

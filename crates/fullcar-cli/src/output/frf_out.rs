@@ -1,0 +1,86 @@
+//! Figures (and, through them, the CSV) of frequency responses.
+
+use nalgebra::Complex;
+
+use super::figure::{Figure, Panel, Series};
+use fullcar::analysis::{Response, unwrapped_phase_deg};
+
+/// Magnitude (log-log) and phase of a frequency response per metre of road.
+pub fn frf_figure(
+    response: Response,
+    input: &str,
+    frequencies: &[f64],
+    values: &[Complex<f64>],
+) -> Figure {
+    let unit = format!("({})/m", response.unit());
+    let name = response.name();
+    Figure {
+        name: "frf".into(),
+        title: format!("Frequency response of {name} to {input}"),
+        x_label: "f (Hz)".into(),
+        x_column: "f_hz".into(),
+        x: frequencies.to_vec(),
+        panels: vec![
+            Panel {
+                title: format!("|H|, {name} per metre of road"),
+                y_label: format!("|H| {unit}"),
+                series: vec![Series {
+                    label: format!("|H| {name}"),
+                    column: "magnitude".into(),
+                    y: values.iter().map(|h| h.norm()).collect(),
+                }],
+                threshold: None,
+                log_y: true,
+            },
+            Panel {
+                title: "phase, unwrapped".into(),
+                y_label: "phase (°)".into(),
+                series: vec![Series {
+                    label: format!("arg H {name}"),
+                    column: "phase_deg".into(),
+                    y: unwrapped_phase_deg(values),
+                }],
+                threshold: None,
+                log_y: false,
+            },
+        ],
+        log_x: true,
+    }
+}
+
+/// The steady-state amplitude on the endless sine road beside the transient peak of the
+/// paper's finite road, against speed.
+pub fn speed_response_figure(
+    response: Response,
+    speeds: &[f64],
+    steady: &[f64],
+    transient: &[f64],
+) -> Figure {
+    let name = response.name();
+    Figure {
+        name: "frf_speed".into(),
+        title: format!("{name} against speed on the paper's sine road"),
+        x_label: "v (m/s)".into(),
+        x_column: "speed".into(),
+        x: speeds.to_vec(),
+        panels: vec![Panel {
+            title: format!("steady-state amplitude and transient peak of {name}"),
+            y_label: format!("{name} ({})", response.unit()),
+            series: vec![
+                Series {
+                    label: "steady-state amplitude, endless sine".into(),
+                    column: "steady_amplitude".into(),
+                    y: steady.to_vec(),
+                },
+                Series {
+                    label: "transient peak over the finite sine road (as in the sweep)".into(),
+                    column: "transient_peak".into(),
+                    y: transient.to_vec(),
+                },
+            ],
+            threshold: None,
+            log_y: false,
+        }],
+        log_x: false,
+    }
+}

@@ -1,0 +1,31 @@
+//! Output: CSV time histories and sweeps, JSON, tables, figures, the summary, and safe file writing.
+//!
+//! Nothing here computes a response; it reads settings in and writes results out.
+
+mod atomic;
+mod csv_out;
+mod equations;
+mod figure;
+mod frf_out;
+mod metrics_out;
+mod modes_out;
+mod paper_figures;
+mod report;
+mod table;
+
+pub use atomic::{OutputError, StagedDirectory, write_atomically};
+pub use csv_out::{
+    sweep_header, sweep_row, trajectory_header, write_sweep_csv, write_sweep_spread_csv,
+    write_trajectory_csv,
+};
+pub use equations::{EquationFormat, equation_line, equations_document};
+pub use figure::{
+    FIGURE_SIZE, Figure, Panel, Series, Threshold, draw_figure, register_embedded_font, render_png,
+    render_svg, save_figure, write_figure_csv,
+};
+pub use frf_out::{frf_figure, speed_response_figure};
+pub use metrics_out::{metric_columns, metrics_json, metrics_text};
+pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
+pub use paper_figures::{comfort_figure, paper_figures};
+pub use report::summary_markdown;
+pub use table::peaks_table;

@@ -1,0 +1,221 @@
+//! `summary.md` of `fullcar reproduce`: the paper's findings beside ours, and the assumptions
+//! in force. Formatting only: every number comes from the analysis.
+
+use std::fmt::Write as _;
+
+use fullcar::analysis::{
+    CREST_LIMIT, Finding, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
+    STUDY_SPEEDS, SpeedStudy, StudySettings, comfort_band,
+};
+use fullcar::model::{ModelVariant, PARAMETERS, Params};
+use fullcar::road::PaperSine;
+
+/// The summary as Markdown.
+pub fn summary_markdown(
+    findings: &[Finding],
+    explanations: &[PeakExplanation],
+    mass: &MassStudy,
+    speed: &SpeedStudy,
+    settings: &StudySettings,
+    files: &[String],
+) -> String {
+    let mut md = String::new();
+    let agreed = findings.iter().filter(|f| f.agrees).count();
+    let p = &settings.params;
+    let _ = writeln!(md, "# Reproduction of the paper's studies\n");
+    let _ = writeln!(
+        md,
+        "Computed by fullcar {} from the 14-DOF model assembled from the paper's energy \
+         functions. **{agreed} of {} findings agree** within the stated tolerance.\n",
+        env!("CARGO_PKG_VERSION"),
+        findings.len()
+    );
+    let _ = writeln!(md, "## Findings\n");
+    let _ = writeln!(
+        md,
+        "| figure | the paper says | paper | computed | tolerance | agrees |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    for f in findings {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            f.figure,
+            f.claim,
+            f.paper,
+            f.computed,
+            f.tolerance,
+            if f.agrees { "yes" } else { "**no**" }
+        );
+    }
+
+    let _ = writeln!(md, "\n## Which mode makes each peak of the speed sweep\n");
+    let _ = writeln!(
+        md,
+        "The sine road of half-wavelength λ meets a mode of damped frequency f_d head on at \
+         v = 2 λ f_d. For each response, the lightly damped mode (ζ < 0.5) nearest its largest \
+         peak (`fullcar modes` lists them all):\n"
+    );
+    let _ = writeln!(
+        md,
+        "| response | largest peak at | mode | f_d | ζ | v = 2λf_d |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    for e in explanations {
+        let _ = writeln!(
+            md,
+            "| `{}` | {} m/s | {} | {:.3} Hz | {:.3} | {:.1} m/s |",
+            e.response.name(),
+            e.peak_speed,
+            e.mode,
+            e.frequency_hz,
+            e.damping_ratio,
+            e.mode_speed
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n## Comfort and road holding of the paper's runs (beyond the paper)\n"
+    );
+    let _ = writeln!(
+        md,
+        "ISO 2631-1 frequency-weighted seat accelerations (Wk vertical, Wd lateral), seat-surface \
+         comfort factors k_z = {}, k_y = {}; dynamic tyre load `k_r (r − r_wz)` against the static \
+         load from the model under gravity. The mass study, 20 m/s for 6.25 s:\n",
+        settings.comfort.k_z, settings.comfort.k_y
+    );
+    let _ = writeln!(
+        md,
+        "| m_c | a_wz | a_wy | a_v | Annex C | MTVV z | VDV z | crest z | worst unloading | leaves the road |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
+    for (m_c, m) in mass.masses.iter().zip(&mass.metrics) {
+        let unloading = m.unloading_ratio.iter().copied().fold(0.0, f64::max);
+        let leaves = match m.leaves_road {
+            Some((w, t)) => format!("**yes**: wheel {} at {t:.3} s", w + 1),
+            None => "no".to_string(),
+        };
+        let crest = if m.seat_z.crest > CREST_LIMIT {
+            format!("**{:.1}** (> 9)", m.seat_z.crest)
+        } else {
+            format!("{:.1}", m.seat_z.crest)
+        };
+        let _ = writeln!(
+            md,
+            "| {m_c} kg | {:.3} m/s² | {:.3} m/s² | {:.3} m/s² | {} | {:.3} m/s² | {:.3} m/s^1.75 | {crest} | {:.0} % | {leaves} |",
+            m.seat_z.rms,
+            m.seat_y.rms,
+            m.a_v,
+            comfort_band(m.a_v),
+            m.seat_z.mtvv,
+            m.seat_z.vdv,
+            unloading * 100.0
+        );
+    }
+    let leaving: Vec<f64> = speed
+        .speeds
+        .iter()
+        .zip(&speed.metrics)
+        .filter(|(_, m)| m.leaves_road.is_some())
+        .map(|(v, _)| *v)
+        .collect();
+    let _ = match (leaving.first(), leaving.last()) {
+        (Some(lo), Some(hi)) => writeln!(
+            md,
+            "\nIn the speed sweep ({} kg), a wheel leaves the road at {} of {} speeds, between {lo} and {hi} m/s: \
+             there the linear model, which lets a tyre pull on the road, no longer holds.",
+            settings.params.m_c,
+            leaving.len(),
+            speed.speeds.len()
+        ),
+        _ => writeln!(
+            md,
+            "\nIn the speed sweep ({} kg), no wheel leaves the road.",
+            settings.params.m_c
+        ),
+    };
+    let _ = writeln!(md, "\n## Assumptions in force\n");
+    let _ = writeln!(
+        md,
+        "- `h = {} m`, the seat lateral spring's roll lever, is not in Table 1: our assumption.",
+        p.h
+    );
+    let _ = writeln!(
+        md,
+        "- Mass study: only `m_c` changes ({}); the inertias stay at `I_cy = {} kg·m²`, \
+         `I_cx = {} kg·m²` (the paper does not say they change). {} m/s for {} s.",
+        STUDY_MASSES.map(|m| format!("{m} kg")).join(", "),
+        p.I_cy,
+        p.I_cx,
+        STUDY_SPEED,
+        STUDY_DURATION
+    );
+    let (from, to, step) = STUDY_SPEEDS;
+    let _ = writeln!(
+        md,
+        "- Speed sweep: {from} to {to} m/s by {step}; every run lasts {STUDY_DURATION} s (the \
+         time is kept, not the distance), so a slow run sees less road than a fast one."
+    );
+    let _ = writeln!(
+        md,
+        "- Method `{}`, `dt = {} s`; the road is sampled every step and linear in between.",
+        settings.method, settings.dt
+    );
+    let _ = match settings.variant {
+        ModelVariant::Energy => writeln!(
+            md,
+            "- Model `energy`: the roll equation is the energy-consistent one, eq. 11 plus the \
+             seat's lateral element, `k_dy·h·[r_dy − r_cy + h·θ_cx]` and its damping term."
+        ),
+        ModelVariant::PaperPrinted => writeln!(
+            md,
+            "- Model `paper-printed`: eq. 6-19 as printed, whose roll equation leaves out the \
+             seat's lateral element; not energy-consistent, for comparison only."
+        ),
+    };
+    let mut road = PaperSine::for_car(p);
+    for (name, value) in &settings.road_settings {
+        let _ = road.set(name, *value);
+    }
+    let road_text: Vec<String> = road
+        .settings()
+        .iter()
+        .map(|(name, value)| format!("{name} = {value} m"))
+        .collect();
+    let _ = writeln!(md, "- Road (eq. 20): {}.", road_text.join(", "));
+    let changed = changed_parameters(p);
+    if changed.is_empty() {
+        let _ = writeln!(md, "- All other parameters: Table 1.");
+    } else {
+        let _ = writeln!(md, "- Changed from Table 1: {}.", changed.join(", "));
+    }
+    let _ = writeln!(
+        md,
+        "- The ISO 2631 level of {} m/s² is the paper's quotation, drawn on the linear \
+         acceleration panels of Figures 5 and 6 for comparison; it is not a frequency-weighted \
+         ISO 2631-1 assessment.",
+        fullcar::analysis::ISO_2631_LEVEL
+    );
+    let _ = writeln!(md, "\n## Files\n");
+    for file in files {
+        let _ = writeln!(md, "- `{file}`");
+    }
+    md
+}
+
+/// `name = value` for every parameter that differs from Table 1's default.
+fn changed_parameters(p: &Params) -> Vec<String> {
+    let defaults = Params::default();
+    PARAMETERS
+        .iter()
+        .filter(|info| p.get(info.name) != defaults.get(info.name))
+        .map(|info| {
+            format!(
+                "`{} = {} {}`",
+                info.name,
+                p.get(info.name).unwrap_or(f64::NAN),
+                info.kind.unit()
+            )
+        })
+        .collect()
+}

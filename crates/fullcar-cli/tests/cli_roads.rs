@@ -1,0 +1,154 @@
+//! Roads on the command line: refusals that name the value or line, road files that print and
+//! load back, and sweeps over several random roads.
+
+mod common;
+
+use fullcar::model::Params;
+use fullcar::road::RoadSpec;
+
+#[test]
+fn bad_roads_are_refused_with_the_value_or_line() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("one.csv"), "x,r,l\n0,0,0\n").unwrap();
+    std::fs::write(dir.path().join("text.csv"), "x,r,l\n0,0,0\n1,zero,0\n").unwrap();
+    std::fs::write(
+        dir.path().join("road.toml"),
+        "type = \"bump\"\nheight = -0.1\n",
+    )
+    .unwrap();
+    let cases: [(&[&str], &str); 8] = [
+        (&["--road", "iso8608", "--road-set", "class=J"], "class `J`"),
+        (
+            &["--road", "bump", "--road-set", "length=-1"],
+            "length = -1",
+        ),
+        (
+            &["--road", "bump", "--road-set", "height=-0.1"],
+            "height = -0.1",
+        ),
+        (&["--road", "pothole", "--road-set", "depth=abc"], "`abc`"),
+        (
+            &["--road", "measured", "--road-csv", "one.csv"],
+            "at least two rows",
+        ),
+        (
+            &["--road", "measured", "--road-csv", "text.csv"],
+            "line 3: `zero`",
+        ),
+        (&["--road-file", "road.toml"], "height = -0.1"),
+        (&["--road", "speedbump"], "unknown road `speedbump`"),
+    ];
+    for (args, needle) in cases {
+        common::assert_refused_in(dir.path(), &[&["simulate"], args].concat(), needle);
+    }
+}
+
+#[test]
+fn road_settings_print_as_a_file_that_loads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = common::fullcar(dir.path())
+        .args([
+            "road",
+            "--road",
+            "iso8608",
+            "--road-set",
+            "class=E",
+            "--seed",
+            "9",
+        ])
+        .output()
+        .unwrap();
+    assert!(first.status.success());
+    std::fs::write(dir.path().join("r.toml"), &first.stdout).unwrap();
+    let second = common::fullcar(dir.path())
+        .args(["road", "--road-file", "r.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(first.stdout, second.stdout);
+    let params = Params::default();
+    assert!(
+        String::from_utf8(second.stdout)
+            .unwrap()
+            .contains("class = \"E\"")
+    );
+    assert!(
+        RoadSpec::new("paper-sine")
+            .unwrap()
+            .resolved(&params)
+            .unwrap()
+            .len()
+            == 7
+    );
+}
+
+#[test]
+fn a_sweep_over_random_roads_reports_the_mean_and_spread_over_seeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let output = common::fullcar(dir.path())
+            .arg("sweep")
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    };
+    let base = [
+        "--param",
+        "speed",
+        "--values",
+        "10,20",
+        "--duration",
+        "2",
+        "--road",
+        "iso8608",
+    ];
+    run(&[
+        &base[..],
+        &["--seeds", "3", "--seed", "4", "--out", "all.csv"],
+    ]
+    .concat());
+    for seed in ["4", "5", "6"] {
+        run(&[
+            &base[..],
+            &["--seed", seed, "--out", &format!("s{seed}.csv")],
+        ]
+        .concat());
+    }
+    let read = |name: &str| common::read_csv(&dir.path().join(name));
+    let (header, all) = read("all.csv");
+    assert_eq!(header[1], "max_abs_r_dz_mean");
+    assert_eq!(header[2], "max_abs_r_dz_std");
+    let singles: Vec<Vec<Vec<f64>>> = ["s4.csv", "s5.csv", "s6.csv"]
+        .iter()
+        .map(|f| read(f).1)
+        .collect();
+    for (row, values) in all.iter().enumerate() {
+        // Column 1 of a single sweep is max_abs_r_dz; its mean and sample deviation by hand.
+        let x: Vec<f64> = singles.iter().map(|s| s[row][1]).collect();
+        let mean = x.iter().sum::<f64>() / 3.0;
+        let std = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+        assert!(
+            (values[1] - mean).abs() <= 1e-12 * mean,
+            "mean {} vs {mean}",
+            values[1]
+        );
+        assert!(
+            (values[2] - std).abs() <= 1e-9 * mean,
+            "std {} vs {std}",
+            values[2]
+        );
+        assert!(std > 0.0, "different roads give different peaks");
+    }
+    let output = common::fullcar(dir.path())
+        .args([
+            "sweep", "--param", "speed", "--values", "10", "--seeds", "2",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--seeds needs --road iso8608"));
+}

@@ -1,0 +1,235 @@
+//! Road profiles: the ISO 8608 synthesis against its PSD, its seeds and track correlation,
+//! measured profiles against their samples, and single obstacles through the model.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use fullcar::model::{Coordinate, FullCar};
+use fullcar::numerics::{MaxAbs, Method, RunSettings, simulate};
+use fullcar::road::{Iso8608, Iso8608Settings, Measured, N0, Road, RoadSpec, class_gd_n0};
+
+/// In-place radix-2 FFT of `(re, im)`; the length must be a power of two.
+fn fft(re: &mut [f64], im: &mut [f64]) {
+    let n = re.len();
+    let mut j = 0;
+    for i in 1..n {
+        let mut bit = n >> 1;
+        while j & bit != 0 {
+            j ^= bit;
+            bit >>= 1;
+        }
+        j |= bit;
+        if i < j {
+            re.swap(i, j);
+            im.swap(i, j);
+        }
+    }
+    let mut len = 2;
+    while len <= n {
+        let angle = -2.0 * PI / len as f64;
+        for start in (0..n).step_by(len) {
+            for k in 0..len / 2 {
+                let (s, c) = (angle * k as f64).sin_cos();
+                let (a, b) = (start + k, start + k + len / 2);
+                let (tr, ti) = (re[b] * c - im[b] * s, re[b] * s + im[b] * c);
+                re[b] = re[a] - tr;
+                im[b] = im[a] - ti;
+                re[a] += tr;
+                im[a] += ti;
+            }
+        }
+        len <<= 1;
+    }
+}
+
+/// One-sided PSD by Welch's method: Hann windows of `segment` points, half overlapping.
+fn welch(x: &[f64], dx: f64, segment: usize) -> Vec<(f64, f64)> {
+    let window: Vec<f64> = (0..segment)
+        .map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / segment as f64).cos())
+        .collect();
+    let power: f64 = window.iter().map(|w| w * w).sum();
+    let mut psd = vec![0.0; segment / 2 + 1];
+    let mut count = 0;
+    let mut start = 0;
+    while start + segment <= x.len() {
+        let mut re: Vec<f64> = (0..segment).map(|i| x[start + i] * window[i]).collect();
+        let mut im = vec![0.0; segment];
+        fft(&mut re, &mut im);
+        for (k, p) in psd.iter_mut().enumerate() {
+            let scale = if k == 0 || k == segment / 2 { 1.0 } else { 2.0 };
+            *p += scale * (re[k] * re[k] + im[k] * im[k]) * dx / power;
+        }
+        count += 1;
+        start += segment / 2;
+    }
+    psd.iter()
+        .enumerate()
+        .map(|(k, p)| (k as f64 / (segment as f64 * dx), p / count as f64))
+        .collect()
+}
+
+fn random_road(seed: u64, correlation: f64, n_min: f64, extent: f64) -> Iso8608 {
+    random_band(seed, correlation, n_min, 10.0, extent)
+}
+
+fn random_band(seed: u64, correlation: f64, n_min: f64, n_max: f64, extent: f64) -> Iso8608 {
+    let settings = Iso8608Settings {
+        seed,
+        correlation,
+        n_min,
+        n_max,
+        ..Iso8608Settings::default()
+    };
+    Iso8608::new(settings, 3.1, extent).unwrap()
+}
+
+#[test]
+fn a_long_iso8608_profile_lies_on_its_class_line() {
+    // Class C, 0.01-10 cycles/m, 1.6 km sampled every 2.5 cm. Each octave from 0.05 to 5
+    // cycles/m averages ~100-10 000 periodogram values over 61 segments, so its estimate
+    // scatters by a few per cent; Hann leakage on the n⁻² slope adds a bias of the same size.
+    // 15 % bounds both.
+    let road = random_road(11, 0.0, 0.01, 1600.0);
+    let dx = 0.025;
+    let samples: Vec<f64> = (0..64_000).map(|k| road.tracks(k as f64 * dx).0).collect();
+    let psd = welch(&samples, dx, 2048);
+    let gd0 = class_gd_n0('C').unwrap();
+    let mut n = 0.05;
+    while n < 5.0 {
+        let band: Vec<&(f64, f64)> = psd
+            .iter()
+            .filter(|(f, _)| *f >= n && *f < 2.0 * n)
+            .collect();
+        let measured: f64 = band.iter().map(|(_, p)| p).sum::<f64>() / band.len() as f64;
+        let line: f64 = band
+            .iter()
+            .map(|(f, _)| gd0 * (f / N0).powi(-2))
+            .sum::<f64>()
+            / band.len() as f64;
+        let ratio = measured / line;
+        eprintln!("octave from {n} cycles/m: PSD / class line = {ratio:.3}");
+        assert!(
+            (ratio - 1.0).abs() < 0.15,
+            "octave from {n} cycles/m: PSD / class line = {ratio}"
+        );
+        n *= 2.0;
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_road_and_another_seed_another() {
+    let (a, b, c) = (
+        random_road(5, 0.3, 0.01, 200.0),
+        random_road(5, 0.3, 0.01, 200.0),
+        random_road(6, 0.3, 0.01, 200.0),
+    );
+    let mut differs = false;
+    for k in 0..20_000 {
+        let x = k as f64 * 0.01;
+        let (ha, hb, hc) = (a.heights(x), b.heights(x), c.heights(x));
+        assert_eq!(ha.map(f64::to_bits), hb.map(f64::to_bits), "at {x} m");
+        differs |= ha != hc;
+    }
+    assert!(differs);
+}
+
+/// Sample correlation of the two tracks over `length` metres.
+fn track_correlation(road: &Iso8608, length: f64) -> f64 {
+    let samples: Vec<(f64, f64)> = (0..(length / 0.05) as usize)
+        .map(|k| road.tracks(k as f64 * 0.05))
+        .collect();
+    let n = samples.len() as f64;
+    let (mr, ml) = samples
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (r, l)| (a + r / n, b + l / n));
+    let (mut srl, mut srr, mut sll) = (0.0, 0.0, 0.0);
+    for (r, l) in &samples {
+        srl += (r - mr) * (l - ml);
+        srr += (r - mr).powi(2);
+        sll += (l - ml).powi(2);
+    }
+    srl / (srr * sll).sqrt()
+}
+
+#[test]
+fn track_correlation_is_what_was_asked_for() {
+    let same = random_road(2, 1.0, 0.1, 100.0);
+    for k in 0..10_000 {
+        let (r, l) = same.tracks(k as f64 * 0.01);
+        assert_eq!(r, l, "correlation 1 gives identical tracks");
+    }
+    // From 0.1 cycles/m, 5 km hold 500 of the longest waves: the sample correlation of two
+    // independent tracks scatters by about 1/√500 ≈ 0.05.
+    // (The band stops at 1 cycle/m here to keep the synthesis quick; correlation does not
+    // depend on the band.)
+    for (asked, tolerance) in [(0.0, 0.12), (0.5, 0.12), (0.9, 0.06)] {
+        let measured = track_correlation(&random_band(3, asked, 0.1, 1.0, 5000.0), 5000.0);
+        eprintln!("correlation asked {asked}, measured {measured:.3}");
+        assert!(
+            (measured - asked).abs() < tolerance,
+            "asked {asked}, measured {measured}"
+        );
+    }
+}
+
+#[test]
+fn a_measured_profile_reproduces_its_samples_and_interpolates_between() {
+    let distance = vec![10.0, 10.5, 11.0, 12.0];
+    let right = vec![0.0, 0.02, -0.01, 0.0];
+    let left = vec![0.0, 0.0, 0.03, 0.01];
+    let road = Measured::new(distance.clone(), right.clone(), left.clone(), 3.1).unwrap();
+    for i in 0..distance.len() {
+        let h = road.heights(distance[i] - 10.0);
+        assert_eq!((h[0], h[1]), (right[i], left[i]), "sample {i}");
+        let rear = road.heights(distance[i] - 10.0 + 3.1);
+        assert!(
+            (rear[2] - right[i]).abs() < 1e-15 && (rear[3] - left[i]).abs() < 1e-15,
+            "rear wheels one wheelbase later"
+        );
+    }
+    assert!(
+        (road.heights(0.25)[0] - 0.01).abs() < 1e-15,
+        "halfway between 0 and 0.02"
+    );
+    assert!(Measured::new(vec![0.0], vec![0.0], vec![0.0], 3.1).is_err());
+    assert!(Measured::new(vec![0.0, 0.0], vec![0.0; 2], vec![0.0; 2], 3.1).is_err());
+    assert!(Measured::new(vec![0.0, 1.0], vec![0.0, f64::NAN], vec![0.0; 2], 3.1).is_err());
+}
+
+#[test]
+fn a_bump_s_peak_response_is_linear_in_its_height() {
+    let p = common::lopsided_params();
+    let car = FullCar::new(&p).unwrap();
+    let settings = RunSettings {
+        speed: 8.0,
+        duration: 3.0,
+        dt: 0.001,
+        method: Method::Exact,
+    };
+    let peak = |height: &str, side: &str| {
+        let mut spec = RoadSpec::new("bump").unwrap();
+        spec.settings.push(("height".into(), height.into()));
+        spec.settings.push(("side".into(), side.into()));
+        let road = spec.build(&p, 24.0).unwrap();
+        MaxAbs::of(&simulate(&car, road.as_ref(), &settings).unwrap())
+    };
+    let (small, large) = (peak("0.03", "left"), peak("0.09", "left"));
+    for i in 0..14 {
+        let (a, b) = (small.displacement[i], large.displacement[i]);
+        assert!(
+            (b - 3.0 * a).abs() <= 1e-12 * b.max(1e-300),
+            "{}: {a} and {b}",
+            Coordinate::ALL[i].name()
+        );
+    }
+    assert!(
+        small.displacement[Coordinate::theta_cx.index()] > 0.0,
+        "a one-sided bump rolls the car"
+    );
+    let both = peak("0.03", "both");
+    assert!(
+        both.displacement[Coordinate::theta_cx.index()]
+            < small.displacement[Coordinate::theta_cx.index()]
+    );
+}
