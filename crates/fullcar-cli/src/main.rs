@@ -17,12 +17,24 @@ fn main() -> ExitCode {
             if is_broken_pipe(&error) {
                 return ExitCode::SUCCESS;
             }
-            // Each error of ours already names its cause in its message, so the chain is not repeated.
-            eprintln!("fullcar: error: {error}");
-            if error.downcast_ref::<fullcar::Error>().is_some() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::FAILURE
+            // Each error of ours already names its cause in its message, so the chain is not
+            // repeated. The library's errors are bad input (2) unless a file could not be read
+            // (1); the command line's own are failures to write (1).
+            match error.downcast_ref::<fullcar::Error>() {
+                Some(error) => {
+                    eprintln!(
+                        "fullcar: error: {}",
+                        fullcar_cli::cli::words::describe(error)
+                    );
+                    match error.kind() {
+                        fullcar::ErrorKind::BadInput => ExitCode::from(2),
+                        fullcar::ErrorKind::Io => ExitCode::FAILURE,
+                    }
+                }
+                None => {
+                    eprintln!("fullcar: error: {error}");
+                    ExitCode::FAILURE
+                }
             }
         }
     }

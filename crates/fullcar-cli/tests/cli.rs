@@ -273,7 +273,6 @@ fn bad_parameters_are_refused() {
         &["--config", "bad.toml"],
         "bad.toml is not valid TOML (line 2)",
     );
-    assert_refused(&["--config", "missing.toml"], "missing.toml");
     assert_refused(&["--road-set", "lambda=0"], "lambda = 0");
     assert_refused(
         &["--road-set", "wavelength=5"],
@@ -306,6 +305,20 @@ fn euler_beyond_its_stability_limit_is_refused_with_the_limit() {
         &["--method", "euler", "--dt", "0.007", "--duration", "7"],
         "stability limit of 0.0057",
     );
+}
+
+#[test]
+fn a_parameter_file_that_cannot_be_read_is_a_failure_to_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args(["simulate", "--config", "missing.toml", "--out", "x.csv"])
+        .output()
+        .unwrap();
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert_eq!(message.trim_end().lines().count(), 1, "{message}");
+    assert!(message.contains("cannot read missing.toml"), "{message}");
+    assert!(!dir.path().join("x.csv").exists());
 }
 
 #[test]

@@ -64,33 +64,10 @@
 
 pub mod analysis;
 pub mod config;
+mod error;
 pub mod model;
 mod names;
 pub mod numerics;
 pub mod road;
 
-/// Every error the library reports; all of them are bad input of one kind or another.
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    /// A parameter name or value.
-    #[error(transparent)]
-    Param(#[from] model::ParamError),
-    /// A road setting.
-    #[error(transparent)]
-    Road(#[from] road::RoadError),
-    /// The settings of a run.
-    #[error(transparent)]
-    Run(#[from] numerics::RunError),
-    /// Comfort settings.
-    #[error(transparent)]
-    Comfort(#[from] analysis::ComfortError),
-    /// A frequency response's settings.
-    #[error(transparent)]
-    Frf(#[from] analysis::FrfError),
-    /// A sweep's values or settings.
-    #[error(transparent)]
-    Sweep(#[from] analysis::SweepError),
-    /// A parameter file or override.
-    #[error(transparent)]
-    Config(#[from] config::ConfigError),
-}
+pub use error::{Error, ErrorKind, Plain, Setting, Vocabulary};

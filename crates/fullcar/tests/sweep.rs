@@ -246,7 +246,7 @@ fn bad_sweeps_are_refused_before_any_run() {
         sweep(&w, "speed", &[10.0], &|_| {})
             .unwrap_err()
             .to_string()
-            .contains("--window 7")
+            .contains("window = 7")
     );
     let mut k = b;
     k.comfort.k_z = -1.0;
@@ -254,6 +254,6 @@ fn bad_sweeps_are_refused_before_any_run() {
         sweep(&k, "m_c", &[900.0], &|_| {})
             .unwrap_err()
             .to_string()
-            .contains("--k-z -1")
+            .contains("k_z = -1")
     );
 }

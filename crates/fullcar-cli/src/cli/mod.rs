@@ -8,6 +8,7 @@ mod reproduce;
 mod road;
 mod simulate;
 mod sweep;
+pub mod words;
 
 use std::path::PathBuf;
 

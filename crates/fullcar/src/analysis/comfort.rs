@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
 use crate::numerics::{N_DEFLECTIONS, RunStats, StatsConfig};
+use crate::{Setting, Vocabulary};
 
 /// Standard gravity, m/s² (only the static loads use it; the model is about equilibrium).
 pub const GRAVITY: f64 = 9.80665;
@@ -40,20 +41,16 @@ impl Default for ComfortSettings {
 }
 
 /// Why comfort cannot be evaluated.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum ComfortError {
     /// A comfort factor is negative or not finite.
-    #[error("--{name} {value} is not allowed: a comfort factor must be finite and zero or more")]
     BadFactor {
-        /// `k-z` or `k-y`.
-        name: &'static str,
+        /// [`Setting::KZ`] or [`Setting::KY`].
+        setting: Setting,
         /// Its value.
         value: f64,
     },
     /// The running-r.m.s. window is not positive or longer than the run.
-    #[error(
-        "--window {window} s is not allowed: it must be greater than zero and no longer than the run ({duration} s)"
-    )]
     BadWindow {
         /// The window, s.
         window: f64,
@@ -61,6 +58,24 @@ pub enum ComfortError {
         duration: f64,
     },
 }
+
+impl ComfortError {
+    /// The error in one line, the settings named in `words`.
+    pub fn describe(&self, words: &dyn Vocabulary) -> String {
+        match self {
+            ComfortError::BadFactor { setting, value } => format!(
+                "{} is not allowed: a comfort factor must be finite and zero or more",
+                words.assignment(*setting, value)
+            ),
+            ComfortError::BadWindow { window, duration } => format!(
+                "{} s is not allowed: it must be greater than zero and no longer than the run ({duration} s)",
+                words.assignment(Setting::Window, window)
+            ),
+        }
+    }
+}
+
+crate::error::display_with_plain_names!(ComfortError);
 
 impl ComfortSettings {
     /// The accumulation settings for a car and a run of `duration` s at step `dt`: the window
@@ -71,9 +86,9 @@ impl ComfortSettings {
         duration: f64,
         dt: f64,
     ) -> Result<StatsConfig, ComfortError> {
-        for (name, value) in [("k-z", self.k_z), ("k-y", self.k_y)] {
+        for (setting, value) in [(Setting::KZ, self.k_z), (Setting::KY, self.k_y)] {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(ComfortError::BadFactor { name, value });
+                return Err(ComfortError::BadFactor { setting, value });
             }
         }
         let window = match self.window {

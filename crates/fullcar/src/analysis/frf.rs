@@ -6,6 +6,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
 use crate::road::PaperSine;
+use crate::{Setting, Vocabulary};
 
 /// Which derivative of a coordinate a response is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -28,10 +29,9 @@ pub struct Response {
 }
 
 /// Why a frequency response cannot be computed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum FrfError {
     /// The response name is not a column of the simulate CSV.
-    #[error("unknown response `{name}`{}: use a coordinate name, optionally with _dot or _ddot (r_dz, r_dz_dot, r_dz_ddot, …)", suggestion.as_ref().map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default())]
     UnknownResponse {
         /// The name given.
         name: String,
@@ -39,9 +39,6 @@ pub enum FrfError {
         suggestion: Option<String>,
     },
     /// The frequency range is empty or not positive.
-    #[error(
-        "frequency range --from {from} --to {to} Hz is not allowed: both must be finite and greater than zero, with --from below --to"
-    )]
     BadRange {
         /// Lowest frequency, Hz.
         from: f64,
@@ -49,19 +46,47 @@ pub enum FrfError {
         to: f64,
     },
     /// Too few points.
-    #[error("--points {0} is not allowed: at least 2")]
     TooFewPoints(usize),
     /// A wheel number outside 1-4.
-    #[error(
-        "wheel {0} does not exist: wheels are 1 (right front), 2 (left front), 3 (right rear), 4 (left rear)"
-    )]
     BadWheel(usize),
     /// A speed that is not positive.
-    #[error(
-        "--speed {0} is not allowed: the paper's road needs a finite speed greater than zero (m/s)"
-    )]
     BadSpeed(f64),
 }
+
+impl FrfError {
+    /// The error in one line, the settings named in `words`.
+    pub fn describe(&self, words: &dyn Vocabulary) -> String {
+        match self {
+            FrfError::UnknownResponse { name, suggestion } => format!(
+                "unknown response `{name}`{}: use a coordinate name, optionally with _dot or _ddot (r_dz, r_dz_dot, r_dz_ddot, …)",
+                suggestion
+                    .as_ref()
+                    .map(|s| format!(" (did you mean `{s}`?)"))
+                    .unwrap_or_default()
+            ),
+            FrfError::BadRange { from, to } => format!(
+                "frequency range {} {} Hz is not allowed: both must be finite and greater than zero, with {} below {}",
+                words.assignment(Setting::From, from),
+                words.assignment(Setting::To, to),
+                words.name(Setting::From),
+                words.name(Setting::To)
+            ),
+            FrfError::TooFewPoints(points) => format!(
+                "{} is not allowed: at least 2",
+                words.assignment(Setting::Points, points)
+            ),
+            FrfError::BadWheel(wheel) => format!(
+                "wheel {wheel} does not exist: wheels are 1 (right front), 2 (left front), 3 (right rear), 4 (left rear)"
+            ),
+            FrfError::BadSpeed(speed) => format!(
+                "{} is not allowed: the paper's road needs a finite speed greater than zero (m/s)",
+                words.assignment(Setting::Speed, speed)
+            ),
+        }
+    }
+}
+
+crate::error::display_with_plain_names!(FrfError);
 
 impl Response {
     /// Every response name, in the order of the simulate CSV.

@@ -9,6 +9,7 @@ use crate::numerics::{
     simulate,
 };
 use crate::road::{Road, RoadError, RoadSpec};
+use crate::{Setting, Vocabulary};
 
 /// How long each run of a sweep lasts.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,13 +59,11 @@ impl RunSummary {
 }
 
 /// Why a sweep cannot run.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum SweepError {
     /// The swept name is neither `speed` nor a parameter.
-    #[error("--param: {0}")]
     UnknownParam(ParamError),
     /// A value would make the car invalid.
-    #[error("sweep value {value} of {name}: {source}")]
     InvalidValue {
         /// The swept name.
         name: String,
@@ -74,21 +73,17 @@ pub enum SweepError {
         source: ParamError,
     },
     /// The sweep has no values.
-    #[error("the sweep has no values")]
     Empty,
-    /// `--step` is zero or not finite.
-    #[error("--step {0} is not allowed: it must be a finite number other than zero")]
+    /// The step of a range is zero or not finite.
     BadStep(f64),
-    /// A bound is not finite.
-    #[error("--{name} {value} is not allowed: it must be a finite number")]
+    /// A bound of a range is not finite.
     BadBound {
-        /// `from` or `to`.
-        name: &'static str,
+        /// [`Setting::From`] or [`Setting::To`].
+        setting: Setting,
         /// Its value.
         value: f64,
     },
     /// The step goes away from `to`.
-    #[error("--step {step} goes the wrong way from --from {from} to --to {to}: use --step {}", -step)]
     WrongSign {
         /// Start.
         from: f64,
@@ -98,35 +93,25 @@ pub enum SweepError {
         step: f64,
     },
     /// A run-length distance with a speed of zero never ends.
-    #[error("--distance {distance} m at speed {speed} m/s: the speed must be greater than zero")]
     ZeroSpeedDistance {
         /// The distance, m.
         distance: f64,
         /// The speed, m/s.
         speed: f64,
     },
-    /// `--distance` not positive.
-    #[error(
-        "--distance {0} is not allowed: it must be a finite number of metres greater than zero"
-    )]
+    /// The run-length distance is not positive.
     BadDistance(f64),
     /// The fixed parameters are not valid.
-    #[error(transparent)]
-    Params(#[from] ParamError),
+    Params(ParamError),
     /// The road's settings.
-    #[error(transparent)]
-    Road(#[from] RoadError),
+    Road(RoadError),
     /// The comfort settings.
-    #[error(transparent)]
-    Comfort(#[from] ComfortError),
-    /// `--seeds 0`.
-    #[error("--seeds 0 is not allowed: at least one road")]
+    Comfort(ComfortError),
+    /// No seeds.
     NoSeeds,
     /// Several seeds asked for on a road that is not random.
-    #[error("--seeds needs --road iso8608: the road `{0}` has no seed")]
     SeedsNeedRandomRoad(String),
     /// One run's settings.
-    #[error("at {name} = {value}: {source}")]
     Run {
         /// The swept name.
         name: String,
@@ -137,13 +122,88 @@ pub enum SweepError {
     },
 }
 
+impl SweepError {
+    /// The error in one line, the settings named in `words`.
+    pub fn describe(&self, words: &dyn Vocabulary) -> String {
+        match self {
+            SweepError::UnknownParam(e) => format!("{}: {e}", words.name(Setting::Param)),
+            SweepError::InvalidValue {
+                name,
+                value,
+                source,
+            } => format!("sweep value {value} of {name}: {source}"),
+            SweepError::Empty => "the sweep has no values".to_string(),
+            SweepError::BadStep(step) => format!(
+                "{} is not allowed: it must be a finite number other than zero",
+                words.assignment(Setting::Step, step)
+            ),
+            SweepError::BadBound { setting, value } => format!(
+                "{} is not allowed: it must be a finite number",
+                words.assignment(*setting, value)
+            ),
+            SweepError::WrongSign { from, to, step } => format!(
+                "{} goes the wrong way from {} to {}: use {}",
+                words.assignment(Setting::Step, step),
+                words.assignment(Setting::From, from),
+                words.assignment(Setting::To, to),
+                words.assignment(Setting::Step, &-step)
+            ),
+            SweepError::ZeroSpeedDistance { distance, speed } => format!(
+                "{} m at speed {speed} m/s: the speed must be greater than zero",
+                words.assignment(Setting::Distance, distance)
+            ),
+            SweepError::BadDistance(distance) => format!(
+                "{} is not allowed: it must be a finite number of metres greater than zero",
+                words.assignment(Setting::Distance, distance)
+            ),
+            SweepError::Params(e) => e.to_string(),
+            SweepError::Road(e) => e.to_string(),
+            SweepError::Comfort(e) => e.describe(words),
+            SweepError::NoSeeds => format!(
+                "{} is not allowed: at least one road",
+                words.assignment(Setting::Seeds, &0)
+            ),
+            SweepError::SeedsNeedRandomRoad(road) => format!(
+                "{} needs {}: the road `{road}` has no seed",
+                words.name(Setting::Seeds),
+                words.assignment(Setting::Road, &"iso8608")
+            ),
+            SweepError::Run {
+                name,
+                value,
+                source,
+            } => format!("at {name} = {value}: {}", source.describe(words)),
+        }
+    }
+}
+
+crate::error::display_with_plain_names!(SweepError);
+
+impl From<ParamError> for SweepError {
+    fn from(error: ParamError) -> Self {
+        SweepError::Params(error)
+    }
+}
+
+impl From<RoadError> for SweepError {
+    fn from(error: RoadError) -> Self {
+        SweepError::Road(error)
+    }
+}
+
+impl From<ComfortError> for SweepError {
+    fn from(error: ComfortError) -> Self {
+        SweepError::Comfort(error)
+    }
+}
+
 /// The values `from, from + step, …` up to `to`, inclusive when `to` is on the grid (to 1e-9
 /// of a step). Each value is rounded to the decimals of `from` and `step`, so 3 to 50 by 0.1
 /// gives exactly 471 values 3, 3.1, …, 50 with no floating drift.
 pub fn range(from: f64, to: f64, step: f64) -> Result<Vec<f64>, SweepError> {
-    for (name, value) in [("from", from), ("to", to)] {
+    for (setting, value) in [(Setting::From, from), (Setting::To, to)] {
         if !value.is_finite() {
-            return Err(SweepError::BadBound { name, value });
+            return Err(SweepError::BadBound { setting, value });
         }
     }
     if !step.is_finite() || step == 0.0 {

@@ -9,7 +9,7 @@ use crate::model::{PARAMETERS, ParamError, Params};
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
     /// The file could not be read.
-    #[error("cannot read --config {}: {source}", path.display())]
+    #[error("cannot read {}: {source}", path.display())]
     Read {
         /// The file.
         path: PathBuf,
@@ -60,6 +60,16 @@ pub enum ConfigError {
         /// The text given.
         text: String,
     },
+}
+
+impl ConfigError {
+    /// A file that could not be read is a failure to read; everything else is bad input.
+    pub fn kind(&self) -> crate::ErrorKind {
+        match self {
+            ConfigError::Read { .. } => crate::ErrorKind::Io,
+            _ => crate::ErrorKind::BadInput,
+        }
+    }
 }
 
 /// Applies the keys of a TOML text to `params`. Every key is a parameter or a group name

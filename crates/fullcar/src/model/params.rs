@@ -95,10 +95,9 @@ pub enum ParamError {
 }
 
 fn suggestion_text(suggestion: &Option<&'static str>) -> String {
-    match suggestion {
-        Some(s) => format!(" (did you mean `{s}`?)"),
-        None => " (run `fullcar params --list` for the names)".to_string(),
-    }
+    suggestion
+        .map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default()
 }
 
 /// Declares the parameter struct, its defaults and its name table from one list, so that a
@@ -325,7 +324,7 @@ mod tests {
         let err = p.set("mc", 1.0).unwrap_err();
         assert!(err.to_string().contains("`m_c`"), "{err}");
         let err = p.set("zzzzzzzzzz", 1.0).unwrap_err();
-        assert!(err.to_string().contains("fullcar params --list"), "{err}");
+        assert_eq!(err.to_string(), "unknown parameter `zzzzzzzzzz`");
     }
 
     #[test]

@@ -12,6 +12,7 @@ use nalgebra::{DMatrix, SMatrix};
 use super::state_space::{N_STATE, StateSpace};
 use super::weighting::Weighting;
 use crate::model::{Coordinate, N_DOF, N_WHEELS};
+use crate::{Setting, Vocabulary};
 
 /// How the continuous model is turned into a step-to-step map.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -61,12 +62,9 @@ impl FromStr for Method {
 }
 
 /// Why a discretisation cannot be used.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum DiscretiseError {
     /// Forward Euler diverges at this step for this model.
-    #[error(
-        "--dt {dt} s is beyond forward Euler's stability limit of {limit:.6} s for this model: use a smaller --dt or --method exact"
-    )]
     EulerUnstable {
         /// The step asked for, s.
         dt: f64,
@@ -74,16 +72,33 @@ pub enum DiscretiseError {
         limit: f64,
     },
     /// The model has an undamped oscillation, on which forward Euler grows at any step.
-    #[error(
-        "forward Euler is unstable at every --dt for this model (it has an undamped mode): use --method exact or rk4"
-    )]
     EulerNeverStable,
     /// The eigenvalues needed for Euler's stability limit could not be computed.
-    #[error(
-        "the eigenvalues of the state matrix did not converge, so forward Euler's stability limit is unknown: use --method exact or rk4"
-    )]
     EigenvaluesFailed,
 }
+
+impl DiscretiseError {
+    /// The error in one line, the settings named in `words`.
+    pub fn describe(&self, words: &dyn Vocabulary) -> String {
+        let exact = words.assignment(Setting::Method, &"exact");
+        match self {
+            DiscretiseError::EulerUnstable { dt, limit } => format!(
+                "{} s is beyond forward Euler's stability limit of {limit:.6} s for this model: use a smaller {} or {exact}",
+                words.assignment(Setting::Dt, dt),
+                words.name(Setting::Dt)
+            ),
+            DiscretiseError::EulerNeverStable => format!(
+                "forward Euler is unstable at every {} for this model (it has an undamped mode): use {exact} or rk4",
+                words.name(Setting::Dt)
+            ),
+            DiscretiseError::EigenvaluesFailed => format!(
+                "the eigenvalues of the state matrix did not converge, so forward Euler's stability limit is unknown: use {exact} or rk4"
+            ),
+        }
+    }
+}
+
+crate::error::display_with_plain_names!(DiscretiseError);
 
 /// The step-to-step map `x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1]` for one step `dt`.
 #[derive(Clone, Debug)]

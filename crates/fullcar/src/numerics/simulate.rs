@@ -6,29 +6,25 @@ use super::discretise::{Discrete, DiscretiseError, Method};
 use super::state_space::{Input, State, StateSpace};
 use crate::model::{FullCar, N_DOF};
 use crate::road::Road;
+use crate::{Setting, Vocabulary};
 
 /// The most samples one run may hold (about 3.7 GB of results): a guard against a typo such
 /// as `--dt 1e-9` filling the memory.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// Why a run's settings are not usable.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum RunError {
     /// A setting that must be positive and finite is not.
-    #[error(
-        "--{name} {value} is not allowed: it must be a finite number of seconds greater than zero"
-    )]
     NotPositive {
-        /// `dt` or `duration`.
-        name: &'static str,
-        /// Its value.
+        /// [`Setting::Dt`] or [`Setting::Duration`].
+        setting: Setting,
+        /// Its value, s.
         value: f64,
     },
     /// The speed is negative or not finite.
-    #[error("--speed {0} is not allowed: it must be a finite number of m/s, zero or more")]
     BadSpeed(f64),
     /// The step is longer than the run.
-    #[error("--dt {dt} s is larger than --duration {duration} s: the run would have no step")]
     StepLongerThanRun {
         /// The step, s.
         dt: f64,
@@ -36,9 +32,6 @@ pub enum RunError {
         duration: f64,
     },
     /// The duration is not a whole number of steps.
-    #[error(
-        "--duration {duration} s is not a whole number of --dt {dt} s steps ({steps:.4}): choose a dt that divides it"
-    )]
     NotWholeSteps {
         /// The step, s.
         dt: f64,
@@ -48,9 +41,6 @@ pub enum RunError {
         steps: f64,
     },
     /// The run would hold more samples than [`MAX_SAMPLES`].
-    #[error(
-        "--duration {duration} s at --dt {dt} s is {samples} samples, more than the {MAX_SAMPLES} one run may hold"
-    )]
     TooManySamples {
         /// The step, s.
         dt: f64,
@@ -60,9 +50,57 @@ pub enum RunError {
         samples: f64,
     },
     /// The discretisation cannot be used (forward Euler beyond its limit).
-    #[error(transparent)]
-    Discretise(#[from] DiscretiseError),
+    Discretise(DiscretiseError),
 }
+
+impl RunError {
+    /// The error in one line, the settings named in `words`.
+    pub fn describe(&self, words: &dyn Vocabulary) -> String {
+        match self {
+            RunError::NotPositive { setting, value } => format!(
+                "{} is not allowed: it must be a finite number of seconds greater than zero",
+                words.assignment(*setting, value)
+            ),
+            RunError::BadSpeed(speed) => format!(
+                "{} is not allowed: it must be a finite number of m/s, zero or more",
+                words.assignment(Setting::Speed, speed)
+            ),
+            RunError::StepLongerThanRun { dt, duration } => format!(
+                "{} s is larger than {} s: the run would have no step",
+                words.assignment(Setting::Dt, dt),
+                words.assignment(Setting::Duration, duration)
+            ),
+            RunError::NotWholeSteps {
+                dt,
+                duration,
+                steps,
+            } => format!(
+                "{} s is not a whole number of {} s steps ({steps:.4}): choose a {} that divides it",
+                words.assignment(Setting::Duration, duration),
+                words.assignment(Setting::Dt, dt),
+                words.name(Setting::Dt)
+            ),
+            RunError::TooManySamples {
+                dt,
+                duration,
+                samples,
+            } => format!(
+                "{} s at {} s is {samples} samples, more than the {MAX_SAMPLES} one run may hold",
+                words.assignment(Setting::Duration, duration),
+                words.assignment(Setting::Dt, dt)
+            ),
+            RunError::Discretise(e) => e.describe(words),
+        }
+    }
+}
+
+impl From<DiscretiseError> for RunError {
+    fn from(error: DiscretiseError) -> Self {
+        RunError::Discretise(error)
+    }
+}
+
+crate::error::display_with_plain_names!(RunError);
 
 /// The settings of one run at constant speed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,9 +130,9 @@ impl RunSettings {
     /// The number of steps of the run, after checking the settings: `duration / dt`, a whole
     /// number (to 1e-9 relative, so that 6.25 / 0.001 counts as 6250).
     pub fn steps(&self) -> Result<usize, RunError> {
-        for (name, value) in [("dt", self.dt), ("duration", self.duration)] {
+        for (setting, value) in [(Setting::Dt, self.dt), (Setting::Duration, self.duration)] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(RunError::NotPositive { name, value });
+                return Err(RunError::NotPositive { setting, value });
             }
         }
         if !(self.speed.is_finite() && self.speed >= 0.0) {

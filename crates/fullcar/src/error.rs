@@ -1,0 +1,199 @@
+//! Errors as values, and the vocabulary that turns them into words.
+//!
+//! A library error names what was wrong by a [`Setting`] and its value, never by a command-line
+//! flag: the command line says `--dt -1`, a Python call says `dt=-1`, the library itself says
+//! `dt = -1`. Each face passes its own [`Vocabulary`] to [`Error::describe`]; `Display` uses
+//! [`Plain`], the library's own names.
+
+use std::fmt;
+
+/// A value a user chooses for a run, a sweep or a study, named so that each face can say which
+/// one was wrong in its own terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Setting {
+    /// Speed of a run, m/s.
+    Speed,
+    /// Duration of a run, s.
+    Duration,
+    /// Step and sample interval, s.
+    Dt,
+    /// Discretisation method.
+    Method,
+    /// Length of road each run of a sweep covers, m.
+    Distance,
+    /// Integration time of the running r.m.s., s.
+    Window,
+    /// Comfort factor of the seat's vertical axis.
+    KZ,
+    /// Comfort factor of the seat's lateral axis.
+    KY,
+    /// The swept parameter's name.
+    Param,
+    /// First value of a range.
+    From,
+    /// Last value of a range.
+    To,
+    /// Step of a range.
+    Step,
+    /// The values of a sweep, as a list.
+    Values,
+    /// Number of random roads a sweep is repeated on.
+    Seeds,
+    /// Seed of a random road.
+    Seed,
+    /// The road, by name.
+    Road,
+    /// Number of frequencies of a frequency response.
+    Points,
+    /// Output groups of a sweep.
+    Outputs,
+}
+
+impl Setting {
+    /// The library's name of the setting, as in [`crate::analysis`] and [`crate::numerics`].
+    pub fn name(self) -> &'static str {
+        match self {
+            Setting::Speed => "speed",
+            Setting::Duration => "duration",
+            Setting::Dt => "dt",
+            Setting::Method => "method",
+            Setting::Distance => "distance",
+            Setting::Window => "window",
+            Setting::KZ => "k_z",
+            Setting::KY => "k_y",
+            Setting::Param => "param",
+            Setting::From => "from",
+            Setting::To => "to",
+            Setting::Step => "step",
+            Setting::Values => "values",
+            Setting::Seeds => "seeds",
+            Setting::Seed => "seed",
+            Setting::Road => "road",
+            Setting::Points => "points",
+            Setting::Outputs => "outputs",
+        }
+    }
+}
+
+/// How a face names the settings in its messages.
+pub trait Vocabulary {
+    /// The setting's name (`dt`, `--dt`).
+    fn name(&self, setting: Setting) -> String;
+    /// The setting with a value (`dt = -1`, `--dt -1`).
+    fn assignment(&self, setting: Setting, value: &dyn fmt::Display) -> String {
+        format!("{} = {value}", self.name(setting))
+    }
+}
+
+/// The library's own vocabulary: `dt`, `dt = -1`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Plain;
+
+impl Vocabulary for Plain {
+    fn name(&self, setting: Setting) -> String {
+        setting.name().to_string()
+    }
+}
+
+/// Implements `Display` through `describe` with the library's own names.
+macro_rules! display_with_plain_names {
+    ($($error:ty),* $(,)?) => {
+        $(
+            impl std::fmt::Display for $error {
+                fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                    f.write_str(&self.describe(&$crate::error::Plain))
+                }
+            }
+            impl std::error::Error for $error {}
+        )*
+    };
+}
+pub(crate) use display_with_plain_names;
+
+/// What kind of failure an error is, for a face to choose its response (an exit code, an
+/// exception type).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// A value, a name or a file's content that is not allowed.
+    BadInput,
+    /// A file that could not be read.
+    Io,
+}
+
+/// Every error the library reports.
+#[derive(Debug)]
+pub enum Error {
+    /// A parameter name or value.
+    Param(crate::model::ParamError),
+    /// A road setting.
+    Road(crate::road::RoadError),
+    /// The settings of a run.
+    Run(crate::numerics::RunError),
+    /// Comfort settings.
+    Comfort(crate::analysis::ComfortError),
+    /// A frequency response's settings.
+    Frf(crate::analysis::FrfError),
+    /// A sweep's values or settings.
+    Sweep(crate::analysis::SweepError),
+    /// A parameter file, a road file, a profile or an override.
+    Config(crate::config::ConfigError),
+}
+
+impl Error {
+    /// Bad input, or a file that could not be read.
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            Error::Config(e) => e.kind(),
+            _ => ErrorKind::BadInput,
+        }
+    }
+
+    /// The error in one line, the settings named in `vocabulary`.
+    pub fn describe(&self, vocabulary: &dyn Vocabulary) -> String {
+        match self {
+            Error::Param(e) => e.to_string(),
+            Error::Road(e) => e.to_string(),
+            Error::Run(e) => e.describe(vocabulary),
+            Error::Comfort(e) => e.describe(vocabulary),
+            Error::Frf(e) => e.describe(vocabulary),
+            Error::Sweep(e) => e.describe(vocabulary),
+            Error::Config(e) => e.to_string(),
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.describe(&Plain))
+    }
+}
+
+impl std::error::Error for Error {}
+
+macro_rules! from_errors {
+    ($($variant:ident($error:ty)),* $(,)?) => {
+        $(
+            impl From<$error> for Error {
+                fn from(error: $error) -> Self {
+                    Error::$variant(error)
+                }
+            }
+        )*
+    };
+}
+
+from_errors!(
+    Param(crate::model::ParamError),
+    Road(crate::road::RoadError),
+    Run(crate::numerics::RunError),
+    Comfort(crate::analysis::ComfortError),
+    Frf(crate::analysis::FrfError),
+    Sweep(crate::analysis::SweepError),
+    Config(crate::config::ConfigError),
+);
+
+impl From<crate::numerics::DiscretiseError> for Error {
+    fn from(error: crate::numerics::DiscretiseError) -> Self {
+        Error::Run(error.into())
+    }
+}
