@@ -16,7 +16,7 @@ fn main() {
 fn settings() -> StudySettings {
     StudySettings {
         params: Params::default(),
-        road_settings: Vec::new(),
+        road: Default::default(),
         dt: 0.001,
         method: Method::Exact,
         variant: ModelVariant::Energy,

@@ -276,7 +276,7 @@ fn bad_parameters_are_refused() {
     assert_refused(&["--road-set", "lambda=0"], "lambda = 0");
     assert_refused(
         &["--road-set", "wavelength=5"],
-        "unknown road setting `wavelength`",
+        "unknown setting `wavelength`",
     );
 }
 

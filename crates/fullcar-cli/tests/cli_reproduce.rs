@@ -64,7 +64,7 @@ fn reproduce_writes_every_figure_its_data_and_a_computed_summary() {
     let mut params = fullcar::model::Params::default();
     params.set("m_c", 500.0).unwrap();
     let car = fullcar::model::FullCar::new(&params).unwrap();
-    let road = fullcar::road::PaperSine::for_car(&params);
+    let road = fullcar::road::PaperSine::paper(params.a + params.b).unwrap();
     let run = fullcar::numerics::simulate(&car, &road, &Default::default()).unwrap();
     let comfort = fullcar::analysis::ComfortSettings::default();
     let config = comfort.stats_config(&car, 6.25, 0.001).unwrap();

@@ -3,9 +3,6 @@
 
 mod common;
 
-use fullcar::model::Params;
-use fullcar::road::RoadSpec;
-
 #[test]
 fn bad_roads_are_refused_with_the_value_or_line() {
     let dir = tempfile::tempdir().unwrap();
@@ -26,7 +23,10 @@ fn bad_roads_are_refused_with_the_value_or_line() {
             &["--road", "bump", "--road-set", "height=-0.1"],
             "height = -0.1",
         ),
-        (&["--road", "pothole", "--road-set", "depth=abc"], "`abc`"),
+        (
+            &["--road", "pothole", "--road-set", "depth=abc"],
+            "depth = \"abc\" is not allowed: expected a number",
+        ),
         (
             &["--road", "measured", "--road-csv", "one.csv"],
             "at least two rows",
@@ -65,20 +65,20 @@ fn road_settings_print_as_a_file_that_loads_back() {
         .output()
         .unwrap();
     assert_eq!(first.stdout, second.stdout);
-    let params = Params::default();
     assert!(
         String::from_utf8(second.stdout)
             .unwrap()
             .contains("class = \"E\"")
     );
-    assert!(
-        RoadSpec::new("paper-sine")
-            .unwrap()
-            .resolved(&params)
-            .unwrap()
-            .len()
-            == 7
-    );
+    // The sine prints its settings and, as a comment, the lags that follow from λ and a + b.
+    let sine = common::fullcar(dir.path())
+        .args(["road", "--road-set", "lambda=2"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(sine.stdout).unwrap();
+    assert!(text.contains("lambda = 2.0"), "{text}");
+    assert!(text.contains("s_2 = 1, s_3 = 3.1"), "{text}");
+    assert!(!text.lines().any(|l| l.starts_with("s_2")), "{text}");
 }
 
 #[test]

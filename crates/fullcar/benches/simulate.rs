@@ -16,7 +16,7 @@ fn main() {
 #[divan::bench]
 fn paper_run_exact(bencher: divan::Bencher) {
     let params = Params::default();
-    let road = PaperSine::for_car(&params);
+    let road = PaperSine::paper(params.a + params.b).unwrap();
     let settings = RunSettings::default();
     bencher.bench(|| {
         let car = FullCar::new(divan::black_box(&params)).unwrap();
@@ -37,6 +37,11 @@ fn step_6250(bencher: divan::Bencher) {
     let params = Params::default();
     let ss = StateSpace::new(&FullCar::new(&params).unwrap());
     let discrete = Discrete::new(&ss, 0.001, Method::Exact).unwrap();
-    let inputs = sample_road(&PaperSine::for_car(&params), 20.0, 0.001, 6250);
+    let inputs = sample_road(
+        &PaperSine::paper(params.a + params.b).unwrap(),
+        20.0,
+        0.001,
+        6250,
+    );
     bencher.bench(|| step(divan::black_box(&discrete), State::zeros(), &inputs));
 }

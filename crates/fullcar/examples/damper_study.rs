@@ -12,7 +12,7 @@ use fullcar::road::RoadSpec;
 fn main() -> Result<(), fullcar::Error> {
     let base = SweepBase {
         params: Params::default(),
-        road: RoadSpec::new("paper-sine")?,
+        road: RoadSpec::default(),
         speed: 10.0,
         length: RunLength::Duration(6.25),
         dt: 0.001,

@@ -21,7 +21,7 @@
 //! let mut params = Params::default();
 //! params.set("m_c", 500.0)?;                       // the light car of the mass study
 //! let car = FullCar::new(&params)?;                // K, C symmetric by construction
-//! let road = PaperSine::for_car(&params);          // eq. 20, A = 0.1 m, λ = 5 m, L = 25 m
+//! let road = PaperSine::paper(params.a + params.b)?; // eq. 20, A = 0.1 m, λ = 5 m, L = 25 m
 //! let run = simulate(&car, &road, &RunSettings::default())?; // 20 m/s, 6.25 s, dt = 1 ms
 //! assert_eq!(run.len(), 6251);
 //!
@@ -45,7 +45,7 @@
 //!
 //! let base = SweepBase {
 //!     params: Params::default(),
-//!     road: fullcar::road::RoadSpec::new("paper-sine")?,
+//!     road: fullcar::road::RoadSpec::default(),       // the paper's sine
 //!     speed: 20.0,
 //!     length: RunLength::Duration(2.0),
 //!     dt: 0.001,

@@ -144,7 +144,7 @@ fn static_tyre_loads_carry_the_whole_weight() {
 fn a_car_standing_still_has_no_dynamic_metric() {
     let p = Params::default();
     let car = FullCar::new(&p).unwrap();
-    let road = PaperSine::for_car(&p);
+    let road = PaperSine::paper(p.a + p.b).unwrap();
     let settings = RunSettings {
         speed: 0.0,
         duration: 3.0,
@@ -182,7 +182,7 @@ fn a_car_standing_still_has_no_dynamic_metric() {
 fn metrics_follow_their_definitions_on_a_real_run() {
     let p = common::lopsided_params();
     let car = FullCar::new(&p).unwrap();
-    let road = PaperSine::for_car(&p);
+    let road = PaperSine::paper(p.a + p.b).unwrap();
     let run = simulate(&car, &road, &RunSettings::default()).unwrap();
     let comfort = ComfortSettings {
         k_z: 1.0,

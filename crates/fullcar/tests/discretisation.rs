@@ -94,7 +94,7 @@ fn a_lateral_drift_moves_at_constant_speed_exactly() {
 fn matrix_rk4_equals_stage_by_stage_rk4() {
     // The slow, obviously-right path: the four stages on the vector ODE, input linear in the step.
     let (car, ss) = model();
-    let road = PaperSine::for_car(&car.params);
+    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
     let dt = 0.002;
     let steps = 1000;
     let inputs = sample_road(&road, 20.0, dt, steps);
@@ -127,7 +127,7 @@ fn exact_agrees_with_rk4_at_a_small_step() {
     // mode, |λ| ≈ 62 1/s; it damps out in about 1/11 s, i.e. ~900 steps, so the error held at
     // any time is ~1e-10 of the response (measured: 1.6e-11). The brief's 1e-9 bounds it.
     let (car, ss) = model();
-    let road = PaperSine::for_car(&car.params);
+    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
     let exact = run(&ss, &road, 1e-4, 6.25, Method::Exact);
     let rk4 = run(&ss, &road, 1e-4, 6.25, Method::Rk4);
     let error = relative_error(&rk4, &exact);
@@ -142,7 +142,7 @@ fn exact_agrees_with_rk4_at_a_small_step() {
 /// `log2(e(2h)/e(h))` from errors against `exact` at three halving steps.
 fn measured_orders(method: Method, steps: [f64; 3]) -> [f64; 2] {
     let (car, ss) = model();
-    let road = PaperSine::for_car(&car.params);
+    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
     let errors = steps.map(|dt| {
         relative_error(
             &run(&ss, &road, dt, 2.0, method),
@@ -182,7 +182,7 @@ fn euler_stability_limit_is_where_euler_starts_to_grow() {
     let limit = euler_stability_limit(&ss).unwrap();
     // domain.md: "stable only for dt below roughly 6 ms".
     assert!((0.004..0.007).contains(&limit), "limit {limit}");
-    let road = PaperSine::for_car(&car.params);
+    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
     let peak = |dt: f64| {
         let steps = (30.0 / dt) as usize;
         let inputs = sample_road(&road, 20.0, dt, steps);
@@ -210,7 +210,7 @@ fn euler_stability_limit_is_where_euler_starts_to_grow() {
 fn accelerations_are_the_model_s_own() {
     // q̈ from A x + B u at each sample must satisfy M q̈ + C q̇ + K q = F r.
     let car = FullCar::new(&common::lopsided_params()).unwrap();
-    let road = PaperSine::for_car(&car.params);
+    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
     let run = simulate(&car, &road, &RunSettings::default()).unwrap();
     let mut worst: f64 = 0.0;
     for k in 0..run.len() {

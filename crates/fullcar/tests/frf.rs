@@ -99,14 +99,14 @@ fn the_frequency_response_is_the_steady_state_of_a_long_run() {
 fn the_steady_state_against_speed_is_the_long_run_on_an_endless_paper_road() {
     let p = Params::default();
     let car = FullCar::new(&p).unwrap();
-    let paper = PaperSine::for_car(&p);
+    let paper = PaperSine::paper(p.a + p.b).unwrap();
     let speed = 10.0;
     let response = Response::parse("r_dz_ddot").unwrap();
     // The paper's sin(π (x − s)/λ) is a sine of wavelength 2λ.
     let road = EndlessSine {
-        amplitude: paper.amplitude,
-        wavelength: 2.0 * paper.lambda,
-        lags: paper.lags,
+        amplitude: paper.amplitude(),
+        wavelength: 2.0 * paper.lambda(),
+        lags: paper.lags(),
         weights: [1.0; 4],
     };
     let settings = RunSettings {
@@ -116,7 +116,7 @@ fn the_steady_state_against_speed_is_the_long_run_on_an_endless_paper_road() {
         method: Method::Exact,
     };
     let run = simulate(&car, &road, &settings).unwrap();
-    let f = speed / (2.0 * paper.lambda);
+    let f = speed / (2.0 * paper.lambda());
     let measured = amplitude(&run, response, f, 10.0);
     let predicted = steady_state_against_speed(&car, &paper, response, &[speed]).unwrap()[0];
     let error = (measured - predicted).abs() / predicted;

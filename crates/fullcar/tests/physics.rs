@@ -5,7 +5,7 @@ mod common;
 
 use fullcar::model::{Coordinate, FullCar, N_DOF, Params};
 use fullcar::numerics::{Method, RunSettings, State, Trajectory, simulate};
-use fullcar::road::{PaperSine, Road};
+use fullcar::road::{PaperSine, Road, SineSettings};
 
 /// The same height under every wheel, all the time.
 struct Level(f64);
@@ -14,6 +14,11 @@ impl Road for Level {
     fn heights(&self, _x: f64) -> [f64; 4] {
         [self.0; 4]
     }
+}
+
+/// The sine road of `settings` under a car of this wheelbase.
+fn sine(settings: SineSettings, wheelbase: f64) -> PaperSine {
+    PaperSine::new(&settings, wheelbase).unwrap()
 }
 
 fn settings(duration: f64, dt: f64) -> RunSettings {
@@ -58,9 +63,16 @@ fn a_level_road_raised_under_all_wheels_lifts_the_car_rigidly() {
 #[test]
 fn responses_scale_with_the_road_amplitude() {
     let car = FullCar::new(&common::lopsided_params()).unwrap();
-    let mut road = PaperSine::for_car(&car.params);
+    let wheelbase = car.params.a + car.params.b;
+    let road = PaperSine::paper(wheelbase).unwrap();
     let base = simulate(&car, &road, &RunSettings::default()).unwrap();
-    road.amplitude = 0.25;
+    let road = sine(
+        SineSettings {
+            amplitude: 0.25,
+            ..SineSettings::default()
+        },
+        wheelbase,
+    );
     let scaled = simulate(&car, &road, &RunSettings::default()).unwrap();
     let scale = base
         .states
@@ -90,11 +102,19 @@ fn mirrored(p: &Params) -> Params {
 fn the_mirror_image_car_on_the_mirror_image_road_moves_as_the_mirror_image() {
     let p = common::lopsided_params();
     let car = FullCar::new(&p).unwrap();
-    let road = PaperSine::for_car(&p);
+    let road = PaperSine::paper(p.a + p.b).unwrap();
     let m = mirrored(&p);
-    let mut mirror_road = PaperSine::for_car(&m);
-    let [s1, s2, s3, s4] = road.lags;
-    mirror_road.lags = [s2, s1, s4, s3];
+    let [s1, s2, s3, s4] = road.lags();
+    let mirror_road = sine(
+        SineSettings {
+            s_1: Some(s2),
+            s_2: Some(s1),
+            s_3: Some(s4),
+            s_4: Some(s3),
+            ..SineSettings::default()
+        },
+        m.a + m.b,
+    );
     let run = simulate(&car, &road, &RunSettings::default()).unwrap();
     let mirror = simulate(
         &FullCar::new(&m).unwrap(),
@@ -140,8 +160,14 @@ fn a_symmetric_car_on_a_road_level_across_has_no_roll_and_no_lateral_motion() {
     let mut p = Params::default();
     p.set("f", 0.0).unwrap(); // seat on the centre line; Table 1 already has c = d
     let car = FullCar::new(&p).unwrap();
-    let mut road = PaperSine::for_car(&p);
-    road.lags = [0.0, 0.0, p.a + p.b, p.a + p.b];
+    let road = sine(
+        SineSettings {
+            s_2: Some(0.0),
+            s_4: Some(p.a + p.b),
+            ..SineSettings::default()
+        },
+        p.a + p.b,
+    );
     let run = simulate(&car, &road, &RunSettings::default()).unwrap();
     let vertical = run
         .states
@@ -182,7 +208,7 @@ fn road_work_equals_damping_losses_plus_stored_energy() {
     // relative error is about (ω·dt)²/12 ≈ 8e-7 for the wheel-hop mode (ω ≈ 62 rad/s) at
     // dt = 5e-5 s: the balance must close to 2e-6 of the road's work.
     let car = FullCar::new(&common::lopsided_params()).unwrap();
-    let road = PaperSine::for_car(&car.params);
+    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
     let dt = 5e-5;
     let run = simulate(&car, &road, &settings(2.0, dt)).unwrap();
     let power = |k: usize, r_dot: &[f64; 4]| {

@@ -7,7 +7,11 @@ use std::f64::consts::PI;
 
 use fullcar::model::{Coordinate, FullCar};
 use fullcar::numerics::{MaxAbs, Method, RunSettings, simulate};
-use fullcar::road::{Iso8608, Iso8608Settings, Measured, N0, Road, RoadSpec, class_gd_n0};
+use std::sync::Arc;
+
+use fullcar::road::{
+    BumpSettings, Iso8608, Iso8608Settings, Measured, N0, Profile, Road, RoadClass, RoadSpec, Side,
+};
 
 /// In-place radix-2 FFT of `(re, im)`; the length must be a power of two.
 fn fft(re: &mut [f64], im: &mut [f64]) {
@@ -94,7 +98,7 @@ fn a_long_iso8608_profile_lies_on_its_class_line() {
     let dx = 0.025;
     let samples: Vec<f64> = (0..64_000).map(|k| road.tracks(k as f64 * dx).0).collect();
     let psd = welch(&samples, dx, 2048);
-    let gd0 = class_gd_n0('C').unwrap();
+    let gd0 = RoadClass::C.gd_n0();
     let mut n = 0.05;
     while n < 5.0 {
         let band: Vec<&(f64, f64)> = psd
@@ -178,7 +182,8 @@ fn a_measured_profile_reproduces_its_samples_and_interpolates_between() {
     let distance = vec![10.0, 10.5, 11.0, 12.0];
     let right = vec![0.0, 0.02, -0.01, 0.0];
     let left = vec![0.0, 0.0, 0.03, 0.01];
-    let road = Measured::new(distance.clone(), right.clone(), left.clone(), 3.1).unwrap();
+    let profile = Profile::new(distance.clone(), right.clone(), left.clone()).unwrap();
+    let road = Measured::new(Arc::new(profile), 3.1).unwrap();
     for i in 0..distance.len() {
         let h = road.heights(distance[i] - 10.0);
         assert_eq!((h[0], h[1]), (right[i], left[i]), "sample {i}");
@@ -192,9 +197,13 @@ fn a_measured_profile_reproduces_its_samples_and_interpolates_between() {
         (road.heights(0.25)[0] - 0.01).abs() < 1e-15,
         "halfway between 0 and 0.02"
     );
-    assert!(Measured::new(vec![0.0], vec![0.0], vec![0.0], 3.1).is_err());
-    assert!(Measured::new(vec![0.0, 0.0], vec![0.0; 2], vec![0.0; 2], 3.1).is_err());
-    assert!(Measured::new(vec![0.0, 1.0], vec![0.0, f64::NAN], vec![0.0; 2], 3.1).is_err());
+    assert!(Profile::new(vec![0.0], vec![0.0], vec![0.0]).is_err());
+    assert!(Profile::new(vec![0.0, 0.0], vec![0.0; 2], vec![0.0; 2]).is_err());
+    assert!(Profile::new(vec![0.0, 1.0], vec![0.0, f64::NAN], vec![0.0; 2]).is_err());
+    assert!(
+        Profile::new(vec![0.0, 1.0], vec![0.0], vec![0.0; 2]).is_err(),
+        "tracks of another length"
+    );
 }
 
 #[test]
@@ -207,14 +216,16 @@ fn a_bump_s_peak_response_is_linear_in_its_height() {
         dt: 0.001,
         method: Method::Exact,
     };
-    let peak = |height: &str, side: &str| {
-        let mut spec = RoadSpec::new("bump").unwrap();
-        spec.settings.push(("height".into(), height.into()));
-        spec.settings.push(("side".into(), side.into()));
-        let road = spec.build(&p, 24.0).unwrap();
+    let peak = |height: f64, side: Side| {
+        let spec = RoadSpec::Bump(BumpSettings {
+            height,
+            side,
+            ..BumpSettings::default()
+        });
+        let road = spec.build(p.a + p.b, 24.0).unwrap();
         MaxAbs::of(&simulate(&car, road.as_ref(), &settings).unwrap())
     };
-    let (small, large) = (peak("0.03", "left"), peak("0.09", "left"));
+    let (small, large) = (peak(0.03, Side::Left), peak(0.09, Side::Left));
     for i in 0..14 {
         let (a, b) = (small.displacement[i], large.displacement[i]);
         assert!(
@@ -227,7 +238,7 @@ fn a_bump_s_peak_response_is_linear_in_its_height() {
         small.displacement[Coordinate::theta_cx.index()] > 0.0,
         "a one-sided bump rolls the car"
     );
-    let both = peak("0.03", "both");
+    let both = peak(0.03, Side::Both);
     assert!(
         both.displacement[Coordinate::theta_cx.index()]
             < small.displacement[Coordinate::theta_cx.index()]

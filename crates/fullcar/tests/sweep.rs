@@ -7,15 +7,15 @@ mod common;
 use fullcar::analysis::{ComfortSettings, RunLength, SweepBase, SweepError, sweep};
 use fullcar::model::{FullCar, ModelVariant, N_DOF, Params};
 use fullcar::numerics::{Method, RunSettings, RunStats, simulate};
-use fullcar::road::{PaperSine, RoadSpec};
+use fullcar::road::{PaperSine, RoadSpec, SineSettings};
 
 fn base(params: Params) -> SweepBase {
     SweepBase {
         params,
-        road: RoadSpec {
-            settings: vec![("amplitude".into(), "0.08".into())],
-            ..RoadSpec::new("paper-sine").unwrap()
-        },
+        road: RoadSpec::PaperSine(SineSettings {
+            amplitude: 0.08,
+            ..SineSettings::default()
+        }),
         speed: 20.0,
         length: RunLength::Duration(6.25),
         dt: 0.001,
@@ -28,8 +28,11 @@ fn base(params: Params) -> SweepBase {
 /// The slow path: one `simulate` run and its statistics sample by sample.
 fn single(params: &Params, speed: f64, duration: f64, method: Method, window: f64) -> RunStats {
     let car = FullCar::new(params).unwrap();
-    let mut road = PaperSine::for_car(params);
-    road.amplitude = 0.08;
+    let settings = SineSettings {
+        amplitude: 0.08,
+        ..SineSettings::default()
+    };
+    let road = PaperSine::new(&settings, params.a + params.b).unwrap();
     let settings = RunSettings {
         speed,
         duration,

@@ -12,6 +12,7 @@ use fullcar::analysis::{
     range, steady_state_against_speed, sweep,
 };
 use fullcar::model::FullCar;
+use fullcar::road::RoadSpec;
 
 use super::{ModelArgs, RunArgs};
 
@@ -92,7 +93,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             .map_err(fullcar::Error::from)?;
         let base = SweepBase {
             params: params.clone(),
-            road: args.run.paper_sine_spec()?,
+            road: RoadSpec::PaperSine(args.run.sine_settings()?),
             speed: args.speed,
             length: RunLength::Duration(6.25),
             dt: args.run.dt,
@@ -126,8 +127,8 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             "fullcar frf: {} against speed ({} speeds), sine road A = {} m, λ = {} m",
             response.name(),
             speeds.len(),
-            road.amplitude,
-            road.lambda
+            road.amplitude(),
+            road.lambda()
         )?;
         writeln!(
             out,

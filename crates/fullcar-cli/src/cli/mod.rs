@@ -13,10 +13,11 @@ pub mod words;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use fullcar::config::RoadRequest;
 use fullcar::config::{parse_assignment, read_params_file};
 use fullcar::model::{ModelVariant, Params};
 use fullcar::numerics::Method;
-use fullcar::road::PaperSine;
+use fullcar::road::{PaperSine, RoadSpec, SineSettings};
 
 /// Ride dynamics of a 14-DOF full car with a passenger seat, simulated exactly.
 #[derive(Debug, Parser)]
@@ -150,29 +151,15 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
-    /// The `--road-set` assignments, parsed.
-    fn road_settings(&self) -> Result<Vec<(String, f64)>, fullcar::Error> {
-        self.road_set
-            .iter()
-            .map(|text| Ok(parse_assignment(text, "--road-set")?))
-            .collect()
-    }
-
-    /// The paper's sine road by name, with the `--road-set` changes.
-    fn paper_sine_spec(&self) -> Result<fullcar::road::RoadSpec, fullcar::Error> {
-        let mut spec = fullcar::road::RoadSpec::new("paper-sine")?;
-        spec.settings = road_assignments(&self.road_set)?;
-        Ok(spec)
+    /// The paper's sine road with the `--road-set` changes, checked.
+    fn sine_settings(&self) -> Result<SineSettings, fullcar::Error> {
+        let settings = road_assignments(&self.road_set)?;
+        Ok(fullcar::config::sine_settings(&settings, "--road-set")?)
     }
 
     /// The paper's road for this car with the `--road-set` changes, checked.
     fn road(&self, params: &Params) -> Result<PaperSine, fullcar::Error> {
-        let mut road = PaperSine::for_car(params);
-        for (name, value) in self.road_settings()? {
-            road.set(&name, value)?;
-        }
-        road.validate()?;
-        Ok(road)
+        Ok(PaperSine::new(&self.sine_settings()?, params.a + params.b)?)
     }
 }
 
@@ -201,17 +188,18 @@ impl ComfortArgs {
     }
 }
 
-/// The options that choose a road other than the paper's sine (`simulate` and `road`).
+/// The options that choose a road other than the paper's sine (`simulate`, `sweep`, `road`).
 #[derive(Debug, Args)]
 pub struct RoadArgs {
     /// The road: paper-sine (eq. 20), bump, step, pothole, iso8608, measured; its settings go
-    /// in --road-set KEY=VALUE (`fullcar road --road NAME` lists them).
-    #[arg(long, default_value = "paper-sine", value_name = "NAME")]
-    road: String,
+    /// in --road-set KEY=VALUE (`fullcar road --road NAME` lists them) [default: paper-sine,
+    /// or measured with --road-csv].
+    #[arg(long, value_name = "NAME")]
+    road: Option<String>,
     /// A TOML road file instead: `type = "bump"` and its settings.
     #[arg(long, value_name = "FILE", conflicts_with = "road")]
     road_file: Option<PathBuf>,
-    /// The profile of --road measured: CSV with a header and columns distance, right, left (m).
+    /// The profile of a measured road: CSV with a header and columns distance, right, left (m).
     #[arg(long, value_name = "FILE")]
     road_csv: Option<PathBuf>,
     /// Seed of the random phases of --road iso8608.
@@ -227,7 +215,7 @@ fn road_assignments(road_set: &[String]) -> Result<Vec<(String, String)>, fullca
         .map(|text| match text.split_once('=') {
             Some((key, value)) => Ok((key.trim().to_string(), value.trim().to_string())),
             None => Err(fullcar::config::ConfigError::BadAssignment {
-                flag: "--road-set",
+                origin: "--road-set".into(),
                 text: text.clone(),
             }
             .into()),
@@ -236,20 +224,20 @@ fn road_assignments(road_set: &[String]) -> Result<Vec<(String, String)>, fullca
 }
 
 impl RoadArgs {
-    /// The road chosen, with the `--road-set` settings (as text) after the file's.
-    fn spec(&self, road_set: &[String]) -> Result<fullcar::road::RoadSpec, fullcar::Error> {
-        let mut spec = match &self.road_file {
-            Some(path) => fullcar::config::read_road_file(path)?,
-            None => fullcar::road::RoadSpec::new(&self.road)?,
-        };
-        spec.settings.extend(road_assignments(road_set)?);
+    /// The road chosen, with the `--road-set` settings after the file's and `--seed` last.
+    fn spec(&self, road_set: &[String]) -> Result<RoadSpec, fullcar::Error> {
+        let mut settings = road_assignments(road_set)?;
         if let Some(seed) = self.seed {
-            spec.settings.push(("seed".into(), seed.to_string()));
+            settings.push(("seed".into(), seed.to_string()));
         }
-        if let Some(path) = &self.road_csv {
-            spec.samples = Some(fullcar::config::read_profile_csv(path)?);
-        }
-        Ok(spec)
+        let request = RoadRequest {
+            kind: self.road.clone(),
+            file: self.road_file.clone(),
+            settings,
+            profile: self.road_csv.clone(),
+            settings_origin: "--road-set".into(),
+        };
+        Ok(fullcar::config::road(&request)?)
     }
 }
 

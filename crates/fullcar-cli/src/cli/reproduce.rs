@@ -36,7 +36,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let settings = StudySettings {
         params: args.model.params()?,
-        road_settings: args.run.road_settings()?,
+        road: args.run.sine_settings()?,
         dt: args.run.dt,
         method: args.run.method.into(),
         variant: args.run.model.into(),

@@ -7,6 +7,10 @@ use std::path::PathBuf;
 use crate::output::{Figure, Panel, Series, save_figure, write_atomically, write_figure_csv};
 use clap::Args;
 
+use fullcar::road::RoadSpec;
+
+use crate::output::clean;
+
 use super::{ModelArgs, RoadArgs};
 
 pub const EXAMPLES: &str = "Examples:
@@ -47,19 +51,20 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
         .into());
     }
     let road = spec
-        .build(&params, args.length)
+        .build(params.a + params.b, args.length)
         .map_err(fullcar::Error::from)?;
-    let mut text = format!(
-        "# fullcar road. Load with `--road-file FILE`.\ntype = \"{}\"\n",
-        spec.name
-    );
-    for (key, value) in spec.resolved(&params).map_err(fullcar::Error::from)? {
-        let quoted = if value.parse::<f64>().is_ok() {
-            value
-        } else {
-            format!("\"{value}\"")
-        };
-        let _ = writeln!(text, "{key} = {quoted}");
+    let mut text = fullcar::config::road_to_toml(&spec, args.road.road_csv.as_deref());
+    if let RoadSpec::PaperSine(settings) = &spec {
+        let lags = settings.lags(params.a + params.b);
+        let _ = writeln!(
+            text,
+            "# lags in force for this car (unset ones follow lambda and a + b): {}",
+            lags.iter()
+                .enumerate()
+                .map(|(i, lag)| format!("s_{} = {}", i + 1, clean(*lag)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
     }
     std::io::stdout().lock().write_all(text.as_bytes())?;
 
@@ -74,7 +79,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     };
     let figure = Figure {
         name: "road".into(),
-        title: format!("Road `{}`: heights under the wheels", spec.name),
+        title: format!("Road `{}`: heights under the wheels", spec.name()),
         x_label: "x, distance travelled by the front axle (m)".into(),
         x_column: "x".into(),
         x,

@@ -63,7 +63,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let car = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
     let spec = args.road.spec(&args.run.road_set)?;
     let road = spec
-        .build(&params, args.speed.max(0.0) * args.duration)
+        .build(params.a + params.b, args.speed.max(0.0) * args.duration)
         .map_err(fullcar::Error::from)?;
     super::warn_if_undersampled(road.as_ref(), args.speed, args.run.dt);
 
@@ -99,7 +99,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         out,
         "fullcar simulate: {} road, {} model, {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
          m_c = {} kg, h = {} m (h is our assumption, not in Table 1)",
-        spec.name,
+        spec.name(),
         car.variant,
         settings.method,
         settings.dt,

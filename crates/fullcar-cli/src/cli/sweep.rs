@@ -143,7 +143,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     } else {
         args.speed
     };
-    if let Ok(probe) = base.road.build(&base.params, 1.0) {
+    if let Ok(probe) = base.road.build(base.params.a + base.params.b, 1.0) {
         super::warn_if_undersampled(probe.as_ref(), fastest, base.dt);
     }
     let first_seed = args.road.seed.unwrap_or(0);

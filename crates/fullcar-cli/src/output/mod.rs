@@ -9,6 +9,7 @@ mod figure;
 mod frf_out;
 mod metrics_out;
 mod modes_out;
+mod numbers;
 mod paper_figures;
 mod report;
 mod table;
@@ -26,6 +27,7 @@ pub use figure::{
 pub use frf_out::{frf_figure, speed_response_figure};
 pub use metrics_out::{metric_columns, metrics_json, metrics_text};
 pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
+pub use numbers::clean;
 pub use paper_figures::{comfort_figure, paper_figures};
 pub use report::summary_markdown;
 pub use table::peaks_table;

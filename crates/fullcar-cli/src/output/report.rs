@@ -8,7 +8,6 @@ use fullcar::analysis::{
     STUDY_SPEEDS, SpeedStudy, StudySettings, comfort_band,
 };
 use fullcar::model::{ModelVariant, PARAMETERS, Params};
-use fullcar::road::PaperSine;
 
 /// The summary as Markdown.
 pub fn summary_markdown(
@@ -173,15 +172,17 @@ pub fn summary_markdown(
              seat's lateral element; not energy-consistent, for comparison only."
         ),
     };
-    let mut road = PaperSine::for_car(p);
-    for (name, value) in &settings.road_settings {
-        let _ = road.set(name, *value);
-    }
-    let road_text: Vec<String> = road
-        .settings()
-        .iter()
-        .map(|(name, value)| format!("{name} = {value} m"))
-        .collect();
+    let road = &settings.road;
+    let lags = road.lags(p.a + p.b);
+    let road_text: Vec<String> = [
+        ("amplitude", road.amplitude),
+        ("lambda", road.lambda),
+        ("length", road.length),
+    ]
+    .into_iter()
+    .chain(["s_1", "s_2", "s_3", "s_4"].into_iter().zip(lags))
+    .map(|(name, value)| format!("{name} = {value} m"))
+    .collect();
     let _ = writeln!(md, "- Road (eq. 20): {}.", road_text.join(", "));
     let changed = changed_parameters(p);
     if changed.is_empty() {

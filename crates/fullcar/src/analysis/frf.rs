@@ -167,7 +167,7 @@ impl RoadInput {
         if !(speed.is_finite() && speed > 0.0) {
             return Err(FrfError::BadSpeed(speed));
         }
-        Ok(RoadInput::Delayed(road.lags.map(|s| s / speed)))
+        Ok(RoadInput::Delayed(road.lags().map(|s| s / speed)))
     }
 
     /// The complex road heights per unit amplitude at angular frequency `ω`.
@@ -255,8 +255,8 @@ pub fn steady_state_against_speed(
         .iter()
         .map(|&v| {
             let input = RoadInput::paper_road(road, v)?;
-            let f = v / (2.0 * road.lambda);
-            Ok(road.amplitude.abs() * frequency_response(car, response, &input, f).norm())
+            let f = v / (2.0 * road.lambda());
+            Ok(road.amplitude().abs() * frequency_response(car, response, &input, f).norm())
         })
         .collect()
 }

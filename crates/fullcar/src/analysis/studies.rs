@@ -4,7 +4,7 @@
 use super::comfort::{ComfortSettings, Metrics};
 use crate::model::{Coordinate, FullCar, ModelVariant, Params};
 use crate::numerics::{MaxAbs, Method, RunSettings, RunStats, Trajectory, simulate};
-use crate::road::{PaperSine, RoadSpec};
+use crate::road::{PaperSine, RoadSpec, SineSettings};
 
 use super::sweep::{RunLength, SweepBase, SweepError, range, sweep};
 
@@ -25,8 +25,8 @@ pub const ISO_2631_LEVEL: f64 = 0.49;
 pub struct StudySettings {
     /// The car; the mass study overrides `m_c`.
     pub params: Params,
-    /// Settings of the sine road over its defaults.
-    pub road_settings: Vec<(String, f64)>,
+    /// The sine road's settings.
+    pub road: SineSettings,
     /// Step, s.
     pub dt: f64,
     /// Discretisation method.
@@ -67,11 +67,7 @@ pub fn mass_study(settings: &StudySettings) -> Result<MassStudy, SweepError> {
         let mut params = settings.params.clone();
         params.m_c = m_c;
         let car = FullCar::with_variant(&params, settings.variant)?;
-        let mut road = PaperSine::for_car(&params);
-        for (name, value) in &settings.road_settings {
-            road.set(name, *value)?;
-        }
-        road.validate()?;
+        let road = PaperSine::new(&settings.road, params.a + params.b)?;
         let run_settings = RunSettings {
             speed: STUDY_SPEED,
             duration: STUDY_DURATION,
@@ -111,15 +107,7 @@ pub fn speed_study(
     let speeds = range(from, to, step)?;
     let base = SweepBase {
         params: settings.params.clone(),
-        road: RoadSpec {
-            name: "paper-sine".into(),
-            settings: settings
-                .road_settings
-                .iter()
-                .map(|(k, v)| (k.clone(), v.to_string()))
-                .collect(),
-            samples: None,
-        },
+        road: RoadSpec::PaperSine(settings.road.clone()),
         speed: STUDY_SPEED,
         length: RunLength::Duration(STUDY_DURATION),
         dt: settings.dt,
@@ -420,10 +408,7 @@ pub fn explain_peaks(
 ) -> Result<Vec<PeakExplanation>, SweepError> {
     use Coordinate::*;
     let car = FullCar::with_variant(&settings.params, settings.variant)?;
-    let mut road = PaperSine::for_car(&settings.params);
-    for (name, value) in &settings.road_settings {
-        road.set(name, *value)?;
-    }
+    let road = PaperSine::new(&settings.road, settings.params.a + settings.params.b)?;
     let modes = super::damped_modes(&car).unwrap_or_default();
     let candidates: Vec<_> = modes
         .iter()
@@ -434,8 +419,8 @@ pub fn explain_peaks(
         let i = q.index();
         let (peak_speed, _) = speed_of_largest(speed, |p| p.displacement[i]);
         let nearest = candidates.iter().min_by(|a, b| {
-            let da = (super::resonant_speed(a.frequency_hz, road.lambda) - peak_speed).abs();
-            let db = (super::resonant_speed(b.frequency_hz, road.lambda) - peak_speed).abs();
+            let da = (super::resonant_speed(a.frequency_hz, road.lambda()) - peak_speed).abs();
+            let db = (super::resonant_speed(b.frequency_hz, road.lambda()) - peak_speed).abs();
             da.total_cmp(&db)
         });
         if let Some(mode) = nearest {
@@ -445,7 +430,7 @@ pub fn explain_peaks(
                 mode: super::mode_label(&mode.shares),
                 frequency_hz: mode.frequency_hz,
                 damping_ratio: mode.damping_ratio,
-                mode_speed: super::resonant_speed(mode.frequency_hz, road.lambda),
+                mode_speed: super::resonant_speed(mode.frequency_hz, road.lambda()),
             });
         }
     }

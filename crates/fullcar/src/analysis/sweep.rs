@@ -26,7 +26,7 @@ pub enum RunLength {
 pub struct SweepBase {
     /// Parameters of the car (the swept one is overwritten).
     pub params: Params,
-    /// The road, by name and settings (the paper's sine: `RoadSpec::new("paper-sine")`).
+    /// The road (the paper's sine: `RoadSpec::default()`).
     pub road: RoadSpec,
     /// Speed for sweeps of a model parameter, m/s.
     pub speed: f64,
@@ -269,7 +269,7 @@ fn steps_at(base: &SweepBase, name: &str, value: f64, speed: f64) -> Result<usiz
 }
 
 fn road_for(params: &Params, spec: &RoadSpec, extent: f64) -> Result<Box<dyn Road>, RoadError> {
-    spec.build(params, extent)
+    spec.build(params.a + params.b, extent)
 }
 
 /// The peaks of every response at each value of `name` (`speed`, a parameter, or a group).
@@ -394,15 +394,17 @@ pub fn sweep_seeds(
     if seeds.is_empty() {
         return Err(SweepError::NoSeeds);
     }
-    if seeds.len() > 1 && base.road.name != "iso8608" {
-        return Err(SweepError::SeedsNeedRandomRoad(base.road.name.clone()));
+    if seeds.len() > 1 && base.road.seed().is_none() {
+        return Err(SweepError::SeedsNeedRandomRoad(
+            base.road.name().to_string(),
+        ));
     }
     seeds
         .iter()
         .map(|seed| {
             let mut seeded = base.clone();
-            if base.road.name == "iso8608" {
-                seeded.road.settings.push(("seed".into(), seed.to_string()));
+            if base.road.seed().is_some() {
+                seeded.road = base.road.with_seed(*seed)?;
             }
             sweep(&seeded, name, values, progress)
         })

@@ -5,7 +5,129 @@
 mod params;
 mod roads;
 
-pub use params::{
-    ConfigError, params_from_toml, params_to_toml, parse_assignment, read_params_file,
+use std::path::{Path, PathBuf};
+
+pub use params::{params_from_toml, params_to_toml, parse_assignment, read_params_file};
+pub use roads::{
+    RoadRequest, read_profile_csv, read_road_file, road, road_to_toml, setting_value, sine_settings,
 };
-pub use roads::{read_profile_csv, read_road_file};
+
+use crate::model::ParamError;
+use crate::road::RoadError;
+
+/// A parameter file, a road file, a profile or an override could not be used.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML.
+    #[error("{origin} is not valid TOML (line {line}): {message}")]
+    Malformed {
+        /// Where the text came from.
+        origin: String,
+        /// The 1-based line of the fault.
+        line: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A key's value is not a number.
+    #[error("{origin}: `{key}` must be a number, found {found}")]
+    NotANumber {
+        /// Where the text came from.
+        origin: String,
+        /// The key.
+        key: String,
+        /// What was there instead.
+        found: String,
+    },
+    /// A name or value the model does not accept.
+    #[error("{origin}: {source}")]
+    Param {
+        /// Where it came from (an override, or the file name).
+        origin: String,
+        /// The parameter error.
+        source: ParamError,
+    },
+    /// A road's kind is missing or unknown.
+    #[error("{origin}: {found}: the roads are {}", crate::road::RoadSpec::NAMES.join(", "))]
+    RoadKind {
+        /// Where it came from.
+        origin: String,
+        /// What was found instead of a known kind, in words.
+        found: String,
+    },
+    /// A road setting that the road does not have, or of the wrong type.
+    #[error("{origin}: road `{road}`: {message}")]
+    RoadSetting {
+        /// Where it came from.
+        origin: String,
+        /// The road's kind.
+        road: String,
+        /// What is wrong, naming the setting.
+        message: String,
+    },
+    /// A road setting's value is not allowed.
+    #[error("{origin}: {source}")]
+    Road {
+        /// Where it came from.
+        origin: String,
+        /// What is wrong.
+        source: RoadError,
+    },
+    /// A line of a measured profile cannot be used.
+    #[error("{origin}: line {line}: {message}")]
+    ProfileLine {
+        /// The profile's file.
+        origin: String,
+        /// The 1-based line of the file.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// An override is not of the form `NAME=VALUE` with a number for `VALUE`.
+    #[error("{origin} `{text}` is not NAME=VALUE with a number for VALUE")]
+    BadAssignment {
+        /// Where it came from (`--set`).
+        origin: String,
+        /// The text given.
+        text: String,
+    },
+}
+
+impl ConfigError {
+    /// A file that could not be read is a failure to read; everything else is bad input.
+    pub fn kind(&self) -> crate::ErrorKind {
+        match self {
+            ConfigError::Read { .. } => crate::ErrorKind::Io,
+            _ => crate::ErrorKind::BadInput,
+        }
+    }
+}
+
+/// The text of a file, or the error that names it.
+fn read_text(path: &Path) -> Result<String, ConfigError> {
+    std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// A TOML document as a table, or the error that names its origin and line.
+fn parse_toml(text: &str, origin: &str) -> Result<toml::Table, ConfigError> {
+    text.parse().map_err(|e: toml::de::Error| {
+        let line = e
+            .span()
+            .map_or(1, |span| text[..span.start].matches('\n').count() + 1);
+        ConfigError::Malformed {
+            origin: origin.to_string(),
+            line,
+            message: e.message().trim().replace('\n', " "),
+        }
+    })
+}

@@ -1,91 +1,22 @@
 //! Parameter files (TOML) and `NAME=VALUE` overrides.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use crate::model::{PARAMETERS, ParamError, Params};
+use super::{ConfigError, parse_toml, read_text};
 
-/// A parameter file or an override could not be used.
-#[derive(Debug, thiserror::Error)]
-pub enum ConfigError {
-    /// The file could not be read.
-    #[error("cannot read {}: {source}", path.display())]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// What the system said.
-        source: std::io::Error,
-    },
-    /// The file is not valid TOML.
-    #[error("{origin} is not valid TOML (line {line}): {message}")]
-    Malformed {
-        /// Where the text came from.
-        origin: String,
-        /// The 1-based line of the fault.
-        line: usize,
-        /// The parser's message.
-        message: String,
-    },
-    /// A key's value is not a number.
-    #[error("{origin}: `{key}` must be a number, found {found}")]
-    NotANumber {
-        /// Where the text came from.
-        origin: String,
-        /// The key.
-        key: String,
-        /// What was there instead.
-        found: String,
-    },
-    /// A name or value the model does not accept.
-    #[error("{origin}: {source}")]
-    Param {
-        /// Where it came from (`--set`, or the file name).
-        origin: String,
-        /// The parameter error.
-        source: ParamError,
-    },
-    /// A road file or profile cannot be used.
-    #[error("{origin}: {message}")]
-    Road {
-        /// The file.
-        origin: String,
-        /// What is wrong, with the line where there is one.
-        message: String,
-    },
-    /// An override is not of the form `NAME=VALUE` with a number for `VALUE`.
-    #[error("{flag} `{text}` is not NAME=VALUE with a number for VALUE")]
-    BadAssignment {
-        /// The flag it came with (`--set`).
-        flag: &'static str,
-        /// The text given.
-        text: String,
-    },
-}
-
-impl ConfigError {
-    /// A file that could not be read is a failure to read; everything else is bad input.
-    pub fn kind(&self) -> crate::ErrorKind {
-        match self {
-            ConfigError::Read { .. } => crate::ErrorKind::Io,
-            _ => crate::ErrorKind::BadInput,
-        }
-    }
-}
+use crate::model::{GROUPS, PARAMETERS, Params};
 
 /// Applies the keys of a TOML text to `params`. Every key is a parameter or a group name
-/// (`k_wz`), every value a number; `origin` names the source in errors.
+/// (`k_wz`), every value a number; `origin` names the source in errors. Groups apply first,
+/// then single parameters, so that `k_wz = 1000` and `k_w1z = 2000` leave `k_w1z = 2000`
+/// whatever their order in the file.
 pub fn params_from_toml(text: &str, origin: &str, params: &mut Params) -> Result<(), ConfigError> {
-    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-        let line = e
-            .span()
-            .map_or(1, |span| text[..span.start].matches('\n').count() + 1);
-        ConfigError::Malformed {
-            origin: origin.to_string(),
-            line,
-            message: e.message().trim().replace('\n', " "),
-        }
-    })?;
-    for (key, value) in &table {
+    let table = parse_toml(text, origin)?;
+    let (groups, singles): (Vec<_>, Vec<_>) = table
+        .iter()
+        .partition(|(key, _)| GROUPS.contains(&key.as_str()));
+    for (key, value) in groups.into_iter().chain(singles) {
         let number = match value {
             toml::Value::Float(x) => *x,
             toml::Value::Integer(i) => *i as f64,
@@ -109,10 +40,7 @@ pub fn params_from_toml(text: &str, origin: &str, params: &mut Params) -> Result
 
 /// Reads a TOML parameter file over the defaults.
 pub fn read_params_file(path: &Path) -> Result<Params, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read_text(path)?;
     let mut params = Params::default();
     params_from_toml(&text, &path.display().to_string(), &mut params)?;
     Ok(params)
@@ -131,10 +59,10 @@ pub fn params_to_toml(params: &Params) -> String {
     text
 }
 
-/// Splits `NAME=VALUE` into its name and number; `flag` names the option in errors.
-pub fn parse_assignment(text: &str, flag: &'static str) -> Result<(String, f64), ConfigError> {
+/// Splits `NAME=VALUE` into its name and number; `origin` says where it came from in errors.
+pub fn parse_assignment(text: &str, origin: &str) -> Result<(String, f64), ConfigError> {
     let bad = || ConfigError::BadAssignment {
-        flag,
+        origin: origin.to_string(),
         text: text.to_string(),
     };
     let (name, value) = text.split_once('=').ok_or_else(bad)?;
@@ -177,6 +105,13 @@ mod tests {
         assert!(err.to_string().contains("`m_c` must be a number"), "{err}");
         let err = params_from_toml("m_cc = 3\n", "car.toml", &mut p).unwrap_err();
         assert!(err.to_string().contains("did you mean `m_c`"), "{err}");
+    }
+
+    #[test]
+    fn groups_apply_before_single_parameters_whatever_the_order() {
+        let mut p = Params::default();
+        params_from_toml("k_w1z = 2000\nk_wz = 1000\n", "car.toml", &mut p).unwrap();
+        assert_eq!(p.k_wz(), [2000.0, 1000.0, 1000.0, 1000.0]);
     }
 
     #[test]

@@ -1,95 +1,402 @@
-//! Road files: a TOML file naming a road and its settings, and the CSV of a measured profile.
+//! Roads as a user writes them: a TOML road file (`type = "bump"` and its settings), settings
+//! given one by one as `KEY=VALUE`, and the CSV of a measured profile.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
-use super::ConfigError;
-use crate::road::{ProfileSamples, RoadSpec};
+use super::{ConfigError, parse_toml, read_text};
+use crate::road::{Profile, RoadError, RoadSpec, SineSettings};
 
-/// Reads a TOML road file: `type = "bump"` and the road's settings (`height = 0.08`).
-pub fn read_road_file(path: &Path) -> Result<RoadSpec, ConfigError> {
-    let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| ConfigError::Malformed {
-            origin: origin.clone(),
-            line: e
-                .span()
-                .map_or(1, |span| text[..span.start].matches('\n').count() + 1),
-            message: e.message().trim().replace('\n', " "),
-        })?;
-    let name = match table.get("type") {
-        Some(toml::Value::String(name)) => name.clone(),
-        _ => {
-            return Err(ConfigError::NotANumber {
+/// How a face chooses a road: a kind or a road file, settings over it, and for a measured road
+/// the profile's CSV. With neither kind nor file the road is the paper's sine, unless a profile
+/// is given, which makes it `measured`.
+#[derive(Clone, Debug, Default)]
+pub struct RoadRequest {
+    /// The road's kind (`bump`), if not from a file.
+    pub kind: Option<String>,
+    /// A road file.
+    pub file: Option<PathBuf>,
+    /// Settings over the file's or the defaults, in order: `(key, value as typed)`.
+    pub settings: Vec<(String, String)>,
+    /// The CSV of a measured profile.
+    pub profile: Option<PathBuf>,
+    /// Where the settings came from, for errors (`--road-set`).
+    pub settings_origin: String,
+}
+
+/// A setting typed as text, as TOML would hold it: an integer, a float or a string, in that
+/// order of preference. A whole number too large for TOML's integers stays text, which a seed
+/// reads as a `u64`.
+pub fn setting_value(text: &str) -> toml::Value {
+    let text = text.trim();
+    let digits = !text.is_empty() && text.bytes().all(|b| b.is_ascii_digit());
+    if let Ok(integer) = text.parse::<i64>() {
+        toml::Value::Integer(integer)
+    } else if digits {
+        toml::Value::String(text.to_string())
+    } else if let Ok(float) = text.parse::<f64>() {
+        toml::Value::Float(float)
+    } else {
+        toml::Value::String(text.to_string())
+    }
+}
+
+/// The road a request describes, every setting checked.
+pub fn road(request: &RoadRequest) -> Result<RoadSpec, ConfigError> {
+    let (mut table, origin, base) = match &request.file {
+        Some(path) => {
+            let origin = path.display().to_string();
+            let table = parse_toml(&read_text(path)?, &origin)?;
+            let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+            (table, origin, base)
+        }
+        None => (
+            toml::Table::new(),
+            request.settings_origin.clone(),
+            PathBuf::new(),
+        ),
+    };
+    if let Some(kind) = &request.kind {
+        table.insert("type".into(), toml::Value::String(kind.clone()));
+    }
+    if let Some(profile) = &request.profile {
+        match table.get("type") {
+            None => {
+                table.insert("type".into(), "measured".into());
+            }
+            Some(toml::Value::String(kind)) if kind == "measured" => {}
+            Some(other) => {
+                return Err(ConfigError::RoadSetting {
+                    origin,
+                    road: other.as_str().unwrap_or("?").to_string(),
+                    message: format!(
+                        "a measured profile ({}) is only for the measured road",
+                        profile.display()
+                    ),
+                });
+            }
+        }
+    }
+    for (key, value) in &request.settings {
+        table.insert(key.trim().to_string(), setting_value(value));
+    }
+    let kind = match table.get("type") {
+        None if request.file.is_some() => {
+            return Err(ConfigError::RoadKind {
                 origin,
-                key: "type".into(),
-                found: "no road name (type = \"bump\", \"iso8608\", …)".into(),
+                found: "no `type`: a road file names its road (type = \"bump\")".into(),
+            });
+        }
+        None => "paper-sine".to_string(),
+        Some(toml::Value::String(kind)) => kind.clone(),
+        Some(other) => {
+            return Err(ConfigError::RoadKind {
+                origin,
+                found: format!("`type` must be the road's name, found {other}"),
             });
         }
     };
-    let mut spec = RoadSpec::new(&name).map_err(|e| ConfigError::Road {
-        origin: origin.clone(),
-        message: e.to_string(),
-    })?;
-    for (key, value) in table.iter().filter(|(k, _)| *k != "type") {
-        let text = match value {
-            toml::Value::String(s) => s.clone(),
-            toml::Value::Float(x) => x.to_string(),
-            toml::Value::Integer(i) => i.to_string(),
-            other => {
-                return Err(ConfigError::NotANumber {
-                    origin,
-                    key: key.clone(),
-                    found: format!("{} {}", other.type_str(), other),
-                });
-            }
-        };
-        spec.settings.push((key.clone(), text));
+    table.insert("type".into(), toml::Value::String(kind.clone()));
+    if kind == "measured" {
+        return measured(table, &origin, &base, request.profile.as_deref());
     }
+    if !RoadSpec::NAMES.contains(&kind.as_str()) {
+        return Err(ConfigError::RoadKind {
+            origin,
+            found: format!("unknown road `{kind}`"),
+        });
+    }
+    let spec: RoadSpec = toml::Value::Table(table.clone())
+        .try_into()
+        .map_err(|e: toml::de::Error| setting_error(&table, &kind, &origin, &e))?;
+    spec.validate(0.0).map_err(|source| ConfigError::Road {
+        origin: origin.clone(),
+        source,
+    })?;
     Ok(spec)
+}
+
+/// The paper's sine road with settings typed as `KEY=VALUE` (`origin` says where they came
+/// from, for errors).
+pub fn sine_settings(
+    settings: &[(String, String)],
+    origin: &str,
+) -> Result<SineSettings, ConfigError> {
+    let request = RoadRequest {
+        kind: Some("paper-sine".into()),
+        settings: settings.to_vec(),
+        settings_origin: origin.to_string(),
+        ..RoadRequest::default()
+    };
+    match road(&request)? {
+        RoadSpec::PaperSine(settings) => Ok(settings),
+        other => Err(ConfigError::RoadKind {
+            origin: origin.to_string(),
+            found: format!("`{}` where the paper's sine was asked for", other.name()),
+        }),
+    }
+}
+
+/// Names the setting serde refused: unknown names are in its message; for a value of the wrong
+/// type, each setting is tried alone to find the one.
+fn setting_error(
+    table: &toml::Table,
+    kind: &str,
+    origin: &str,
+    error: &toml::de::Error,
+) -> ConfigError {
+    let message = error
+        .message()
+        .trim()
+        .replace("unknown field", "unknown setting");
+    let failing = table
+        .iter()
+        .filter(|(key, _)| *key != "type")
+        .find(|(key, value)| {
+            let mut alone = toml::Table::new();
+            alone.insert("type".into(), kind.into());
+            alone.insert((*key).clone(), (*value).clone());
+            toml::Value::Table(alone).try_into::<RoadSpec>().is_err()
+        });
+    let message = match failing {
+        Some((key, value))
+            if message.starts_with("invalid ") || message.starts_with("unknown variant") =>
+        {
+            // serde says what it expected in Rust's terms.
+            let allowed = match message.split_once(", expected ") {
+                Some((_, "f64")) => "expected a number".to_string(),
+                Some((_, "usize" | "u64")) => "expected a whole number".to_string(),
+                Some((_, expected)) => format!("expected {expected}"),
+                None => message.clone(),
+            };
+            format!("{key} = {} is not allowed: {allowed}", value_text(value))
+        }
+        _ => message,
+    };
+    ConfigError::RoadSetting {
+        origin: origin.to_string(),
+        road: kind.to_string(),
+        message,
+    }
+}
+
+/// A setting's value as a person would write it: a huge or tiny float in exponent form.
+fn value_text(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Float(x) if x.is_finite() && *x != 0.0 && !(1e-5..1e16).contains(&x.abs()) => {
+            format!("{x:e}")
+        }
+        other => other.to_string(),
+    }
+}
+
+/// A measured road: the profile from `--road-csv` or from the road file's `file` (relative to
+/// the road file), nothing else.
+fn measured(
+    table: toml::Table,
+    origin: &str,
+    base: &Path,
+    profile: Option<&Path>,
+) -> Result<RoadSpec, ConfigError> {
+    let setting_error = |message: String| ConfigError::RoadSetting {
+        origin: origin.to_string(),
+        road: "measured".into(),
+        message,
+    };
+    if let Some((key, _)) = table.iter().find(|(k, _)| *k != "type" && *k != "file") {
+        return Err(setting_error(format!(
+            "unknown setting `{key}`: a measured road has only `file`, its profile's CSV"
+        )));
+    }
+    let path = match (profile, table.get("file")) {
+        (Some(path), _) => path.to_path_buf(),
+        (None, Some(toml::Value::String(file))) => base.join(file),
+        (None, Some(other)) => {
+            return Err(setting_error(format!(
+                "`file` must be the profile's path, found {other}"
+            )));
+        }
+        (None, None) => {
+            return Err(setting_error(
+                "the profile is missing: give its CSV (`file = \"profile.csv\"` in a road file)"
+                    .into(),
+            ));
+        }
+    };
+    Ok(RoadSpec::Measured(Arc::new(read_profile_csv(&path)?)))
+}
+
+/// Reads a TOML road file: `type = "bump"` and the road's settings (`height = 0.08`).
+pub fn read_road_file(path: &Path) -> Result<RoadSpec, ConfigError> {
+    road(&RoadRequest {
+        file: Some(path.to_path_buf()),
+        ..RoadRequest::default()
+    })
+}
+
+/// The road as a road file that [`read_road_file`] loads back to the same road. A measured
+/// road names its profile's CSV, `profile`, which the road itself does not remember.
+pub fn road_to_toml(spec: &RoadSpec, profile: Option<&Path>) -> String {
+    let mut text = String::from("# fullcar road. Load with `--road-file FILE`.\n");
+    match spec {
+        RoadSpec::Measured(_) => {
+            text.push_str("type = \"measured\"\n");
+            if let Some(path) = profile {
+                let file = toml::Value::String(path.display().to_string());
+                text.push_str(&format!("file = {file}\n"));
+            }
+        }
+        other => text.push_str(&toml::to_string(other).unwrap_or_default()),
+    }
+    text
 }
 
 /// Reads a measured profile: a CSV with a header and three columns, distance (m), right track
 /// height (m), left track height (m). Errors name the file and line.
-pub fn read_profile_csv(path: &Path) -> Result<ProfileSamples, ConfigError> {
+pub fn read_profile_csv(path: &Path) -> Result<Profile, ConfigError> {
     let origin = path.display().to_string();
+    let line_error = |line: usize, message: String| ConfigError::ProfileLine {
+        origin: origin.clone(),
+        line,
+        message,
+    };
+    let text = read_text(path)?;
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| ConfigError::Road {
-            origin: origin.clone(),
-            message: e.to_string(),
-        })?;
+        .from_reader(text.as_bytes());
     let (mut distance, mut right, mut left) = (Vec::new(), Vec::new(), Vec::new());
     for (row, record) in reader.records().enumerate() {
         let line = row + 2;
-        let record = record.map_err(|e| ConfigError::Road {
-            origin: origin.clone(),
-            message: format!("line {line}: {e}"),
-        })?;
+        let record = record.map_err(|e| line_error(line, e.to_string()))?;
         if record.len() != 3 {
-            return Err(ConfigError::Road {
-                origin,
-                message: format!(
-                    "line {line}: expected 3 columns (distance, right, left), found {}",
+            return Err(line_error(
+                line,
+                format!(
+                    "expected 3 columns (distance, right, left), found {}",
                     record.len()
                 ),
-            });
+            ));
         }
         let mut values = [0.0; 3];
         for (value, field) in values.iter_mut().zip(record.iter()) {
-            *value = field.parse().map_err(|_| ConfigError::Road {
-                origin: origin.clone(),
-                message: format!("line {line}: `{field}` is not a number"),
-            })?;
+            *value = field
+                .parse()
+                .map_err(|_| line_error(line, format!("`{field}` is not a number")))?;
         }
         distance.push(values[0]);
         right.push(values[1]);
         left.push(values[2]);
     }
-    Ok((distance, right, left))
+    Profile::new(distance, right, left).map_err(|source| match source {
+        // Samples are the data lines: sample k is on line k + 2, after the header.
+        RoadError::ProfileNotFinite { sample } => {
+            line_error(sample + 2, "values must be finite numbers".into())
+        }
+        RoadError::ProfileNotIncreasing {
+            sample,
+            distance,
+            previous,
+        } => line_error(
+            sample + 2,
+            format!("distance {distance} does not increase (previous {previous})"),
+        ),
+        source => ConfigError::Road {
+            origin: origin.clone(),
+            source,
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::road::{BumpSettings, Iso8608Settings, PotholeSettings, Side, StepSettings};
+
+    fn from_text(text: &str) -> Result<RoadSpec, ConfigError> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("road.toml");
+        std::fs::write(&path, text).unwrap();
+        read_road_file(&path)
+    }
+
+    #[test]
+    fn every_road_prints_as_a_file_that_loads_back_the_same() {
+        let roads = [
+            RoadSpec::PaperSine(SineSettings {
+                lambda: 2.5,
+                s_3: Some(4.0),
+                ..SineSettings::default()
+            }),
+            RoadSpec::Bump(BumpSettings {
+                side: Side::Left,
+                ..BumpSettings::default()
+            }),
+            RoadSpec::Step(StepSettings {
+                height: -0.03,
+                ..StepSettings::default()
+            }),
+            RoadSpec::Pothole(PotholeSettings::default()),
+            RoadSpec::Iso8608(Iso8608Settings {
+                seed: u64::MAX,
+                ..Iso8608Settings::default()
+            }),
+            RoadSpec::Iso8608(Iso8608Settings {
+                seed: 9_007_199_254_740_993,
+                ..Iso8608Settings::default()
+            }),
+        ];
+        for road in roads {
+            let text = road_to_toml(&road, None);
+            assert_eq!(from_text(&text).unwrap(), road, "{text}");
+        }
+    }
+
+    #[test]
+    fn seeds_beyond_a_double_s_precision_stay_distinct() {
+        let seed = |text: &str| {
+            let request = RoadRequest {
+                kind: Some("iso8608".into()),
+                settings: vec![("seed".into(), text.into())],
+                ..RoadRequest::default()
+            };
+            road(&request).unwrap().seed().unwrap()
+        };
+        assert_eq!(seed("9007199254740992"), 9_007_199_254_740_992);
+        assert_eq!(seed("9007199254740993"), 9_007_199_254_740_993);
+        assert_eq!(seed("18446744073709551615"), u64::MAX);
+    }
+
+    #[test]
+    fn bad_road_files_name_what_is_wrong() {
+        for (text, needle) in [
+            ("height = 0.1\n", "no `type`"),
+            ("type = 3\n", "`type` must be the road's name"),
+            ("type = \"speedbump\"\n", "unknown road `speedbump`"),
+            (
+                "type = \"bump\"\nheigth = 0.1\n",
+                "unknown setting `heigth`",
+            ),
+            ("type = \"bump\"\nheight = \"tall\"\n", "height = \"tall\""),
+            ("type = \"bump\"\nheight = -1\n", "height = -1"),
+            ("type = \"iso8608\"\nseed = -3\n", "seed = -3"),
+            ("type = \"iso8608\"\nclass = \"J\"\n", "class `J`"),
+            ("type = \"measured\"\n", "the profile is missing"),
+        ] {
+            let message = from_text(text).unwrap_err().to_string();
+            assert!(message.contains(needle), "{text}: {message}");
+            assert!(!message.contains('\n'), "one line: {message}");
+        }
+    }
+
+    #[test]
+    fn a_measured_road_file_reads_its_profile_beside_it() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("p.csv"), "x,r,l\n0,0,0\n1,0.01,0\n").unwrap();
+        let path = dir.path().join("road.toml");
+        std::fs::write(&path, "type = \"measured\"\nfile = \"p.csv\"\n").unwrap();
+        let RoadSpec::Measured(profile) = read_road_file(&path).unwrap() else {
+            panic!("a measured road");
+        };
+        assert_eq!(profile.right(), [0.0, 0.01]);
+    }
 }

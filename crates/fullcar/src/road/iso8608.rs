@@ -3,16 +3,133 @@
 
 use std::f64::consts::TAU;
 
+use serde::{Deserialize, Serialize};
+
 use super::{Road, RoadError};
 
 /// The reference wavenumber of ISO 8608, cycles/m.
 pub const N0: f64 = 0.1;
 
-/// `Gd(n0)` of a class A-H: the geometric mean of the class, m³ (16e-6 for A, ×4 per class).
-pub fn class_gd_n0(class: char) -> Option<f64> {
-    let index = "ABCDEFGH".find(class.to_ascii_uppercase())?;
-    Some(16e-6 * 4f64.powi(index as i32))
+/// A road class of ISO 8608, A (best) to H.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum RoadClass {
+    /// `Gd(n0)` = 16e-6 m³.
+    A,
+    /// 64e-6 m³.
+    B,
+    /// 256e-6 m³.
+    C,
+    /// 1024e-6 m³.
+    D,
+    /// 4096e-6 m³.
+    E,
+    /// 16384e-6 m³.
+    F,
+    /// 65536e-6 m³.
+    G,
+    /// 262144e-6 m³.
+    H,
 }
+
+impl RoadClass {
+    /// Every class, best first.
+    pub const ALL: [RoadClass; 8] = [
+        RoadClass::A,
+        RoadClass::B,
+        RoadClass::C,
+        RoadClass::D,
+        RoadClass::E,
+        RoadClass::F,
+        RoadClass::G,
+        RoadClass::H,
+    ];
+
+    /// `Gd(n0)` of the class: the geometric mean of its band, m³ (16e-6 for A, ×4 per class).
+    pub fn gd_n0(self) -> f64 {
+        16e-6 * 4f64.powi(self as i32)
+    }
+
+    /// The class's letter.
+    pub fn letter(self) -> char {
+        char::from(b'A' + self as u8)
+    }
+}
+
+impl std::fmt::Display for RoadClass {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.letter())
+    }
+}
+
+impl std::str::FromStr for RoadClass {
+    type Err = RoadError;
+    fn from_str(text: &str) -> Result<Self, RoadError> {
+        let mut chars = text.chars();
+        match (chars.next(), chars.next()) {
+            (Some(letter), None) => RoadClass::ALL
+                .into_iter()
+                .find(|class| class.letter() == letter.to_ascii_uppercase())
+                .ok_or_else(|| RoadError::BadClass(text.to_string())),
+            _ => Err(RoadError::BadClass(text.to_string())),
+        }
+    }
+}
+
+impl Serialize for RoadClass {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for RoadClass {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        text.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+/// A seed as TOML holds it: an integer up to `i64::MAX`, and beyond it (TOML integers are
+/// signed 64-bit) a string of digits, so that every `u64` seed round-trips.
+mod seed_format {
+    use serde::{Deserializer, Serializer, de};
+
+    pub fn serialize<S: Serializer>(seed: &u64, serializer: S) -> Result<S::Ok, S::Error> {
+        match i64::try_from(*seed) {
+            Ok(small) => serializer.serialize_i64(small),
+            Err(_) => serializer.collect_str(seed),
+        }
+    }
+
+    struct SeedVisitor;
+
+    impl de::Visitor<'_> for SeedVisitor {
+        type Value = u64;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            write!(f, "a whole number from 0 to {}", u64::MAX)
+        }
+        fn visit_i64<E: de::Error>(self, value: i64) -> Result<u64, E> {
+            u64::try_from(value).map_err(|_| E::invalid_value(de::Unexpected::Signed(value), &self))
+        }
+        fn visit_u64<E: de::Error>(self, value: u64) -> Result<u64, E> {
+            Ok(value)
+        }
+        fn visit_str<E: de::Error>(self, text: &str) -> Result<u64, E> {
+            text.trim()
+                .parse()
+                .map_err(|_| E::invalid_value(de::Unexpected::Str(text), &self))
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<u64, D::Error> {
+        deserializer.deserialize_any(SeedVisitor)
+    }
+}
+
+/// The most grid points a synthesised track may have (three tracks of them are held: 480 MB).
+pub const MAX_GRID_POINTS: usize = 20_000_000;
+
+/// The most cosine evaluations a synthesis may take (about 10 s on one core).
+pub const MAX_SYNTHESIS_TERMS: f64 = 5e9;
 
 /// SplitMix64: a small, well-known generator, so that a seed gives the same road on every
 /// machine and every version of every dependency.
@@ -34,11 +151,13 @@ impl SplitMix64 {
 }
 
 /// The settings of a random road.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Iso8608Settings {
     /// Road class, A (best) to H.
-    pub class: char,
+    pub class: RoadClass,
     /// Seed of the random phases.
+    #[serde(with = "seed_format")]
     pub seed: u64,
     /// Lowest wavenumber, cycles/m (default 0.01).
     pub n_min: f64,
@@ -53,7 +172,7 @@ pub struct Iso8608Settings {
 impl Default for Iso8608Settings {
     fn default() -> Self {
         Self {
-            class: 'C',
+            class: RoadClass::C,
             seed: 0,
             n_min: 0.01,
             n_max: 10.0,
@@ -66,10 +185,8 @@ impl Default for Iso8608Settings {
 /// A random road of both tracks, sampled on a fine grid and interpolated linearly.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Iso8608 {
-    /// Its settings.
-    pub settings: Iso8608Settings,
-    /// Wheelbase `a + b`, m: the rear wheels see the front track this much later.
-    pub wheelbase: f64,
+    settings: Iso8608Settings,
+    wheelbase: f64,
     dx: f64,
     right: Vec<f64>,
     left: Vec<f64>,
@@ -77,7 +194,7 @@ pub struct Iso8608 {
 
 /// One track as `(amplitude, wavenumber, phase)` cosines.
 fn track(settings: &Iso8608Settings, rng: &mut SplitMix64) -> Vec<(f64, f64, f64)> {
-    let gd0 = class_gd_n0(settings.class).expect("validated");
+    let gd0 = settings.class.gd_n0();
     let k = settings.components;
     let ratio = (settings.n_max / settings.n_min).powf(1.0 / k as f64);
     (0..k)
@@ -120,8 +237,12 @@ impl Iso8608 {
             value,
             rule,
         };
-        if class_gd_n0(settings.class).is_none() {
-            return Err(RoadError::BadClass(settings.class.to_string()));
+        if !(wheelbase.is_finite() && wheelbase >= 0.0) {
+            return Err(invalid(
+                "wheelbase",
+                wheelbase,
+                "must be finite and zero or more (m)",
+            ));
         }
         if !(settings.n_min.is_finite() && settings.n_min > 0.0) {
             return Err(invalid(
@@ -151,9 +272,32 @@ impl Iso8608 {
                 "a correlation between 0 and 1",
             ));
         }
+        if !(extent.is_finite() && extent >= 0.0) {
+            return Err(invalid(
+                "extent",
+                extent,
+                "the length of road to synthesise must be finite and zero or more (m)",
+            ));
+        }
         // Twenty points per shortest wavelength: linear interpolation then errs by under 1 %.
         let dx = 1.0 / (20.0 * settings.n_max);
-        let points = (extent.max(0.0) / dx).ceil() as usize + 2;
+        let points = (extent / dx).ceil() + 2.0;
+        if points > MAX_GRID_POINTS as f64 {
+            return Err(RoadError::TooLarge {
+                what: "grid points of a random road (its length times 20 n_max)",
+                needed: points,
+                limit: MAX_GRID_POINTS as f64,
+            });
+        }
+        let work = points * settings.components as f64 * 2.0;
+        if work > MAX_SYNTHESIS_TERMS {
+            return Err(RoadError::TooLarge {
+                what: "cosine evaluations to synthesise a random road (grid points × components × 2 tracks)",
+                needed: work,
+                limit: MAX_SYNTHESIS_TERMS,
+            });
+        }
+        let points = points as usize;
         let mut rng = SplitMix64(settings.seed);
         let right = sample(&track(&settings, &mut rng), dx, points);
         let independent = sample(&track(&settings, &mut rng), dx, points);
@@ -193,6 +337,11 @@ impl Iso8608 {
         let t = position - j as f64;
         let at = |v: &[f64]| v[j] + t * (v[j + 1] - v[j]);
         (at(&self.right), at(&self.left))
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &Iso8608Settings {
+        &self.settings
     }
 
     /// The grid spacing of the synthesised tracks, m.

@@ -1,62 +1,76 @@
 //! A measured road: heights of the left and right tracks against distance, interpolated
 //! linearly.
 
+use std::sync::Arc;
+
 use super::{Road, RoadError};
 
-/// A measured profile. The run starts at its first distance; beyond its last, the last heights
-/// hold.
+/// The samples of a measured profile, checked: at least two, all finite, distances strictly
+/// increasing, as many heights on each track as distances.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Measured {
+pub struct Profile {
     distance: Vec<f64>,
     right: Vec<f64>,
     left: Vec<f64>,
-    /// Wheelbase `a + b`, m: the rear wheels see the tracks this much later.
-    pub wheelbase: f64,
 }
 
-impl Measured {
-    /// A profile from its samples: distances strictly increasing, all values finite, at least
-    /// two rows. Errors name the 1-based row.
-    pub fn new(
-        distance: Vec<f64>,
-        right: Vec<f64>,
-        left: Vec<f64>,
-        wheelbase: f64,
-    ) -> Result<Self, RoadError> {
-        if distance.len() < 2 {
-            return Err(RoadError::Measured(format!(
-                "a measured profile needs at least two rows, found {}",
-                distance.len()
-            )));
+impl Profile {
+    /// A profile from its samples (m). Errors name the 0-based sample.
+    pub fn new(distance: Vec<f64>, right: Vec<f64>, left: Vec<f64>) -> Result<Self, RoadError> {
+        if right.len() != distance.len() || left.len() != distance.len() {
+            return Err(RoadError::ProfileLengths {
+                distance: distance.len(),
+                right: right.len(),
+                left: left.len(),
+            });
         }
-        for row in 0..distance.len() {
-            if ![distance[row], right[row], left[row]]
+        if distance.len() < 2 {
+            return Err(RoadError::ProfileTooShort(distance.len()));
+        }
+        for sample in 0..distance.len() {
+            if ![distance[sample], right[sample], left[sample]]
                 .iter()
                 .all(|v| v.is_finite())
             {
-                return Err(RoadError::Measured(format!(
-                    "row {}: values must be finite numbers",
-                    row + 1
-                )));
+                return Err(RoadError::ProfileNotFinite { sample });
             }
-            if row > 0 && distance[row] <= distance[row - 1] {
-                return Err(RoadError::Measured(format!(
-                    "row {}: distance {} does not increase (previous {})",
-                    row + 1,
-                    distance[row],
-                    distance[row - 1]
-                )));
+            if sample > 0 && distance[sample] <= distance[sample - 1] {
+                return Err(RoadError::ProfileNotIncreasing {
+                    sample,
+                    distance: distance[sample],
+                    previous: distance[sample - 1],
+                });
             }
         }
         Ok(Self {
             distance,
             right,
             left,
-            wheelbase,
         })
     }
 
-    /// The right and left heights `s` metres after the profile's first distance, m.
+    /// Distances of the samples, m.
+    pub fn distance(&self) -> &[f64] {
+        &self.distance
+    }
+
+    /// Heights of the right track, m.
+    pub fn right(&self) -> &[f64] {
+        &self.right
+    }
+
+    /// Heights of the left track, m.
+    pub fn left(&self) -> &[f64] {
+        &self.left
+    }
+
+    /// The length the profile covers, from its first distance to its last, m.
+    pub fn length(&self) -> f64 {
+        self.distance[self.distance.len() - 1] - self.distance[0]
+    }
+
+    /// The right and left heights `s` metres after the profile's first distance, m; before it
+    /// the first heights, beyond its end the last.
     pub fn tracks(&self, s: f64) -> (f64, f64) {
         let x = self.distance[0] + s.max(0.0);
         let last = self.distance.len() - 1;
@@ -82,18 +96,46 @@ impl Measured {
     }
 }
 
+/// A measured profile under the car's wheels. The run starts at the profile's first distance;
+/// beyond its last, the last heights hold.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measured {
+    profile: Arc<Profile>,
+    wheelbase: f64,
+}
+
+impl Measured {
+    /// The profile under a car of wheelbase `a + b` (m): the rear wheels see it that much later.
+    pub fn new(profile: Arc<Profile>, wheelbase: f64) -> Result<Self, RoadError> {
+        if !(wheelbase.is_finite() && wheelbase >= 0.0) {
+            return Err(RoadError::Invalid {
+                name: "wheelbase".into(),
+                value: wheelbase,
+                rule: "must be finite and zero or more (m)",
+            });
+        }
+        Ok(Self { profile, wheelbase })
+    }
+
+    /// The profile.
+    pub fn profile(&self) -> &Profile {
+        &self.profile
+    }
+}
+
 impl Road for Measured {
     fn heights(&self, x: f64) -> [f64; 4] {
-        let front = self.tracks(x);
+        let profile = &self.profile;
+        let front = profile.tracks(x);
         let rear = if x < self.wheelbase {
-            (self.right[0], self.left[0])
+            (profile.right[0], profile.left[0])
         } else {
-            self.tracks(x - self.wheelbase)
+            profile.tracks(x - self.wheelbase)
         };
         [front.0, front.1, rear.0, rear.1]
     }
 
     fn max_wavenumber(&self) -> Option<f64> {
-        Some(1.0 / (2.0 * self.smallest_spacing()))
+        Some(1.0 / (2.0 * self.profile.smallest_spacing()))
     }
 }

@@ -2,7 +2,8 @@
 //!
 //! A road is anything that gives the heights under the four wheels once the car has travelled
 //! a distance `x`. The paper's sine (eq. 20) is the first profile; bumps, random ISO 8608 roads
-//! and measured profiles implement the same trait.
+//! and measured profiles implement the same trait. A [`RoadSpec`] chooses one by kind and
+//! typed settings.
 
 mod iso8608;
 mod measured;
@@ -10,11 +11,13 @@ mod paper_sine;
 mod profiles;
 mod spec;
 
-pub use iso8608::{Iso8608, Iso8608Settings, N0, class_gd_n0};
-pub use measured::Measured;
-pub use paper_sine::{PaperSine, SETTINGS as PAPER_SINE_SETTINGS};
-pub use profiles::{BumpShape, Obstacle, ObstacleKind, Side};
-pub use spec::{ProfileSamples, ROAD_NAMES, RoadSpec};
+pub use iso8608::{Iso8608, Iso8608Settings, MAX_GRID_POINTS, MAX_SYNTHESIS_TERMS, N0, RoadClass};
+pub use measured::{Measured, Profile};
+pub use paper_sine::{PaperSine, SineSettings};
+pub use profiles::{
+    BumpSettings, BumpShape, Obstacle, ObstacleKind, PotholeSettings, Side, StepSettings,
+};
+pub use spec::RoadSpec;
 
 /// A road profile as the four wheels meet it.
 pub trait Road: Send + Sync {
@@ -32,38 +35,9 @@ pub trait Road: Send + Sync {
 /// Why a road could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RoadError {
-    /// The road has no setting of that name.
-    #[error("unknown road setting `{name}`: this road has {allowed}")]
-    Unknown {
-        /// The name given.
-        name: String,
-        /// The settings the road has.
-        allowed: String,
-    },
     /// An ISO 8608 class outside A-H.
     #[error("road class `{0}` is not allowed: ISO 8608 classes are A to H")]
     BadClass(String),
-    /// A measured profile cannot be used.
-    #[error("measured road: {0}")]
-    Measured(String),
-    /// An unknown road name.
-    #[error("unknown road `{name}`: use {allowed}")]
-    UnknownRoad {
-        /// The name given.
-        name: String,
-        /// The roads there are.
-        allowed: String,
-    },
-    /// A setting's value is not a number or not one of the words allowed.
-    #[error("road setting {name} = `{value}` is not allowed: {rule}")]
-    BadValue {
-        /// The setting.
-        name: String,
-        /// The text given.
-        value: String,
-        /// What is allowed.
-        rule: String,
-    },
     /// A setting's value is not allowed.
     #[error("road setting {name} = {value} is not allowed: {rule}")]
     Invalid {
@@ -73,5 +47,49 @@ pub enum RoadError {
         value: f64,
         /// What is allowed.
         rule: &'static str,
+    },
+    /// A road so long or so fine that it would not fit in memory or time.
+    #[error("the road needs {needed:.3e} {what}, more than the limit of {limit:.3e}")]
+    TooLarge {
+        /// What is counted.
+        what: &'static str,
+        /// How many it would need.
+        needed: f64,
+        /// The most allowed.
+        limit: f64,
+    },
+    /// A seed asked of a road that is not random.
+    #[error("the road `{0}` has no seed: only iso8608 roads are random")]
+    NoSeed(&'static str),
+    /// A measured profile's tracks and distances differ in length.
+    #[error(
+        "a measured profile needs as many heights as distances: {distance} distances, {right} right and {left} left heights"
+    )]
+    ProfileLengths {
+        /// Number of distances.
+        distance: usize,
+        /// Number of right-track heights.
+        right: usize,
+        /// Number of left-track heights.
+        left: usize,
+    },
+    /// Fewer than two samples.
+    #[error("a measured profile needs at least two rows, found {0}")]
+    ProfileTooShort(usize),
+    /// A sample that is not a finite number.
+    #[error("sample {sample}: values must be finite numbers")]
+    ProfileNotFinite {
+        /// The 0-based sample.
+        sample: usize,
+    },
+    /// Distances not strictly increasing.
+    #[error("sample {sample}: distance {distance} does not increase (previous {previous})")]
+    ProfileNotIncreasing {
+        /// The 0-based sample.
+        sample: usize,
+        /// Its distance, m.
+        distance: f64,
+        /// The previous sample's distance, m.
+        previous: f64,
     },
 }

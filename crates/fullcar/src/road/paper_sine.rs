@@ -1,7 +1,60 @@
 //! The paper's sine road, eq. 20.
 
+use serde::{Deserialize, Serialize};
+
 use super::{Road, RoadError};
-use crate::model::Params;
+
+/// The settings of the paper's road (eq. 20), each with the paper's value as its default.
+///
+/// A wheel lag left unset follows the road and the car: `s = (0, λ/2, a+b, a+b+λ/2)`, so the
+/// left wheels stay half a wave behind the right ones whatever `λ` is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SineSettings {
+    /// Amplitude `A`, m. Paper: 0.1 m.
+    pub amplitude: f64,
+    /// Half-wavelength `λ` (length of one crest or trough), m. Paper: 5 m.
+    pub lambda: f64,
+    /// Length `L` of the disturbed road, m. Paper: 25 m.
+    pub length: f64,
+    /// Lag of wheel 1 (right front), m; default 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub s_1: Option<f64>,
+    /// Lag of wheel 2 (left front), m; default `λ/2`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub s_2: Option<f64>,
+    /// Lag of wheel 3 (right rear), m; default the wheelbase `a + b`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub s_3: Option<f64>,
+    /// Lag of wheel 4 (left rear), m; default `a + b + λ/2`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub s_4: Option<f64>,
+}
+
+impl Default for SineSettings {
+    fn default() -> Self {
+        Self {
+            amplitude: 0.1,
+            lambda: 5.0,
+            length: 25.0,
+            s_1: None,
+            s_2: None,
+            s_3: None,
+            s_4: None,
+        }
+    }
+}
+
+impl SineSettings {
+    /// The lags `s_1..s_4` in force for a car of this wheelbase (m): those set, and eq. 20's
+    /// `(0, λ/2, a+b, a+b+λ/2)` for the others.
+    pub fn lags(&self, wheelbase: f64) -> [f64; 4] {
+        let half = self.lambda / 2.0;
+        let defaults = [0.0, half, wheelbase, wheelbase + half];
+        let set = [self.s_1, self.s_2, self.s_3, self.s_4];
+        std::array::from_fn(|i| set[i].unwrap_or(defaults[i]))
+    }
+}
 
 /// The paper's road (eq. 20): `r_i = A·sin(π·(x − s_i)/λ)` while `0 ≤ x − s_i ≤ L`, else 0.
 ///
@@ -10,90 +63,90 @@ use crate::model::Params;
 /// front one, which rolls the car, and the rear wheels follow one wheelbase behind.
 ///
 /// ```
-/// use fullcar::model::Params;
-/// use fullcar::road::{PaperSine, Road};
-/// let road = PaperSine::for_car(&Params::default());
+/// use fullcar::road::{PaperSine, Road, SineSettings};
+/// let road = PaperSine::new(&SineSettings::default(), 1.4 + 1.7)?;
 /// let r = road.heights(2.5); // half a crest in for wheel 1, wheel 2 just starting
 /// assert!((r[0] - 0.1).abs() < 1e-12 && r[1] == 0.0);
+/// assert_eq!(road.lags()[3], 1.4 + 1.7 + 2.5);
+/// # Ok::<(), fullcar::road::RoadError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct PaperSine {
-    /// Amplitude `A`, m. Paper: 0.1 m.
-    pub amplitude: f64,
-    /// Half-wavelength `λ` (length of one crest or trough), m. Paper: 5 m.
-    pub lambda: f64,
-    /// Length `L` of the disturbed road, m. Paper: 25 m.
-    pub length: f64,
-    /// Lags `s_1..s_4` at which each wheel meets the sine, m. Paper: `(0, λ/2, a+b, a+b+λ/2)`.
-    pub lags: [f64; 4],
+    amplitude: f64,
+    lambda: f64,
+    length: f64,
+    lags: [f64; 4],
 }
 
-/// The settings of the sine road, as typed after `--road-set`.
-pub const SETTINGS: [&str; 7] = ["amplitude", "lambda", "length", "s_1", "s_2", "s_3", "s_4"];
-
 impl PaperSine {
-    /// The paper's road for a car of wheelbase `a + b`.
-    pub fn for_car(params: &Params) -> Self {
-        let lambda = 5.0;
-        let wheelbase = params.a + params.b;
-        Self {
-            amplitude: 0.1,
-            lambda,
-            length: 25.0,
-            lags: [0.0, lambda / 2.0, wheelbase, wheelbase + lambda / 2.0],
-        }
-    }
-
-    /// Sets one setting by name (`amplitude`, `lambda`, `length`, `s_1`..`s_4`).
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), RoadError> {
-        match name {
-            "amplitude" => self.amplitude = value,
-            "lambda" => self.lambda = value,
-            "length" => self.length = value,
-            "s_1" | "s_2" | "s_3" | "s_4" => {
-                let wheel = name.as_bytes()[2] - b'1';
-                self.lags[usize::from(wheel)] = value;
-            }
-            _ => {
-                return Err(RoadError::Unknown {
-                    name: name.to_string(),
-                    allowed: SETTINGS.join(", "),
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// The settings with their values, in the order of [`super::PAPER_SINE_SETTINGS`].
-    pub fn settings(&self) -> [(&'static str, f64); 7] {
-        let [s1, s2, s3, s4] = self.lags;
-        let values = [self.amplitude, self.lambda, self.length, s1, s2, s3, s4];
-        std::array::from_fn(|i| (SETTINGS[i], values[i]))
-    }
-
-    /// Checks every setting: a finite amplitude, a positive half-wavelength, a length and lags
-    /// that are finite and not negative.
-    pub fn validate(&self) -> Result<(), RoadError> {
-        for (name, value) in self.settings() {
-            let rule = match name {
-                "amplitude" if !value.is_finite() => "the amplitude must be finite (m)",
-                "lambda" if !(value.is_finite() && value > 0.0) => {
-                    "the half-wavelength must be finite and greater than zero (m)"
-                }
-                "length" | "s_1" | "s_2" | "s_3" | "s_4"
-                    if !(value.is_finite() && value >= 0.0) =>
-                {
-                    "lengths and lags must be finite and zero or more (m)"
-                }
-                _ => continue,
-            };
-            return Err(RoadError::Invalid {
+    /// The road of `settings` for a car of wheelbase `a + b` (m), after checking every setting:
+    /// a finite amplitude, a positive half-wavelength, a length and lags finite and not negative.
+    pub fn new(settings: &SineSettings, wheelbase: f64) -> Result<Self, RoadError> {
+        let invalid = |name: &str, value: f64, rule| {
+            Err(RoadError::Invalid {
                 name: name.to_string(),
                 value,
                 rule,
-            });
+            })
+        };
+        if !settings.amplitude.is_finite() {
+            return invalid(
+                "amplitude",
+                settings.amplitude,
+                "the amplitude must be finite (m)",
+            );
         }
-        Ok(())
+        if !(settings.lambda.is_finite() && settings.lambda > 0.0) {
+            return invalid(
+                "lambda",
+                settings.lambda,
+                "the half-wavelength must be finite and greater than zero (m)",
+            );
+        }
+        let lags = settings.lags(wheelbase);
+        let lengths = [("length", settings.length)]
+            .into_iter()
+            .chain(["s_1", "s_2", "s_3", "s_4"].into_iter().zip(lags));
+        for (name, value) in lengths {
+            if !(value.is_finite() && value >= 0.0) {
+                return invalid(
+                    name,
+                    value,
+                    "lengths and lags must be finite and zero or more (m)",
+                );
+            }
+        }
+        Ok(Self {
+            amplitude: settings.amplitude,
+            lambda: settings.lambda,
+            length: settings.length,
+            lags,
+        })
+    }
+
+    /// The paper's own road for a car of wheelbase `a + b` (m).
+    pub fn paper(wheelbase: f64) -> Result<Self, RoadError> {
+        Self::new(&SineSettings::default(), wheelbase)
+    }
+
+    /// Amplitude `A`, m.
+    pub fn amplitude(&self) -> f64 {
+        self.amplitude
+    }
+
+    /// Half-wavelength `λ`, m.
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// Length `L` of the disturbed road, m.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// The lags `s_1..s_4` in force, m.
+    pub fn lags(&self) -> [f64; 4] {
+        self.lags
     }
 }
 
@@ -116,8 +169,8 @@ mod tests {
 
     #[test]
     fn each_wheel_sees_the_sine_after_its_lag_and_only_for_the_road_length() {
-        let road = PaperSine::for_car(&Params::default());
-        assert_eq!(road.lags, [0.0, 2.5, 1.4 + 1.7, 1.4 + 1.7 + 2.5]);
+        let road = PaperSine::paper(1.4 + 1.7).unwrap();
+        assert_eq!(road.lags(), [0.0, 2.5, 1.4 + 1.7, 1.4 + 1.7 + 2.5]);
         // Wheel 3 is a quarter half-wave in: sin(π/4).
         let r = road.heights(1.4 + 1.7 + 1.25);
         assert!((r[2] - 0.1 * std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-15);
@@ -127,19 +180,19 @@ mod tests {
     }
 
     #[test]
-    fn settings_round_trip_and_validate() {
-        let mut road = PaperSine::for_car(&Params::default());
-        road.set("s_3", 4.0).unwrap();
-        road.set("amplitude", 0.2).unwrap();
-        assert_eq!(road.lags[2], 4.0);
-        assert_eq!(road.settings()[0], ("amplitude", 0.2));
-        assert!(road.set("wavelength", 1.0).is_err());
-        road.set("lambda", 0.0).unwrap();
-        assert!(
-            road.validate()
-                .unwrap_err()
-                .to_string()
-                .contains("lambda = 0")
-        );
+    fn unset_lags_follow_lambda_and_set_ones_stay() {
+        let settings = SineSettings {
+            lambda: 2.5,
+            s_3: Some(4.0),
+            ..SineSettings::default()
+        };
+        let road = PaperSine::new(&settings, 3.1).unwrap();
+        assert_eq!(road.lags(), [0.0, 1.25, 4.0, 3.1 + 1.25]);
+        let bad = SineSettings {
+            lambda: 0.0,
+            ..SineSettings::default()
+        };
+        let err = PaperSine::new(&bad, 3.1).unwrap_err();
+        assert!(err.to_string().contains("lambda = 0"), "{err}");
     }
 }

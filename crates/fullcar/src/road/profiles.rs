@@ -2,10 +2,13 @@
 
 use std::f64::consts::PI;
 
-use super::Road;
+use serde::{Deserialize, Serialize};
+
+use super::{Road, RoadError};
 
 /// The shape of a bump.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum BumpShape {
     /// `H sin(π s / ℓ)`: steep at its edges.
     HalfSine,
@@ -14,7 +17,8 @@ pub enum BumpShape {
 }
 
 /// Which wheels meet an obstacle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Side {
     /// Both tracks.
     Both,
@@ -22,6 +26,84 @@ pub enum Side {
     Left,
     /// The right track only (wheels 1 and 3).
     Right,
+}
+
+/// A speed bump across the road.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BumpSettings {
+    /// Height, m (positive). Default 0.1 m.
+    pub height: f64,
+    /// Length along the road, m (positive). Default 0.5 m.
+    pub length: f64,
+    /// Distance from the start of the run to its beginning, m. Default 5 m.
+    pub start: f64,
+    /// Its shape. Default half-sine.
+    pub shape: BumpShape,
+    /// The tracks it lies across. Default both.
+    pub side: Side,
+}
+
+impl Default for BumpSettings {
+    fn default() -> Self {
+        Self {
+            height: 0.1,
+            length: 0.5,
+            start: 5.0,
+            shape: BumpShape::HalfSine,
+            side: Side::Both,
+        }
+    }
+}
+
+/// A rounded step up or down (half a cosine).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StepSettings {
+    /// Height, m; negative for a step down. Default 0.05 m.
+    pub height: f64,
+    /// Length of the rise, m (positive). Default 0.2 m.
+    pub length: f64,
+    /// Distance from the start of the run to its beginning, m. Default 5 m.
+    pub start: f64,
+    /// The tracks it lies across. Default both.
+    pub side: Side,
+}
+
+impl Default for StepSettings {
+    fn default() -> Self {
+        Self {
+            height: 0.05,
+            length: 0.2,
+            start: 5.0,
+            side: Side::Both,
+        }
+    }
+}
+
+/// A pothole: a cosine dip.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PotholeSettings {
+    /// Depth, m (positive). Default 0.05 m.
+    pub depth: f64,
+    /// Length along the road, m (positive). Default 0.5 m.
+    pub length: f64,
+    /// Distance from the start of the run to its beginning, m. Default 5 m.
+    pub start: f64,
+    /// The tracks it lies across. Default both.
+    pub side: Side,
+}
+
+impl Default for PotholeSettings {
+    fn default() -> Self {
+        Self {
+            depth: 0.05,
+            length: 0.5,
+            start: 5.0,
+            side: Side::Both,
+        }
+    }
 }
 
 /// What kind of obstacle.
@@ -36,24 +118,120 @@ pub enum ObstacleKind {
 }
 
 /// One obstacle across the road, met by the front wheels at `start` and by the rear wheels one
-/// wheelbase later. All lengths in m.
+/// wheelbase later.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Obstacle {
-    /// Its kind.
-    pub kind: ObstacleKind,
-    /// Height of a bump or step, depth of a pothole, m (a step may be negative).
-    pub height: f64,
-    /// Length along the road, m.
-    pub length: f64,
-    /// Distance from the start of the run to its beginning, m.
-    pub start: f64,
-    /// The tracks it lies across.
-    pub side: Side,
-    /// Wheelbase `a + b`, m: the rear wheels' delay.
-    pub wheelbase: f64,
+    kind: ObstacleKind,
+    height: f64,
+    length: f64,
+    start: f64,
+    side: Side,
+    wheelbase: f64,
 }
 
+fn check(name: &str, value: f64, ok: bool, rule: &'static str) -> Result<f64, RoadError> {
+    if ok {
+        Ok(value)
+    } else {
+        Err(RoadError::Invalid {
+            name: name.to_string(),
+            value,
+            rule,
+        })
+    }
+}
+
+const POSITIVE: &str = "must be finite and greater than zero (m)";
+
 impl Obstacle {
+    /// An obstacle of `kind` for a car of wheelbase `a + b`, m; `height` is a bump's or a
+    /// step's height or a pothole's depth (`name` says which, for errors). Checks that the
+    /// height is finite (positive but for a step), the length positive, the start zero or more.
+    fn new(
+        kind: ObstacleKind,
+        (name, height): (&str, f64),
+        length: f64,
+        start: f64,
+        side: Side,
+        wheelbase: f64,
+    ) -> Result<Self, RoadError> {
+        let height = if kind == ObstacleKind::Step {
+            check(name, height, height.is_finite(), "must be finite (m)")?
+        } else {
+            check(name, height, height.is_finite() && height > 0.0, POSITIVE)?
+        };
+        Ok(Self {
+            kind,
+            height,
+            length: check(
+                "length",
+                length,
+                length.is_finite() && length > 0.0,
+                POSITIVE,
+            )?,
+            start: check(
+                "start",
+                start,
+                start.is_finite() && start >= 0.0,
+                "must be finite and zero or more (m)",
+            )?,
+            side,
+            wheelbase: check(
+                "wheelbase",
+                wheelbase,
+                wheelbase.is_finite() && wheelbase >= 0.0,
+                "must be finite and zero or more (m)",
+            )?,
+        })
+    }
+
+    /// A speed bump.
+    pub fn bump(settings: &BumpSettings, wheelbase: f64) -> Result<Self, RoadError> {
+        let s = settings;
+        let kind = ObstacleKind::Bump(s.shape);
+        Self::new(
+            kind,
+            ("height", s.height),
+            s.length,
+            s.start,
+            s.side,
+            wheelbase,
+        )
+    }
+
+    /// A rounded step.
+    pub fn step(settings: &StepSettings, wheelbase: f64) -> Result<Self, RoadError> {
+        let s = settings;
+        let kind = ObstacleKind::Step;
+        Self::new(
+            kind,
+            ("height", s.height),
+            s.length,
+            s.start,
+            s.side,
+            wheelbase,
+        )
+    }
+
+    /// A pothole.
+    pub fn pothole(settings: &PotholeSettings, wheelbase: f64) -> Result<Self, RoadError> {
+        let s = settings;
+        let kind = ObstacleKind::Pothole;
+        Self::new(
+            kind,
+            ("depth", s.depth),
+            s.length,
+            s.start,
+            s.side,
+            wheelbase,
+        )
+    }
+
+    /// Its kind.
+    pub fn kind(&self) -> ObstacleKind {
+        self.kind
+    }
+
     /// The obstacle's height at `s` metres past its beginning, m.
     pub fn profile(&self, s: f64) -> f64 {
         let (h, l) = (self.height, self.length);

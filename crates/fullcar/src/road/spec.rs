@@ -1,273 +1,110 @@
-//! Choosing a road by name and settings, as the command line and road files do.
+//! A road chosen by kind and typed settings, as parameter files, road files and the faces
+//! describe it.
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
 
 use super::{
-    BumpShape, Iso8608, Iso8608Settings, Measured, Obstacle, ObstacleKind, PaperSine, Road,
-    RoadError, Side,
+    BumpSettings, Iso8608, Iso8608Settings, Measured, Obstacle, PaperSine, PotholeSettings,
+    Profile, Road, RoadError, SineSettings, StepSettings,
 };
-use crate::model::Params;
 
-/// The roads there are, by name.
-pub const ROAD_NAMES: [&str; 6] = [
-    "paper-sine",
-    "bump",
-    "step",
-    "pothole",
-    "iso8608",
-    "measured",
-];
-
-/// The samples of a measured profile: distance, right track, left track, m.
-pub type ProfileSamples = (Vec<f64>, Vec<f64>, Vec<f64>);
-
-/// A road by name, its settings as typed (`KEY=VALUE`), and for a measured road its samples.
-#[derive(Clone, Debug, PartialEq, Default)]
-pub struct RoadSpec {
-    /// One of [`ROAD_NAMES`].
-    pub name: String,
-    /// Settings over the road's defaults, in the order given.
-    pub settings: Vec<(String, String)>,
-    /// `(distance, right, left)` samples of a measured road, m.
-    pub samples: Option<ProfileSamples>,
+/// A road: its kind and its settings. Serialised, it is a road file: `type = "bump"` and the
+/// settings (a measured road's samples are read by [`crate::config`] from the file it names).
+///
+/// ```
+/// use fullcar::road::{BumpSettings, RoadSpec};
+/// let spec = RoadSpec::Bump(BumpSettings { height: 0.08, ..Default::default() });
+/// let road = spec.build(3.1, 100.0)?; // wheelbase a + b, metres of road needed
+/// assert_eq!(road.heights(5.25)[0], 0.08 * (std::f64::consts::PI * 0.5).sin());
+/// # Ok::<(), fullcar::road::RoadError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case")]
+pub enum RoadSpec {
+    /// The paper's sine road (eq. 20).
+    PaperSine(SineSettings),
+    /// A speed bump.
+    Bump(BumpSettings),
+    /// A rounded step.
+    Step(StepSettings),
+    /// A pothole.
+    Pothole(PotholeSettings),
+    /// A random road of ISO 8608.
+    Iso8608(Iso8608Settings),
+    /// A measured profile.
+    #[serde(skip)]
+    Measured(Arc<Profile>),
 }
 
-/// The settings of each road with their defaults, as text.
-fn defaults(name: &str) -> &'static [(&'static str, &'static str)] {
-    match name {
-        "bump" => &[
-            ("height", "0.1"),
-            ("length", "0.5"),
-            ("start", "5"),
-            ("shape", "half-sine"),
-            ("side", "both"),
-        ],
-        "step" => &[
-            ("height", "0.05"),
-            ("length", "0.2"),
-            ("start", "5"),
-            ("side", "both"),
-        ],
-        "pothole" => &[
-            ("depth", "0.05"),
-            ("length", "0.5"),
-            ("start", "5"),
-            ("side", "both"),
-        ],
-        "iso8608" => &[
-            ("class", "C"),
-            ("seed", "0"),
-            ("n_min", "0.01"),
-            ("n_max", "10"),
-            ("components", "1000"),
-            ("correlation", "0"),
-        ],
-        _ => &[],
+impl Default for RoadSpec {
+    fn default() -> Self {
+        RoadSpec::PaperSine(SineSettings::default())
     }
 }
 
 impl RoadSpec {
-    /// A road by name, on its defaults.
-    pub fn new(name: &str) -> Result<Self, RoadError> {
-        if !ROAD_NAMES.contains(&name) {
-            return Err(RoadError::UnknownRoad {
-                name: name.to_string(),
-                allowed: ROAD_NAMES.join(", "),
-            });
+    /// The kinds of road, by the name a road file gives as its `type`.
+    pub const NAMES: [&'static str; 6] = [
+        "paper-sine",
+        "bump",
+        "step",
+        "pothole",
+        "iso8608",
+        "measured",
+    ];
+
+    /// The road's kind, as a road file names it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            RoadSpec::PaperSine(_) => "paper-sine",
+            RoadSpec::Bump(_) => "bump",
+            RoadSpec::Step(_) => "step",
+            RoadSpec::Pothole(_) => "pothole",
+            RoadSpec::Iso8608(_) => "iso8608",
+            RoadSpec::Measured(_) => "measured",
         }
-        Ok(Self {
-            name: name.to_string(),
-            ..Self::default()
+    }
+
+    /// The seed of a random road.
+    pub fn seed(&self) -> Option<u64> {
+        match self {
+            RoadSpec::Iso8608(settings) => Some(settings.seed),
+            _ => None,
+        }
+    }
+
+    /// The same road with another seed; only a random road has one.
+    pub fn with_seed(&self, seed: u64) -> Result<Self, RoadError> {
+        match self {
+            RoadSpec::Iso8608(settings) => {
+                Ok(RoadSpec::Iso8608(Iso8608Settings { seed, ..*settings }))
+            }
+            other => Err(RoadError::NoSeed(other.name())),
+        }
+    }
+
+    /// Builds the road for a car of wheelbase `a + b` (m, the rear wheels' delay), long enough
+    /// for a run that covers `extent` metres.
+    pub fn build(&self, wheelbase: f64, extent: f64) -> Result<Box<dyn Road>, RoadError> {
+        Ok(match self {
+            RoadSpec::PaperSine(settings) => Box::new(PaperSine::new(settings, wheelbase)?),
+            RoadSpec::Bump(settings) => Box::new(Obstacle::bump(settings, wheelbase)?),
+            RoadSpec::Step(settings) => Box::new(Obstacle::step(settings, wheelbase)?),
+            RoadSpec::Pothole(settings) => Box::new(Obstacle::pothole(settings, wheelbase)?),
+            RoadSpec::Iso8608(settings) => {
+                Box::new(Iso8608::new(*settings, wheelbase, extent + wheelbase)?)
+            }
+            RoadSpec::Measured(profile) => Box::new(Measured::new(profile.clone(), wheelbase)?),
         })
     }
 
-    /// Every setting with the value in force, as text, in the road's order.
-    pub fn resolved(&self, params: &Params) -> Result<Vec<(String, String)>, RoadError> {
-        if self.name == "paper-sine" {
-            let road = self.paper_sine(params)?;
-            return Ok(road
-                .settings()
-                .iter()
-                .map(|(k, v)| (k.to_string(), v.to_string()))
-                .collect());
-        }
-        let table = defaults(&self.name);
-        let mut values: Vec<(String, String)> = table
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect();
-        for (key, value) in &self.settings {
-            match values.iter_mut().find(|(k, _)| k == key) {
-                Some(slot) => slot.1 = value.clone(),
-                None => {
-                    let allowed = table.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ");
-                    return Err(RoadError::Unknown {
-                        name: key.clone(),
-                        allowed: if allowed.is_empty() {
-                            "no settings".into()
-                        } else {
-                            allowed
-                        },
-                    });
-                }
-            }
-        }
-        Ok(values)
-    }
-
-    fn paper_sine(&self, params: &Params) -> Result<PaperSine, RoadError> {
-        let mut road = PaperSine::for_car(params);
-        for (key, value) in &self.settings {
-            let number = value
-                .trim()
-                .parse::<f64>()
-                .map_err(|_| RoadError::BadValue {
-                    name: key.clone(),
-                    value: value.clone(),
-                    rule: "a number of metres".into(),
-                })?;
-            road.set(key, number)?;
-        }
-        road.validate()?;
-        Ok(road)
-    }
-
-    /// Builds the road for a car (its wheelbase delays the rear wheels) over `extent` metres.
-    pub fn build(&self, params: &Params, extent: f64) -> Result<Box<dyn Road>, RoadError> {
-        let wheelbase = params.a + params.b;
-        if self.name == "paper-sine" {
-            return Ok(Box::new(self.paper_sine(params)?));
-        }
-        if self.name == "measured" {
-            let Some((distance, right, left)) = &self.samples else {
-                return Err(RoadError::Measured(
-                    "give the profile with --road-csv FILE".into(),
-                ));
-            };
-            self.resolved(params)?;
-            return Ok(Box::new(Measured::new(
-                distance.clone(),
-                right.clone(),
-                left.clone(),
-                wheelbase,
-            )?));
-        }
-        let values = self.resolved(params)?;
-        let text = |key: &str| {
-            values
-                .iter()
-                .find(|(k, _)| k == key)
-                .map(|(_, v)| v.as_str())
-                .unwrap_or("")
-        };
-        let number = |key: &str, rule: &str| -> Result<f64, RoadError> {
-            text(key)
-                .trim()
-                .parse::<f64>()
-                .map_err(|_| RoadError::BadValue {
-                    name: key.to_string(),
-                    value: text(key).to_string(),
-                    rule: rule.to_string(),
-                })
-        };
-        let positive = |key: &str| -> Result<f64, RoadError> {
-            let value = number(key, "a number of metres")?;
-            if value.is_finite() && value > 0.0 {
-                Ok(value)
-            } else {
-                Err(RoadError::Invalid {
-                    name: key.to_string(),
-                    value,
-                    rule: "must be finite and greater than zero (m)",
-                })
-            }
-        };
-        let side = || match text("side") {
-            "both" => Ok(Side::Both),
-            "left" => Ok(Side::Left),
-            "right" => Ok(Side::Right),
-            other => Err(RoadError::BadValue {
-                name: "side".into(),
-                value: other.into(),
-                rule: "both, left or right".into(),
-            }),
-        };
-        let obstacle = |kind, height: f64| -> Result<Box<dyn Road>, RoadError> {
-            let start = number("start", "a number of metres")?;
-            if !(start.is_finite() && start >= 0.0) {
-                return Err(RoadError::Invalid {
-                    name: "start".into(),
-                    value: start,
-                    rule: "must be finite and zero or more (m)",
-                });
-            }
-            Ok(Box::new(Obstacle {
-                kind,
-                height,
-                length: positive("length")?,
-                start,
-                side: side()?,
-                wheelbase,
-            }))
-        };
-        match self.name.as_str() {
-            "bump" => {
-                let shape = match text("shape") {
-                    "half-sine" => BumpShape::HalfSine,
-                    "cosine" => BumpShape::Cosine,
-                    other => {
-                        return Err(RoadError::BadValue {
-                            name: "shape".into(),
-                            value: other.into(),
-                            rule: "half-sine or cosine".into(),
-                        });
-                    }
-                };
-                obstacle(ObstacleKind::Bump(shape), positive("height")?)
-            }
-            "step" => {
-                let height = number("height", "a number of metres (negative: a step down)")?;
-                if !height.is_finite() {
-                    return Err(RoadError::Invalid {
-                        name: "height".into(),
-                        value: height,
-                        rule: "must be finite (m)",
-                    });
-                }
-                obstacle(ObstacleKind::Step, height)
-            }
-            "pothole" => obstacle(ObstacleKind::Pothole, positive("depth")?),
-            "iso8608" => {
-                let class = text("class");
-                let mut chars = class.chars();
-                let (Some(letter), None) = (chars.next(), chars.next()) else {
-                    return Err(RoadError::BadClass(class.to_string()));
-                };
-                let count = |key: &str| -> Result<f64, RoadError> {
-                    let value = number(key, "a whole number")?;
-                    if value >= 0.0 && value.fract() == 0.0 {
-                        Ok(value)
-                    } else {
-                        Err(RoadError::BadValue {
-                            name: key.into(),
-                            value: text(key).into(),
-                            rule: "a whole number, zero or more".into(),
-                        })
-                    }
-                };
-                let settings = Iso8608Settings {
-                    class: letter,
-                    seed: count("seed")? as u64,
-                    n_min: number("n_min", "cycles per metre")?,
-                    n_max: number("n_max", "cycles per metre")?,
-                    components: count("components")? as usize,
-                    correlation: number("correlation", "a number between 0 and 1")?,
-                };
-                Ok(Box::new(Iso8608::new(
-                    settings,
-                    wheelbase,
-                    extent + wheelbase,
-                )?))
-            }
-            _ => unreachable!("names are checked in new"),
+    /// Checks every setting, as [`RoadSpec::build`] would, without building anything large.
+    pub fn validate(&self, wheelbase: f64) -> Result<(), RoadError> {
+        match self {
+            RoadSpec::Iso8608(settings) => Iso8608::new(*settings, wheelbase, 0.0).map(|_| ()),
+            other => other.build(wheelbase, 0.0).map(|_| ()),
         }
     }
 }
