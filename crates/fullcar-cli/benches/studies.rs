@@ -1,6 +1,5 @@
-//! Benchmarks of the paper's studies: the 471-speed sweep (6.25 s at dt = 1 ms, `exact`, peaks
-//! of all 28 responses; target ≤ 0.25 s on 2 cores) and everything `reproduce` does, figures
-//! included (target ≤ 2 s).
+//! Benchmark of everything `reproduce` does, figures included (target ≤ 2 s on 2 cores). The
+//! sweeps alone are benchmarked in the core crate (`crates/fullcar/benches/sweep.rs`).
 
 use fullcar::analysis::{StudySettings, explain_peaks, findings, mass_study, speed_study};
 use fullcar::model::{ModelVariant, Params};
@@ -22,12 +21,6 @@ fn settings() -> StudySettings {
         variant: ModelVariant::Energy,
         comfort: Default::default(),
     }
-}
-
-#[divan::bench(sample_count = 20)]
-fn speed_sweep_471(bencher: divan::Bencher) {
-    let settings = settings();
-    bencher.bench(|| speed_study(divan::black_box(&settings), &|_| {}).unwrap());
 }
 
 #[divan::bench(sample_count = 10)]

@@ -67,10 +67,8 @@ fn reproduce_writes_every_figure_its_data_and_a_computed_summary() {
     let road = fullcar::road::PaperSine::paper(params.a + params.b).unwrap();
     let run = fullcar::numerics::simulate(&car, &road, &Default::default()).unwrap();
     let comfort = fullcar::analysis::ComfortSettings::default();
-    let config = comfort.stats_config(&car, 6.25, 0.001).unwrap();
-    let stats = fullcar::numerics::RunStats::of(&car, &run, &config);
-    let metrics = fullcar::analysis::Metrics::from_stats(&stats, &car, 0.001, &comfort);
-    match metrics.leaves_road {
+    let reference = common::reference_summary(&car, &run, &comfort, 1000);
+    match reference.road_holding.unwrap().leaves_road {
         Some((wheel, t)) => assert!(
             light.contains(&format!("**yes**: wheel {} at {t:.3} s", wheel + 1)),
             "{light}"

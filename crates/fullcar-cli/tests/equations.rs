@@ -127,20 +127,28 @@ fn parse(document: &str, p: &Params) -> Parsed {
 fn check(variant: ModelVariant) {
     let p = common::lopsided_params();
     let car = FullCar::with_variant(&p, variant).unwrap();
-    let document = equations_document(&car.elements, variant, EquationFormat::Markdown, false);
+    let document = equations_document(car.elements(), variant, EquationFormat::Markdown, false);
     let parsed = parse(&document, &p);
-    let scale = car.stiffness.abs().max();
+    let scale = car.stiffness().abs().max();
     assert!(
-        (parsed.k - car.stiffness).abs().max() < 1e-12 * scale,
+        (parsed.k - car.stiffness()).abs().max() < 1e-12 * scale,
         "K from the printed {variant} equations"
     );
     assert!(
-        (parsed.c - car.damping).abs().max() < 1e-12 * car.damping.abs().max(),
+        (parsed.c - car.damping()).abs().max() < 1e-12 * car.damping().abs().max(),
         "C"
     );
-    assert!((parsed.f - car.road_input).abs().max() < 1e-12 * scale, "F");
+    assert!(
+        (parsed.f - car.road_input()).abs().max() < 1e-12 * scale,
+        "F"
+    );
     for (q, inertia) in Coordinate::ALL.iter().zip(&parsed.inertia) {
-        assert_eq!(car.mass[q.index()], p.get(inertia).unwrap(), "{}", q.name());
+        assert_eq!(
+            car.mass()[q.index()],
+            p.get(inertia).unwrap(),
+            "{}",
+            q.name()
+        );
     }
 }
 
@@ -160,10 +168,10 @@ fn the_paper_printed_variant_is_eq_6_to_19_as_typed_from_the_paper() {
     let car = FullCar::with_variant(&p, ModelVariant::PaperPrinted).unwrap();
     let k = common::printed_matrix(&p, false);
     let c = common::printed_matrix(&p, true);
-    assert!((car.stiffness - k).abs().max() < 1e-9);
-    assert!((car.damping - c).abs().max() < 1e-9);
+    assert!((car.stiffness() - k).abs().max() < 1e-9);
+    assert!((car.damping() - c).abs().max() < 1e-9);
     assert!(
-        (car.stiffness - car.stiffness.transpose()).abs().max() > 1.0,
+        (car.stiffness() - car.stiffness().transpose()).abs().max() > 1.0,
         "not symmetric"
     );
 }
@@ -172,7 +180,7 @@ fn the_paper_printed_variant_is_eq_6_to_19_as_typed_from_the_paper() {
 fn comparing_with_the_paper_names_only_the_roll_equation() {
     let car = FullCar::new(&Params::default()).unwrap();
     let document = equations_document(
-        &car.elements,
+        car.elements(),
         ModelVariant::Energy,
         EquationFormat::Markdown,
         true,
@@ -195,7 +203,7 @@ fn comparing_with_the_paper_names_only_the_roll_equation() {
     let rate = "+ c_dy h [r\u{307}_dy − r\u{307}_cy + h \u{3b8}\u{307}_cx]";
     assert!(differences[0].contains(rate), "{}", differences[0]);
     let latex = equations_document(
-        &car.elements,
+        car.elements(),
         ModelVariant::Energy,
         EquationFormat::Latex,
         false,

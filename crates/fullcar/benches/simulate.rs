@@ -1,9 +1,11 @@
 //! Benchmarks of one paper run: 6.25 s at dt = 1 ms (6,251 samples), and its parts.
 //! Setup (parameters, road) stays outside the timed closures.
 
+use fullcar::analysis::{ComfortSettings, simulate_and_summarise};
 use fullcar::model::{FullCar, Params};
 use fullcar::numerics::{
-    Discrete, Method, RunSettings, State, StateSpace, sample_road, simulate, step,
+    Discrete, Method, RunSettings, SEAT_WEIGHTINGS, Signal, State, System, sample_road, simulate,
+    step,
 };
 use fullcar::road::PaperSine;
 
@@ -11,12 +13,16 @@ fn main() {
     divan::main();
 }
 
-/// The whole run as `fullcar simulate` does it: assembly, discretisation, stepping and
-/// accelerations. Target: well under 5 ms.
+fn road(params: &Params) -> PaperSine {
+    PaperSine::paper(params.a + params.b).unwrap()
+}
+
+/// The whole run as `fullcar simulate` records it: assembly, discretisation (with the seat's
+/// weighting filters), stepping and accelerations. Target: well under 5 ms.
 #[divan::bench]
 fn paper_run_exact(bencher: divan::Bencher) {
     let params = Params::default();
-    let road = PaperSine::paper(params.a + params.b).unwrap();
+    let road = road(&params);
     let settings = RunSettings::default();
     bencher.bench(|| {
         let car = FullCar::new(divan::black_box(&params)).unwrap();
@@ -24,24 +30,43 @@ fn paper_run_exact(bencher: divan::Bencher) {
     });
 }
 
-/// The first-order-hold discretisation alone: one 36 × 36 matrix exponential.
+/// The same with every metric of the summary, as `fullcar simulate` prints them.
 #[divan::bench]
-fn discretise_exact(bencher: divan::Bencher) {
-    let ss = StateSpace::new(&FullCar::new(&Params::default()).unwrap());
-    bencher.bench(|| Discrete::new(divan::black_box(&ss), 0.001, Method::Exact).unwrap());
+fn paper_run_with_summary(bencher: divan::Bencher) {
+    let params = Params::default();
+    let road = road(&params);
+    let settings = RunSettings::default();
+    let comfort = ComfortSettings::default();
+    bencher.bench(|| {
+        let car = FullCar::new(divan::black_box(&params)).unwrap();
+        simulate_and_summarise(&car, &road, &settings, &comfort).unwrap()
+    });
+}
+
+/// The first-order-hold discretisation alone: one matrix exponential of the car with its two
+/// seat filters (50 states).
+#[divan::bench]
+fn discretise_exact_with_filters(bencher: divan::Bencher) {
+    let car = FullCar::new(&Params::default()).unwrap();
+    let signals = SEAT_WEIGHTINGS.map(|(q, w)| Signal::Weighted(q, w));
+    let system = System::new(&car, &signals);
+    bencher.bench(|| Discrete::new(divan::black_box(&system), 0.001, Method::Exact).unwrap());
+}
+
+/// The car alone (28 states), as a sweep of peaks only needs it.
+#[divan::bench]
+fn discretise_exact_car_only(bencher: divan::Bencher) {
+    let car = FullCar::new(&Params::default()).unwrap();
+    let system = System::new(&car, &[]);
+    bencher.bench(|| Discrete::new(divan::black_box(&system), 0.001, Method::Exact).unwrap());
 }
 
 /// The stepping loop alone, 6,250 steps of `Φ x + Γ0 u + Γ1 u'`.
 #[divan::bench]
 fn step_6250(bencher: divan::Bencher) {
     let params = Params::default();
-    let ss = StateSpace::new(&FullCar::new(&params).unwrap());
-    let discrete = Discrete::new(&ss, 0.001, Method::Exact).unwrap();
-    let inputs = sample_road(
-        &PaperSine::paper(params.a + params.b).unwrap(),
-        20.0,
-        0.001,
-        6250,
-    );
+    let car = FullCar::new(&params).unwrap();
+    let discrete = Discrete::new(&System::new(&car, &[]), 0.001, Method::Exact).unwrap();
+    let inputs = sample_road(&road(&params), 20.0, 0.001, 6250);
     bencher.bench(|| step(divan::black_box(&discrete), State::zeros(), &inputs));
 }

@@ -137,6 +137,8 @@ pub enum Error {
     Sweep(crate::analysis::SweepError),
     /// A parameter file, a road file, a profile or an override.
     Config(crate::config::ConfigError),
+    /// An output group that does not exist.
+    Outputs(crate::analysis::OutputsError),
 }
 
 impl Error {
@@ -158,6 +160,7 @@ impl Error {
             Error::Frf(e) => e.describe(vocabulary),
             Error::Sweep(e) => e.describe(vocabulary),
             Error::Config(e) => e.to_string(),
+            Error::Outputs(e) => e.to_string(),
         }
     }
 }
@@ -190,6 +193,7 @@ from_errors!(
     Frf(crate::analysis::FrfError),
     Sweep(crate::analysis::SweepError),
     Config(crate::config::ConfigError),
+    Outputs(crate::analysis::OutputsError),
 );
 
 impl From<crate::numerics::DiscretiseError> for Error {

@@ -5,9 +5,11 @@ mod common;
 
 use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
 
-use fullcar::analysis::{ComfortSettings, GRAVITY, Metrics, static_tyre_loads};
+use fullcar::analysis::{
+    ComfortSettings, GRAVITY, Outputs, Plan, RunSummary, simulate_and_summarise, static_tyre_loads,
+};
 use fullcar::model::{FullCar, Params};
-use fullcar::numerics::{Method, RunSettings, RunStats, Weighting, first_order_hold, simulate};
+use fullcar::numerics::{Method, RunSettings, Trajectory, Weighting, first_order_hold};
 use fullcar::road::PaperSine;
 use nalgebra::{Complex, DMatrix};
 
@@ -88,8 +90,8 @@ fn a_pure_sine_through_the_discretised_filter_has_the_weighted_rms_of_the_formul
         (Weighting::Wd, 8.0),
     ] {
         let filter = weighting.filter();
-        let b = DMatrix::from_column_slice(filter.order(), 1, filter.b.as_slice());
-        let (phi, gamma0, gamma1) = first_order_hold(&filter.a, &b, dt);
+        let b = DMatrix::from_column_slice(filter.order(), 1, filter.b().as_slice());
+        let (phi, gamma0, gamma1) = first_order_hold(filter.a(), &b, dt);
         let steps = (20.0 / dt) as usize;
         let input = |k: usize| amplitude * (TAU * f * k as f64 * dt).sin();
         let mut x = DMatrix::<f64>::zeros(filter.order(), 1);
@@ -98,7 +100,7 @@ fn a_pure_sine_through_the_discretised_filter_has_the_weighted_rms_of_the_formul
         let (mut sum, mut count) = (0.0, 0);
         for k in 0..steps {
             if k >= start {
-                let y = (&filter.c * &x)[(0, 0)];
+                let y = (filter.c() * &x)[(0, 0)];
                 sum += y * y;
                 count += 1;
             }
@@ -151,31 +153,45 @@ fn a_car_standing_still_has_no_dynamic_metric() {
         dt: 0.001,
         method: Method::Exact,
     };
-    let run = simulate(&car, &road, &settings).unwrap();
-    let comfort = ComfortSettings::default();
-    let config = comfort.stats_config(&car, 3.0, 0.001).unwrap();
-    let m = Metrics::from_stats(&RunStats::of(&car, &run, &config), &car, 0.001, &comfort);
+    let (_, summary) =
+        simulate_and_summarise(&car, &road, &settings, &ComfortSettings::default()).unwrap();
+    let (c, r, w) = groups(&summary);
     assert_eq!(
         (
-            m.seat_z.rms,
-            m.seat_y.rms,
-            m.a_v,
-            m.seat_z.vdv,
-            m.seat_z.mtvv
+            c.seat_z.rms,
+            c.seat_y.rms,
+            c.a_v,
+            c.seat_z.vdv,
+            c.seat_z.mtvv
         ),
         (0.0, 0.0, 0.0, 0.0, 0.0)
     );
-    assert_eq!(m.peak_dynamic_load, [0.0; 4]);
-    assert!(m.leaves_road.is_none());
+    assert_eq!(r.peak_dynamic_load, [0.0; 4]);
+    assert!(r.leaves_road.is_none());
     assert!(
-        m.deflections
+        w.deflections
             .iter()
             .all(|&(peak, rms)| peak == 0.0 && rms == 0.0)
     );
     assert!(
-        m.static_loads.iter().all(|&l| l > 0.0),
+        r.static_loads.iter().all(|&l| l > 0.0),
         "static loads are not dynamic"
     );
+}
+
+/// The three metric groups of a summary that has them all.
+fn groups(
+    summary: &RunSummary,
+) -> (
+    fullcar::analysis::Comfort,
+    fullcar::analysis::RoadHolding,
+    fullcar::analysis::WorkingSpace,
+) {
+    (
+        summary.comfort.expect("comfort asked for"),
+        summary.road_holding.expect("road holding asked for"),
+        summary.working_space.expect("working space asked for"),
+    )
 }
 
 #[test]
@@ -183,14 +199,14 @@ fn metrics_follow_their_definitions_on_a_real_run() {
     let p = common::lopsided_params();
     let car = FullCar::new(&p).unwrap();
     let road = PaperSine::paper(p.a + p.b).unwrap();
-    let run = simulate(&car, &road, &RunSettings::default()).unwrap();
     let comfort = ComfortSettings {
         k_z: 1.0,
         k_y: 1.4,
         window: Some(1.0),
     };
-    let config = comfort.stats_config(&car, 6.25, 0.001).unwrap();
-    let m = Metrics::from_stats(&RunStats::of(&car, &run, &config), &car, 0.001, &comfort);
+    let (run, summary): (Trajectory, _) =
+        simulate_and_summarise(&car, &road, &RunSettings::default(), &comfort).unwrap();
+    let m = summary.comfort.unwrap();
     let a: Vec<f64> = run.weighted.iter().map(|w| w[0]).collect();
     let n = a.len() as f64;
     let rms = (a.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
@@ -214,20 +230,20 @@ fn metrics_follow_their_definitions_on_a_real_run() {
     let a_v = (m.seat_z.rms.powi(2) + (1.4 * m.seat_y.rms).powi(2)).sqrt();
     assert!((m.a_v / a_v - 1.0).abs() < 1e-12);
     // Comfort settings are checked.
+    let plan =
+        |comfort: ComfortSettings| Plan::new(&car, &Outputs::default(), &comfort, 6.25, 0.001);
     assert!(
-        ComfortSettings {
+        plan(ComfortSettings {
             window: Some(7.0),
             ..comfort
-        }
-        .stats_config(&car, 6.25, 0.001)
+        })
         .is_err()
     );
     assert!(
-        ComfortSettings {
+        plan(ComfortSettings {
             k_y: -0.1,
             ..comfort
-        }
-        .stats_config(&car, 6.25, 0.001)
+        })
         .is_err()
     );
 }

@@ -7,8 +7,8 @@ mod common;
 
 use fullcar::model::{FullCar, N_DOF, Params};
 use fullcar::numerics::{
-    Discrete, Input, Method, N_STATE, RunSettings, State, StateSpace, euler_stability_limit,
-    sample_road, simulate, step,
+    Discrete, Input, Method, N_STATE, RunSettings, State, StateSpace, System,
+    euler_stability_limit, sample_road, simulate, step,
 };
 use fullcar::road::PaperSine;
 
@@ -18,11 +18,16 @@ fn model() -> (FullCar, StateSpace) {
     (car, ss)
 }
 
-fn run(ss: &StateSpace, road: &PaperSine, dt: f64, duration: f64, method: Method) -> Vec<State> {
+/// The car's own state space, no filters appended.
+fn system(car: &FullCar) -> System {
+    System::new(car, &[])
+}
+
+fn run(car: &FullCar, road: &PaperSine, dt: f64, duration: f64, method: Method) -> Vec<State> {
     let steps = (duration / dt).round() as usize;
     let inputs = sample_road(road, 20.0, dt, steps);
     step(
-        &Discrete::new(ss, dt, method).unwrap(),
+        &Discrete::new(&system(car), dt, method).unwrap(),
         State::zeros(),
         &inputs,
     )
@@ -45,7 +50,7 @@ fn state_matrix_has_a_double_zero_for_the_drift_and_decays_elsewhere() {
     let (_, ss) = model();
     let eigenvalues = ss.eigenvalues().expect("the Schur iteration converges");
     assert_eq!(eigenvalues.len(), N_STATE);
-    let scale = ss.a.abs().max();
+    let scale = ss.a().abs().max();
     let near_zero: Vec<_> = eigenvalues
         .iter()
         .filter(|l| l.norm() < 1e-7 * scale)
@@ -60,17 +65,17 @@ fn state_matrix_has_a_double_zero_for_the_drift_and_decays_elsewhere() {
     position.fixed_rows_mut::<N_DOF>(0).copy_from(&drift);
     let mut velocity = State::zeros();
     velocity.fixed_rows_mut::<N_DOF>(N_DOF).copy_from(&drift);
-    assert!((ss.a * position).abs().max() < 1e-9);
-    assert!((ss.a * velocity - position).abs().max() < 1e-9);
+    assert!((ss.a() * position).abs().max() < 1e-9);
+    assert!((ss.a() * velocity - position).abs().max() < 1e-9);
 }
 
 #[test]
 fn a_lateral_drift_moves_at_constant_speed_exactly() {
     // Closed form: from a uniform lateral velocity of 1 m/s and a flat road, every lateral
     // coordinate is t and nothing else moves. A discretisation through A⁻¹ could not give this.
-    let (_, ss) = model();
+    let (car, _) = model();
     let dt = 0.01;
-    let discrete = Discrete::new(&ss, dt, Method::Exact).unwrap();
+    let discrete = Discrete::new(&system(&car), dt, Method::Exact).unwrap();
     let mut x0 = State::zeros();
     x0.fixed_rows_mut::<N_DOF>(N_DOF)
         .copy_from(&FullCar::lateral_drift_shape());
@@ -94,16 +99,16 @@ fn a_lateral_drift_moves_at_constant_speed_exactly() {
 fn matrix_rk4_equals_stage_by_stage_rk4() {
     // The slow, obviously-right path: the four stages on the vector ODE, input linear in the step.
     let (car, ss) = model();
-    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
+    let road = PaperSine::paper(car.params().a + car.params().b).unwrap();
     let dt = 0.002;
     let steps = 1000;
     let inputs = sample_road(&road, 20.0, dt, steps);
     let fast = step(
-        &Discrete::new(&ss, dt, Method::Rk4).unwrap(),
+        &Discrete::new(&system(&car), dt, Method::Rk4).unwrap(),
         State::zeros(),
         &inputs,
     );
-    let f = |x: &State, u: &Input| ss.a * x + ss.b * u;
+    let f = |x: &State, u: &Input| ss.a() * x + ss.b() * u;
     let mut x = State::zeros();
     let mut slow = vec![x];
     for k in 0..steps {
@@ -126,10 +131,10 @@ fn exact_agrees_with_rk4_at_a_small_step() {
     // RK4's local error per step is about (|λ|·dt)⁵/120 ≈ 7e-14 for the fastest (wheel-hop)
     // mode, |λ| ≈ 62 1/s; it damps out in about 1/11 s, i.e. ~900 steps, so the error held at
     // any time is ~1e-10 of the response (measured: 1.6e-11). The brief's 1e-9 bounds it.
-    let (car, ss) = model();
-    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
-    let exact = run(&ss, &road, 1e-4, 6.25, Method::Exact);
-    let rk4 = run(&ss, &road, 1e-4, 6.25, Method::Rk4);
+    let (car, _) = model();
+    let road = PaperSine::paper(car.params().a + car.params().b).unwrap();
+    let exact = run(&car, &road, 1e-4, 6.25, Method::Exact);
+    let rk4 = run(&car, &road, 1e-4, 6.25, Method::Rk4);
     let error = relative_error(&rk4, &exact);
     eprintln!("exact vs rk4 at dt = 1e-4: {error:e}");
     assert!(error < 1e-9, "exact vs rk4 at dt = 1e-4: {error:e}");
@@ -141,12 +146,12 @@ fn exact_agrees_with_rk4_at_a_small_step() {
 
 /// `log2(e(2h)/e(h))` from errors against `exact` at three halving steps.
 fn measured_orders(method: Method, steps: [f64; 3]) -> [f64; 2] {
-    let (car, ss) = model();
-    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
+    let (car, _) = model();
+    let road = PaperSine::paper(car.params().a + car.params().b).unwrap();
     let errors = steps.map(|dt| {
         relative_error(
-            &run(&ss, &road, dt, 2.0, method),
-            &run(&ss, &road, dt, 2.0, Method::Exact),
+            &run(&car, &road, dt, 2.0, method),
+            &run(&car, &road, dt, 2.0, Method::Exact),
         )
     });
     [
@@ -182,15 +187,15 @@ fn euler_stability_limit_is_where_euler_starts_to_grow() {
     let limit = euler_stability_limit(&ss).unwrap();
     // domain.md: "stable only for dt below roughly 6 ms".
     assert!((0.004..0.007).contains(&limit), "limit {limit}");
-    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
+    let road = PaperSine::paper(car.params().a + car.params().b).unwrap();
     let peak = |dt: f64| {
         let steps = (30.0 / dt) as usize;
         let inputs = sample_road(&road, 20.0, dt, steps);
-        let phi = nalgebra::SMatrix::<f64, N_STATE, N_STATE>::identity() + ss.a * dt;
+        let phi = nalgebra::SMatrix::<f64, N_STATE, N_STATE>::identity() + ss.a() * dt;
         let mut x = State::zeros();
         let mut tail: f64 = 0.0;
         for (k, u) in inputs.iter().enumerate().take(steps) {
-            x = phi * x + ss.b * dt * u;
+            x = phi * x + ss.b() * dt * u;
             if k > steps / 2 {
                 tail = tail.max(x.abs().max());
             }
@@ -202,7 +207,7 @@ fn euler_stability_limit_is_where_euler_starts_to_grow() {
         "just inside the limit the response decays"
     );
     assert!(peak(1.03 * limit) > 1e3, "just beyond the limit it grows");
-    let err = Discrete::new(&ss, 1.01 * limit, Method::Euler).unwrap_err();
+    let err = Discrete::new(&system(&car), 1.01 * limit, Method::Euler).unwrap_err();
     assert!(err.to_string().contains("stability limit"), "{err}");
 }
 
@@ -210,17 +215,18 @@ fn euler_stability_limit_is_where_euler_starts_to_grow() {
 fn accelerations_are_the_model_s_own() {
     // q̈ from A x + B u at each sample must satisfy M q̈ + C q̇ + K q = F r.
     let car = FullCar::new(&common::lopsided_params()).unwrap();
-    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
+    let road = PaperSine::paper(car.params().a + car.params().b).unwrap();
     let run = simulate(&car, &road, &RunSettings::default()).unwrap();
     let mut worst: f64 = 0.0;
     for k in 0..run.len() {
         let x = run.states[k];
         let q = x.fixed_rows::<N_DOF>(0);
         let q_dot = x.fixed_rows::<N_DOF>(N_DOF);
-        let force = car.road_input * run.inputs[k];
-        let residual =
-            car.mass.component_mul(&run.accelerations[k]) + car.damping * q_dot + car.stiffness * q
-                - force;
+        let force = car.road_input() * run.inputs[k];
+        let residual = car.mass().component_mul(&run.accelerations[k])
+            + car.damping() * q_dot
+            + car.stiffness() * q
+            - force;
         worst = worst.max(residual.abs().max());
     }
     assert!(worst < 1e-6, "equation residual {worst} N");
@@ -244,7 +250,7 @@ proptest::proptest! {
         proptest::prop_assert!(eigenvalues.is_some(), "no convergence for {p:?}");
         let eigenvalues = eigenvalues.unwrap();
         proptest::prop_assert_eq!(eigenvalues.len(), N_STATE);
-        let scale = ss.a.abs().max();
+        let scale = ss.a().abs().max();
         let drift = eigenvalues.iter().filter(|l| l.norm() < 1e-7 * scale).count();
         proptest::prop_assert_eq!(drift, 2);
         proptest::prop_assert!(euler_stability_limit(&ss).unwrap() > 0.0);

@@ -19,7 +19,7 @@ fn stiffness_and_damping_rows_are_the_printed_equations_except_roll() {
     let p = common::lopsided_params();
     let car = FullCar::new(&p).unwrap();
     let roll = Coordinate::theta_cx.index();
-    for (damping, model) in [(false, car.stiffness), (true, car.damping)] {
+    for (damping, model) in [(false, car.stiffness()), (true, car.damping())] {
         let printed = printed_matrix(&p, damping);
         for i in (0..N_DOF).filter(|&i| i != roll) {
             let difference = (model.row(i) - printed.row(i)).abs().max();
@@ -58,7 +58,7 @@ fn road_input_is_the_tyre_stiffness_on_its_own_wheel() {
     for (wheel, q) in Coordinate::WHEEL_Z.iter().enumerate() {
         for i in 0..N_DOF {
             let expected = if i == q.index() { p.k_r()[wheel] } else { 0.0 };
-            assert_eq!(car.road_input[(i, wheel)], expected, "F[{i}, {wheel}]");
+            assert_eq!(car.road_input()[(i, wheel)], expected, "F[{i}, {wheel}]");
         }
     }
 }
@@ -71,7 +71,7 @@ fn mass_matrix_is_the_kinetic_energy_of_eq_1() {
         p.m_d, p.m_d, p.m_c, p.m_c, p.I_cy, p.I_cx, p.m_w, p.m_w, p.m_w, p.m_w, p.m_w, p.m_w,
         p.m_w, p.m_w,
     ];
-    assert_eq!(car.mass.as_slice(), expected);
+    assert_eq!(car.mass().as_slice(), expected);
 }
 
 /// Smallest eigenvalue of a symmetric matrix, relative to its largest.
@@ -84,10 +84,10 @@ fn smallest_relative_eigenvalue(m: &SMatrix<f64, N_DOF, N_DOF>) -> f64 {
 fn lateral_drift_costs_no_energy_and_nothing_else_does() {
     let car = FullCar::new(&Params::default()).unwrap();
     let drift = FullCar::lateral_drift_shape();
-    assert!((car.stiffness * drift).abs().max() < 1e-9);
-    assert!((car.damping * drift).abs().max() < 1e-9);
+    assert!((car.stiffness() * drift).abs().max() < 1e-9);
+    assert!((car.damping() * drift).abs().max() < 1e-9);
     // Exactly one zero eigenvalue of K: the drift is the only shape that strains nothing.
-    let eigen = SymmetricEigen::new(car.stiffness);
+    let eigen = SymmetricEigen::new(*car.stiffness());
     let scale = eigen.eigenvalues.abs().max();
     let zeros = eigen
         .eigenvalues
@@ -110,10 +110,10 @@ proptest! {
             p.set(info.name, value).unwrap();
         }
         let car = FullCar::new(&p).unwrap();
-        prop_assert_eq!(car.stiffness, car.stiffness.transpose());
-        prop_assert_eq!(car.damping, car.damping.transpose());
-        prop_assert!(smallest_relative_eigenvalue(&car.stiffness) > -1e-12);
-        prop_assert!(smallest_relative_eigenvalue(&car.damping) > -1e-12);
-        prop_assert!(car.mass.iter().all(|&m| m > 0.0));
+        prop_assert_eq!(*car.stiffness(), car.stiffness().transpose());
+        prop_assert_eq!(*car.damping(), car.damping().transpose());
+        prop_assert!(smallest_relative_eigenvalue(car.stiffness()) > -1e-12);
+        prop_assert!(smallest_relative_eigenvalue(car.damping()) > -1e-12);
+        prop_assert!(car.mass().iter().all(|&m| m > 0.0));
     }
 }

@@ -17,10 +17,10 @@ fn undamped_modes_solve_the_generalised_problem_with_m_orthonormal_shapes() {
         1,
         "one rigid drift"
     );
-    let m = SMatrix::<f64, N_DOF, N_DOF>::from_diagonal(&car.mass);
-    let k_scale = car.stiffness.abs().max();
+    let m = SMatrix::<f64, N_DOF, N_DOF>::from_diagonal(car.mass());
+    let k_scale = car.stiffness().abs().max();
     for (i, a) in modes.iter().enumerate() {
-        let residual = car.stiffness * a.shape - m * a.shape * a.omega_squared;
+        let residual = car.stiffness() * a.shape - m * a.shape * a.omega_squared;
         // Rounding in a symmetric eigensolver: a few ulps of ‖K‖.
         assert!(
             residual.abs().max() < 1e-9 * k_scale,
@@ -65,9 +65,9 @@ fn damped_eigenvalues_are_roots_of_the_characteristic_polynomial() {
         DMatrix::from_fn(N_DOF, N_DOF, |i, j| Complex::new(m[(i, j)], 0.0))
     };
     let (m, c, k) = (
-        complex(&SMatrix::from_diagonal(&car.mass)),
-        complex(&car.damping),
-        complex(&car.stiffness),
+        complex(&SMatrix::from_diagonal(car.mass())),
+        complex(car.damping()),
+        complex(car.stiffness()),
     );
     for mode in modes.iter().filter(|m| m.kind != DampedKind::Rigid) {
         let s = mode.eigenvalue;

@@ -39,7 +39,7 @@ fn a_level_road_raised_under_all_wheels_lifts_the_car_rigidly() {
         rigid[q.index()] = z0;
     }
     // Statics: the lifted car strains no element, so K q = F r exactly.
-    let residual = car.stiffness * rigid - car.road_input * nalgebra::Vector4::repeat(z0);
+    let residual = car.stiffness() * rigid - car.road_input() * nalgebra::Vector4::repeat(z0);
     assert!(
         residual.abs().max() < 1e-9,
         "static residual {}",
@@ -63,7 +63,7 @@ fn a_level_road_raised_under_all_wheels_lifts_the_car_rigidly() {
 #[test]
 fn responses_scale_with_the_road_amplitude() {
     let car = FullCar::new(&common::lopsided_params()).unwrap();
-    let wheelbase = car.params.a + car.params.b;
+    let wheelbase = car.params().a + car.params().b;
     let road = PaperSine::paper(wheelbase).unwrap();
     let base = simulate(&car, &road, &RunSettings::default()).unwrap();
     let road = sine(
@@ -208,7 +208,7 @@ fn road_work_equals_damping_losses_plus_stored_energy() {
     // relative error is about (ω·dt)²/12 ≈ 8e-7 for the wheel-hop mode (ω ≈ 62 rad/s) at
     // dt = 5e-5 s: the balance must close to 2e-6 of the road's work.
     let car = FullCar::new(&common::lopsided_params()).unwrap();
-    let road = PaperSine::paper(car.params.a + car.params.b).unwrap();
+    let road = PaperSine::paper(car.params().a + car.params().b).unwrap();
     let dt = 5e-5;
     let run = simulate(&car, &road, &settings(2.0, dt)).unwrap();
     let power = |k: usize, r_dot: &[f64; 4]| {

@@ -5,8 +5,9 @@ mod common;
 
 use std::f64::consts::PI;
 
+use fullcar::analysis::ComfortSettings;
 use fullcar::model::{Coordinate, FullCar};
-use fullcar::numerics::{MaxAbs, Method, RunSettings, simulate};
+use fullcar::numerics::{Method, RunSettings, simulate};
 use std::sync::Arc;
 
 use fullcar::road::{
@@ -223,7 +224,10 @@ fn a_bump_s_peak_response_is_linear_in_its_height() {
             ..BumpSettings::default()
         });
         let road = spec.build(p.a + p.b, 24.0).unwrap();
-        MaxAbs::of(&simulate(&car, road.as_ref(), &settings).unwrap())
+        let run = simulate(&car, road.as_ref(), &settings).unwrap();
+        common::reference_summary(&car, &run, &ComfortSettings::default(), 1000)
+            .peaks
+            .unwrap()
     };
     let (small, large) = (peak(0.03, Side::Left), peak(0.09, Side::Left));
     for i in 0..14 {

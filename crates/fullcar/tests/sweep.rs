@@ -4,9 +4,11 @@
 
 mod common;
 
-use fullcar::analysis::{ComfortSettings, RunLength, SweepBase, SweepError, sweep};
-use fullcar::model::{FullCar, ModelVariant, N_DOF, Params};
-use fullcar::numerics::{Method, RunSettings, RunStats, simulate};
+use fullcar::analysis::{
+    ComfortSettings, Outputs, RunLength, RunSummary, SweepBase, SweepError, sweep,
+};
+use fullcar::model::{FullCar, ModelVariant, Params};
+use fullcar::numerics::{Method, RunSettings, simulate};
 use fullcar::road::{PaperSine, RoadSpec, SineSettings};
 
 fn base(params: Params) -> SweepBase {
@@ -22,11 +24,15 @@ fn base(params: Params) -> SweepBase {
         method: Method::Exact,
         variant: ModelVariant::Energy,
         comfort: ComfortSettings::default(),
+        outputs: Outputs {
+            velocity_peaks: true,
+            ..Outputs::default()
+        },
     }
 }
 
-/// The slow path: one `simulate` run and its statistics sample by sample.
-fn single(params: &Params, speed: f64, duration: f64, method: Method, window: f64) -> RunStats {
+/// The slow path: one `simulate` run and its summary from the definitions, sample by sample.
+fn single(params: &Params, speed: f64, duration: f64, method: Method, window: f64) -> RunSummary {
     let car = FullCar::new(params).unwrap();
     let settings = SineSettings {
         amplitude: 0.08,
@@ -43,86 +49,15 @@ fn single(params: &Params, speed: f64, duration: f64, method: Method, window: f6
         window: Some(window),
         ..ComfortSettings::default()
     };
-    let config = comfort.stats_config(&car, duration, 0.001).unwrap();
-    RunStats::of(&car, &simulate(&car, &road, &settings).unwrap(), &config)
+    let run = simulate(&car, &road, &settings).unwrap();
+    let samples = (window / 0.001).round() as usize;
+    common::reference_summary(&car, &run, &comfort, samples)
 }
 
-/// `a` and `b` agree to 1e-12 of `scale` (or of themselves). The two paths add the same terms
-/// in another order, so only rounding (≈1e-15 per step) separates them.
-fn close(a: f64, b: f64, scale: f64, what: &str) {
-    let scale = scale.max(a.abs()).max(1e-300);
-    let error = (a - b).abs() / scale;
-    assert!(error < 1e-12, "{what}: {a} vs {b} ({error:e})");
-}
-
-fn assert_same(a: &RunStats, b: &RunStats, what: &str) {
-    assert_eq!(a.samples, b.samples, "{what}: samples");
-    for i in 0..N_DOF {
-        close(
-            a.peaks.displacement[i],
-            b.peaks.displacement[i],
-            0.0,
-            &format!("{what}: |q{i}|"),
-        );
-        close(
-            a.peaks.velocity[i],
-            b.peaks.velocity[i],
-            0.0,
-            &format!("{what}: |q̇{i}|"),
-        );
-        close(
-            a.peaks.acceleration[i],
-            b.peaks.acceleration[i],
-            0.0,
-            &format!("{what}: |q̈{i}|"),
-        );
-    }
-    for axis in 0..2 {
-        let (x, y) = (&a.weighted[axis], &b.weighted[axis]);
-        close(x.peak, y.peak, 0.0, &format!("{what}: a_w peak {axis}"));
-        close(
-            x.sum_squares,
-            y.sum_squares,
-            0.0,
-            &format!("{what}: Σa_w² {axis}"),
-        );
-        close(
-            x.sum_fourth,
-            y.sum_fourth,
-            0.0,
-            &format!("{what}: Σa_w⁴ {axis}"),
-        );
-        close(
-            x.max_window_mean_square,
-            y.max_window_mean_square,
-            0.0,
-            &format!("{what}: MTVV² {axis}"),
-        );
-    }
-    for w in 0..4 {
-        let (x, y) = (&a.tyres[w], &b.tyres[w]);
-        let scale = x.max.abs().max(x.min.abs());
-        close(x.max, y.max, scale, &format!("{what}: tyre max {w}"));
-        close(x.min, y.min, scale, &format!("{what}: tyre min {w}"));
-        assert_eq!(
-            x.first_unloaded, y.first_unloaded,
-            "{what}: tyre {w} unloading"
-        );
-    }
-    for d in 0..6 {
-        close(
-            a.deflections[d].0,
-            b.deflections[d].0,
-            0.0,
-            &format!("{what}: deflection {d}"),
-        );
-        close(
-            a.deflections[d].1,
-            b.deflections[d].1,
-            0.0,
-            &format!("{what}: Σδ² {d}"),
-        );
-    }
+/// The two paths add the same terms in another order, so only rounding (≈1e-15 per step,
+/// over thousands of steps) separates them: 1e-12.
+fn assert_same(a: &RunSummary, b: &RunSummary, what: &str) {
+    common::assert_same_summary(a, b, 1e-12, what);
 }
 
 #[test]
@@ -137,11 +72,7 @@ fn a_batched_speed_sweep_equals_separate_runs() {
         assert_eq!(runs.len(), speeds.len());
         for (speed, run) in speeds.iter().zip(&runs) {
             let what = format!("{method} at {speed} m/s");
-            assert_same(
-                &run.stats,
-                &single(&params, *speed, 6.25, method, 1.0),
-                &what,
-            );
+            assert_same(run, &single(&params, *speed, 6.25, method, 1.0), &what);
         }
     }
 }
@@ -156,7 +87,7 @@ fn a_distance_sweep_gives_each_run_its_own_length() {
     for (speed, run) in speeds.iter().zip(&runs) {
         let duration = (40.0 / speed / 0.001_f64).round() * 0.001;
         assert_same(
-            &run.stats,
+            run,
             &single(&params, *speed, duration, Method::Exact, 1.0),
             "distance",
         );
@@ -175,7 +106,7 @@ fn a_run_so_short_that_its_last_sample_is_its_peak_keeps_that_sample() {
     let runs = sweep(&sweep_base, "speed", &speeds, &|_| {}).unwrap();
     for (speed, run) in speeds.iter().zip(&runs) {
         assert_same(
-            &run.stats,
+            run,
             &single(&params, *speed, 0.03, Method::Exact, 0.01),
             "short run",
         );
@@ -191,7 +122,7 @@ fn a_parameter_sweep_equals_separate_runs() {
         let mut p = params.clone();
         p.m_c = *m_c;
         assert_same(
-            &run.stats,
+            run,
             &single(&p, 20.0, 6.25, Method::Exact, 1.0),
             "mass sweep",
         );
@@ -201,7 +132,7 @@ fn a_parameter_sweep_equals_separate_runs() {
     let mut p = params.clone();
     p.b = 2.0;
     assert_same(
-        &runs[1].stats,
+        &runs[1],
         &single(&p, 20.0, 6.25, Method::Exact, 1.0),
         "wheelbase sweep",
     );

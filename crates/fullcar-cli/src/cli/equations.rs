@@ -48,7 +48,7 @@ pub fn run(args: &EquationsArgs) -> anyhow::Result<()> {
         FormatArg::Latex => EquationFormat::Latex,
     };
     let text = equations_document(
-        &car.elements,
+        car.elements(),
         args.variant.into(),
         format,
         args.compare_paper,

@@ -8,8 +8,8 @@ use crate::output::{
 };
 use clap::{Args, ValueEnum};
 use fullcar::analysis::{
-    Derivative, Response, RoadInput, RunLength, SweepBase, frequency_response, log_frequencies,
-    range, steady_state_against_speed, sweep,
+    Derivative, Outputs, Response, RoadInput, RunLength, SweepBase, frequency_response,
+    log_frequencies, range, steady_state_against_speed, sweep,
 };
 use fullcar::model::FullCar;
 use fullcar::road::RoadSpec;
@@ -100,15 +100,22 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             method: args.run.method.into(),
             variant: args.run.model.into(),
             comfort: Default::default(),
+            // Only the peaks are compared: the weighting filters are not needed.
+            outputs: Outputs {
+                peaks: true,
+                velocity_peaks: true,
+                ..Outputs::none()
+            },
         };
-        let peaks = sweep(&base, "speed", &speeds, &|_| {}).map_err(fullcar::Error::from)?;
+        let summaries = sweep(&base, "speed", &speeds, &|_| {}).map_err(fullcar::Error::from)?;
         let i = response.coordinate.index();
-        let transient: Vec<f64> = peaks
+        let transient: Vec<f64> = summaries
             .iter()
-            .map(|p| match response.derivative {
-                Derivative::Displacement => p.stats.peaks.displacement[i],
-                Derivative::Velocity => p.stats.peaks.velocity[i],
-                Derivative::Acceleration => p.stats.peaks.acceleration[i],
+            .map(|s| match (response.derivative, s.peaks, s.velocity_peaks) {
+                (Derivative::Displacement, Some(p), _) => p.displacement[i],
+                (Derivative::Velocity, _, Some(v)) => v[i],
+                (Derivative::Acceleration, Some(p), _) => p.acceleration[i],
+                _ => f64::NAN,
             })
             .collect();
         let largest = |values: &[f64]| {

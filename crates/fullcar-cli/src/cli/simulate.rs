@@ -7,10 +7,9 @@ use crate::output::{
     metrics_json, metrics_text, peaks_table, write_atomically, write_trajectory_csv,
 };
 use clap::Args;
-use fullcar::analysis::{Metrics, peaks};
+use fullcar::analysis::{TimeHistory, peaks, simulate_and_summarise};
 use fullcar::model::FullCar;
-use fullcar::numerics::RunStats;
-use fullcar::numerics::{RunSettings, simulate};
+use fullcar::numerics::RunSettings;
 
 use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
 
@@ -73,21 +72,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         dt: args.run.dt,
         method: args.run.method.into(),
     };
-    let trajectory = simulate(&car, road.as_ref(), &settings).map_err(fullcar::Error::from)?;
-    let comfort = args.comfort.settings();
-    let config = comfort
-        .stats_config(&car, settings.duration, settings.dt)
-        .map_err(fullcar::Error::from)?;
-    let metrics = Metrics::from_stats(
-        &RunStats::of(&car, &trajectory, &config),
-        &car,
-        settings.dt,
-        &comfort,
-    );
+    let (trajectory, metrics) =
+        simulate_and_summarise(&car, road.as_ref(), &settings, &args.comfort.settings())?;
     if let Some(path) = &args.out {
-        write_atomically(path, |out| {
-            write_trajectory_csv(out, &trajectory, params.k_r())
-        })?;
+        let history = TimeHistory::new(&car, &trajectory);
+        write_atomically(path, |out| write_trajectory_csv(out, &history))?;
     }
 
     if let Some(path) = &args.metrics {
@@ -100,7 +89,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         "fullcar simulate: {} road, {} model, {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
          m_c = {} kg, h = {} m (h is our assumption, not in Table 1)",
         spec.name(),
-        car.variant,
+        car.variant(),
         settings.method,
         settings.dt,
         trajectory.len(),

@@ -5,9 +5,13 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use crate::output::{sweep_row, write_atomically, write_sweep_csv, write_sweep_spread_csv};
+use crate::output::{
+    sweep_header, sweep_row, write_atomically, write_sweep_csv, write_sweep_spread_csv,
+};
 use clap::Args;
-use fullcar::analysis::{RunLength, SweepBase, mean_and_spread, range, sweep_seeds};
+use fullcar::analysis::{
+    Outputs, Peaks, RunLength, SweepBase, mean_and_spread, range, sweep_seeds,
+};
 use fullcar::model::Coordinate;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -78,7 +82,17 @@ pub struct SweepArgs {
         allow_negative_numbers = true
     )]
     distance: Option<f64>,
-    /// Write the peaks here as CSV: the swept name, then max_abs_<q> and max_abs_<q>_ddot.
+    /// Which column groups each run reports, comma-separated: peaks, comfort, road-holding,
+    /// working-space, or all. Fewer groups run faster (peaks alone skip the ISO 2631-1 filters).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "all",
+        value_name = "GROUPS"
+    )]
+    outputs: Vec<String>,
+    /// Write the results here as CSV: the swept name, then the columns of the groups asked for
+    /// (max_abs_<q> and max_abs_<q>_ddot, then comfort, road holding, working space).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
 }
@@ -136,6 +150,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         method: args.run.method.into(),
         variant: args.run.model.into(),
         comfort: args.comfort.settings(),
+        outputs: Outputs::from_names(args.outputs.iter().map(String::as_str))
+            .map_err(fullcar::Error::from)?,
     };
     // The fastest run samples the road most coarsely: warn if it cannot resolve the profile.
     let fastest = if args.param == "speed" {
@@ -156,11 +172,12 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     .map_err(fullcar::Error::from)?;
     let elapsed = start.elapsed();
     progress.bar.finish_and_clear();
-    let peaks = &per_seed[0];
+    let summaries = &per_seed[0];
+    let header = sweep_header(&args.param, &base.outputs);
     if let Some(path) = &args.out {
         if seeds.len() == 1 {
             write_atomically(path, |out| {
-                write_sweep_csv(out, &args.param, &values, peaks)
+                write_sweep_csv(out, &header, &values, summaries)
             })?;
         } else {
             let (means, spreads): (Vec<_>, Vec<_>) = (0..values.len())
@@ -171,7 +188,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                 })
                 .unzip();
             write_atomically(path, |out| {
-                write_sweep_spread_csv(out, &args.param, &values, &means, &spreads)
+                write_sweep_spread_csv(out, &header, &values, &means, &spreads)
             })?;
         }
     }
@@ -188,31 +205,11 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         base.dt,
         elapsed.as_secs_f64(),
     )?;
-    writeln!(
-        out,
-        "{:<9} {:>12} {:>12} {:>12} {:>12}",
-        "response",
-        "largest |q|",
-        &format!("at {}", args.param),
-        "largest |q̈|",
-        &format!("at {}", args.param)
-    )?;
-    for q in Coordinate::ALL {
-        let i = q.index();
-        let largest =
-            |get: &dyn Fn(usize) -> f64| {
-                (0..values.len()).map(|k| (get(k), values[k])).fold(
-                    (0.0, values[0]),
-                    |best, next| if next.0 > best.0 { next } else { best },
-                )
-            };
-        let (d, d_at) = largest(&|k| peaks[k].stats.peaks.displacement[i]);
-        let (a, a_at) = largest(&|k| peaks[k].stats.peaks.acceleration[i]);
-        writeln!(
-            out,
-            "{:<9} {d:>12.5e} {d_at:>12} {a:>12.5e} {a_at:>12}",
-            q.name()
-        )?;
+    let peaks: Vec<Peaks> = summaries.iter().filter_map(|s| s.peaks).collect();
+    if peaks.len() < values.len() {
+        writeln!(out, "columns: {}", header[1..].join(", "))?;
+    } else {
+        peaks_by_value(&mut out, &args.param, &values, &peaks)?;
     }
     if let Some(path) = &args.out {
         if seeds.len() > 1 {
@@ -223,8 +220,44 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                 path.display()
             )?;
         } else {
-            writeln!(out, "peaks written to {}", path.display())?;
+            writeln!(out, "results written to {}", path.display())?;
         }
+    }
+    Ok(())
+}
+
+/// Per coordinate, the largest peak of the sweep and the value where it occurs.
+fn peaks_by_value(
+    out: &mut dyn Write,
+    param: &str,
+    values: &[f64],
+    peaks: &[Peaks],
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{:<9} {:>12} {:>12} {:>12} {:>12}",
+        "response",
+        "largest |q|",
+        &format!("at {param}"),
+        "largest |q̈|",
+        &format!("at {param}")
+    )?;
+    for q in Coordinate::ALL {
+        let i = q.index();
+        let largest =
+            |get: &dyn Fn(usize) -> f64| {
+                (0..values.len()).map(|k| (get(k), values[k])).fold(
+                    (0.0, values[0]),
+                    |best, next| if next.0 > best.0 { next } else { best },
+                )
+            };
+        let (d, d_at) = largest(&|k| peaks[k].displacement[i]);
+        let (a, a_at) = largest(&|k| peaks[k].acceleration[i]);
+        writeln!(
+            out,
+            "{:<9} {d:>12.5e} {d_at:>12} {a:>12.5e} {a_at:>12}",
+            q.name()
+        )?;
     }
     Ok(())
 }

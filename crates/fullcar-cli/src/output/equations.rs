@@ -74,10 +74,10 @@ fn sign(positive: bool, first: bool, format: EquationFormat) -> &'static str {
 fn bracket(element: &ForceElement, rate: bool, format: EquationFormat) -> String {
     let dots = if rate { Dots::One } else { Dots::None };
     let mut text = String::new();
-    for (k, term) in element.terms.iter().enumerate() {
+    for (k, term) in element.terms().iter().enumerate() {
         text.push_str(sign(term.sign > 0.0, k == 0, format));
         if let Some(lever) = term.lever {
-            text.push_str(&symbol(lever, format));
+            text.push_str(&symbol(lever.name(), format));
             text.push_str(if format == EquationFormat::Latex {
                 "\\,"
             } else {
@@ -86,7 +86,7 @@ fn bracket(element: &ForceElement, rate: bool, format: EquationFormat) -> String
         }
         text.push_str(&coordinate(term.coordinate, dots, format));
     }
-    if let Some(wheel) = element.road {
+    if let Some(wheel) = element.road() {
         let road = format!("r_{}", wheel + 1);
         let road = match (format, rate) {
             (EquationFormat::Markdown, false) => road,
@@ -108,10 +108,12 @@ fn term(t: &EquationTerm, elements: &[ForceElement], format: EquationFormat) -> 
     text.push_str(&symbol(t.coefficient, format));
     text.push(' ');
     if let Some(lever) = t.lever {
-        text.push_str(&symbol(lever, format));
+        text.push_str(&symbol(lever.name(), format));
         text.push(' ');
     }
-    text.push_str(&bracket(&elements[t.element], t.rate, format));
+    if let Some(element) = elements.get(t.element) {
+        text.push_str(&bracket(element, t.rate, format));
+    }
     text
 }
 

@@ -16,8 +16,7 @@ mod table;
 
 pub use atomic::{OutputError, StagedDirectory, write_atomically};
 pub use csv_out::{
-    sweep_header, sweep_row, trajectory_header, write_sweep_csv, write_sweep_spread_csv,
-    write_trajectory_csv,
+    sweep_header, sweep_row, write_sweep_csv, write_sweep_spread_csv, write_trajectory_csv,
 };
 pub use equations::{EquationFormat, equation_line, equations_document};
 pub use figure::{
@@ -25,7 +24,7 @@ pub use figure::{
     render_svg, save_figure, write_figure_csv,
 };
 pub use frf_out::{frf_figure, speed_response_figure};
-pub use metrics_out::{metric_columns, metrics_json, metrics_text};
+pub use metrics_out::{metrics_json, metrics_text};
 pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
 pub use numbers::clean;
 pub use paper_figures::{comfort_figure, paper_figures};

@@ -1,9 +1,8 @@
 //! The paper's Figures 3-7 laid out from the studies' results: which signal goes in which
 //! panel, with labels and units. Selection only; nothing is computed here.
 
-use fullcar::analysis::{ISO_2631_LEVEL, MassStudy, SpeedStudy};
+use fullcar::analysis::{ISO_2631_LEVEL, MassStudy, Peaks, SpeedStudy};
 use fullcar::model::{Coordinate, N_DOF};
-use fullcar::numerics::MaxAbs;
 
 use super::figure::{Figure, Panel, Series, Threshold};
 
@@ -92,7 +91,7 @@ fn mass_figure(
     }
 }
 
-fn peak(p: &MaxAbs, q: Coordinate, signal: Signal) -> f64 {
+fn peak(p: &Peaks, q: Coordinate, signal: Signal) -> f64 {
     let values: &[f64; N_DOF] = match signal {
         Signal::Displacement => &p.displacement,
         Signal::Acceleration => &p.acceleration,
@@ -117,7 +116,7 @@ fn speed_figure(
                 series: vec![Series {
                     label: format!("max |{}|", column(q, signal)),
                     column: format!("max_abs_{}", column(q, signal)),
-                    y: study.peaks.iter().map(|p| peak(p, q, signal)).collect(),
+                    y: study.peaks().iter().map(|p| peak(p, q, signal)).collect(),
                 }],
                 threshold: linear_acceleration.then(|| Threshold {
                     value: ISO_2631_LEVEL,
@@ -182,7 +181,17 @@ pub fn comfort_figure(speed: &SpeedStudy) -> Figure {
         column: column.to_string(),
         y,
     };
-    let m = &speed.metrics;
+    let comfort: Vec<_> = speed
+        .summaries
+        .iter()
+        .map(|s| s.comfort.unwrap_or_default())
+        .collect();
+    let road: Vec<_> = speed
+        .summaries
+        .iter()
+        .map(|s| s.road_holding.unwrap_or_default())
+        .collect();
+    let m = &comfort;
     let weighted = Panel {
         title: "(a) seat weighted r.m.s. acceleration (ISO 2631-1)".into(),
         y_label: "a_w (m/s²)".into(),
@@ -213,13 +222,13 @@ pub fn comfort_figure(speed: &SpeedStudy) -> Figure {
                 series(
                     &format!("wheel {}", w + 1),
                     &format!("tyre_load_peak_w{}", w + 1),
-                    m.iter().map(|x| x.peak_dynamic_load[w]).collect(),
+                    road.iter().map(|x| x.peak_dynamic_load[w]).collect(),
                 )
             })
             .chain([series(
                 "smallest static load",
                 "static_load_min",
-                m.iter()
+                road.iter()
                     .map(|x| x.static_loads.iter().copied().fold(f64::MAX, f64::min))
                     .collect(),
             )])

@@ -88,34 +88,37 @@ pub fn summary_markdown(
         "| m_c | a_wz | a_wy | a_v | Annex C | MTVV z | VDV z | crest z | worst unloading | leaves the road |"
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
-    for (m_c, m) in mass.masses.iter().zip(&mass.metrics) {
-        let unloading = m.unloading_ratio.iter().copied().fold(0.0, f64::max);
-        let leaves = match m.leaves_road {
+    for (m_c, summary) in mass.masses.iter().zip(&mass.summaries) {
+        let (Some(c), Some(r)) = (&summary.comfort, &summary.road_holding) else {
+            continue;
+        };
+        let unloading = r.unloading_ratio.iter().copied().fold(0.0, f64::max);
+        let leaves = match r.leaves_road {
             Some((w, t)) => format!("**yes**: wheel {} at {t:.3} s", w + 1),
             None => "no".to_string(),
         };
-        let crest = if m.seat_z.crest > CREST_LIMIT {
-            format!("**{:.1}** (> 9)", m.seat_z.crest)
+        let crest = if c.seat_z.crest > CREST_LIMIT {
+            format!("**{:.1}** (> 9)", c.seat_z.crest)
         } else {
-            format!("{:.1}", m.seat_z.crest)
+            format!("{:.1}", c.seat_z.crest)
         };
         let _ = writeln!(
             md,
             "| {m_c} kg | {:.3} m/s² | {:.3} m/s² | {:.3} m/s² | {} | {:.3} m/s² | {:.3} m/s^1.75 | {crest} | {:.0} % | {leaves} |",
-            m.seat_z.rms,
-            m.seat_y.rms,
-            m.a_v,
-            comfort_band(m.a_v),
-            m.seat_z.mtvv,
-            m.seat_z.vdv,
+            c.seat_z.rms,
+            c.seat_y.rms,
+            c.a_v,
+            comfort_band(c.a_v),
+            c.seat_z.mtvv,
+            c.seat_z.vdv,
             unloading * 100.0
         );
     }
     let leaving: Vec<f64> = speed
         .speeds
         .iter()
-        .zip(&speed.metrics)
-        .filter(|(_, m)| m.leaves_road.is_some())
+        .zip(&speed.summaries)
+        .filter(|(_, s)| s.road_holding.is_some_and(|r| r.leaves_road.is_some()))
         .map(|(v, _)| *v)
         .collect();
     let _ = match (leaving.first(), leaving.last()) {

@@ -5,7 +5,6 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
-use crate::numerics::{N_DEFLECTIONS, RunStats, StatsConfig};
 use crate::{Setting, Vocabulary};
 
 /// Standard gravity, m/s² (only the static loads use it; the model is about equilibrium).
@@ -78,14 +77,9 @@ impl ComfortError {
 crate::error::display_with_plain_names!(ComfortError);
 
 impl ComfortSettings {
-    /// The accumulation settings for a car and a run of `duration` s at step `dt`: the window
-    /// in samples and each tyre's unloading threshold (minus its static load).
-    pub fn stats_config(
-        &self,
-        car: &FullCar,
-        duration: f64,
-        dt: f64,
-    ) -> Result<StatsConfig, ComfortError> {
+    /// Checks the comfort factors, and gives the running-r.m.s. window in samples for a run of
+    /// `duration` s at step `dt`: `τ / dt`, at least one sample.
+    pub fn window_samples(&self, duration: f64, dt: f64) -> Result<usize, ComfortError> {
         for (setting, value) in [(Setting::KZ, self.k_z), (Setting::KY, self.k_y)] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(ComfortError::BadFactor { setting, value });
@@ -100,11 +94,7 @@ impl ComfortSettings {
                 window
             }
         };
-        let window = ((window / dt).round() as usize).max(1);
-        Ok(StatsConfig {
-            window,
-            unload_threshold: static_tyre_loads(car).map(|load| -load),
-        })
+        Ok(((window / dt).round() as usize).max(1))
     }
 }
 
@@ -112,21 +102,22 @@ impl ComfortSettings {
 /// coordinates, read through the tyre springs. The four supports make the split statically
 /// indeterminate; the springs decide it, as they do on the real car. They sum to the weight.
 pub fn static_tyre_loads(car: &FullCar) -> [f64; N_WHEELS] {
-    let k = DMatrix::from_column_slice(N_DOF, N_DOF, car.stiffness.as_slice());
+    let k = DMatrix::from_column_slice(N_DOF, N_DOF, car.stiffness().as_slice());
     let gravity = DVector::from_fn(N_DOF, |i, _| {
         if Coordinate::ALL[i].is_vertical() {
-            -car.mass[i] * GRAVITY
+            -car.mass()[i] * GRAVITY
         } else {
             0.0
         }
     });
     // K is singular (the lateral drift), but gravity has no lateral part: the least-squares
-    // solution is the exact one with no drift.
+    // solution is the exact one with no drift. (The SVD is computed with both factors, so the
+    // solve cannot fail; were it to, the loads would be NaN, never a panic.)
     let q = k
         .svd(true, true)
         .solve(&gravity, 1e-12)
-        .expect("the SVD was computed with both factors");
-    let k_r = car.params.k_r();
+        .unwrap_or_else(|_| DVector::from_element(N_DOF, f64::NAN));
+    let k_r = car.params().k_r();
     std::array::from_fn(|w| -k_r[w] * q[Coordinate::WHEEL_Z[w].index()])
 }
 
@@ -145,15 +136,20 @@ pub struct AxisComfort {
     pub crest: f64,
 }
 
-/// Comfort, road holding and working space of one run.
+/// The seat's comfort over a run (ISO 2631-1): each weighted axis and the total value.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Metrics {
+pub struct Comfort {
     /// Seat vertical (Wk).
     pub seat_z: AxisComfort,
     /// Seat lateral (Wd).
     pub seat_y: AxisComfort,
     /// Total value `a_v = √((k_z a_wz)² + (k_y a_wy)²)`, m/s².
     pub a_v: f64,
+}
+
+/// Road holding over a run: the dynamic tyre loads against the static ones.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct RoadHolding {
     /// Static tyre loads, N.
     pub static_loads: [f64; N_WHEELS],
     /// Largest `|dynamic load|` per wheel, N.
@@ -162,58 +158,22 @@ pub struct Metrics {
     pub unloading_ratio: [f64; N_WHEELS],
     /// The first wheel (0-based) to leave the road and when, s; `None` if none does.
     pub leaves_road: Option<(usize, f64)>,
+}
+
+/// Working space over a run: how far each suspension corner and the seat deflect.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct WorkingSpace {
     /// `(peak, r.m.s.)` deflection of each suspension corner, then the seat vertical and
     /// lateral, m.
     pub deflections: [(f64, f64); N_DEFLECTIONS],
 }
 
-impl Metrics {
-    /// The metrics from a run's accumulated statistics.
-    pub fn from_stats(
-        stats: &RunStats,
-        car: &FullCar,
-        dt: f64,
-        settings: &ComfortSettings,
-    ) -> Self {
-        let n = stats.samples.max(1) as f64;
-        let axis = |i: usize| {
-            let w = &stats.weighted[i];
-            let rms = (w.sum_squares / n).sqrt();
-            AxisComfort {
-                rms,
-                mtvv: w.max_window_mean_square.sqrt(),
-                vdv: (w.sum_fourth * dt).powf(0.25),
-                peak: w.peak,
-                crest: if rms > 0.0 { w.peak / rms } else { 0.0 },
-            }
-        };
-        let (seat_z, seat_y) = (axis(0), axis(1));
-        let static_loads = static_tyre_loads(car);
-        let mut leaves_road: Option<(usize, f64)> = None;
-        for (wheel, tyre) in stats.tyres.iter().enumerate() {
-            if let Some(k) = tyre.first_unloaded {
-                let t = k as f64 * dt;
-                if leaves_road.is_none_or(|(_, first)| t < first) {
-                    leaves_road = Some((wheel, t));
-                }
-            }
-        }
-        Metrics {
-            seat_z,
-            seat_y,
-            a_v: (settings.k_z * seat_z.rms).hypot(settings.k_y * seat_y.rms),
-            static_loads,
-            peak_dynamic_load: std::array::from_fn(|w| stats.tyres[w].max.max(-stats.tyres[w].min)),
-            unloading_ratio: std::array::from_fn(|w| {
-                (-stats.tyres[w].min).max(0.0) / static_loads[w]
-            }),
-            leaves_road,
-            deflections: stats
-                .deflections
-                .map(|(peak, squares)| (peak, (squares / n).sqrt())),
-        }
-    }
-}
+/// Number of deflections in [`WorkingSpace`]: four corners, the seat vertical and lateral.
+pub const N_DEFLECTIONS: usize = 6;
+
+/// The force elements whose deflections make the working space, by stiffness name, in order.
+pub const DEFLECTION_ELEMENTS: [&str; N_DEFLECTIONS] =
+    ["k_w1z", "k_w2z", "k_w3z", "k_w4z", "k_dz", "k_dy"];
 
 /// The comfort reaction bands of ISO 2631-1 Annex C (public transport), m/s²: they overlap.
 pub const COMFORT_BANDS: [(f64, f64, &str); 6] = [

@@ -186,16 +186,16 @@ impl RoadInput {
 /// amplitude at angular frequency `ω` (rad/s): `(K − ω² M + iω C)⁻¹ F u`.
 fn displacements(car: &FullCar, input: &RoadInput, omega: f64) -> Option<DVector<Complex<f64>>> {
     let z = DMatrix::from_fn(N_DOF, N_DOF, |i, j| {
-        let mass = if i == j { car.mass[i] } else { 0.0 };
+        let mass = if i == j { car.mass()[i] } else { 0.0 };
         Complex::new(
-            car.stiffness[(i, j)] - omega * omega * mass,
-            omega * car.damping[(i, j)],
+            car.stiffness()[(i, j)] - omega * omega * mass,
+            omega * car.damping()[(i, j)],
         )
     });
     let u = input.heights(omega);
     let force = DVector::from_fn(N_DOF, |i, _| {
         (0..N_WHEELS)
-            .map(|w| u[w] * car.road_input[(i, w)])
+            .map(|w| u[w] * car.road_input()[(i, w)])
             .sum::<Complex<f64>>()
     });
     z.lu().solve(&force)

@@ -2,29 +2,32 @@
 
 mod comfort;
 mod frf;
+mod history;
 mod modes;
+mod outputs;
 mod peaks;
 mod studies;
 mod sweep;
 
 pub use comfort::{
-    AxisComfort, COMFORT_BANDS, CREST_LIMIT, ComfortError, ComfortSettings, GRAVITY, Metrics,
+    AxisComfort, COMFORT_BANDS, CREST_LIMIT, Comfort, ComfortError, ComfortSettings,
+    DEFLECTION_ELEMENTS, GRAVITY, ISO_WINDOW, N_DEFLECTIONS, RoadHolding, WorkingSpace,
     comfort_band, static_tyre_loads,
 };
 pub use frf::{
     Derivative, FrfError, Response, RoadInput, frequency_response, log_frequencies,
     steady_state_against_speed, unwrapped_phase_deg,
 };
+pub use history::TimeHistory;
 pub use modes::{
     DampedKind, DampedMode, Shares, UndampedMode, damped_modes, mode_label, resonant_speed,
     undamped_modes,
 };
+pub use outputs::{Outputs, OutputsError, Peaks, Plan, RunSummary, simulate_and_summarise};
 pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use studies::{
     Finding, ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
     STUDY_SPEEDS, SpeedStudy, StudySettings, explain_peaks, findings, mass_study,
     settling_distance, speed_study,
 };
-pub use sweep::{
-    RunLength, RunSummary, SweepBase, SweepError, mean_and_spread, range, sweep, sweep_seeds,
-};
+pub use sweep::{RunLength, SweepBase, SweepError, mean_and_spread, range, sweep, sweep_seeds};

@@ -70,8 +70,8 @@ fn normalised(mut shares: Shares) -> Shares {
 pub fn undamped_modes(car: &FullCar) -> Vec<UndampedMode> {
     // M is diagonal: with S = M^-½ K M^-½ (symmetric), K φ = ω² M φ becomes S ψ = ω² ψ and
     // φ = M^-½ ψ is M-orthonormal when ψ is orthonormal.
-    let root = car.mass.map(f64::sqrt);
-    let s = car.stiffness.component_div(&(root * root.transpose()));
+    let root = car.mass().map(f64::sqrt);
+    let s = car.stiffness().component_div(&(root * root.transpose()));
     let s = (s + s.transpose()) * 0.5;
     let eigen = SymmetricEigen::new(s);
     let scale = eigen.eigenvalues.abs().max();
@@ -80,7 +80,7 @@ pub fn undamped_modes(car: &FullCar) -> Vec<UndampedMode> {
             let omega_squared = eigen.eigenvalues[k];
             let shape = eigen.eigenvectors.column(k).component_div(&root);
             let rigid = omega_squared.abs() < 1e-10 * scale;
-            let shares = normalised(std::array::from_fn(|i| car.mass[i] * shape[i] * shape[i]));
+            let shares = normalised(std::array::from_fn(|i| car.mass()[i] * shape[i] * shape[i]));
             UndampedMode {
                 frequency_hz: if rigid {
                     0.0
@@ -132,7 +132,7 @@ fn inverse_iteration(
 pub fn damped_modes(car: &FullCar) -> Option<Vec<DampedMode>> {
     let ss = StateSpace::new(car);
     let eigenvalues = ss.eigenvalues()?;
-    let a_real = DMatrix::from_column_slice(N_STATE, N_STATE, ss.a.as_slice());
+    let a_real = DMatrix::from_column_slice(N_STATE, N_STATE, ss.a().as_slice());
     let a = a_real.map(|x| Complex::new(x, 0.0));
     let scale = a_real.abs().max();
     let zero = 1e-7 * scale;
@@ -160,8 +160,8 @@ pub fn damped_modes(car: &FullCar) -> Option<Vec<DampedMode>> {
             frequency_hz: 0.0,
             natural_frequency_hz: 0.0,
             damping_ratio: 0.0,
-            shares: normalised(std::array::from_fn(|i| car.mass[i] * drift[i] * drift[i])),
-            residual: (ss.a * position).norm() / (scale * position.norm()),
+            shares: normalised(std::array::from_fn(|i| car.mass()[i] * drift[i] * drift[i])),
+            residual: (ss.a() * position).norm() / (scale * position.norm()),
             kind: DampedKind::Rigid,
             multiplicity: eigenvalues.iter().filter(|l| l.norm() <= zero).count(),
         });
@@ -182,7 +182,7 @@ pub fn damped_modes(car: &FullCar) -> Option<Vec<DampedMode>> {
         });
         let v = inverse_iteration(&a, lambda, start, &same);
         let residual = (&a * &v - &v * lambda).norm() / (a.norm() * v.norm());
-        let shares = normalised(std::array::from_fn(|i| car.mass[i] * v[i].norm_sqr()));
+        let shares = normalised(std::array::from_fn(|i| car.mass()[i] * v[i].norm_sqr()));
         found.push((lambda, v));
         // A repeated eigenvalue is one mode of higher multiplicity.
         if !same.is_empty()

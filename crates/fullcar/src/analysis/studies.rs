@@ -1,9 +1,10 @@
 //! The paper's two studies — the mass study (Figures 3-4) and the speed sweep (Figures 5-7) —
 //! and the findings the paper states about them, checked against what we compute.
 
-use super::comfort::{ComfortSettings, Metrics};
+use super::comfort::ComfortSettings;
+use super::outputs::{Outputs, Peaks, Plan, RunSummary};
 use crate::model::{Coordinate, FullCar, ModelVariant, Params};
-use crate::numerics::{MaxAbs, Method, RunSettings, RunStats, Trajectory, simulate};
+use crate::numerics::{Method, RunSettings, Trajectory, simulate};
 use crate::road::{PaperSine, RoadSpec, SineSettings};
 
 use super::sweep::{RunLength, SweepBase, SweepError, range, sweep};
@@ -44,8 +45,8 @@ pub struct MassStudy {
     pub masses: Vec<f64>,
     /// One run per mass, in the same order.
     pub runs: Vec<Trajectory>,
-    /// Comfort, road holding and working space of each run.
-    pub metrics: Vec<Metrics>,
+    /// Everything each run reports: peaks, comfort, road holding and working space.
+    pub summaries: Vec<RunSummary>,
 }
 
 /// Figures 5-7: the peaks of every response at each speed.
@@ -53,48 +54,55 @@ pub struct MassStudy {
 pub struct SpeedStudy {
     /// The speeds, m/s.
     pub speeds: Vec<f64>,
-    /// The peaks at each speed.
-    pub peaks: Vec<MaxAbs>,
-    /// Comfort, road holding and working space at each speed.
-    pub metrics: Vec<Metrics>,
+    /// Everything each run reports, at each speed.
+    pub summaries: Vec<RunSummary>,
+}
+
+impl SpeedStudy {
+    /// The peaks at each speed (a speed study always asks for them).
+    pub fn peaks(&self) -> Vec<Peaks> {
+        self.summaries
+            .iter()
+            .map(|s| s.peaks.unwrap_or_default())
+            .collect()
+    }
 }
 
 /// Runs the mass study.
 pub fn mass_study(settings: &StudySettings) -> Result<MassStudy, SweepError> {
     let mut runs = Vec::with_capacity(STUDY_MASSES.len());
-    let mut metrics = Vec::with_capacity(STUDY_MASSES.len());
+    let mut summaries = Vec::with_capacity(STUDY_MASSES.len());
     for m_c in STUDY_MASSES {
         let mut params = settings.params.clone();
         params.m_c = m_c;
         let car = FullCar::with_variant(&params, settings.variant)?;
-        let road = PaperSine::new(&settings.road, params.a + params.b)?;
+        let road = PaperSine::new(&settings.road, car.wheelbase())?;
         let run_settings = RunSettings {
             speed: STUDY_SPEED,
             duration: STUDY_DURATION,
             dt: settings.dt,
             method: settings.method,
         };
+        let plan = Plan::new(
+            &car,
+            &Outputs::default(),
+            &settings.comfort,
+            STUDY_DURATION,
+            settings.dt,
+        )?;
         let run = simulate(&car, &road, &run_settings).map_err(|source| SweepError::Run {
             name: "m_c".into(),
             value: m_c,
             source,
         })?;
-        let config = settings
-            .comfort
-            .stats_config(&car, STUDY_DURATION, settings.dt)?;
-        let stats = RunStats::of(&car, &run, &config);
-        metrics.push(Metrics::from_stats(
-            &stats,
-            &car,
-            settings.dt,
-            &settings.comfort,
-        ));
+        let summary = plan.summarise(&run);
         runs.push(run);
+        summaries.push(summary);
     }
     Ok(MassStudy {
         masses: STUDY_MASSES.to_vec(),
         runs,
-        metrics,
+        summaries,
     })
 }
 
@@ -114,13 +122,10 @@ pub fn speed_study(
         method: settings.method,
         variant: settings.variant,
         comfort: settings.comfort,
+        outputs: Outputs::default(),
     };
     let summaries = sweep(&base, "speed", &speeds, progress)?;
-    Ok(SpeedStudy {
-        speeds,
-        peaks: summaries.iter().map(|s| s.stats.peaks).collect(),
-        metrics: summaries.iter().map(|s| s.metrics).collect(),
-    })
+    Ok(SpeedStudy { speeds, summaries })
 }
 
 /// One statement of the paper beside what we computed.
@@ -162,11 +167,11 @@ pub fn settling_distance(run: &Trajectory, q: Coordinate) -> Option<f64> {
 }
 
 /// The speed at which a swept peak is largest.
-fn speed_of_largest(study: &SpeedStudy, peak: impl Fn(&MaxAbs) -> f64) -> (f64, f64) {
+fn speed_of_largest(study: &SpeedStudy, peak: impl Fn(&Peaks) -> f64) -> (f64, f64) {
     study
         .speeds
         .iter()
-        .zip(&study.peaks)
+        .zip(&study.peaks())
         .map(|(&v, p)| (v, peak(p)))
         .fold((study.speeds[0], f64::MIN), |best, next| {
             if next.1 > best.1 { next } else { best }
@@ -338,7 +343,7 @@ pub fn findings(mass: &MassStudy, speed: &SpeedStudy) -> Vec<Finding> {
     let after: Vec<(f64, f64)> = speed
         .speeds
         .iter()
-        .zip(&speed.peaks)
+        .zip(&speed.peaks())
         .filter(|(v, _)| **v > v_peak)
         .map(|(&v, p)| (v, p.acceleration[i]))
         .collect();
@@ -364,7 +369,7 @@ pub fn findings(mass: &MassStudy, speed: &SpeedStudy) -> Vec<Finding> {
         let (v_min, lowest) = speed
             .speeds
             .iter()
-            .zip(&speed.peaks)
+            .zip(&speed.peaks())
             .map(|(&v, p)| (v, p.acceleration[i]))
             .fold((f64::NAN, f64::MAX), |m, x| if x.1 < m.1 { x } else { m });
         out.push(Finding {
@@ -408,7 +413,7 @@ pub fn explain_peaks(
 ) -> Result<Vec<PeakExplanation>, SweepError> {
     use Coordinate::*;
     let car = FullCar::with_variant(&settings.params, settings.variant)?;
-    let road = PaperSine::new(&settings.road, settings.params.a + settings.params.b)?;
+    let road = PaperSine::new(&settings.road, car.wheelbase())?;
     let modes = super::damped_modes(&car).unwrap_or_default();
     let candidates: Vec<_> = modes
         .iter()

@@ -1,13 +1,14 @@
 //! Sweeps: the peaks of every response as one parameter, or the speed, takes a list of values.
 
+use std::collections::HashMap;
+use std::sync::Arc;
+
 use rayon::prelude::*;
 
-use super::comfort::{ComfortError, ComfortSettings, Metrics};
+use super::comfort::{ComfortError, ComfortSettings};
+use super::outputs::{Outputs, Plan, RunSummary};
 use crate::model::{FullCar, ModelVariant, ParamError, Params};
-use crate::numerics::{
-    BatchRun, Discrete, MaxAbs, Method, RunError, RunSettings, RunStats, StateSpace, batch_stats,
-    simulate,
-};
+use crate::numerics::{BatchRun, Discrete, Method, RunError, RunSettings, batch_reduce};
 use crate::road::{Road, RoadError, RoadSpec};
 use crate::{Setting, Vocabulary};
 
@@ -21,7 +22,8 @@ pub enum RunLength {
     Distance(f64),
 }
 
-/// What a sweep holds fixed: the car, the road's settings, the run's length, step and method.
+/// What a sweep holds fixed: the car, the road, the run's length, step and method, and what
+/// each run reports.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepBase {
     /// Parameters of the car (the swept one is overwritten).
@@ -40,22 +42,8 @@ pub struct SweepBase {
     pub variant: ModelVariant,
     /// How comfort is evaluated.
     pub comfort: ComfortSettings,
-}
-
-/// What a sweep keeps of each run: its accumulated statistics and the metrics read off them.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RunSummary {
-    /// Peaks, weighted accelerations, tyre loads and deflections as accumulated.
-    pub stats: RunStats,
-    /// Comfort, road holding and working space.
-    pub metrics: Metrics,
-}
-
-impl RunSummary {
-    /// The peaks of every displacement, velocity and acceleration.
-    pub fn peaks(&self) -> &MaxAbs {
-        &self.stats.peaks
-    }
+    /// What each run reports (default: everything).
+    pub outputs: Outputs,
 }
 
 /// Why a sweep cannot run.
@@ -268,16 +256,15 @@ fn steps_at(base: &SweepBase, name: &str, value: f64, speed: f64) -> Result<usiz
     })
 }
 
-fn road_for(params: &Params, spec: &RoadSpec, extent: f64) -> Result<Box<dyn Road>, RoadError> {
-    spec.build(params.a + params.b, extent)
-}
-
-/// The peaks of every response at each value of `name` (`speed`, a parameter, or a group).
+/// The summary of every response at each value of `name` (`speed`, a parameter, or a group),
+/// with the groups of `base.outputs`.
 ///
 /// Every value is checked before any run starts. A speed sweep shares one model and one
 /// discretisation and goes through the batched kernel; a parameter sweep builds and
-/// discretises the car once per value and runs the values in parallel. `progress` is called
-/// with the number of runs finished since the last call.
+/// discretises the car once per value and runs the values in parallel, each streamed (its
+/// memory does not grow with the run's length). A road is built once for every wheelbase the
+/// sweep meets, so sweeping a stiffness over a random road synthesises it once. `progress` is
+/// called with the number of runs finished since the last call.
 pub fn sweep(
     base: &SweepBase,
     name: &str,
@@ -308,6 +295,11 @@ pub fn sweep(
         let steps = steps_at(base, name, value, speed)?;
         cars.push((params, speed, steps));
     }
+    let run_error = |value: f64, source: RunError| SweepError::Run {
+        name: name.to_string(),
+        value,
+        source,
+    };
 
     // The longest distance any run covers: a random road is synthesised that far.
     let extent = cars
@@ -316,68 +308,55 @@ pub fn sweep(
         .fold(0.0, f64::max);
     if name == "speed" {
         let car = FullCar::with_variant(&base.params, base.variant)?;
-        let road = road_for(&base.params, &base.road, extent)?;
-        let ss = StateSpace::new(&car);
-        let discrete = Discrete::new(&ss, base.dt, base.method).map_err(|e| SweepError::Run {
-            name: name.to_string(),
-            value: values[0],
-            source: e.into(),
-        })?;
+        let road = base.road.build(car.wheelbase(), extent)?;
+        let shortest = cars.iter().map(|c| c.2).min().unwrap_or(0) as f64 * base.dt;
+        let plan = Plan::new(&car, &base.outputs, &base.comfort, shortest, base.dt)?;
+        let discrete = Discrete::new(plan.system(), base.dt, base.method)
+            .map_err(|e| run_error(values[0], e.into()))?;
         let runs: Vec<BatchRun> = cars
             .iter()
             .map(|&(_, speed, steps)| BatchRun { speed, steps })
             .collect();
-        let shortest = runs.iter().map(|r| r.steps).min().unwrap_or(0) as f64 * base.dt;
-        let config = base.comfort.stats_config(&car, shortest, base.dt)?;
-        let stats = batch_stats(&car, &discrete, road.as_ref(), &runs, &config, progress);
-        return Ok(stats
-            .into_iter()
-            .map(|stats| RunSummary {
-                metrics: Metrics::from_stats(&stats, &car, base.dt, &base.comfort),
-                stats,
-            })
+        let reduced = batch_reduce(&discrete, road.as_ref(), &runs, plan.probes(), progress);
+        return Ok(reduced
+            .iter()
+            .zip(&runs)
+            .map(|(r, run)| plan.summary(r, run.steps + 1))
             .collect());
     }
 
-    // Roads and comfort settings first (they may depend on the swept values), so that a bad
-    // one stops the sweep before any run.
-    let roads = cars
-        .iter()
-        .map(|(params, _, _)| road_for(params, &base.road, extent))
-        .collect::<Result<Vec<_>, _>>()?;
-    let configs = cars
-        .iter()
-        .map(|(params, _, steps)| {
-            let car = FullCar::with_variant(params, base.variant)?;
-            Ok(base
-                .comfort
-                .stats_config(&car, *steps as f64 * base.dt, base.dt)?)
-        })
-        .collect::<Result<Vec<_>, SweepError>>()?;
-    cars.par_iter()
-        .zip(roads.par_iter())
-        .zip(configs.par_iter())
-        .zip(values.par_iter())
-        .map(|((((params, speed, steps), road), config), &value)| {
-            let car = FullCar::with_variant(params, base.variant).expect("validated above");
-            let settings = RunSettings {
-                speed: *speed,
-                duration: *steps as f64 * base.dt,
-                dt: base.dt,
-                method: base.method,
-            };
-            let run =
-                simulate(&car, road.as_ref(), &settings).map_err(|source| SweepError::Run {
-                    name: name.to_string(),
-                    value,
-                    source,
-                })?;
+    // Roads and plans first (they may depend on the swept values), so that a bad one stops the
+    // sweep before any run; one road per wheelbase.
+    let mut roads: HashMap<u64, Arc<dyn Road>> = HashMap::new();
+    let mut jobs = Vec::with_capacity(cars.len());
+    for ((params, speed, steps), &value) in cars.iter().zip(values) {
+        let car = FullCar::with_variant(params, base.variant)?;
+        let wheelbase = car.wheelbase();
+        let road = match roads.get(&wheelbase.to_bits()) {
+            Some(road) => road.clone(),
+            None => {
+                let road: Arc<dyn Road> = Arc::from(base.road.build(wheelbase, extent)?);
+                roads.insert(wheelbase.to_bits(), road.clone());
+                road
+            }
+        };
+        let duration = *steps as f64 * base.dt;
+        let plan = Plan::new(&car, &base.outputs, &base.comfort, duration, base.dt)?;
+        let settings = RunSettings {
+            speed: *speed,
+            duration,
+            dt: base.dt,
+            method: base.method,
+        };
+        jobs.push((plan, road, settings, value));
+    }
+    jobs.par_iter()
+        .map(|(plan, road, settings, value)| {
+            let summary = plan
+                .run(road.as_ref(), settings)
+                .map_err(|source| run_error(*value, source))?;
             progress(1);
-            let stats = RunStats::of(&car, &run, config);
-            Ok(RunSummary {
-                metrics: Metrics::from_stats(&stats, &car, base.dt, &base.comfort),
-                stats,
-            })
+            Ok(summary)
         })
         .collect()
 }

@@ -11,6 +11,54 @@ use nalgebra::SVector;
 use super::coordinates::{Coordinate, N_DOF};
 use super::params::Params;
 
+/// A lever arm of the paper's geometry: the length parameter that multiplies an angle in a
+/// deflection.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Lever {
+    /// Centre of mass to front axle `a`.
+    A,
+    /// Centre of mass to rear axle `b`.
+    B,
+    /// Centre of mass to right wheels `c`.
+    C,
+    /// Centre of mass to left wheels `d`.
+    D,
+    /// Seat pitch lever `e`.
+    E,
+    /// Seat roll lever `f`.
+    F,
+    /// Seat lateral-spring roll lever `h`.
+    H,
+}
+
+impl Lever {
+    /// The parameter's symbol (`"a"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Lever::A => "a",
+            Lever::B => "b",
+            Lever::C => "c",
+            Lever::D => "d",
+            Lever::E => "e",
+            Lever::F => "f",
+            Lever::H => "h",
+        }
+    }
+
+    /// Its value for the parameters `p`, m.
+    pub fn value(self, p: &Params) -> f64 {
+        match self {
+            Lever::A => p.a,
+            Lever::B => p.b,
+            Lever::C => p.c,
+            Lever::D => p.d,
+            Lever::E => p.e,
+            Lever::F => p.f,
+            Lever::H => p.h,
+        }
+    }
+}
+
 /// One term of a deflection: `sign · lever · q`, the lever a length parameter or 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Term {
@@ -18,42 +66,74 @@ pub struct Term {
     pub coordinate: Coordinate,
     /// +1 or −1.
     pub sign: f64,
-    /// The parameter multiplying the coordinate (`"a"`), or `None` for 1.
-    pub lever: Option<&'static str>,
+    /// The parameter multiplying the coordinate, or `None` for 1.
+    pub lever: Option<Lever>,
 }
 
 impl Term {
     /// The term's numerical coefficient for the parameters `p`.
     pub fn coefficient(&self, p: &Params) -> f64 {
-        self.sign
-            * self
-                .lever
-                .map_or(1.0, |lever| p.get(lever).expect("levers are parameters"))
+        self.sign * self.lever.map_or(1.0, |lever| lever.value(p))
     }
 }
 
 /// A linear spring-damper on the deflection `δ = gᵀ q − r_road`.
+///
+/// The fields are private: `g` is computed from the terms, the coefficients from the
+/// parameters, so that they cannot disagree.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ForceElement {
-    /// What the element is, in words (`"suspension vertical, wheel 1"`).
-    pub label: String,
-    /// Name of the stiffness parameter (`"k_w1z"`).
-    pub stiffness_name: &'static str,
-    /// Name of the damping parameter (`"c_w1z"`), `None` for the undamped tyres.
-    pub damping_name: Option<&'static str>,
-    /// Stiffness `k`, N/m.
-    pub stiffness: f64,
-    /// Damping `c`, N·s/m.
-    pub damping: f64,
-    /// The deflection's terms, as written in eq. 2.
-    pub terms: Vec<Term>,
-    /// The deflection's coefficients `g` over the coordinates (dimensionless or m).
-    pub g: SVector<f64, N_DOF>,
-    /// The wheel (0-based) whose road height is subtracted from the deflection, for tyres.
-    pub road: Option<usize>,
+    label: String,
+    stiffness_name: &'static str,
+    damping_name: Option<&'static str>,
+    stiffness: f64,
+    damping: f64,
+    terms: Vec<Term>,
+    g: SVector<f64, N_DOF>,
+    road: Option<usize>,
 }
 
 impl ForceElement {
+    /// What the element is, in words (`"suspension vertical, wheel 1"`).
+    pub fn label(&self) -> &str {
+        &self.label
+    }
+
+    /// Name of the stiffness parameter (`"k_w1z"`).
+    pub fn stiffness_name(&self) -> &'static str {
+        self.stiffness_name
+    }
+
+    /// Name of the damping parameter (`"c_w1z"`), `None` for the undamped tyres.
+    pub fn damping_name(&self) -> Option<&'static str> {
+        self.damping_name
+    }
+
+    /// Stiffness `k`, N/m.
+    pub fn stiffness(&self) -> f64 {
+        self.stiffness
+    }
+
+    /// Damping `c`, N·s/m.
+    pub fn damping(&self) -> f64 {
+        self.damping
+    }
+
+    /// The deflection's terms, as written in eq. 2.
+    pub fn terms(&self) -> &[Term] {
+        &self.terms
+    }
+
+    /// The deflection's coefficients `g` over the coordinates (dimensionless or m).
+    pub fn g(&self) -> &SVector<f64, N_DOF> {
+        &self.g
+    }
+
+    /// The wheel (0-based) whose road height is subtracted from the deflection, for tyres.
+    pub fn road(&self) -> Option<usize> {
+        self.road
+    }
+
     /// The deflection `δ = gᵀ q − r` for coordinates `q` and road heights `r`, m.
     pub fn deflection(&self, q: &SVector<f64, N_DOF>, r: &[f64; 4]) -> f64 {
         self.g.dot(q) - self.road.map_or(0.0, |wheel| r[wheel])
@@ -61,7 +141,7 @@ impl ForceElement {
 }
 
 /// Shorthand for a term: `(coordinate, sign, lever)`.
-type Spec = (Coordinate, f64, Option<&'static str>);
+type Spec = (Coordinate, f64, Option<Lever>);
 
 fn element(
     p: &Params,
@@ -83,7 +163,8 @@ fn element(
     for term in &terms {
         g[term.coordinate.index()] += term.coefficient(p);
     }
-    let value = |name: &str| p.get(name).expect("element coefficients are parameters");
+    // The names are the static tables below, every one a parameter: `get` finds each.
+    let value = |name: &str| p.get(name).unwrap_or(f64::NAN);
     ForceElement {
         label,
         stiffness_name,
@@ -116,8 +197,8 @@ pub fn paper_elements(p: &Params) -> Vec<ForceElement> {
             &[
                 (r_dz, 1.0, None),
                 (r_cz, -1.0, None),
-                (theta_cy, 1.0, Some("e")),
-                (theta_cx, -1.0, Some("f")),
+                (theta_cy, 1.0, Some(Lever::E)),
+                (theta_cx, -1.0, Some(Lever::F)),
             ],
             None,
         ),
@@ -129,7 +210,7 @@ pub fn paper_elements(p: &Params) -> Vec<ForceElement> {
             &[
                 (r_dy, 1.0, None),
                 (r_cy, -1.0, None),
-                (theta_cx, 1.0, Some("h")),
+                (theta_cx, 1.0, Some(Lever::H)),
             ],
             None,
         ),
@@ -137,16 +218,16 @@ pub fn paper_elements(p: &Params) -> Vec<ForceElement> {
     // Where each wheel's suspension meets the body: pitch lever (front −a, rear +b) and roll
     // lever (right −c, left +d), the signs of eq. 2.
     let pitch: [Spec; 4] = [
-        (theta_cy, -1.0, Some("a")),
-        (theta_cy, -1.0, Some("a")),
-        (theta_cy, 1.0, Some("b")),
-        (theta_cy, 1.0, Some("b")),
+        (theta_cy, -1.0, Some(Lever::A)),
+        (theta_cy, -1.0, Some(Lever::A)),
+        (theta_cy, 1.0, Some(Lever::B)),
+        (theta_cy, 1.0, Some(Lever::B)),
     ];
     let roll: [Spec; 4] = [
-        (theta_cx, -1.0, Some("c")),
-        (theta_cx, 1.0, Some("d")),
-        (theta_cx, -1.0, Some("c")),
-        (theta_cx, 1.0, Some("d")),
+        (theta_cx, -1.0, Some(Lever::C)),
+        (theta_cx, 1.0, Some(Lever::D)),
+        (theta_cx, -1.0, Some(Lever::C)),
+        (theta_cx, 1.0, Some(Lever::D)),
     ];
     for wheel in 0..4 {
         elements.push(element(

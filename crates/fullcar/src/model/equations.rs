@@ -9,7 +9,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use super::coordinates::Coordinate;
-use super::elements::ForceElement;
+use super::elements::{ForceElement, Lever};
 
 /// Which set of equations the model follows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -35,13 +35,13 @@ impl ModelVariant {
             .iter()
             .find(|(v, _)| *v == self)
             .map(|(_, n)| *n)
-            .expect("listed")
+            .unwrap_or("energy")
     }
 
     /// Whether the paper's printed equations leave out this element's term in this row.
     fn omits(self, element: &ForceElement, row: Coordinate) -> bool {
         self == ModelVariant::PaperPrinted
-            && element.stiffness_name == "k_dy"
+            && element.stiffness_name() == "k_dy"
             && row == Coordinate::theta_cx
     }
 }
@@ -68,8 +68,8 @@ impl FromStr for ModelVariant {
 pub struct EquationTerm {
     /// +1 or −1: the sign of `∂δ/∂q_i`.
     pub sign: f64,
-    /// The lever of `∂δ/∂q_i` (`"a"`), or `None` for 1.
-    pub lever: Option<&'static str>,
+    /// The lever of `∂δ/∂q_i`, or `None` for 1.
+    pub lever: Option<Lever>,
     /// The stiffness or damping parameter (`"k_w1z"`).
     pub coefficient: &'static str,
     /// The element whose deflection is in the bracket (index into the model's elements).
@@ -114,15 +114,15 @@ pub fn equations(elements: &[ForceElement], variant: ModelVariant) -> Vec<Equati
                 if variant.omits(element, q) {
                     continue;
                 }
-                for term in element.terms.iter().filter(|t| t.coordinate == q) {
+                for term in element.terms().iter().filter(|t| t.coordinate == q) {
                     stiffness.push(EquationTerm {
                         sign: term.sign,
                         lever: term.lever,
-                        coefficient: element.stiffness_name,
+                        coefficient: element.stiffness_name(),
                         element: index,
                         rate: false,
                     });
-                    if let Some(name) = element.damping_name {
+                    if let Some(name) = element.damping_name() {
                         damping.push(EquationTerm {
                             sign: term.sign,
                             lever: term.lever,

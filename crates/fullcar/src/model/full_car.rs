@@ -12,30 +12,27 @@ use super::params::{ParamError, Params};
 /// `K = Σ k g gᵀ` and `C = Σ c g gᵀ` over the force elements, so both are symmetric by
 /// construction; `F` collects `k g` of the tyres (column `i` is wheel `i`'s road height).
 /// This is Lagrange's equation (eq. 4) applied to the energies (eq. 1-3), and therefore the
-/// energy-consistent roll equation (see `shared/domain.md`, point 3).
+/// energy-consistent roll equation (see `docs/model.md`).
+///
+/// The fields are private: the matrices are assembled from the elements and the parameters,
+/// and cannot drift apart from them.
 ///
 /// ```
 /// use fullcar::model::{FullCar, Params};
-/// let car = FullCar::new(&Params::default()).unwrap();
-/// assert_eq!(car.stiffness, car.stiffness.transpose());
-/// assert_eq!(car.mass[2], 2000.0); // m_c on r_cz
+/// let car = FullCar::new(&Params::default())?;
+/// assert_eq!(car.stiffness(), &car.stiffness().transpose());
+/// assert_eq!(car.mass()[2], 2000.0); // m_c on r_cz
+/// # Ok::<(), fullcar::model::ParamError>(())
 /// ```
 #[derive(Clone, Debug)]
 pub struct FullCar {
-    /// The parameters the model was built from.
-    pub params: Params,
-    /// The diagonal of the mass matrix `M` (kg, or kg·m² on the angles).
-    pub mass: SVector<f64, N_DOF>,
-    /// Stiffness matrix `K`, N/m (N·m/rad on the angles).
-    pub stiffness: SMatrix<f64, N_DOF, N_DOF>,
-    /// Damping matrix `C`, N·s/m.
-    pub damping: SMatrix<f64, N_DOF, N_DOF>,
-    /// Road-input matrix `F`, N/m: generalised force per metre of each wheel's road height.
-    pub road_input: SMatrix<f64, N_DOF, N_WHEELS>,
-    /// The force elements the matrices were assembled from.
-    pub elements: Vec<ForceElement>,
-    /// Which equations the matrices follow.
-    pub variant: ModelVariant,
+    params: Params,
+    mass: SVector<f64, N_DOF>,
+    stiffness: SMatrix<f64, N_DOF, N_DOF>,
+    damping: SMatrix<f64, N_DOF, N_DOF>,
+    road_input: SMatrix<f64, N_DOF, N_WHEELS>,
+    elements: Vec<ForceElement>,
+    variant: ModelVariant,
 }
 
 impl FullCar {
@@ -60,13 +57,14 @@ impl FullCar {
         let mut damping = SMatrix::<f64, N_DOF, N_DOF>::zeros();
         let mut road_input = SMatrix::<f64, N_DOF, N_WHEELS>::zeros();
         for element in &elements {
-            let outer = element.g * element.g.transpose();
-            stiffness += element.stiffness * outer;
-            damping += element.damping * outer;
-            if let Some(wheel) = element.road {
+            let g = element.g();
+            let outer = g * g.transpose();
+            stiffness += element.stiffness() * outer;
+            damping += element.damping() * outer;
+            if let Some(wheel) = element.road() {
                 // δ = gᵀq − r: the road term of ∂V/∂q is −k g r, moved to the right-hand side.
                 let mut column = road_input.column_mut(wheel);
-                column += element.stiffness * element.g;
+                column += element.stiffness() * g;
             }
         }
         if variant != ModelVariant::Energy {
@@ -77,21 +75,19 @@ impl FullCar {
                 let i = equation.coordinate.index();
                 for term in &equation.terms {
                     let element = &elements[term.element];
-                    let lever = term
-                        .lever
-                        .map_or(1.0, |l| p.get(l).expect("levers are parameters"));
+                    let lever = term.lever.map_or(1.0, |l| l.value(p));
                     let target = if term.rate {
                         &mut damping
                     } else {
                         &mut stiffness
                     };
                     let value = if term.rate {
-                        element.damping
+                        element.damping()
                     } else {
-                        element.stiffness
+                        element.stiffness()
                     };
                     let mut row = target.row_mut(i);
-                    row += (term.sign * lever * value) * element.g.transpose();
+                    row += (term.sign * lever * value) * element.g().transpose();
                 }
             }
         }
@@ -106,6 +102,46 @@ impl FullCar {
         })
     }
 
+    /// The parameters the model was built from.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The diagonal of the mass matrix `M` (kg, or kg·m² on the angles).
+    pub fn mass(&self) -> &SVector<f64, N_DOF> {
+        &self.mass
+    }
+
+    /// Stiffness matrix `K`, N/m (N·m/rad on the angles).
+    pub fn stiffness(&self) -> &SMatrix<f64, N_DOF, N_DOF> {
+        &self.stiffness
+    }
+
+    /// Damping matrix `C`, N·s/m.
+    pub fn damping(&self) -> &SMatrix<f64, N_DOF, N_DOF> {
+        &self.damping
+    }
+
+    /// Road-input matrix `F`, N/m: generalised force per metre of each wheel's road height.
+    pub fn road_input(&self) -> &SMatrix<f64, N_DOF, N_WHEELS> {
+        &self.road_input
+    }
+
+    /// The force elements the matrices were assembled from.
+    pub fn elements(&self) -> &[ForceElement] {
+        &self.elements
+    }
+
+    /// Which equations the matrices follow.
+    pub fn variant(&self) -> ModelVariant {
+        self.variant
+    }
+
+    /// The wheelbase `a + b`, m: how much later the rear wheels meet the road.
+    pub fn wheelbase(&self) -> f64 {
+        self.params.a + self.params.b
+    }
+
     /// Kinetic energy `½ q̇ᵀ M q̇`, J.
     pub fn kinetic_energy(&self, q_dot: &SVector<f64, N_DOF>) -> f64 {
         0.5 * q_dot.component_mul(q_dot).dot(&self.mass)
@@ -115,7 +151,7 @@ impl FullCar {
     pub fn potential_energy(&self, q: &SVector<f64, N_DOF>, r: &[f64; 4]) -> f64 {
         self.elements
             .iter()
-            .map(|e| 0.5 * e.stiffness * e.deflection(q, r).powi(2))
+            .map(|e| 0.5 * e.stiffness() * e.deflection(q, r).powi(2))
             .sum()
     }
 
@@ -123,7 +159,7 @@ impl FullCar {
     pub fn damping_power(&self, q_dot: &SVector<f64, N_DOF>) -> f64 {
         self.elements
             .iter()
-            .map(|e| e.damping * e.g.dot(q_dot).powi(2))
+            .map(|e| e.damping() * e.g().dot(q_dot).powi(2))
             .sum()
     }
 
@@ -132,8 +168,8 @@ impl FullCar {
         self.elements
             .iter()
             .filter_map(|e| {
-                e.road
-                    .map(|wheel| -e.stiffness * e.deflection(q, r) * r_dot[wheel])
+                e.road()
+                    .map(|wheel| -e.stiffness() * e.deflection(q, r) * r_dot[wheel])
             })
             .sum()
     }

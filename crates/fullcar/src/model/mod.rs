@@ -7,7 +7,7 @@ mod full_car;
 mod params;
 
 pub use coordinates::{Coordinate, N_DOF, N_WHEELS};
-pub use elements::{ForceElement, Term, paper_elements};
+pub use elements::{ForceElement, Lever, Term, paper_elements};
 pub use equations::{
     Equation, EquationTerm, ModelVariant, equations, inertia_symbol, missing_terms,
 };

@@ -227,7 +227,9 @@ impl Params {
             });
         }
         for member in members {
-            *self.slot(member).expect("group members are parameters") = value;
+            if let Some(slot) = self.slot(member) {
+                *slot = value;
+            }
         }
         Ok(())
     }
@@ -235,7 +237,7 @@ impl Params {
     /// Checks every value against the rule of its kind; the first offender is the error.
     pub fn validate(&self) -> Result<(), ParamError> {
         for info in PARAMETERS {
-            let value = self.get(info.name).expect("listed parameters exist");
+            let value = self.get(info.name).unwrap_or(f64::NAN);
             if let Some(rule) = info.kind.violated_rule(value) {
                 return Err(ParamError::Invalid {
                     name: info.name,

@@ -10,8 +10,9 @@ use std::str::FromStr;
 use nalgebra::{DMatrix, SMatrix};
 
 use super::state_space::{N_STATE, StateSpace};
+use super::system::System;
 use super::weighting::Weighting;
-use crate::model::{Coordinate, N_DOF, N_WHEELS};
+use crate::model::{Coordinate, N_WHEELS};
 use crate::{Setting, Vocabulary};
 
 /// How the continuous model is turned into a step-to-step map.
@@ -75,6 +76,8 @@ pub enum DiscretiseError {
     EulerNeverStable,
     /// The eigenvalues needed for Euler's stability limit could not be computed.
     EigenvaluesFailed,
+    /// The step is not a finite number of seconds above zero.
+    BadStep(f64),
 }
 
 impl DiscretiseError {
@@ -91,6 +94,10 @@ impl DiscretiseError {
                 "forward Euler is unstable at every {} for this model (it has an undamped mode): use {exact} or rk4",
                 words.name(Setting::Dt)
             ),
+            DiscretiseError::BadStep(dt) => format!(
+                "{} is not allowed: it must be a finite number of seconds greater than zero",
+                words.assignment(Setting::Dt, dt)
+            ),
             DiscretiseError::EigenvaluesFailed => format!(
                 "the eigenvalues of the state matrix did not converge, so forward Euler's stability limit is unknown: use {exact} or rk4"
             ),
@@ -100,29 +107,23 @@ impl DiscretiseError {
 
 crate::error::display_with_plain_names!(DiscretiseError);
 
-/// The step-to-step map `x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1]` for one step `dt`.
+/// The step-to-step map `x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1]` for one step `dt`, of the car
+/// and of any weighting filters appended to it.
 #[derive(Clone, Debug)]
 pub struct Discrete {
-    /// The method it was made with.
-    pub method: Method,
-    /// The step, s.
-    pub dt: f64,
-    /// State transition `Φ` (28 × 28).
-    pub phi: SMatrix<f64, N_STATE, N_STATE>,
-    /// Weight of the input at the start of the step, `Γ0` (28 × 4).
-    pub gamma0: SMatrix<f64, N_STATE, N_WHEELS>,
-    /// Weight of the input at the end of the step, `Γ1` (28 × 4).
-    pub gamma1: SMatrix<f64, N_STATE, N_WHEELS>,
-    /// The ISO 2631-1 weighting filters on the seat accelerations, discretised with the car.
-    pub filters: FilterBlock,
+    method: Method,
+    dt: f64,
+    phi: SMatrix<f64, N_STATE, N_STATE>,
+    gamma0: SMatrix<f64, N_STATE, N_WHEELS>,
+    gamma1: SMatrix<f64, N_STATE, N_WHEELS>,
+    filters: FilterBlock,
 }
 
-/// The seat's ISO 2631-1 weighting filters (`Wk` on `r̈_dz`, `Wd` on `r̈_dy`), appended to the
-/// car's state space and discretised with it by one exact matrix exponential:
-/// `x_f[k+1] = Φ_x x[k] + Φ_f x_f[k] + Γ0 u[k] + Γ1 u[k+1]`, `a_w = C x_f`.
+/// The appended weighting filters, discretised with the car by one exact matrix exponential:
+/// `x_f[k+1] = Φ_x x[k] + Φ_f x_f[k] + Γ0 u[k] + Γ1 u[k+1]`.
 ///
 /// The block is always exact (first-order hold of the whole augmented system); with `euler` or
-/// `rk4` it is driven by that method's vehicle states.
+/// `rk4` it is driven by that method's vehicle states. With no filters it has order 0.
 #[derive(Clone, Debug)]
 pub struct FilterBlock {
     /// Number of filter states.
@@ -135,82 +136,54 @@ pub struct FilterBlock {
     pub gamma0: DMatrix<f64>,
     /// Weight of `u[k+1]`, `order × 4`.
     pub gamma1: DMatrix<f64>,
-    /// Outputs `a_wz`, `a_wy` from the filter states, `2 × order` (the filters have no
-    /// feedthrough, their low-pass factor being strictly proper).
-    pub c: DMatrix<f64>,
 }
 
-/// The weighted seat axes: `(coordinate, weighting)`, in the order of `a_w`.
+/// The weighted seat axes of ISO 2631-1: `(coordinate, weighting)`, vertical then lateral.
 pub const SEAT_WEIGHTINGS: [(Coordinate, Weighting); 2] = [
     (Coordinate::r_dz, Weighting::Wk),
     (Coordinate::r_dy, Weighting::Wd),
 ];
 
-/// The car's state space with the seat filters appended: `(A_aug, B_aug, C_out, order)`.
-fn augmented(ss: &StateSpace) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, usize) {
-    let filters: Vec<_> = SEAT_WEIGHTINGS
-        .iter()
-        .map(|(q, w)| (*q, w.filter()))
-        .collect();
-    let order: usize = filters.iter().map(|(_, f)| f.order()).sum();
-    let n = N_STATE + order;
-    let mut a = DMatrix::<f64>::zeros(n, n);
-    a.view_mut((0, 0), (N_STATE, N_STATE)).copy_from(&ss.a);
-    let mut b = DMatrix::<f64>::zeros(n, N_WHEELS);
-    b.view_mut((0, 0), (N_STATE, N_WHEELS)).copy_from(&ss.b);
-    let mut c = DMatrix::<f64>::zeros(filters.len(), order);
-    let mut offset = N_STATE;
-    for (axis, (q, filter)) in filters.iter().enumerate() {
-        let k = filter.order();
-        // The filter's input is the seat acceleration: row N_DOF + q of A x + B u.
-        let row = N_DOF + q.index();
-        let a_row = ss.a.row(row);
-        let b_row = ss.b.row(row);
-        a.view_mut((offset, offset), (k, k)).copy_from(&filter.a);
-        for i in 0..k {
-            for j in 0..N_STATE {
-                a[(offset + i, j)] = filter.b[i] * a_row[j];
-            }
-            for j in 0..N_WHEELS {
-                b[(offset + i, j)] = filter.b[i] * b_row[j];
-            }
-        }
-        assert_eq!(filter.d, 0.0, "ISO weightings are strictly proper");
-        c.view_mut((axis, offset - N_STATE), (1, k))
-            .copy_from(&filter.c);
-        offset += k;
-    }
-    (a, b, c, order)
-}
-
 impl Discrete {
-    /// Discretises `ss` with step `dt` (s, positive and finite) by `method`.
+    /// Discretises `system` (the car and its appended filters) with step `dt` by `method`.
     ///
-    /// For `euler`, fails when `dt` is at or beyond the stability limit.
-    pub fn new(ss: &StateSpace, dt: f64, method: Method) -> Result<Self, DiscretiseError> {
-        let (a_aug, b_aug, c_out, order) = augmented(ss);
-        let (phi_aug, gamma0_aug, gamma1_aug) = first_order_hold(&a_aug, &b_aug, dt);
-        let filters = FilterBlock {
-            order,
-            phi_x: phi_aug.view((N_STATE, 0), (order, N_STATE)).into_owned(),
-            phi_f: phi_aug
-                .view((N_STATE, N_STATE), (order, order))
-                .into_owned(),
-            gamma0: gamma0_aug.rows(N_STATE, order).into_owned(),
-            gamma1: gamma1_aug.rows(N_STATE, order).into_owned(),
-            c: c_out,
+    /// Fails when `dt` is not a finite number of seconds above zero, and for `euler` when it is
+    /// at or beyond the stability limit.
+    pub fn new(system: &System, dt: f64, method: Method) -> Result<Self, DiscretiseError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(DiscretiseError::BadStep(dt));
+        }
+        let ss = system.state_space();
+        let order = system.filter_order();
+        let (a_aug, b_aug) = system.augmented();
+        // One exponential of the car with its filters serves the filters and, for `exact`, the
+        // car too; `euler` and `rk4` without filters need none.
+        let hold = || first_order_hold(&a_aug, &b_aug, dt);
+        let augmented = (order > 0 || method == Method::Exact).then(hold);
+        let filters = match &augmented {
+            Some((phi_aug, gamma0_aug, gamma1_aug)) => FilterBlock {
+                order,
+                phi_x: phi_aug.view((N_STATE, 0), (order, N_STATE)).into_owned(),
+                phi_f: phi_aug
+                    .view((N_STATE, N_STATE), (order, order))
+                    .into_owned(),
+                gamma0: gamma0_aug.rows(N_STATE, order).into_owned(),
+                gamma1: gamma1_aug.rows(N_STATE, order).into_owned(),
+            },
+            None => FilterBlock {
+                order: 0,
+                phi_x: DMatrix::zeros(0, N_STATE),
+                phi_f: DMatrix::zeros(0, 0),
+                gamma0: DMatrix::zeros(0, N_WHEELS),
+                gamma1: DMatrix::zeros(0, N_WHEELS),
+            },
         };
         let (phi, gamma0, gamma1) = match method {
             // The vehicle block of the augmented exponential is the vehicle's own exponential.
-            Method::Exact => (
-                phi_aug.fixed_view::<N_STATE, N_STATE>(0, 0).into_owned(),
-                gamma0_aug
-                    .fixed_view::<N_STATE, N_WHEELS>(0, 0)
-                    .into_owned(),
-                gamma1_aug
-                    .fixed_view::<N_STATE, N_WHEELS>(0, 0)
-                    .into_owned(),
-            ),
+            Method::Exact => match &augmented {
+                Some(blocks) => vehicle_blocks(blocks),
+                None => vehicle_blocks(&hold()),
+            },
             Method::Euler => {
                 let limit = euler_stability_limit(ss).ok_or(DiscretiseError::EigenvaluesFailed)?;
                 if limit == 0.0 {
@@ -219,7 +192,11 @@ impl Discrete {
                 if dt >= limit {
                     return Err(DiscretiseError::EulerUnstable { dt, limit });
                 }
-                (SMatrix::identity() + ss.a * dt, ss.b * dt, SMatrix::zeros())
+                (
+                    SMatrix::identity() + ss.a() * dt,
+                    ss.b() * dt,
+                    SMatrix::zeros(),
+                )
             }
             Method::Rk4 => runge_kutta_4(ss, dt),
         };
@@ -232,6 +209,36 @@ impl Discrete {
             filters,
         })
     }
+
+    /// The method it was made with.
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// The step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// State transition `Φ` of the car (28 × 28).
+    pub fn phi(&self) -> &SMatrix<f64, N_STATE, N_STATE> {
+        &self.phi
+    }
+
+    /// Weight of the input at the start of the step, `Γ0` (28 × 4).
+    pub fn gamma0(&self) -> &SMatrix<f64, N_STATE, N_WHEELS> {
+        &self.gamma0
+    }
+
+    /// Weight of the input at the end of the step, `Γ1` (28 × 4).
+    pub fn gamma1(&self) -> &SMatrix<f64, N_STATE, N_WHEELS> {
+        &self.gamma1
+    }
+
+    /// The appended filters' block.
+    pub fn filters(&self) -> &FilterBlock {
+        &self.filters
+    }
 }
 
 type Blocks = (
@@ -239,6 +246,16 @@ type Blocks = (
     SMatrix<f64, N_STATE, N_WHEELS>,
     SMatrix<f64, N_STATE, N_WHEELS>,
 );
+
+/// The car's blocks `(Φ, Γ0, Γ1)` of an augmented first-order hold.
+fn vehicle_blocks(hold: &(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>)) -> Blocks {
+    let (phi, gamma0, gamma1) = hold;
+    (
+        phi.fixed_view::<N_STATE, N_STATE>(0, 0).into_owned(),
+        gamma0.fixed_view::<N_STATE, N_WHEELS>(0, 0).into_owned(),
+        gamma1.fixed_view::<N_STATE, N_WHEELS>(0, 0).into_owned(),
+    )
+}
 
 /// Splits a 28 × 36 block row `[Φ Γa Γb]` into its three blocks.
 fn split(row: &DMatrix<f64>) -> Blocks {
@@ -279,8 +296,8 @@ pub fn first_order_hold(
 /// (`u[k+1]`) at once.
 fn runge_kutta_4(ss: &StateSpace, dt: f64) -> Blocks {
     let n = N_STATE + 2 * N_WHEELS;
-    let a = DMatrix::from_column_slice(N_STATE, N_STATE, ss.a.as_slice());
-    let b = DMatrix::from_column_slice(N_STATE, N_WHEELS, ss.b.as_slice());
+    let a = DMatrix::from_column_slice(N_STATE, N_STATE, ss.a().as_slice());
+    let b = DMatrix::from_column_slice(N_STATE, N_WHEELS, ss.b().as_slice());
     let mut x0 = DMatrix::<f64>::zeros(N_STATE, n);
     x0.view_mut((0, 0), (N_STATE, N_STATE)).fill_with_identity();
     let mut u_start = DMatrix::<f64>::zeros(N_WHEELS, n);
@@ -309,7 +326,7 @@ fn runge_kutta_4(ss: &StateSpace, dt: f64) -> Blocks {
 /// when the eigenvalues cannot be computed.
 pub fn euler_stability_limit(ss: &StateSpace) -> Option<f64> {
     let eigenvalues = ss.eigenvalues()?;
-    let scale = ss.a.abs().max();
+    let scale = ss.a().abs().max();
     let mut limit = f64::INFINITY;
     for lambda in eigenvalues {
         let size = lambda.norm();

@@ -6,28 +6,61 @@ use nalgebra::{Complex, DMatrix, DVector, RowDVector};
 /// `ẋ = A x + B u`, `y = C x + D u` with one input and one output.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Siso {
-    /// State matrix.
-    pub a: DMatrix<f64>,
-    /// Input column.
-    pub b: DVector<f64>,
-    /// Output row.
-    pub c: RowDVector<f64>,
-    /// Feedthrough.
-    pub d: f64,
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    c: RowDVector<f64>,
+    d: f64,
+}
+
+/// Why a transfer function has no state-space realisation here.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TransferError {
+    /// The denominator is empty or its leading coefficient is zero or not finite.
+    #[error("the denominator needs a finite, non-zero leading coefficient")]
+    NoLeadingCoefficient,
+    /// The numerator has a higher degree than the denominator.
+    #[error(
+        "the transfer function is improper: numerator degree {numerator} above denominator degree {denominator}"
+    )]
+    Improper {
+        /// Degree of the numerator.
+        numerator: usize,
+        /// Degree of the denominator.
+        denominator: usize,
+    },
+    /// A coefficient is not finite.
+    #[error("every coefficient must be finite")]
+    NotFinite,
 }
 
 impl Siso {
     /// The controllable canonical realisation of `num(s) / den(s)`, coefficients in descending
     /// powers of `s`; `num` may be shorter than `den` but not longer (a proper filter).
-    pub fn from_transfer(num: &[f64], den: &[f64]) -> Self {
-        assert!(
-            !den.is_empty() && den[0] != 0.0,
-            "a leading denominator coefficient"
-        );
-        assert!(num.len() <= den.len(), "a proper transfer function");
-        let n = den.len() - 1;
-        let lead = den[0];
-        let a_coeffs: Vec<f64> = den[1..].iter().map(|x| x / lead).collect();
+    pub fn from_transfer(num: &[f64], den: &[f64]) -> Result<Self, TransferError> {
+        if !den
+            .first()
+            .is_some_and(|lead| lead.is_finite() && *lead != 0.0)
+        {
+            return Err(TransferError::NoLeadingCoefficient);
+        }
+        if num.len() > den.len() {
+            return Err(TransferError::Improper {
+                numerator: num.len() - 1,
+                denominator: den.len() - 1,
+            });
+        }
+        if !num.iter().chain(den).all(|x| x.is_finite()) {
+            return Err(TransferError::NotFinite);
+        }
+        Ok(Self::realise(num, den))
+    }
+
+    /// The realisation of a transfer function known to be proper, finite and with a non-zero
+    /// leading denominator coefficient (the checks of [`Siso::from_transfer`]).
+    pub(crate) fn realise(num: &[f64], den: &[f64]) -> Self {
+        let n = den.len().saturating_sub(1);
+        let lead = den.first().copied().unwrap_or(1.0);
+        let a_coeffs: Vec<f64> = den.iter().skip(1).map(|x| x / lead).collect();
         let mut b_coeffs = vec![0.0; n + 1 - num.len()];
         b_coeffs.extend(num.iter().map(|x| x / lead));
         let d = b_coeffs[0];
@@ -44,6 +77,26 @@ impl Siso {
         }
         let c = RowDVector::from_fn(n, |_, j| b_coeffs[n - j] - a_coeffs[n - 1 - j] * d);
         Self { a, b, c, d }
+    }
+
+    /// State matrix `A`.
+    pub fn a(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+
+    /// Input column `B`.
+    pub fn b(&self) -> &DVector<f64> {
+        &self.b
+    }
+
+    /// Output row `C`.
+    pub fn c(&self) -> &RowDVector<f64> {
+        &self.c
+    }
+
+    /// Feedthrough `D`.
+    pub fn d(&self) -> f64 {
+        self.d
     }
 
     /// Number of states.
@@ -73,7 +126,7 @@ impl Siso {
         }
     }
 
-    /// The transfer function at `s`: `C (s I − A)⁻¹ B + D`.
+    /// The transfer function at `s`: `C (s I − A)⁻¹ B + D`; `NaN` at a pole.
     pub fn response(&self, s: Complex<f64>) -> Complex<f64> {
         let n = self.order();
         let shifted = DMatrix::from_fn(n, n, |i, j| {
@@ -81,7 +134,9 @@ impl Siso {
                 - Complex::new(self.a[(i, j)], 0.0)
         });
         let b = self.b.map(|x| Complex::new(x, 0.0));
-        let x = shifted.lu().solve(&b).expect("s is not a pole");
+        let Some(x) = shifted.lu().solve(&b) else {
+            return Complex::new(f64::NAN, f64::NAN);
+        };
         (0..n).map(|j| x[j] * self.c[j]).sum::<Complex<f64>>() + self.d
     }
 }
@@ -92,8 +147,8 @@ mod tests {
 
     #[test]
     fn realisations_reproduce_their_transfer_functions_alone_and_in_series() {
-        let first = Siso::from_transfer(&[2.0, 1.0], &[1.0, 3.0, 5.0]);
-        let second = Siso::from_transfer(&[1.0, 0.0, 0.0], &[2.0, 2.0, 8.0]);
+        let first = Siso::from_transfer(&[2.0, 1.0], &[1.0, 3.0, 5.0]).unwrap();
+        let second = Siso::from_transfer(&[1.0, 0.0, 0.0], &[2.0, 2.0, 8.0]).unwrap();
         for s in [
             Complex::new(0.0, 0.7),
             Complex::new(-0.3, 2.0),
@@ -105,5 +160,13 @@ mod tests {
             assert!((second.response(s) - h2).norm() < 1e-12);
             assert!((first.series(&second).response(s) - h1 * h2).norm() < 1e-12);
         }
+    }
+
+    #[test]
+    fn transfer_functions_without_a_realisation_are_refused() {
+        assert!(Siso::from_transfer(&[1.0], &[]).is_err());
+        assert!(Siso::from_transfer(&[1.0], &[0.0, 1.0]).is_err());
+        assert!(Siso::from_transfer(&[1.0, 0.0, 0.0], &[1.0, 1.0]).is_err());
+        assert!(Siso::from_transfer(&[f64::NAN], &[1.0, 1.0]).is_err());
     }
 }

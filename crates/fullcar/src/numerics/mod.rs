@@ -1,21 +1,34 @@
-//! Numerics: the state-space form, its discretisation and the stepping loop.
+//! Numerics: the state-space form, outputs as rows, discretisation, stepping and reducers.
+//!
+//! The pipeline of a run, in order:
+//! 1. [`System`] — the car's state space, with the weighting filters its outputs need appended;
+//!    each [`Signal`] asked for becomes a [`Row`] `y = C x + D u`;
+//! 2. [`Discrete`] — the step-to-step map `x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1]` by a
+//!    [`Method`];
+//! 3. [`Stepper`] — one step of a run (the linear methods are [`LinearStepper`]s);
+//! 4. [`Accumulator`] (one run) or [`batch_reduce`] (many runs at once) — the [`Reducer`]s of
+//!    each [`Probe`], sample by sample; or [`simulate`], which records every sample.
 
 mod batch;
 mod discretise;
 mod lti;
+mod reduce;
 mod simulate;
 mod state_space;
+mod system;
 mod weighting;
 
-pub use batch::{
-    BatchRun, MaxAbs, N_DEFLECTIONS, RunStats, StatsConfig, TyreStats, WeightedStats, batch_stats,
-    deflection_rows,
-};
+pub use batch::{BatchRun, batch_reduce};
 pub use discretise::{
     Discrete, DiscretiseError, FilterBlock, Method, SEAT_WEIGHTINGS, euler_stability_limit,
     first_order_hold,
 };
-pub use lti::Siso;
-pub use simulate::{MAX_SAMPLES, RunError, RunSettings, Trajectory, sample_road, simulate, step};
+pub use lti::{Siso, TransferError};
+pub use reduce::{Accumulator, Probe, Reduced, Reducer};
+pub use simulate::{
+    LinearStepper, MAX_SAMPLES, RunError, RunSettings, Stepper, Trajectory, run_from_rest,
+    sample_road, simulate, step,
+};
 pub use state_space::{Input, N_STATE, State, StateSpace};
+pub use system::{Row, Signal, System, Var};
 pub use weighting::{Weighting, WeightingParameters};

@@ -2,9 +2,10 @@
 
 use nalgebra::{DVector, DVectorView, SVector};
 
-use super::discretise::{Discrete, DiscretiseError, Method};
-use super::state_space::{Input, State, StateSpace};
-use crate::model::{FullCar, N_DOF};
+use super::discretise::{Discrete, DiscretiseError, Method, SEAT_WEIGHTINGS};
+use super::state_space::{Input, N_STATE, State};
+use super::system::{Row, Signal, System};
+use crate::model::{FullCar, N_DOF, N_WHEELS};
 use crate::road::Road;
 use crate::{Setting, Vocabulary};
 
@@ -209,11 +210,8 @@ pub fn sample_road(road: &dyn Road, speed: f64, dt: f64, steps: usize) -> Vec<In
         .collect()
 }
 
-/// Steps `x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1]` from `x0` through the sampled inputs; returns
-/// one state per input.
-// clippy prefers `phi * x` by value, but `SMatrix` is `Copy`: by value, each step copies the
-// 6 KB transition matrix before multiplying.
-#[allow(clippy::op_ref)]
+/// Steps `x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1]` of the car alone from `x0` through the sampled
+/// inputs; returns one state per input.
 pub fn step(discrete: &Discrete, x0: State, inputs: &[Input]) -> Vec<State> {
     let mut states = Vec::with_capacity(inputs.len());
     let Some(first) = inputs.first() else {
@@ -223,66 +221,138 @@ pub fn step(discrete: &Discrete, x0: State, inputs: &[Input]) -> Vec<State> {
     states.push(x);
     let mut u_previous = first;
     for u in &inputs[1..] {
-        x = &discrete.phi * &x + &discrete.gamma0 * u_previous + &discrete.gamma1 * u;
+        x = car_step(discrete, &x, u_previous, u);
         states.push(x);
         u_previous = u;
     }
     states
 }
 
-/// The ISO 2631-1 weighted seat accelerations at every sample: the filter block of `discrete`
-/// stepped alongside the vehicle states, from rest.
-pub fn weighted_accelerations(
-    discrete: &Discrete,
-    states: &[State],
-    inputs: &[Input],
-) -> Vec<[f64; 2]> {
-    let filters = &discrete.filters;
-    let mut xf = DVector::<f64>::zeros(filters.order);
-    let mut next = DVector::<f64>::zeros(filters.order);
-    let mut out = Vec::with_capacity(states.len());
-    for k in 0..states.len() {
-        let a_w = &filters.c * &xf;
-        out.push([a_w[0], a_w[1]]);
-        if k + 1 == states.len() {
-            break;
-        }
-        let x = DVectorView::from_slice(states[k].as_slice(), states[k].len());
-        let u0 = DVectorView::from_slice(inputs[k].as_slice(), inputs[k].len());
-        let u1 = DVectorView::from_slice(inputs[k + 1].as_slice(), inputs[k + 1].len());
-        next.gemv(1.0, &filters.phi_x, &x, 0.0);
-        next.gemv(1.0, &filters.phi_f, &xf, 1.0);
-        next.gemv(1.0, &filters.gamma0, &u0, 1.0);
-        next.gemv(1.0, &filters.gamma1, &u1, 1.0);
-        std::mem::swap(&mut xf, &mut next);
-    }
-    out
+/// One step of the car: `Φ x + Γ0 u0 + Γ1 u1`.
+// clippy prefers `phi * x` by value, but `SMatrix` is `Copy`: by value, each step copies the
+// 6 KB transition matrix before multiplying.
+#[allow(clippy::op_ref)]
+fn car_step(discrete: &Discrete, x: &State, u0: &Input, u1: &Input) -> State {
+    discrete.phi() * x + discrete.gamma0() * u0 + discrete.gamma1() * u1
 }
 
-/// Runs the car over the road from rest at static equilibrium (`x = 0`): discretises, samples
-/// the road, steps, and evaluates the accelerations at every sample.
+/// A map from one sample of a run to the next: the one place a stepping method meets the run.
+///
+/// The state is the car's `[q; q̇]` (28) followed by the states of any appended filters. The
+/// linear methods (exact, Euler, RK4) are [`LinearStepper`]s over a [`Discrete`] map; a method
+/// that switches between linear systems implements the same trait.
+pub trait Stepper {
+    /// Length of the state: 28 and the filter states.
+    fn order(&self) -> usize;
+    /// Advances `x` by one sample interval, the road going linearly from `u0` to `u1`.
+    fn step(&mut self, x: &mut [f64], u0: &Input, u1: &Input);
+}
+
+/// The step of a linear discretisation, the car and its filters.
+pub struct LinearStepper<'a> {
+    discrete: &'a Discrete,
+    next: DVector<f64>,
+}
+
+impl<'a> LinearStepper<'a> {
+    /// Steps by `discrete`.
+    pub fn new(discrete: &'a Discrete) -> Self {
+        Self {
+            discrete,
+            next: DVector::zeros(discrete.filters().order),
+        }
+    }
+}
+
+impl Stepper for LinearStepper<'_> {
+    fn order(&self) -> usize {
+        N_STATE + self.discrete.filters().order
+    }
+
+    fn step(&mut self, x: &mut [f64], u0: &Input, u1: &Input) {
+        let (car, filter) = x.split_at_mut(N_STATE);
+        let blocks = self.discrete.filters();
+        if blocks.order > 0 {
+            // The filters read the car's state at the start of the step.
+            let xv = DVectorView::from_slice(car, N_STATE);
+            let xf = DVectorView::from_slice(filter, blocks.order);
+            let u0v = DVectorView::from_slice(u0.as_slice(), N_WHEELS);
+            let u1v = DVectorView::from_slice(u1.as_slice(), N_WHEELS);
+            self.next.gemv(1.0, &blocks.phi_x, &xv, 0.0);
+            self.next.gemv(1.0, &blocks.phi_f, &xf, 1.0);
+            self.next.gemv(1.0, &blocks.gamma0, &u0v, 1.0);
+            self.next.gemv(1.0, &blocks.gamma1, &u1v, 1.0);
+            filter.copy_from_slice(self.next.as_slice());
+        }
+        let state = State::from_column_slice(car);
+        car.copy_from_slice(car_step(self.discrete, &state, u0, u1).as_slice());
+    }
+}
+
+/// Runs from rest (every state zero: static equilibrium) over `steps` steps of `dt` at `speed`,
+/// handing each sample `k` to `observe` with its road heights and state.
+pub fn run_from_rest(
+    stepper: &mut dyn Stepper,
+    road: &dyn Road,
+    speed: f64,
+    dt: f64,
+    steps: usize,
+    observe: &mut dyn FnMut(usize, &Input, &[f64]),
+) {
+    let mut x = vec![0.0; stepper.order()];
+    let mut u = Input::from(road.heights(0.0));
+    for k in 0..=steps {
+        observe(k, &u, &x);
+        if k == steps {
+            break;
+        }
+        let next = Input::from(road.heights(speed * ((k + 1) as f64 * dt)));
+        stepper.step(&mut x, &u, &next);
+        u = next;
+    }
+}
+
+/// Runs the car over the road from rest at static equilibrium (`x = 0`) and records every
+/// sample: road, state, the model's accelerations and the ISO 2631-1 weighted seat
+/// accelerations.
 pub fn simulate(
     car: &FullCar,
     road: &dyn Road,
     settings: &RunSettings,
 ) -> Result<Trajectory, RunError> {
     let steps = settings.steps()?;
-    let ss = StateSpace::new(car);
-    let discrete = Discrete::new(&ss, settings.dt, settings.method)?;
-    let inputs = sample_road(road, settings.speed, settings.dt, steps);
-    let states = step(&discrete, State::zeros(), &inputs);
-    let accelerations = states
+    let weighted: Vec<Signal> = SEAT_WEIGHTINGS
         .iter()
-        .zip(&inputs)
-        .map(|(x, u)| ss.accelerations(x, u))
+        .map(|&(q, w)| Signal::Weighted(q, w))
         .collect();
-    let weighted = weighted_accelerations(&discrete, &states, &inputs);
-    Ok(Trajectory {
+    let system = System::new(car, &weighted);
+    let rows: Vec<Row> = weighted.iter().filter_map(|s| system.row(s)).collect();
+    let discrete = Discrete::new(&system, settings.dt, settings.method)?;
+    let ss = system.state_space();
+    let mut trajectory = Trajectory {
         dt: settings.dt,
         speed: settings.speed,
-        inputs,
-        states,
-        accelerations,
-        weighted,
-    })
+        inputs: Vec::with_capacity(steps + 1),
+        states: Vec::with_capacity(steps + 1),
+        accelerations: Vec::with_capacity(steps + 1),
+        weighted: Vec::with_capacity(steps + 1),
+    };
+    let mut stepper = LinearStepper::new(&discrete);
+    run_from_rest(
+        &mut stepper,
+        road,
+        settings.speed,
+        settings.dt,
+        steps,
+        &mut |_, u, x| {
+            let (car_state, filters) = x.split_at(N_STATE);
+            let state = State::from_column_slice(car_state);
+            trajectory.accelerations.push(ss.accelerations(&state, u));
+            let seat = |axis: usize| rows[axis].eval(u.as_slice(), car_state, filters);
+            trajectory.weighted.push([seat(0), seat(1)]);
+            trajectory.inputs.push(*u);
+            trajectory.states.push(state);
+        },
+    );
+    Ok(trajectory)
 }

@@ -17,13 +17,11 @@ pub type Input = SVector<f64, N_WHEELS>;
 ///
 /// `A = [[0, I], [−M⁻¹K, −M⁻¹C]]`, `B = [[0], [M⁻¹F]]`.
 ///
-/// `A` is singular: the lateral drift is a double zero eigenvalue (see `shared/domain.md`).
+/// `A` is singular: the lateral drift is a double zero eigenvalue (see `docs/model.md`).
 #[derive(Clone, Debug)]
 pub struct StateSpace {
-    /// State matrix `A` (28 × 28), 1/s and 1/s².
-    pub a: SMatrix<f64, N_STATE, N_STATE>,
-    /// Input matrix `B` (28 × 4), 1/s².
-    pub b: SMatrix<f64, N_STATE, N_WHEELS>,
+    a: SMatrix<f64, N_STATE, N_STATE>,
+    b: SMatrix<f64, N_STATE, N_WHEELS>,
 }
 
 impl StateSpace {
@@ -34,16 +32,26 @@ impl StateSpace {
         a.fixed_view_mut::<N_DOF, N_DOF>(0, N_DOF)
             .copy_from(&SMatrix::<f64, N_DOF, N_DOF>::identity());
         for i in 0..N_DOF {
-            let inverse_mass = 1.0 / car.mass[i];
+            let inverse_mass = 1.0 / car.mass()[i];
             for j in 0..N_DOF {
-                a[(N_DOF + i, j)] = -car.stiffness[(i, j)] * inverse_mass;
-                a[(N_DOF + i, N_DOF + j)] = -car.damping[(i, j)] * inverse_mass;
+                a[(N_DOF + i, j)] = -car.stiffness()[(i, j)] * inverse_mass;
+                a[(N_DOF + i, N_DOF + j)] = -car.damping()[(i, j)] * inverse_mass;
             }
             for w in 0..N_WHEELS {
-                b[(N_DOF + i, w)] = car.road_input[(i, w)] * inverse_mass;
+                b[(N_DOF + i, w)] = car.road_input()[(i, w)] * inverse_mass;
             }
         }
         Self { a, b }
+    }
+
+    /// State matrix `A` (28 × 28), 1/s and 1/s².
+    pub fn a(&self) -> &SMatrix<f64, N_STATE, N_STATE> {
+        &self.a
+    }
+
+    /// Input matrix `B` (28 × 4), 1/s².
+    pub fn b(&self) -> &SMatrix<f64, N_STATE, N_WHEELS> {
+        &self.b
     }
 
     /// The accelerations `q̈` the model gives at state `x` and input `u`: the lower half of

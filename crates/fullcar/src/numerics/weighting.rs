@@ -9,7 +9,7 @@ use nalgebra::Complex;
 use super::lti::Siso;
 
 /// A frequency weighting of ISO 2631-1.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Weighting {
     /// `Wk`: vertical (z) acceleration, seated, for comfort and health.
     Wk,
@@ -83,11 +83,13 @@ impl Weighting {
 
     /// The weighting as one state-space filter, its factors in series.
     pub fn filter(self) -> Siso {
-        let mut factors = self.factors().into_iter();
-        let (num, den) = factors.next().expect("at least one factor");
-        factors.fold(Siso::from_transfer(&num, &den), |filter, (num, den)| {
-            filter.series(&Siso::from_transfer(&num, &den))
-        })
+        // The factors are the standard's proper, finite transfer functions (a unit test passes
+        // each through the checks of `Siso::from_transfer`).
+        self.factors()
+            .iter()
+            .map(|(num, den)| Siso::realise(num, den))
+            .reduce(|filter, next| filter.series(&next))
+            .unwrap_or_else(|| Siso::realise(&[1.0], &[1.0]))
     }
 
     /// `|W(f)|`, from the factors.
@@ -103,5 +105,19 @@ impl Weighting {
             .map(|(num, den)| eval(num) / eval(den))
             .product::<Complex<f64>>()
             .norm()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_factor_is_a_proper_finite_transfer_function() {
+        for weighting in [Weighting::Wk, Weighting::Wd] {
+            for (num, den) in weighting.factors() {
+                assert!(Siso::from_transfer(&num, &den).is_ok(), "{weighting:?}");
+            }
+        }
     }
 }

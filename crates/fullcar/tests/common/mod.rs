@@ -120,3 +120,176 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
         .collect();
     (header, rows)
 }
+
+/// The summary of a recorded run computed sample by sample from its definitions: the slow,
+/// obviously-right path the library's reducers (single-run and batched) are tested against.
+/// It shares nothing with them but the recorded trajectory and the static loads.
+pub fn reference_summary(
+    car: &fullcar::model::FullCar,
+    run: &fullcar::numerics::Trajectory,
+    comfort: &fullcar::analysis::ComfortSettings,
+    window: usize,
+) -> fullcar::analysis::RunSummary {
+    use fullcar::analysis::{
+        AxisComfort, Comfort, Peaks, RoadHolding, RunSummary, WorkingSpace, static_tyre_loads,
+    };
+    let n = run.len() as f64;
+    let mut peaks = Peaks::default();
+    let mut velocity = [0.0_f64; N_DOF];
+    for (x, a) in run.states.iter().zip(&run.accelerations) {
+        for i in 0..N_DOF {
+            peaks.displacement[i] = peaks.displacement[i].max(x[i].abs());
+            velocity[i] = velocity[i].max(x[N_DOF + i].abs());
+            peaks.acceleration[i] = peaks.acceleration[i].max(a[i].abs());
+        }
+    }
+    let axis = |i: usize| {
+        let a: Vec<f64> = run.weighted.iter().map(|w| w[i]).collect();
+        let rms = (a.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
+        let peak = max_abs(&a);
+        // Every full window summed from scratch.
+        let mtvv = (window - 1..a.len())
+            .map(|k| {
+                (a[k + 1 - window..=k].iter().map(|x| x * x).sum::<f64>() / window as f64).sqrt()
+            })
+            .fold(0.0, f64::max);
+        AxisComfort {
+            rms,
+            mtvv,
+            vdv: (a.iter().map(|x| x.powi(4)).sum::<f64>() * run.dt).powf(0.25),
+            peak,
+            crest: if rms > 0.0 { peak / rms } else { 0.0 },
+        }
+    };
+    let (seat_z, seat_y) = (axis(0), axis(1));
+    let static_loads = static_tyre_loads(car);
+    let k_r = car.params().k_r();
+    let mut road = RoadHolding {
+        static_loads,
+        ..RoadHolding::default()
+    };
+    for w in 0..4 {
+        let loads: Vec<f64> = run
+            .states
+            .iter()
+            .zip(&run.inputs)
+            .map(|(x, u)| k_r[w] * (u[w] - x[Coordinate::WHEEL_Z[w].index()]))
+            .collect();
+        let (max, min) = loads
+            .iter()
+            .fold((f64::MIN, f64::MAX), |(hi, lo), l| (hi.max(*l), lo.min(*l)));
+        road.peak_dynamic_load[w] = max.max(-min);
+        road.unloading_ratio[w] = (-min).max(0.0) / static_loads[w];
+        if let Some(k) = loads.iter().position(|l| *l < -static_loads[w]) {
+            let t = k as f64 * run.dt;
+            if road.leaves_road.is_none_or(|(_, first)| t < first) {
+                road.leaves_road = Some((w, t));
+            }
+        }
+    }
+    let mut space = WorkingSpace::default();
+    for (d, name) in fullcar::analysis::DEFLECTION_ELEMENTS.iter().enumerate() {
+        let element = car
+            .elements()
+            .iter()
+            .find(|e| e.stiffness_name() == *name)
+            .unwrap();
+        let deltas: Vec<f64> = run
+            .states
+            .iter()
+            .map(|x| element.g().dot(&x.fixed_rows::<N_DOF>(0)))
+            .collect();
+        space.deflections[d] = (
+            max_abs(&deltas),
+            (deltas.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
+        );
+    }
+    RunSummary {
+        samples: run.len(),
+        peaks: Some(peaks),
+        velocity_peaks: Some(velocity),
+        comfort: Some(Comfort {
+            seat_z,
+            seat_y,
+            a_v: (comfort.k_z * seat_z.rms).hypot(comfort.k_y * seat_y.rms),
+        }),
+        road_holding: Some(road),
+        working_space: Some(space),
+    }
+}
+
+/// `a` and `b` agree to `tolerance` relative to `scale` (or to themselves).
+pub fn close(a: f64, b: f64, scale: f64, tolerance: f64, what: &str) {
+    let scale = scale.max(a.abs()).max(1e-300);
+    let error = (a - b).abs() / scale;
+    assert!(error < tolerance, "{what}: {a} vs {b} ({error:e})");
+}
+
+/// Every value two summaries both hold agrees to `tolerance` (relative; tyre loads relative to
+/// their peak), and the lift-off is the same wheel at the same sample.
+pub fn assert_same_summary(
+    a: &fullcar::analysis::RunSummary,
+    b: &fullcar::analysis::RunSummary,
+    tolerance: f64,
+    what: &str,
+) {
+    assert_eq!(a.samples, b.samples, "{what}: samples");
+    let near = |x: f64, y: f64, scale: f64, which: &str| {
+        close(x, y, scale, tolerance, &format!("{what}: {which}"))
+    };
+    if let (Some(x), Some(y)) = (&a.peaks, &b.peaks) {
+        for i in 0..N_DOF {
+            near(
+                x.displacement[i],
+                y.displacement[i],
+                0.0,
+                &format!("|q{i}|"),
+            );
+            near(
+                x.acceleration[i],
+                y.acceleration[i],
+                0.0,
+                &format!("|q̈{i}|"),
+            );
+        }
+    }
+    if let (Some(x), Some(y)) = (&a.velocity_peaks, &b.velocity_peaks) {
+        for i in 0..N_DOF {
+            near(x[i], y[i], 0.0, &format!("|q̇{i}|"));
+        }
+    }
+    if let (Some(x), Some(y)) = (&a.comfort, &b.comfort) {
+        for (p, q, axis) in [(&x.seat_z, &y.seat_z, "z"), (&x.seat_y, &y.seat_y, "y")] {
+            near(p.rms, q.rms, 0.0, &format!("a_w{axis}"));
+            near(p.mtvv, q.mtvv, 0.0, &format!("MTVV {axis}"));
+            near(p.vdv, q.vdv, 0.0, &format!("VDV {axis}"));
+            near(p.peak, q.peak, 0.0, &format!("peak a_w{axis}"));
+        }
+        near(x.a_v, y.a_v, 0.0, "a_v");
+    }
+    if let (Some(x), Some(y)) = (&a.road_holding, &b.road_holding) {
+        for w in 0..4 {
+            let scale = x.static_loads[w];
+            near(
+                x.peak_dynamic_load[w],
+                y.peak_dynamic_load[w],
+                scale,
+                &format!("tyre {w}"),
+            );
+            near(
+                x.unloading_ratio[w],
+                y.unloading_ratio[w],
+                1.0,
+                &format!("unloading {w}"),
+            );
+        }
+        assert_eq!(x.leaves_road, y.leaves_road, "{what}: lift-off");
+    }
+    if let (Some(x), Some(y)) = (&a.working_space, &b.working_space) {
+        for d in 0..6 {
+            let (p, q) = (x.deflections[d], y.deflections[d]);
+            near(p.0, q.0, 0.0, &format!("deflection {d}"));
+            near(p.1, q.1, 0.0, &format!("r.m.s. deflection {d}"));
+        }
+    }
+}

@@ -1,0 +1,422 @@
+//! What a run reports, and how it is asked of the numerics: groups of outputs, turned into
+//! probes (a linear row and its reducers) and read back into a [`RunSummary`].
+//!
+//! This file is the one place in the analysis layer that knows every output: to add a metric,
+//! add its probe in [`Plan::new`], read it back in [`Plan::summary`] and name its column in
+//! [`RunSummary::columns`]; the output layer then writes it wherever it writes the others.
+
+use super::comfort::{
+    AxisComfort, Comfort, ComfortError, ComfortSettings, DEFLECTION_ELEMENTS, N_DEFLECTIONS,
+    RoadHolding, WorkingSpace, static_tyre_loads,
+};
+use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
+use crate::numerics::{
+    Accumulator, Discrete, LinearStepper, Probe, Reduced, Reducer, RunError, RunSettings,
+    SEAT_WEIGHTINGS, Signal, System, Trajectory, run_from_rest,
+};
+use crate::road::Road;
+
+/// Groups of outputs a run or a sweep reports. [`Default`] is everything the command line's
+/// sweep CSV holds: peaks, comfort, road holding and working space.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Outputs {
+    /// `max |q|` and `max |q̈|` of every coordinate: the paper's 28 peaks.
+    pub peaks: bool,
+    /// `max |q̇|` of every coordinate (not a column of the sweep CSV).
+    pub velocity_peaks: bool,
+    /// The seat's ISO 2631-1 comfort: weighted r.m.s., MTVV, VDV, crest factor, `a_v`.
+    pub comfort: bool,
+    /// Dynamic tyre loads against the static ones, and the first wheel to leave the road.
+    pub road_holding: bool,
+    /// Peak and r.m.s. deflection of each suspension corner and of the seat.
+    pub working_space: bool,
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Self {
+            peaks: true,
+            velocity_peaks: false,
+            comfort: true,
+            road_holding: true,
+            working_space: true,
+        }
+    }
+}
+
+/// An output group name that does not exist.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("unknown output group `{0}`: the groups are {groups}", groups = Outputs::GROUPS.join(", "))]
+pub struct OutputsError(pub String);
+
+impl Outputs {
+    /// The groups by name, as a list of them names them (`peaks,comfort`).
+    pub const GROUPS: [&'static str; 4] = ["peaks", "comfort", "road-holding", "working-space"];
+
+    /// No group at all.
+    pub fn none() -> Self {
+        Self {
+            peaks: false,
+            velocity_peaks: false,
+            comfort: false,
+            road_holding: false,
+            working_space: false,
+        }
+    }
+
+    /// The groups named in `names` ([`Outputs::GROUPS`]; `all` for every one).
+    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Self, OutputsError> {
+        let mut outputs = Self::none();
+        for name in names {
+            match name.trim() {
+                "all" => outputs = Self::default(),
+                "peaks" => outputs.peaks = true,
+                "comfort" => outputs.comfort = true,
+                "road-holding" => outputs.road_holding = true,
+                "working-space" => outputs.working_space = true,
+                other => return Err(OutputsError(other.to_string())),
+            }
+        }
+        Ok(outputs)
+    }
+
+    /// The names of the columns a summary with these groups has, in order.
+    pub fn column_names(&self) -> Vec<String> {
+        RunSummary::empty(self)
+            .columns()
+            .into_iter()
+            .map(|(name, _)| name)
+            .collect()
+    }
+}
+
+/// The peaks of every displacement and acceleration of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Peaks {
+    /// `max |q_i|` for each coordinate of eq. 5 (m or rad).
+    pub displacement: [f64; N_DOF],
+    /// `max |q̈_i|` (m/s² or rad/s²).
+    pub acceleration: [f64; N_DOF],
+}
+
+/// What a run reports: the groups of [`Outputs`] asked for.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct RunSummary {
+    /// Number of samples of the run.
+    pub samples: usize,
+    /// The peaks, if asked.
+    pub peaks: Option<Peaks>,
+    /// `max |q̇_i|` (m/s or rad/s), if asked.
+    pub velocity_peaks: Option<[f64; N_DOF]>,
+    /// The seat's comfort, if asked.
+    pub comfort: Option<Comfort>,
+    /// Road holding, if asked.
+    pub road_holding: Option<RoadHolding>,
+    /// Working space, if asked.
+    pub working_space: Option<WorkingSpace>,
+}
+
+const CORNERS: [&str; N_WHEELS] = ["w1", "w2", "w3", "w4"];
+const DEFLECTION_NAMES: [&str; N_DEFLECTIONS] = ["w1", "w2", "w3", "w4", "seat_z", "seat_y"];
+
+impl RunSummary {
+    /// A summary with the groups of `outputs`, every value zero.
+    fn empty(outputs: &Outputs) -> Self {
+        Self {
+            samples: 0,
+            peaks: outputs.peaks.then(Peaks::default),
+            velocity_peaks: outputs.velocity_peaks.then_some([0.0; N_DOF]),
+            comfort: outputs.comfort.then(Comfort::default),
+            road_holding: outputs.road_holding.then(RoadHolding::default),
+            working_space: outputs.working_space.then(WorkingSpace::default),
+        }
+    }
+
+    /// The values as named columns, in the order of the command line's sweep CSV: the peaks
+    /// (`max_abs_<q>`, `max_abs_<q>_ddot` for each coordinate), then comfort
+    /// (`a_wz_rms, mtvv_z, vdv_z, crest_z`, the same for `y`, `a_v`), road holding
+    /// (`tyre_load_peak_w1..4`, `unloading_ratio_w1..4`, `leaves_road` 0/1) and working space
+    /// (`deflection_peak_*`, `deflection_rms_*` of `w1..w4, seat_z, seat_y`). Groups not asked
+    /// for have no columns.
+    pub fn columns(&self) -> Vec<(String, f64)> {
+        let mut columns = Vec::new();
+        if let Some(p) = &self.peaks {
+            for q in Coordinate::ALL {
+                let (name, i) = (q.name(), q.index());
+                columns.push((format!("max_abs_{name}"), p.displacement[i]));
+                columns.push((format!("max_abs_{name}_ddot"), p.acceleration[i]));
+            }
+        }
+        if let Some(c) = &self.comfort {
+            for (axis, a) in [("z", &c.seat_z), ("y", &c.seat_y)] {
+                columns.push((format!("a_w{axis}_rms"), a.rms));
+                columns.push((format!("mtvv_{axis}"), a.mtvv));
+                columns.push((format!("vdv_{axis}"), a.vdv));
+                columns.push((format!("crest_{axis}"), a.crest));
+            }
+            columns.push(("a_v".into(), c.a_v));
+        }
+        if let Some(r) = &self.road_holding {
+            for (w, corner) in CORNERS.iter().enumerate() {
+                columns.push((format!("tyre_load_peak_{corner}"), r.peak_dynamic_load[w]));
+            }
+            for (w, corner) in CORNERS.iter().enumerate() {
+                columns.push((format!("unloading_ratio_{corner}"), r.unloading_ratio[w]));
+            }
+            let leaves = f64::from(u8::from(r.leaves_road.is_some()));
+            columns.push(("leaves_road".into(), leaves));
+        }
+        if let Some(w) = &self.working_space {
+            for (d, name) in DEFLECTION_NAMES.iter().enumerate() {
+                columns.push((format!("deflection_peak_{name}"), w.deflections[d].0));
+                columns.push((format!("deflection_rms_{name}"), w.deflections[d].1));
+            }
+        }
+        columns
+    }
+}
+
+/// The probes that give a car's [`Outputs`], and how to read them back: built once for a car,
+/// a step and a run length, used for every run of it.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    outputs: Outputs,
+    comfort: ComfortSettings,
+    signals: Vec<Signal>,
+    probes: Vec<Probe>,
+    system: System,
+    static_loads: [f64; N_WHEELS],
+    dt: f64,
+}
+
+impl Plan {
+    /// The probes of `outputs` for `car`, runs of `duration` s at step `dt` (the duration
+    /// decides the running-r.m.s. window when the standard's 1 s is longer).
+    pub fn new(
+        car: &FullCar,
+        outputs: &Outputs,
+        comfort: &ComfortSettings,
+        duration: f64,
+        dt: f64,
+    ) -> Result<Self, ComfortError> {
+        let window = comfort.window_samples(duration, dt)?;
+        let static_loads = static_tyre_loads(car);
+        let mut asked: Vec<(Signal, Vec<Reducer>)> = Vec::new();
+        if outputs.peaks {
+            let peak = || vec![Reducer::PeakAbs];
+            asked.extend(Coordinate::ALL.map(|q| (Signal::Displacement(q), peak())));
+            asked.extend(Coordinate::ALL.map(|q| (Signal::Acceleration(q), peak())));
+        }
+        if outputs.velocity_peaks {
+            asked.extend(Coordinate::ALL.map(|q| (Signal::Velocity(q), vec![Reducer::PeakAbs])));
+        }
+        if outputs.comfort {
+            for (q, weighting) in SEAT_WEIGHTINGS {
+                let reducers = vec![
+                    Reducer::PeakAbs,
+                    Reducer::SumSquares,
+                    Reducer::SumFourth,
+                    Reducer::MaxWindowMeanSquare { window },
+                ];
+                asked.push((Signal::Weighted(q, weighting), reducers));
+            }
+        }
+        if outputs.road_holding {
+            for (w, load) in static_loads.iter().enumerate() {
+                // A wheel leaves the road when its unloading exceeds its static load.
+                let reducers = vec![
+                    Reducer::Max,
+                    Reducer::Min,
+                    Reducer::FirstBelow { level: -load },
+                ];
+                asked.push((Signal::TyreLoad(w), reducers));
+            }
+        }
+        if outputs.working_space {
+            for name in DEFLECTION_ELEMENTS {
+                let element = car
+                    .elements()
+                    .iter()
+                    .position(|e| e.stiffness_name() == name)
+                    .unwrap_or(usize::MAX);
+                let reducers = vec![Reducer::PeakAbs, Reducer::SumSquares];
+                asked.push((Signal::Deflection(element), reducers));
+            }
+        }
+        let signals: Vec<Signal> = asked.iter().map(|(s, _)| *s).collect();
+        let system = System::new(car, &signals);
+        // Every signal asked is one the system has (its filters were appended for it), so
+        // each has a row; an unknown one would read as zero.
+        let probes = asked
+            .into_iter()
+            .map(|(signal, reducers)| Probe::new(system.row(&signal).unwrap_or_default(), reducers))
+            .collect();
+        Ok(Self {
+            outputs: *outputs,
+            comfort: *comfort,
+            signals,
+            probes,
+            system,
+            static_loads,
+            dt,
+        })
+    }
+
+    /// The car's state space with the filters these outputs need.
+    pub fn system(&self) -> &System {
+        &self.system
+    }
+
+    /// The probes, in the order their reductions come back.
+    pub fn probes(&self) -> &[Probe] {
+        &self.probes
+    }
+
+    /// A run of `settings` from rest over `road`, streamed: every sample goes to the reducers
+    /// and none is kept, so the memory does not grow with the run's length.
+    pub fn run(&self, road: &dyn Road, settings: &RunSettings) -> Result<RunSummary, RunError> {
+        let steps = settings.steps()?;
+        let discrete = Discrete::new(&self.system, settings.dt, settings.method)?;
+        let mut accumulator = Accumulator::new(&self.probes);
+        let mut stepper = LinearStepper::new(&discrete);
+        run_from_rest(
+            &mut stepper,
+            road,
+            settings.speed,
+            settings.dt,
+            steps,
+            &mut |k, u, x| {
+                let (car, filters) = x.split_at(x.len().min(crate::numerics::N_STATE));
+                accumulator.observe(k, u.as_slice(), car, filters);
+            },
+        );
+        Ok(self.summary(&accumulator.finish(), steps + 1))
+    }
+
+    /// The summary of a recorded run: each probe evaluated at every sample, the weighted seat
+    /// accelerations read from the trajectory (which records them).
+    pub fn summarise(&self, trajectory: &Trajectory) -> RunSummary {
+        let mut accumulator = Accumulator::new(&self.probes);
+        let seat_axis = |signal: &Signal| {
+            SEAT_WEIGHTINGS
+                .iter()
+                .position(|&(q, w)| *signal == Signal::Weighted(q, w))
+        };
+        let axes: Vec<Option<usize>> = self.signals.iter().map(seat_axis).collect();
+        let mut values = vec![0.0; self.probes.len()];
+        for k in 0..trajectory.len() {
+            let (u, x) = (&trajectory.inputs[k], &trajectory.states[k]);
+            for ((value, probe), axis) in values.iter_mut().zip(&self.probes).zip(&axes) {
+                *value = match axis {
+                    Some(axis) => trajectory.weighted[k][*axis],
+                    None => probe.row.eval(u.as_slice(), x.as_slice(), &[]),
+                };
+            }
+            accumulator.observe_values(k, &values);
+        }
+        self.summary(&accumulator.finish(), trajectory.len())
+    }
+
+    /// The summary from what the probes kept over a run of `samples` samples.
+    pub fn summary(&self, reduced: &[Reduced], samples: usize) -> RunSummary {
+        let mut read = Reader(reduced.iter());
+        let n = samples.max(1) as f64;
+        let dt = self.dt;
+        let mut summary = RunSummary {
+            samples,
+            ..RunSummary::default()
+        };
+        if self.outputs.peaks {
+            let displacement = std::array::from_fn(|_| read.value());
+            let acceleration = std::array::from_fn(|_| read.value());
+            summary.peaks = Some(Peaks {
+                displacement,
+                acceleration,
+            });
+        }
+        if self.outputs.velocity_peaks {
+            summary.velocity_peaks = Some(std::array::from_fn(|_| read.value()));
+        }
+        if self.outputs.comfort {
+            let mut axis = || {
+                let (peak, squares, fourth) = (read.value(), read.value(), read.value());
+                let max_window = read.value();
+                let rms = (squares / n).sqrt();
+                AxisComfort {
+                    rms,
+                    mtvv: max_window.sqrt(),
+                    vdv: (fourth * dt).powf(0.25),
+                    peak,
+                    crest: if rms > 0.0 { peak / rms } else { 0.0 },
+                }
+            };
+            let (seat_z, seat_y) = (axis(), axis());
+            let c = &self.comfort;
+            summary.comfort = Some(Comfort {
+                seat_z,
+                seat_y,
+                a_v: (c.k_z * seat_z.rms).hypot(c.k_y * seat_y.rms),
+            });
+        }
+        if self.outputs.road_holding {
+            let mut road = RoadHolding {
+                static_loads: self.static_loads,
+                ..RoadHolding::default()
+            };
+            for w in 0..N_WHEELS {
+                let (max, min, first) = (read.value(), read.value(), read.sample());
+                road.peak_dynamic_load[w] = max.max(-min);
+                road.unloading_ratio[w] = (-min).max(0.0) / self.static_loads[w];
+                if let Some(k) = first {
+                    let t = k as f64 * dt;
+                    if road.leaves_road.is_none_or(|(_, earliest)| t < earliest) {
+                        road.leaves_road = Some((w, t));
+                    }
+                }
+            }
+            summary.road_holding = Some(road);
+        }
+        if self.outputs.working_space {
+            let mut space = WorkingSpace::default();
+            for d in &mut space.deflections {
+                let (peak, squares) = (read.value(), read.value());
+                *d = (peak, (squares / n).sqrt());
+            }
+            summary.working_space = Some(space);
+        }
+        summary
+    }
+}
+
+/// Reads reductions back in the order the probes asked for them.
+struct Reader<'a>(std::slice::Iter<'a, Reduced>);
+
+impl Reader<'_> {
+    fn value(&mut self) -> f64 {
+        self.0.next().map_or(f64::NAN, |r| r.value())
+    }
+
+    fn sample(&mut self) -> Option<usize> {
+        self.0.next().and_then(|r| r.sample())
+    }
+}
+
+/// Runs the car over the road and records every sample, with the summary of everything
+/// ([`Outputs::default`]): what `fullcar simulate` reports.
+pub fn simulate_and_summarise(
+    car: &FullCar,
+    road: &dyn Road,
+    settings: &RunSettings,
+    comfort: &ComfortSettings,
+) -> Result<(Trajectory, RunSummary), crate::Error> {
+    let plan = Plan::new(
+        car,
+        &Outputs::default(),
+        comfort,
+        settings.duration,
+        settings.dt,
+    )?;
+    let trajectory = crate::numerics::simulate(car, road, settings)?;
+    let summary = plan.summarise(&trajectory);
+    Ok((trajectory, summary))
+}
