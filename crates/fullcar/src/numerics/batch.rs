@@ -105,18 +105,35 @@ pub fn batch_reduce(
         dt: discrete.dt(),
     };
 
-    // One chunk per core, a multiple of the product's eight-run micro-kernel: the products stay
-    // large and efficient. (Smaller chunks, which would let fast runs skip the road inputs
-    // sooner, measured slower.)
+    // One group of runs per core, dealt round-robin so that each holds slow and fast runs alike
+    // and the cores finish together; within a group the fastest runs come first, so that the
+    // runs the road is already behind form a prefix that the products can take without the
+    // input columns. (Smaller groups, many per core, measured slower: the products shrink.)
     let threads = rayon::current_num_threads().max(1);
-    let chunk = (runs.len().div_ceil(threads).div_ceil(8) * 8).max(8);
-    runs.par_chunks(chunk)
-        .flat_map_iter(|chunk| {
-            let reduced = kernel.run(road, chunk);
+    let groups: Vec<Vec<usize>> = (0..threads)
+        .map(|g| {
+            let mut group: Vec<usize> = (g..runs.len()).step_by(threads).collect();
+            group.sort_by(|&a, &b| runs[b].speed.total_cmp(&runs[a].speed));
+            group
+        })
+        .filter(|g| !g.is_empty())
+        .collect();
+    let results: Vec<Vec<Vec<Reduced>>> = groups
+        .par_iter()
+        .map(|group| {
+            let chunk: Vec<BatchRun> = group.iter().map(|&i| runs[i]).collect();
+            let reduced = kernel.run(road, &chunk);
             progress(chunk.len());
             reduced
         })
-        .collect()
+        .collect();
+    let mut out = vec![Vec::new(); runs.len()];
+    for (group, reduced) in groups.iter().zip(results) {
+        for (&i, r) in group.iter().zip(reduced) {
+            out[i] = r;
+        }
+    }
+    out
 }
 
 struct Kernel {
@@ -166,15 +183,40 @@ impl Slots {
     }
 }
 
+/// Runs summed together in registers: one AVX-512 vector of doubles per block, four blocks at
+/// a time so that four independent additions are in flight while each waits on the last.
+const LANES: usize = 8;
+const BLOCKS: usize = 4;
+
 /// `out = Σ c · column(j)` over the terms, for the runs `rows`; columns of length `n` in `z`.
+/// Runs are taken `BLOCKS × LANES` at a time, each sum kept in a local array the compiler
+/// holds in registers, so that a term costs one load rather than a load and a store of `out`.
+/// Every run's sum adds the same terms in the same order as a plain loop would.
 #[inline(always)]
 fn evaluate(out: &mut [f64], z: &[f64], n: usize, terms: &Sparse, rows: std::ops::Range<usize>) {
-    let out = &mut out[rows.clone()];
-    out.fill(0.0);
-    for &(j, c) in terms {
-        let column = &z[j * n + rows.start..j * n + rows.end];
-        for (o, v) in out.iter_mut().zip(column) {
-            *o += c * v;
+    const WIDE: usize = LANES * BLOCKS;
+    let mut start = rows.start;
+    while start + WIDE <= rows.end {
+        let mut sum = [0.0; WIDE];
+        for &(j, c) in terms {
+            let Some(column) = z.get(j * n + start..j * n + start + WIDE) else {
+                continue;
+            };
+            for (s, v) in sum.iter_mut().zip(column) {
+                *s += c * v;
+            }
+        }
+        out[start..start + WIDE].copy_from_slice(&sum);
+        start += WIDE;
+    }
+    if start < rows.end {
+        let out = &mut out[start..rows.end];
+        out.fill(0.0);
+        for &(j, c) in terms {
+            let column = &z[j * n + start..j * n + rows.end];
+            for (o, v) in out.iter_mut().zip(column) {
+                *o += c * v;
+            }
         }
     }
 }
@@ -210,39 +252,56 @@ impl Kernel {
         for (wheel, height) in u0.iter().enumerate() {
             z.column_mut(U0 + wheel).fill(*height);
         }
-        let mut road_at_start = u0.iter().any(|&h| h != 0.0);
+        let end = road.zero_beyond();
+        // Whether each run's road heights are non-zero at the start and the end of the step.
+        let mut at_start = vec![u0.iter().any(|&h| h != 0.0); n];
+        let mut at_end = vec![false; n];
         for k in 0..=longest {
             self.accumulate(k, runs, z.as_slice(), &mut slots, &mut buffer);
             if k == longest {
                 break;
             }
             let t_next = (k + 1) as f64 * self.dt;
-            let mut road_at_end = false;
             let inputs = &mut z.as_mut_slice()[U1 * n..X * n];
             for (r, run) in runs.iter().enumerate() {
-                let u1 = road.heights(run.speed * t_next);
+                let x = run.speed * t_next;
+                if end.is_some_and(|end| x > end) {
+                    for wheel in 0..N_WHEELS {
+                        inputs[wheel * n + r] = 0.0;
+                    }
+                    at_end[r] = false;
+                    continue;
+                }
+                let u1 = road.heights(x);
                 for (wheel, height) in u1.into_iter().enumerate() {
                     inputs[wheel * n + r] = height;
-                    road_at_end |= height != 0.0;
                 }
+                at_end[r] = u1.iter().any(|&h| h != 0.0);
             }
-            // Once the road is behind every run of the chunk, the input columns are zero and
-            // the products start at the state columns.
-            let first = if road_at_start || road_at_end { U0 } else { X };
-            road_at_start = road_at_end;
-            z_next.columns_mut(X, N_STATE).gemm(
-                1.0,
-                &z.columns(first, XF - first),
-                &self.step_t.rows(first, XF - first),
-                0.0,
-            );
-            if order > 0 {
-                z_next.columns_mut(XF, order).gemm(
+            // The leading runs whose road heights are zero all through the step take the
+            // products without the input columns (their terms would add exact zeros); the
+            // split falls on a multiple of the product's eight-run micro-kernel.
+            let behind = (0..n).position(|r| at_start[r] || at_end[r]).unwrap_or(n) / 8 * 8;
+            std::mem::swap(&mut at_start, &mut at_end);
+            for (rows, first) in [(0..behind, X), (behind..n, U0)] {
+                if rows.is_empty() {
+                    continue;
+                }
+                let m = rows.len();
+                z_next.view_mut((rows.start, X), (m, N_STATE)).gemm(
                     1.0,
-                    &z.columns(first, columns - first),
-                    &self.filter_t.rows(first, columns - first),
+                    &z.view((rows.start, first), (m, XF - first)),
+                    &self.step_t.rows(first, XF - first),
                     0.0,
                 );
+                if order > 0 {
+                    z_next.view_mut((rows.start, XF), (m, order)).gemm(
+                        1.0,
+                        &z.view((rows.start, first), (m, columns - first)),
+                        &self.filter_t.rows(first, columns - first),
+                        0.0,
+                    );
+                }
             }
             // u[k+1] becomes the next step's u[k].
             let (from, to) = (U1 * n, U0 * n);

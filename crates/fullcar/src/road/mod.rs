@@ -30,6 +30,12 @@ pub trait Road: Send + Sync {
     fn max_wavenumber(&self) -> Option<f64> {
         None
     }
+
+    /// A distance beyond which every height is exactly zero, if the road has one (a sine or an
+    /// obstacle that ends): a kernel may then skip asking for the heights there.
+    fn zero_beyond(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// Why a road could not be built.

@@ -151,6 +151,11 @@ impl PaperSine {
 }
 
 impl Road for PaperSine {
+    fn zero_beyond(&self) -> Option<f64> {
+        // Past `lag + L` a wheel's height is 0 (the test below is `x − lag ≤ L`).
+        Some(self.lags.iter().copied().fold(0.0, f64::max) + self.length)
+    }
+
     fn heights(&self, x: f64) -> [f64; 4] {
         self.lags.map(|lag| {
             let along = x - lag;

@@ -271,4 +271,13 @@ impl Road for Obstacle {
         // A bump of length ℓ holds most of its content below about 2/ℓ cycles per metre.
         Some(2.0 / self.length)
     }
+
+    fn zero_beyond(&self) -> Option<f64> {
+        // A step keeps its height; a bump or a pothole is behind the rear wheels past
+        // start + wheelbase + length.
+        match self.kind {
+            ObstacleKind::Step => None,
+            _ => Some(self.start + self.wheelbase + self.length),
+        }
+    }
 }
