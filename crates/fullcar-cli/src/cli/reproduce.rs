@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::output::{
-    OutputError, StagedDirectory, comfort_figure, paper_figures, render_png, render_svg,
-    summary_markdown, write_atomically, write_figure_csv,
+    OutputError, StagedDirectory, claim_text, comfort_figure, computed_text, paper_figures,
+    paper_text, render_png, render_svg, summary_markdown, write_atomically, write_figure_csv,
 };
 use clap::Args;
 use fullcar::analysis::{StudySettings, explain_peaks, findings, mass_study, speed_study};
@@ -74,7 +74,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     staged.commit()?;
 
     let mut out = std::io::stdout().lock();
-    let agreed = results.iter().filter(|f| f.agrees).count();
+    let agreed = results.iter().filter(|f| f.agrees()).count();
     writeln!(
         out,
         "fullcar reproduce: mass study (4 runs) and speed sweep ({} speeds) in {:.2} s, \
@@ -89,11 +89,13 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         results.len()
     )?;
     for f in &results {
-        let mark = if f.agrees { "agrees " } else { "DIFFERS" };
+        let mark = if f.agrees() { "agrees " } else { "DIFFERS" };
+        let (figure, claim) = claim_text(f.claim);
         writeln!(
             out,
-            "  {mark} {:<8} {}: paper {}, computed {}",
-            f.figure, f.claim, f.paper, f.computed
+            "  {mark} {figure:<8} {claim}: paper {}, computed {}",
+            paper_text(f),
+            computed_text(f)
         )?;
     }
     writeln!(

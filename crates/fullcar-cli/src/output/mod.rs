@@ -6,6 +6,7 @@ mod atomic;
 mod csv_out;
 mod equations;
 mod figure;
+mod findings;
 mod frf_out;
 mod metrics_out;
 mod modes_out;
@@ -23,6 +24,7 @@ pub use figure::{
     FIGURE_SIZE, Figure, Panel, Series, Threshold, draw_figure, register_embedded_font, render_png,
     render_svg, save_figure, write_figure_csv,
 };
+pub use findings::{claim_text, computed_text, paper_text, tolerance_text};
 pub use frf_out::{frf_figure, speed_response_figure};
 pub use metrics_out::{metrics_json, metrics_text};
 pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};

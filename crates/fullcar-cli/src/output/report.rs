@@ -9,6 +9,8 @@ use fullcar::analysis::{
 };
 use fullcar::model::{ModelVariant, PARAMETERS, Params};
 
+use super::findings::{claim_text, computed_text, paper_text, tolerance_text};
+
 /// The summary as Markdown.
 pub fn summary_markdown(
     findings: &[Finding],
@@ -19,7 +21,7 @@ pub fn summary_markdown(
     files: &[String],
 ) -> String {
     let mut md = String::new();
-    let agreed = findings.iter().filter(|f| f.agrees).count();
+    let agreed = findings.iter().filter(|f| f.agrees()).count();
     let p = &settings.params;
     let _ = writeln!(md, "# Reproduction of the paper's studies\n");
     let _ = writeln!(
@@ -36,15 +38,14 @@ pub fn summary_markdown(
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|");
     for f in findings {
+        let (figure, claim) = claim_text(f.claim);
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} |",
-            f.figure,
-            f.claim,
-            f.paper,
-            f.computed,
-            f.tolerance,
-            if f.agrees { "yes" } else { "**no**" }
+            "| {figure} | {claim} | {} | {} | {} | {} |",
+            paper_text(f),
+            computed_text(f),
+            tolerance_text(f.claim),
+            if f.agrees() { "yes" } else { "**no**" }
         );
     }
 

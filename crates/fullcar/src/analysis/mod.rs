@@ -26,8 +26,8 @@ pub use modes::{
 pub use outputs::{Outputs, OutputsError, Peaks, Plan, RunSummary, simulate_and_summarise};
 pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use studies::{
-    Finding, ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
-    STUDY_SPEEDS, SpeedStudy, StudySettings, explain_peaks, findings, mass_study,
-    settling_distance, speed_study,
+    Check, Claim, Finding, ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION,
+    STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, SpeedStudy, StudySettings, Tolerance, explain_peaks,
+    findings, mass_study, settling_distance, speed_study,
 };
 pub use sweep::{RunLength, SweepBase, SweepError, mean_and_spread, range, sweep, sweep_seeds};

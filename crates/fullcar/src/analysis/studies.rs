@@ -128,21 +128,117 @@ pub fn speed_study(
     Ok(SpeedStudy { speeds, summaries })
 }
 
-/// One statement of the paper beside what we computed.
+/// A statement the paper makes about its studies, each checked by [`findings`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Claim {
+    /// Fig. 3c: the seat's vertical acceleration peaks near 18 m/s² at 500 kg.
+    SeatAccelerationLight,
+    /// Fig. 3c: … and near 6 m/s² at 3000 kg.
+    SeatAccelerationHeavy,
+    /// Fig. 3c: from 500 to 3000 kg it falls about 3 times.
+    SeatAccelerationFalls,
+    /// Fig. 4c: the body's vertical acceleration also falls about 3 times.
+    BodyAccelerationFalls,
+    /// Fig. 3a: at 500 kg the seat's vertical motion has died out after about 60 m.
+    SeatSettlesLight,
+    /// Fig. 3a: at 3000 kg it needs more than 120 m.
+    SeatSettlesHeavy,
+    /// Fig. 3b: the seat's lateral displacement hardly changes with mass.
+    SeatLateralUnchanged,
+    /// Fig. 4b: the body's lateral response falls as the mass rises.
+    BodyLateralFalls,
+    /// Fig. 5: the seat's vertical response peaks near 10 m/s.
+    SeatVerticalPeakSpeed,
+    /// Fig. 5: the seat's lateral response peaks near 9 m/s.
+    SeatLateralPeakSpeed,
+    /// Fig. 7: roll peaks near 10 m/s.
+    RollPeakSpeed,
+    /// Fig. 7: pitch peaks near 20 m/s.
+    PitchPeakSpeed,
+    /// Fig. 6c: the body's vertical acceleration rises again above about 27 m/s.
+    BodyAccelerationRises,
+    /// Fig. 5c: the seat's peak vertical acceleration exceeds 0.49 m/s² at every speed.
+    SeatAboveIsoLevel,
+    /// Fig. 6c: the body's peak vertical acceleration exceeds 0.49 m/s² at every speed.
+    BodyAboveIsoLevel,
+}
+
+/// How a computed value is held against the paper's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Tolerance {
+    /// `|value / reference − 1| ≤ r`.
+    Relative(f64),
+    /// `|value − reference| ≤ a`, in the value's unit.
+    Absolute(f64),
+    /// `value > reference`.
+    Above,
+    /// `value < reference`.
+    Below,
+}
+
+/// One number held against the paper's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Check {
+    /// What we computed (`+∞` for "not by the end of the run").
+    pub value: f64,
+    /// The paper's value, or the threshold.
+    pub reference: f64,
+    /// How the two are compared.
+    pub tolerance: Tolerance,
+}
+
+impl Check {
+    /// How far inside its tolerance the value is, in the tolerance's terms (a share for
+    /// [`Tolerance::Relative`], the value's unit otherwise): positive inside, negative outside.
+    pub fn margin(&self) -> f64 {
+        let (v, r) = (self.value, self.reference);
+        let margin = match self.tolerance {
+            Tolerance::Relative(tolerance) => tolerance - (v / r - 1.0).abs(),
+            Tolerance::Absolute(tolerance) => tolerance - (v - r).abs(),
+            Tolerance::Above => v - r,
+            Tolerance::Below => r - v,
+        };
+        if margin.is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            margin
+        }
+    }
+
+    /// Whether the value is within the tolerance (a margin of zero counts as inside).
+    pub fn passes(&self) -> bool {
+        match self.tolerance {
+            Tolerance::Above | Tolerance::Below => self.margin() > 0.0,
+            _ => self.margin() >= 0.0,
+        }
+    }
+}
+
+/// One statement of the paper beside what we computed: numbers only, the words are the output
+/// layer's.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Finding {
-    /// Which figure it is read from.
-    pub figure: &'static str,
-    /// What the paper says.
-    pub claim: &'static str,
-    /// The paper's value, as read off its text or figure.
-    pub paper: String,
-    /// Our value.
-    pub computed: String,
-    /// The tolerance within which the two are taken to agree, and why.
-    pub tolerance: String,
-    /// Whether they agree within it.
-    pub agrees: bool,
+    /// The statement.
+    pub claim: Claim,
+    /// The numbers held against the paper's; the finding agrees when every one passes.
+    pub checks: Vec<Check>,
+    /// Further numbers that explain it, claim by claim (documented at [`findings`]).
+    pub details: Vec<f64>,
+}
+
+impl Finding {
+    /// Whether every check passes.
+    pub fn agrees(&self) -> bool {
+        self.checks.iter().all(Check::passes)
+    }
+
+    /// The smallest margin of its checks.
+    pub fn margin(&self) -> f64 {
+        self.checks
+            .iter()
+            .map(Check::margin)
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
 /// Peak of one signal of a run.
@@ -152,8 +248,8 @@ fn run_peak(run: &Trajectory, signal: impl Fn(usize) -> f64) -> f64 {
         .fold(0.0, |m, y: f64| m.max(y.abs()))
 }
 
-/// The distance after which `|r_dz|` stays below 2 % of its peak: the seat's motion "has died
-/// out". `None` if it has not by the end of the run.
+/// The distance after which `|q|` stays below 2 % of its peak: the motion "has died out".
+/// `None` if it has not by the end of the run.
 pub fn settling_distance(run: &Trajectory, q: Coordinate) -> Option<f64> {
     let i = q.index();
     let peak = run_peak(run, |k| run.states[k][i]);
@@ -166,7 +262,7 @@ pub fn settling_distance(run: &Trajectory, q: Coordinate) -> Option<f64> {
     Some(run.distance(last_above + 1))
 }
 
-/// The speed at which a swept peak is largest.
+/// The speed at which a swept peak is largest, and the peak.
 fn speed_of_largest(study: &SpeedStudy, peak: impl Fn(&Peaks) -> f64) -> (f64, f64) {
     study
         .speeds
@@ -178,7 +274,25 @@ fn speed_of_largest(study: &SpeedStudy, peak: impl Fn(&Peaks) -> f64) -> (f64, f
         })
 }
 
-/// Every finding of the paper listed in `shared/domain.md`, each with our value.
+/// The fifteen findings the paper states, each with our numbers. The checks and details, claim
+/// by claim (accelerations in m/s², distances in m, speeds in m/s):
+///
+/// - seat acceleration at 500 / 3000 kg: the peak against 18 / 6, ±20 % (read off a figure);
+/// - seat and body acceleration fall: the ratio 500/3000 kg against 3, ±20 %; details: the two
+///   peaks;
+/// - seat settles at 500 kg: the distance after which `|r_dz|` stays below 2 % of its peak,
+///   against 60 ± 20; at 3000 kg, against more than 120 (`+∞` when not by the run's end);
+///   detail: the run's length;
+/// - seat lateral unchanged: the spread of the four peaks (a share of the largest) below 0.15;
+///   details: the smallest and largest peak;
+/// - body lateral falls: the largest ratio of one mass's peak to the lighter one's, below 1;
+///   details: the four peaks;
+/// - peak speeds: the speeds of the displacement and the acceleration peaks against 10, 9, 10,
+///   20, ±2 each;
+/// - body acceleration rises: the speed of its minimum above the resonance against 27 ± 5, and
+///   its value at the highest speed above that minimum; details: the minimum, the highest speed
+///   and the value there;
+/// - above the ISO level: the lowest peak over the sweep above 0.49; detail: its speed.
 pub fn findings(mass: &MassStudy, speed: &SpeedStudy) -> Vec<Finding> {
     use Coordinate::*;
     let mut out = Vec::new();
@@ -195,147 +309,101 @@ pub fn findings(mass: &MassStudy, speed: &SpeedStudy) -> Vec<Finding> {
             })
             .collect()
     };
-    let index_of = |m: f64| {
-        mass.masses
-            .iter()
-            .position(|&x| x == m)
-            .expect("study mass")
+    let index_of = |m: f64| mass.masses.iter().position(|&x| x == m);
+    let (Some(light), Some(heavy)) = (index_of(500.0), index_of(3000.0)) else {
+        return out;
     };
-    let (light, heavy) = (index_of(500.0), index_of(3000.0));
-
-    let seat_acc = by_mass(r_dz, true);
-    let figure_reading = "±20 %: read off the paper's figure".to_string();
-    for (i, paper) in [(light, 18.0), (heavy, 6.0)] {
-        let computed = seat_acc[i];
-        out.push(Finding {
-            figure: "Fig. 3c",
-            claim: if i == light {
-                "seat vertical acceleration peaks near 18 m/s² at m_c = 500 kg"
-            } else {
-                "seat vertical acceleration peaks near 6 m/s² at m_c = 3000 kg"
-            },
-            paper: format!("≈ {paper} m/s²"),
-            computed: format!("{computed:.2} m/s²"),
-            tolerance: figure_reading.clone(),
-            agrees: (computed / paper - 1.0).abs() <= 0.2,
-        });
-    }
-    let ratio = seat_acc[light] / seat_acc[heavy];
-    out.push(Finding {
-        figure: "Fig. 3c",
-        claim: "from 500 to 3000 kg the seat's vertical acceleration falls about 3 times",
-        paper: "≈ 3×".into(),
-        computed: format!("{ratio:.2}×"),
-        tolerance: "±20 %: a ratio of two figure readings".into(),
-        agrees: (ratio / 3.0 - 1.0).abs() <= 0.2,
-    });
-    let body_acc = by_mass(r_cz, true);
-    let ratio = body_acc[light] / body_acc[heavy];
-    out.push(Finding {
-        figure: "Fig. 4c",
-        claim: "the body's vertical acceleration also falls about 3 times with mass",
-        paper: "≈ 3×".into(),
-        computed: format!(
-            "{ratio:.2}× ({:.2} → {:.2} m/s²)",
-            body_acc[light], body_acc[heavy]
-        ),
-        tolerance: "±20 %: a ratio of two figure readings".into(),
-        agrees: (ratio / 3.0 - 1.0).abs() <= 0.2,
-    });
-
-    let settle = |i: usize| settling_distance(&mass.runs[i], r_dz);
-    let describe = |d: Option<f64>, run: &Trajectory| match d {
-        Some(d) => format!("{d:.1} m"),
-        None => format!(
-            "not by the end of the run ({:.0} m)",
-            run.distance(run.len() - 1)
-        ),
+    let check = |value: f64, reference: f64, tolerance: Tolerance| Check {
+        value,
+        reference,
+        tolerance,
     };
-    let light_settle = settle(light);
-    out.push(Finding {
-        figure: "Fig. 3a",
-        claim: "at 500 kg the seat's vertical motion has died out after about 60 m",
-        paper: "≈ 60 m".into(),
-        computed: format!(
-            "{} (|r_dz| below 2 % of its peak)",
-            describe(light_settle, &mass.runs[light])
-        ),
-        tolerance: "±20 m: 'died out' read by eye".into(),
-        agrees: light_settle.is_some_and(|d| (d - 60.0).abs() <= 20.0),
-    });
-    let heavy_settle = settle(heavy);
-    out.push(Finding {
-        figure: "Fig. 3a",
-        claim: "at 3000 kg it needs more than 120 m",
-        paper: "> 120 m".into(),
-        computed: describe(heavy_settle, &mass.runs[heavy]),
-        tolerance: "the same 2 % band; agreement means not settled before 120 m".into(),
-        agrees: heavy_settle.is_none_or(|d| d > 120.0),
-    });
+    let finding = |claim, checks: Vec<Check>, details: Vec<f64>| Finding {
+        claim,
+        checks,
+        details,
+    };
+    // A figure read by eye: ±20 %.
+    let read = Tolerance::Relative(0.2);
 
-    let seat_lateral = by_mass(r_dy, false);
-    let (lo, hi) = seat_lateral
+    let seat = by_mass(r_dz, true);
+    out.push(finding(
+        Claim::SeatAccelerationLight,
+        vec![check(seat[light], 18.0, read)],
+        vec![],
+    ));
+    out.push(finding(
+        Claim::SeatAccelerationHeavy,
+        vec![check(seat[heavy], 6.0, read)],
+        vec![],
+    ));
+    out.push(finding(
+        Claim::SeatAccelerationFalls,
+        vec![check(seat[light] / seat[heavy], 3.0, read)],
+        vec![seat[light], seat[heavy]],
+    ));
+    let body = by_mass(r_cz, true);
+    out.push(finding(
+        Claim::BodyAccelerationFalls,
+        vec![check(body[light] / body[heavy], 3.0, read)],
+        vec![body[light], body[heavy]],
+    ));
+
+    let settled = |i: usize| settling_distance(&mass.runs[i], r_dz).unwrap_or(f64::INFINITY);
+    let length = |i: usize| {
+        let run = &mass.runs[i];
+        run.distance(run.len().saturating_sub(1))
+    };
+    out.push(finding(
+        Claim::SeatSettlesLight,
+        vec![check(settled(light), 60.0, Tolerance::Absolute(20.0))],
+        vec![length(light)],
+    ));
+    out.push(finding(
+        Claim::SeatSettlesHeavy,
+        vec![check(settled(heavy), 120.0, Tolerance::Above)],
+        vec![length(heavy)],
+    ));
+
+    let lateral = by_mass(r_dy, false);
+    let (lo, hi) = lateral
         .iter()
         .fold((f64::MAX, f64::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
-    let spread = (hi - lo) / hi;
-    out.push(Finding {
-        figure: "Fig. 3b",
-        claim: "the seat's lateral displacement hardly changes with mass",
-        paper: "almost unchanged".into(),
-        computed: format!(
-            "peaks {:.2}–{:.2} mm, spread {:.1} %",
-            lo * 1e3,
-            hi * 1e3,
-            spread * 100.0
-        ),
-        tolerance: "spread below 15 % of the largest".into(),
-        agrees: spread < 0.15,
-    });
+    out.push(finding(
+        Claim::SeatLateralUnchanged,
+        vec![check((hi - lo) / hi, 0.15, Tolerance::Below)],
+        vec![lo, hi],
+    ));
     let body_lateral = by_mass(r_cy, false);
-    let falling = body_lateral.windows(2).all(|w| w[1] < w[0]);
-    out.push(Finding {
-        figure: "Fig. 4b",
-        claim: "the body's lateral response falls as the mass rises",
-        paper: "falls with mass".into(),
-        computed: format!(
-            "peaks {} mm",
-            body_lateral
-                .iter()
-                .map(|x| format!("{:.3}", x * 1e3))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-        tolerance: "strictly falling over 500, 1000, 2000, 3000 kg".into(),
-        agrees: falling,
-    });
+    let steepest = body_lateral
+        .windows(2)
+        .map(|w| w[1] / w[0])
+        .fold(f64::MIN, f64::max);
+    out.push(finding(
+        Claim::BodyLateralFalls,
+        vec![check(steepest, 1.0, Tolerance::Below)],
+        body_lateral,
+    ));
 
-    let near = |figure, claim, paper_speed: f64, q: Coordinate| {
+    for (claim, paper_speed, q) in [
+        (Claim::SeatVerticalPeakSpeed, 10.0, r_dz),
+        (Claim::SeatLateralPeakSpeed, 9.0, r_dy),
+        (Claim::RollPeakSpeed, 10.0, theta_cx),
+        (Claim::PitchPeakSpeed, 20.0, theta_cy),
+    ] {
         let i = q.index();
         let (v_d, _) = speed_of_largest(speed, |p| p.displacement[i]);
         let (v_a, _) = speed_of_largest(speed, |p| p.acceleration[i]);
-        Finding {
-            figure,
+        let broad = Tolerance::Absolute(2.0);
+        out.push(finding(
             claim,
-            paper: format!("≈ {paper_speed} m/s"),
-            computed: format!("displacement {v_d} m/s, acceleration {v_a} m/s"),
-            tolerance: "±2 m/s: read off a broad peak".into(),
-            agrees: (v_d - paper_speed).abs() <= 2.0 && (v_a - paper_speed).abs() <= 2.0,
-        }
-    };
-    out.push(near(
-        "Fig. 5",
-        "the seat's vertical response peaks near 10 m/s",
-        10.0,
-        r_dz,
-    ));
-    out.push(near(
-        "Fig. 5",
-        "the seat's lateral response peaks near 9 m/s",
-        9.0,
-        r_dy,
-    ));
-    out.push(near("Fig. 7", "roll peaks near 10 m/s", 10.0, theta_cx));
-    out.push(near("Fig. 7", "pitch peaks near 20 m/s", 20.0, theta_cy));
+            vec![
+                check(v_d, paper_speed, broad),
+                check(v_a, paper_speed, broad),
+            ],
+            vec![],
+        ));
+    }
 
     // Body vertical acceleration: where, above the resonance, it stops falling and rises again.
     let i = r_cz.index();
@@ -352,19 +420,19 @@ pub fn findings(mass: &MassStudy, speed: &SpeedStudy) -> Vec<Finding> {
         .copied()
         .fold((f64::NAN, f64::MAX), |m, x| if x.1 < m.1 { x } else { m });
     let last = after.last().copied().unwrap_or(minimum);
-    out.push(Finding {
-        figure: "Fig. 6c",
-        claim: "the body's vertical acceleration rises again above about 27 m/s",
-        paper: "minimum ≈ 27 m/s, rising after".into(),
-        computed: format!(
-            "minimum {:.2} m/s² at {} m/s, {:.2} m/s² at {} m/s",
-            minimum.1, minimum.0, last.1, last.0
-        ),
-        tolerance: "minimum within ±5 m/s of 27 and the end of the range above it".into(),
-        agrees: (minimum.0 - 27.0).abs() <= 5.0 && last.1 > minimum.1,
-    });
+    out.push(finding(
+        Claim::BodyAccelerationRises,
+        vec![
+            check(minimum.0, 27.0, Tolerance::Absolute(5.0)),
+            check(last.1, minimum.1, Tolerance::Above),
+        ],
+        vec![minimum.1, last.0, last.1],
+    ));
 
-    for (figure, q, what) in [("Fig. 5c", r_dz, "seat"), ("Fig. 6c", r_cz, "body")] {
+    for (claim, q) in [
+        (Claim::SeatAboveIsoLevel, r_dz),
+        (Claim::BodyAboveIsoLevel, r_cz),
+    ] {
         let i = q.index();
         let (v_min, lowest) = speed
             .speeds
@@ -372,18 +440,11 @@ pub fn findings(mass: &MassStudy, speed: &SpeedStudy) -> Vec<Finding> {
             .zip(&speed.peaks())
             .map(|(&v, p)| (v, p.acceleration[i]))
             .fold((f64::NAN, f64::MAX), |m, x| if x.1 < m.1 { x } else { m });
-        out.push(Finding {
-            figure,
-            claim: if what == "seat" {
-                "the seat's peak vertical acceleration exceeds ISO 2631's 0.49 m/s² at every speed"
-            } else {
-                "the body's peak vertical acceleration exceeds ISO 2631's 0.49 m/s² at every speed"
-            },
-            paper: format!("> {ISO_2631_LEVEL} m/s²"),
-            computed: format!("lowest {lowest:.2} m/s² (at {v_min} m/s)"),
-            tolerance: "none: a threshold".into(),
-            agrees: lowest > ISO_2631_LEVEL,
-        });
+        out.push(finding(
+            claim,
+            vec![check(lowest, ISO_2631_LEVEL, Tolerance::Above)],
+            vec![v_min],
+        ));
     }
     out
 }
@@ -440,4 +501,51 @@ pub fn explain_peaks(
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn margins_say_how_far_inside_each_tolerance_a_value_is() {
+        let relative = Check {
+            value: 17.92,
+            reference: 18.0,
+            tolerance: Tolerance::Relative(0.2),
+        };
+        assert!((relative.margin() - (0.2 - 0.08 / 18.0)).abs() < 1e-12);
+        assert!(relative.passes());
+        let outside = Check {
+            value: 5.26,
+            reference: 3.0,
+            tolerance: Tolerance::Relative(0.2),
+        };
+        assert!(outside.margin() < 0.0 && !outside.passes());
+        let absolute = Check {
+            value: 8.4,
+            reference: 10.0,
+            tolerance: Tolerance::Absolute(2.0),
+        };
+        assert!((absolute.margin() - 0.4).abs() < 1e-12 && absolute.passes());
+        let never = Check {
+            value: f64::INFINITY,
+            reference: 120.0,
+            tolerance: Tolerance::Above,
+        };
+        assert!(never.passes(), "not settled by the end is more than 120 m");
+        let undefined = Check {
+            value: f64::NAN,
+            reference: 1.0,
+            tolerance: Tolerance::Below,
+        };
+        assert!(!undefined.passes(), "a value that could not be computed never agrees");
+        let finding = Finding {
+            claim: Claim::BodyAccelerationRises,
+            checks: vec![absolute, outside],
+            details: vec![],
+        };
+        assert!(!finding.agrees());
+        assert_eq!(finding.margin(), outside.margin());
+    }
 }
