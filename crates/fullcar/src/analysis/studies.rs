@@ -539,7 +539,10 @@ mod tests {
             reference: 1.0,
             tolerance: Tolerance::Below,
         };
-        assert!(!undefined.passes(), "a value that could not be computed never agrees");
+        assert!(
+            !undefined.passes(),
+            "a value that could not be computed never agrees"
+        );
         let finding = Finding {
             claim: Claim::BodyAccelerationRises,
             checks: vec![absolute, outside],

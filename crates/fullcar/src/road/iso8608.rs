@@ -46,7 +46,8 @@ impl RoadClass {
 
     /// `Gd(n0)` of the class: the geometric mean of its band, m³ (16e-6 for A, ×4 per class).
     pub fn gd_n0(self) -> f64 {
-        16e-6 * 4f64.powi(self as i32)
+        // ×4 per class is exact in binary: a shift of the exponent.
+        16e-6 * f64::from(1u32 << (2 * self as u32))
     }
 
     /// The class's letter.
@@ -133,10 +134,10 @@ pub const MAX_SYNTHESIS_TERMS: f64 = 5e9;
 
 /// SplitMix64: a small, well-known generator, so that a seed gives the same road on every
 /// machine and every version of every dependency.
-struct SplitMix64(u64);
+pub(crate) struct SplitMix64(pub(crate) u64);
 
 impl SplitMix64 {
-    fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -193,18 +194,23 @@ pub struct Iso8608 {
 }
 
 /// One track as `(amplitude, wavenumber, phase)` cosines.
+///
+/// Only IEEE-754 operations (correctly rounded everywhere) and the pure-Rust `libm` functions
+/// are used, never the platform's `sin` or `pow`, so that a seed gives the same road, bit for
+/// bit, on every machine.
 fn track(settings: &Iso8608Settings, rng: &mut SplitMix64) -> Vec<(f64, f64, f64)> {
     let gd0 = settings.class.gd_n0();
     let k = settings.components;
-    let ratio = (settings.n_max / settings.n_min).powf(1.0 / k as f64);
+    let ratio = libm::pow(settings.n_max / settings.n_min, 1.0 / k as f64);
     (0..k)
         .map(|i| {
             // Band i spans [n_min r^i, n_min r^(i+1)]; its cosine sits at the geometric centre
             // and carries the band's variance: A² / 2 = Gd(n) Δn.
-            let lo = settings.n_min * ratio.powi(i as i32);
+            let lo = settings.n_min * libm::pow(ratio, i as f64);
             let hi = lo * ratio;
             let n = (lo * hi).sqrt();
-            let gd = gd0 * (n / N0).powi(-2);
+            let relative = n / N0;
+            let gd = gd0 / (relative * relative);
             let amplitude = (2.0 * gd * (hi - lo)).sqrt();
             (amplitude, n, TAU * rng.uniform())
         })
@@ -215,12 +221,12 @@ fn track(settings: &Iso8608Settings, rng: &mut SplitMix64) -> Vec<(f64, f64, f64
 fn sample(cosines: &[(f64, f64, f64)], dx: f64, points: usize) -> Vec<f64> {
     let mut values = vec![0.0; points];
     for &(amplitude, n, phase) in cosines {
-        let (step_sin, step_cos) = (TAU * n * dx).sin_cos();
-        let (mut s, mut c) = phase.sin_cos();
+        let (step_sin, step_cos) = libm::sincos(TAU * n * dx);
+        let (mut s, mut c) = libm::sincos(phase);
         for (j, value) in values.iter_mut().enumerate() {
             // Re-anchor every 1024 points so rounding in the rotation cannot accumulate.
             if j % 1024 == 0 {
-                (s, c) = (TAU * n * dx * j as f64 + phase).sin_cos();
+                (s, c) = libm::sincos(TAU * n * dx * j as f64 + phase);
             }
             *value += amplitude * c;
             (s, c) = (s * step_cos + c * step_sin, c * step_cos - s * step_sin);
@@ -360,4 +366,77 @@ impl Road for Iso8608 {
     fn max_wavenumber(&self) -> Option<f64> {
         Some(self.settings.n_max)
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_generator_gives_splitmix64_s_published_outputs() {
+        // The reference outputs of SplitMix64 seeded with 0 (Vigna's splitmix64.c).
+        let mut rng = SplitMix64(0);
+        let outputs = [rng.next(), rng.next(), rng.next(), rng.next()];
+        assert_eq!(
+            outputs,
+            [
+                0xe220a8397b1dcdaf,
+                0x6e789e6aa1b965f4,
+                0x06c45d188009454f,
+                0xf88bb8a8724c81ec
+            ]
+        );
+    }
+
+    #[test]
+    fn a_seeded_road_is_pinned_to_its_stored_heights() {
+        // Heights of the class C road of seed 7 (defaults otherwise, 100 m, wheelbase 3.1 m) as
+        // this implementation synthesised them when the test was written, bit for bit. A change
+        // that moves any of them changes every seeded road a user has run: it must be a
+        // deliberate, announced one, never an accident of a dependency or a platform.
+        let settings = Iso8608Settings {
+            seed: 7,
+            ..Iso8608Settings::default()
+        };
+        let road = Iso8608::new(settings, 3.1, 100.0).unwrap();
+        let heights: Vec<[u64; 4]> = [0.0, 1.234, 10.0, 55.5, 99.9]
+            .iter()
+            .map(|&x| road.heights(x).map(f64::to_bits))
+            .collect();
+        assert_eq!(heights, GOLDEN);
+    }
+
+    /// The stored heights of `a_seeded_road_is_pinned_to_its_stored_heights`.
+    const GOLDEN: [[u64; 4]; 5] = [
+        [
+            0x0000000000000000,
+            0x0000000000000000,
+            0x0000000000000000,
+            0x0000000000000000,
+        ],
+        [
+            0xbf78abfed0ececb3,
+            0x3f1d9cb21dfc73e8,
+            0x0000000000000000,
+            0x0000000000000000,
+        ],
+        [
+            0x3f77aa23f14554b9,
+            0xbf9665df37d7e73e,
+            0xbf678d8304f3e2fe,
+            0xbf991c072ed5e1ee,
+        ],
+        [
+            0x3f84d8122d161fa0,
+            0xbfad07c3427cd90a,
+            0x3f965f34bc028826,
+            0xbf9b4f2326c297d9,
+        ],
+        [
+            0x3f9eb291074de120,
+            0x3f7a2b21b888c104,
+            0x3f995eff9a124330,
+            0x3f880cd6d98c471a,
+        ],
+    ];
 }
