@@ -45,7 +45,7 @@ pub enum FrfError {
         /// Highest frequency, Hz.
         to: f64,
     },
-    /// Too few points.
+    /// Too few points, or more than [`MAX_FREQUENCIES`].
     TooFewPoints(usize),
     /// A wheel number outside 1-4.
     BadWheel(usize),
@@ -65,14 +65,14 @@ impl FrfError {
                     .unwrap_or_default()
             ),
             FrfError::BadRange { from, to } => format!(
-                "frequency range {} {} Hz is not allowed: both must be finite and greater than zero, with {} below {}",
+                "frequency range {} {} Hz is not allowed: both must be from 1e-6 to 1e6 Hz, with {} below {}",
                 words.assignment(Setting::From, from),
                 words.assignment(Setting::To, to),
                 words.name(Setting::From),
                 words.name(Setting::To)
             ),
             FrfError::TooFewPoints(points) => format!(
-                "{} is not allowed: at least 2",
+                "{} is not allowed: from 2 to {MAX_FREQUENCIES}",
                 words.assignment(Setting::Points, points)
             ),
             FrfError::BadWheel(wheel) => format!(
@@ -223,13 +223,16 @@ pub fn frequency_response(
     q[response.coordinate.index()] * factor
 }
 
+/// The most frequencies a frequency response may have.
+pub const MAX_FREQUENCIES: usize = 1_000_000;
+
 /// `points` frequencies from `from` to `to` (Hz), equally spaced on a log scale, both ends
 /// included.
 pub fn log_frequencies(from: f64, to: f64, points: usize) -> Result<Vec<f64>, FrfError> {
-    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > from) {
+    if !(from >= 1e-6 && to <= 1e6 && to > from) {
         return Err(FrfError::BadRange { from, to });
     }
-    if points < 2 {
+    if !(2..=MAX_FREQUENCIES).contains(&points) {
         return Err(FrfError::TooFewPoints(points));
     }
     let ratio = (to / from).ln();

@@ -15,8 +15,8 @@ pub use comfort::{
     comfort_band, static_tyre_loads,
 };
 pub use frf::{
-    Derivative, FrfError, Response, RoadInput, frequency_response, log_frequencies,
-    steady_state_against_speed, unwrapped_phase_deg,
+    Derivative, FrfError, MAX_FREQUENCIES, Response, RoadInput, frequency_response,
+    log_frequencies, steady_state_against_speed, unwrapped_phase_deg,
 };
 pub use history::TimeHistory;
 pub use modes::{
@@ -30,4 +30,6 @@ pub use studies::{
     STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, SpeedStudy, StudySettings, Tolerance, explain_peaks,
     findings, mass_study, settling_distance, speed_study,
 };
-pub use sweep::{RunLength, SweepBase, SweepError, mean_and_spread, range, sweep, sweep_seeds};
+pub use sweep::{
+    MAX_SWEEP_VALUES, RunLength, SweepBase, SweepError, mean_and_spread, range, sweep, sweep_seeds,
+};

@@ -62,6 +62,8 @@ pub enum SweepError {
     },
     /// The sweep has no values.
     Empty,
+    /// The sweep has more values than [`MAX_SWEEP_VALUES`].
+    TooManyValues(f64),
     /// The step of a range is zero or not finite.
     BadStep(f64),
     /// A bound of a range is not finite.
@@ -121,6 +123,9 @@ impl SweepError {
                 source,
             } => format!("sweep value {value} of {name}: {source}"),
             SweepError::Empty => "the sweep has no values".to_string(),
+            SweepError::TooManyValues(count) => format!(
+                "the sweep would have {count:.0} values, more than the {MAX_SWEEP_VALUES} one sweep may hold"
+            ),
             SweepError::BadStep(step) => format!(
                 "{} is not allowed: it must be a finite number other than zero",
                 words.assignment(Setting::Step, step)
@@ -185,6 +190,9 @@ impl From<ComfortError> for SweepError {
     }
 }
 
+/// The most values one sweep may hold: a million runs, hours of work.
+pub const MAX_SWEEP_VALUES: usize = 1_000_000;
+
 /// The values `from, from + step, …` up to `to`, inclusive when `to` is on the grid (to 1e-9
 /// of a step). Each value is rounded to the decimals of `from` and `step`, so 3 to 50 by 0.1
 /// gives exactly 471 values 3, 3.1, …, 50 with no floating drift.
@@ -201,7 +209,11 @@ pub fn range(from: f64, to: f64, step: f64) -> Result<Vec<f64>, SweepError> {
     if intervals < -1e-9 {
         return Err(SweepError::WrongSign { from, to, step });
     }
-    let count = (intervals + 1e-9).floor() as usize + 1;
+    let count = (intervals + 1e-9).floor() + 1.0;
+    if !(1.0..=MAX_SWEEP_VALUES as f64).contains(&count) {
+        return Err(SweepError::TooManyValues(count));
+    }
+    let count = count as usize;
     let decimals = decimals(from).max(decimals(step));
     Ok((0..count)
         .map(|i| {
@@ -273,6 +285,9 @@ pub fn sweep(
 ) -> Result<Vec<RunSummary>, SweepError> {
     if values.is_empty() {
         return Err(SweepError::Empty);
+    }
+    if values.len() > MAX_SWEEP_VALUES {
+        return Err(SweepError::TooManyValues(values.len() as f64));
     }
     let car_at = |value: f64| -> Result<(Params, f64), SweepError> {
         let mut params = base.params.clone();
@@ -372,6 +387,11 @@ pub fn sweep_seeds(
 ) -> Result<Vec<Vec<RunSummary>>, SweepError> {
     if seeds.is_empty() {
         return Err(SweepError::NoSeeds);
+    }
+    if seeds.len().saturating_mul(values.len()) > MAX_SWEEP_VALUES {
+        return Err(SweepError::TooManyValues(
+            seeds.len() as f64 * values.len() as f64,
+        ));
     }
     if seeds.len() > 1 && base.road.seed().is_none() {
         return Err(SweepError::SeedsNeedRandomRoad(

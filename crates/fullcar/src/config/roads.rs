@@ -289,9 +289,10 @@ pub fn read_profile_csv(path: &Path) -> Result<Profile, ConfigError> {
     }
     Profile::new(distance, right, left).map_err(|source| match source {
         // Samples are the data lines: sample k is on line k + 2, after the header.
-        RoadError::ProfileNotFinite { sample } => {
-            line_error(sample + 2, "values must be finite numbers".into())
-        }
+        RoadError::ProfileNotFinite { sample } => line_error(
+            sample + 2,
+            "distances must be within ±1e6 m and heights within ±10 m".into(),
+        ),
         RoadError::ProfileNotIncreasing {
             sample,
             distance,

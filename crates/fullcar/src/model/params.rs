@@ -35,25 +35,33 @@ impl ParamKind {
         }
     }
 
+    /// The values a parameter of this kind may take, inclusive. Far wider than any road
+    /// vehicle, but bounded: beyond them the model's numbers overflow or its exponential needs
+    /// more squarings than a double can carry (a 1e-50 kg mass, a 1e100 N/m tyre).
+    pub fn range(self) -> (f64, f64) {
+        match self {
+            ParamKind::Mass => (1e-3, 1e7),
+            ParamKind::Inertia => (1e-3, 1e9),
+            ParamKind::Stiffness => (0.0, 1e10),
+            ParamKind::Damping => (0.0, 1e9),
+            ParamKind::Distance => (1e-3, 1e3),
+            ParamKind::Offset => (-1e3, 1e3),
+        }
+    }
+
     /// The rule a value of this kind must satisfy, in words, or `None` when it does.
     fn violated_rule(self, value: f64) -> Option<&'static str> {
-        let ok = match self {
-            ParamKind::Mass | ParamKind::Inertia | ParamKind::Distance => {
-                value.is_finite() && value > 0.0
-            }
-            ParamKind::Stiffness | ParamKind::Damping => value.is_finite() && value >= 0.0,
-            ParamKind::Offset => value.is_finite(),
-        };
-        if ok {
+        let (lo, hi) = self.range();
+        if value >= lo && value <= hi {
             return None;
         }
         Some(match self {
-            ParamKind::Mass => "a mass must be finite and greater than zero",
-            ParamKind::Inertia => "an inertia must be finite and greater than zero",
-            ParamKind::Stiffness => "a stiffness must be finite and zero or more",
-            ParamKind::Damping => "a damping coefficient must be finite and zero or more",
-            ParamKind::Distance => "a distance must be finite and greater than zero",
-            ParamKind::Offset => "an offset must be finite",
+            ParamKind::Mass => "a mass must be from 0.001 to 1e7",
+            ParamKind::Inertia => "an inertia must be from 0.001 to 1e9",
+            ParamKind::Stiffness => "a stiffness must be from 0 to 1e10",
+            ParamKind::Damping => "a damping coefficient must be from 0 to 1e9",
+            ParamKind::Distance => "a distance must be from 0.001 to 1000",
+            ParamKind::Offset => "an offset must be from -1000 to 1000",
         })
     }
 }

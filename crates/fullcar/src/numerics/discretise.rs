@@ -78,6 +78,14 @@ pub enum DiscretiseError {
     EigenvaluesFailed,
     /// The step is not a finite number of seconds above zero.
     BadStep(f64),
+    /// The step is so long for this model that `‖A dt‖` is beyond what the matrix exponential
+    /// can scale down (its powers would overflow).
+    TooLong {
+        /// The step, s.
+        dt: f64,
+        /// The largest `|A_ij| dt`.
+        scale: f64,
+    },
 }
 
 impl DiscretiseError {
@@ -93,6 +101,10 @@ impl DiscretiseError {
             DiscretiseError::EulerNeverStable => format!(
                 "forward Euler is unstable at every {} for this model (it has an undamped mode): use {exact} or rk4",
                 words.name(Setting::Dt)
+            ),
+            DiscretiseError::TooLong { dt, scale } => format!(
+                "{} s is too long a step for this model: its largest |A dt| is {scale:.3e}, beyond the {MAX_SCALE:e} a matrix exponential can be computed from",
+                words.assignment(Setting::Dt, dt)
             ),
             DiscretiseError::BadStep(dt) => format!(
                 "{} is not allowed: it must be a finite number of seconds greater than zero",
@@ -138,6 +150,10 @@ pub struct FilterBlock {
     pub gamma1: DMatrix<f64>,
 }
 
+/// The largest `|A_ij| dt` a step may have: the exponential's scaling and squaring needs the
+/// sixth and tenth powers of `A dt` to stay finite.
+pub const MAX_SCALE: f64 = 1e20;
+
 /// The weighted seat axes of ISO 2631-1: `(coordinate, weighting)`, vertical then lateral.
 pub const SEAT_WEIGHTINGS: [(Coordinate, Weighting); 2] = [
     (Coordinate::r_dz, Weighting::Wk),
@@ -156,6 +172,10 @@ impl Discrete {
         let ss = system.state_space();
         let order = system.filter_order();
         let (a_aug, b_aug) = system.augmented();
+        let scale = a_aug.abs().max() * dt;
+        if !(0.0..=MAX_SCALE).contains(&scale) {
+            return Err(DiscretiseError::TooLong { dt, scale });
+        }
         // One exponential of the car with its filters serves the filters and, for `exact`, the
         // car too; `euler` and `rk4` without filters need none.
         let hold = || first_order_hold(&a_aug, &b_aug, dt);

@@ -129,6 +129,10 @@ impl Siso {
     /// The transfer function at `s`: `C (s I − A)⁻¹ B + D`; `NaN` at a pole.
     pub fn response(&self, s: Complex<f64>) -> Complex<f64> {
         let n = self.order();
+        if n == 0 {
+            // A pure gain (nalgebra's solve does not take an empty system).
+            return Complex::new(self.d, 0.0);
+        }
         let shifted = DMatrix::from_fn(n, n, |i, j| {
             Complex::new(if i == j { 1.0 } else { 0.0 }, 0.0) * s
                 - Complex::new(self.a[(i, j)], 0.0)

@@ -26,8 +26,8 @@ pub use discretise::{
 pub use lti::{Siso, TransferError};
 pub use reduce::{Accumulator, Probe, Reduced, Reducer};
 pub use simulate::{
-    LinearStepper, MAX_SAMPLES, RunError, RunSettings, Stepper, Trajectory, run_from_rest,
-    sample_road, simulate, step,
+    LinearStepper, MAX_SAMPLES, MAX_SPEED, RunError, RunSettings, Stepper, Trajectory,
+    run_from_rest, sample_road, simulate, step,
 };
 pub use state_space::{Input, N_STATE, State, StateSpace};
 pub use system::{Row, Signal, System, Var};

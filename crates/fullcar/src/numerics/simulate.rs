@@ -13,6 +13,10 @@ use crate::{Setting, Vocabulary};
 /// as `--dt 1e-9` filling the memory.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
+/// The highest speed a run may have, m/s (Mach 3: beyond any road vehicle, and bounded so that
+/// a road is never asked for at distances a double cannot step through).
+pub const MAX_SPEED: f64 = 1000.0;
+
 /// Why a run's settings are not usable.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunError {
@@ -63,7 +67,7 @@ impl RunError {
                 words.assignment(*setting, value)
             ),
             RunError::BadSpeed(speed) => format!(
-                "{} is not allowed: it must be a finite number of m/s, zero or more",
+                "{} is not allowed: it must be from 0 to {MAX_SPEED} m/s",
                 words.assignment(Setting::Speed, speed)
             ),
             RunError::StepLongerThanRun { dt, duration } => format!(
@@ -136,7 +140,7 @@ impl RunSettings {
                 return Err(RunError::NotPositive { setting, value });
             }
         }
-        if !(self.speed.is_finite() && self.speed >= 0.0) {
+        if !(self.speed >= 0.0 && self.speed <= MAX_SPEED) {
             return Err(RunError::BadSpeed(self.speed));
         }
         if self.dt > self.duration {

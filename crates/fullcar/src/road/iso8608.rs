@@ -243,25 +243,21 @@ impl Iso8608 {
             value,
             rule,
         };
-        if !(wheelbase.is_finite() && wheelbase >= 0.0) {
-            return Err(invalid(
-                "wheelbase",
-                wheelbase,
-                "must be finite and zero or more (m)",
-            ));
+        if !(0.0..=super::MAX_LENGTH).contains(&wheelbase) {
+            return Err(invalid("wheelbase", wheelbase, "must be from 0 to 1e6 m"));
         }
-        if !(settings.n_min.is_finite() && settings.n_min > 0.0) {
+        if !(settings.n_min >= 1e-6 && settings.n_min <= 1e3) {
             return Err(invalid(
                 "n_min",
                 settings.n_min,
-                "the band must start above 0 cycles/m",
+                "the band must start from 1e-6 to 1000 cycles/m",
             ));
         }
-        if !(settings.n_max.is_finite() && settings.n_max > settings.n_min) {
+        if !(settings.n_max > settings.n_min && settings.n_max <= 1e3) {
             return Err(invalid(
                 "n_max",
                 settings.n_max,
-                "the band must end above n_min (cycles/m)",
+                "the band must end above n_min and at most 1000 cycles/m",
             ));
         }
         if settings.components == 0 || settings.components > 100_000 {
@@ -278,11 +274,11 @@ impl Iso8608 {
                 "a correlation between 0 and 1",
             ));
         }
-        if !(extent.is_finite() && extent >= 0.0) {
+        if !(0.0..=1e12).contains(&extent) {
             return Err(invalid(
                 "extent",
                 extent,
-                "the length of road to synthesise must be finite and zero or more (m)",
+                "the length of road to synthesise must be from 0 to 1e12 m",
             ));
         }
         // Twenty points per shortest wavelength: linear interpolation then errs by under 1 %.

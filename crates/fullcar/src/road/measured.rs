@@ -28,10 +28,10 @@ impl Profile {
             return Err(RoadError::ProfileTooShort(distance.len()));
         }
         for sample in 0..distance.len() {
-            if ![distance[sample], right[sample], left[sample]]
+            let heights_ok = [right[sample], left[sample]]
                 .iter()
-                .all(|v| v.is_finite())
-            {
+                .all(|h| h.abs() <= super::MAX_HEIGHT);
+            if !(distance[sample].abs() <= super::MAX_LENGTH && heights_ok) {
                 return Err(RoadError::ProfileNotFinite { sample });
             }
             if sample > 0 && distance[sample] <= distance[sample - 1] {
@@ -107,11 +107,11 @@ pub struct Measured {
 impl Measured {
     /// The profile under a car of wheelbase `a + b` (m): the rear wheels see it that much later.
     pub fn new(profile: Arc<Profile>, wheelbase: f64) -> Result<Self, RoadError> {
-        if !(wheelbase.is_finite() && wheelbase >= 0.0) {
+        if !(0.0..=super::MAX_LENGTH).contains(&wheelbase) {
             return Err(RoadError::Invalid {
                 name: "wheelbase".into(),
                 value: wheelbase,
-                rule: "must be finite and zero or more (m)",
+                rule: "must be from 0 to 1e6 m",
             });
         }
         Ok(Self { profile, wheelbase })

@@ -19,6 +19,13 @@ pub use profiles::{
 };
 pub use spec::RoadSpec;
 
+/// The largest road height or amplitude a road may have, m: far beyond any road, small enough
+/// that the responses stay finite.
+pub const MAX_HEIGHT: f64 = 10.0;
+
+/// The longest length or distance a road setting may have, m.
+pub const MAX_LENGTH: f64 = 1e6;
+
 /// A road profile as the four wheels meet it.
 pub trait Road: Send + Sync {
     /// Road heights `r_1..r_4` (m) under wheels 1 to 4 (right front, left front, right rear,
@@ -82,8 +89,8 @@ pub enum RoadError {
     /// Fewer than two samples.
     #[error("a measured profile needs at least two rows, found {0}")]
     ProfileTooShort(usize),
-    /// A sample that is not a finite number.
-    #[error("sample {sample}: values must be finite numbers")]
+    /// A sample that is not a number within bounds.
+    #[error("sample {sample}: distances must be within ±1e6 m and heights within ±10 m")]
     ProfileNotFinite {
         /// The 0-based sample.
         sample: usize,

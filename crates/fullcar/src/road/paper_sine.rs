@@ -89,18 +89,18 @@ impl PaperSine {
                 rule,
             })
         };
-        if !settings.amplitude.is_finite() {
+        if !(0.0..=super::MAX_HEIGHT).contains(&settings.amplitude.abs()) {
             return invalid(
                 "amplitude",
                 settings.amplitude,
-                "the amplitude must be finite (m)",
+                "the amplitude must be from -10 to 10 m",
             );
         }
-        if !(settings.lambda.is_finite() && settings.lambda > 0.0) {
+        if !(settings.lambda >= 1e-3 && settings.lambda <= super::MAX_LENGTH) {
             return invalid(
                 "lambda",
                 settings.lambda,
-                "the half-wavelength must be finite and greater than zero (m)",
+                "the half-wavelength must be from 0.001 to 1e6 m",
             );
         }
         let lags = settings.lags(wheelbase);
@@ -108,12 +108,8 @@ impl PaperSine {
             .into_iter()
             .chain(["s_1", "s_2", "s_3", "s_4"].into_iter().zip(lags));
         for (name, value) in lengths {
-            if !(value.is_finite() && value >= 0.0) {
-                return invalid(
-                    name,
-                    value,
-                    "lengths and lags must be finite and zero or more (m)",
-                );
+            if !(0.0..=super::MAX_LENGTH).contains(&value) {
+                return invalid(name, value, "lengths and lags must be from 0 to 1e6 m");
             }
         }
         Ok(Self {
@@ -199,5 +195,13 @@ mod tests {
         };
         let err = PaperSine::new(&bad, 3.1).unwrap_err();
         assert!(err.to_string().contains("lambda = 0"), "{err}");
+        let huge = SineSettings {
+            amplitude: 1e308,
+            ..SineSettings::default()
+        };
+        assert!(
+            PaperSine::new(&huge, 3.1).is_err(),
+            "an amplitude beyond 10 m"
+        );
     }
 }

@@ -141,7 +141,7 @@ fn check(name: &str, value: f64, ok: bool, rule: &'static str) -> Result<f64, Ro
     }
 }
 
-const POSITIVE: &str = "must be finite and greater than zero (m)";
+const POSITIVE: &str = "must be greater than zero and at most 10 m";
 
 impl Obstacle {
     /// An obstacle of `kind` for a car of wheelbase `a + b`, m; `height` is a bump's or a
