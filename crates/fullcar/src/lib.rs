@@ -84,3 +84,8 @@ pub mod numerics;
 pub mod road;
 
 pub use error::{Error, ErrorKind, Plain, Setting, Vocabulary};
+
+/// The README's Rust examples, compiled and run as doctests so that they work as pasted.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;

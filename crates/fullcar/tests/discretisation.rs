@@ -185,7 +185,7 @@ fn euler_stability_limit_is_where_euler_starts_to_grow() {
     let car = FullCar::new(&Params::default()).unwrap();
     let ss = StateSpace::new(&car);
     let limit = euler_stability_limit(&ss).unwrap();
-    // domain.md: "stable only for dt below roughly 6 ms".
+    // docs/model.md: stable only for dt below about 5.7 ms with Table 1.
     assert!((0.004..0.007).contains(&limit), "limit {limit}");
     let road = PaperSine::paper(car.params().a + car.params().b).unwrap();
     let peak = |dt: f64| {

@@ -4,7 +4,7 @@
 //! `K = Σ k g gᵀ` and `C = Σ c g gᵀ` over the force elements of eq. 2-3. The printed equations
 //! 6-19 are typed here independently, bracket by bracket, from the paper's text; every row must
 //! agree except roll (eq. 11), which as printed leaves out the seat's lateral element
-//! (domain.md, point 3).
+//! (docs/model.md).
 
 mod common;
 
@@ -46,7 +46,7 @@ fn stiffness_and_damping_rows_are_the_printed_equations_except_roll() {
         );
         assert!(
             (printed - printed.transpose()).abs().max() > 1.0,
-            "the as-printed matrix should be asymmetric (domain.md point 3)"
+            "the as-printed matrix should be asymmetric (docs/model.md)"
         );
     }
 }

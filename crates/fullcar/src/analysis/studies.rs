@@ -9,7 +9,7 @@ use crate::road::{PaperSine, RoadSpec, SineSettings};
 
 use super::sweep::{RunLength, SweepBase, SweepError, range, sweep};
 
-/// Body masses of the mass study, kg (only `m_c` changes; `shared/domain.md`, point 6).
+/// Body masses of the mass study, kg (only `m_c` changes; `docs/model.md`).
 pub const STUDY_MASSES: [f64; 4] = [500.0, 1000.0, 2000.0, 3000.0];
 /// Speed of the mass study, m/s.
 pub const STUDY_SPEED: f64 = 20.0;

@@ -15,7 +15,7 @@ use crate::{Setting, Vocabulary};
 /// How long each run of a sweep lasts.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RunLength {
-    /// The same time for every run, s (the paper's 6.25 s; see `shared/domain.md`, point 7).
+    /// The same time for every run, s (the paper's 6.25 s; see `docs/model.md`).
     Duration(f64),
     /// The same road distance for every run, m; each run's duration is `distance / v`,
     /// rounded to the nearest step.

@@ -18,7 +18,7 @@ pub enum ModelVariant {
     #[default]
     Energy,
     /// Eq. 6-19 as printed: the roll equation (eq. 11) leaves out the seat's lateral element
-    /// (`shared/domain.md`, point 3), so `K` and `C` are not symmetric. For comparison only.
+    /// (`docs/model.md`), so `K` and `C` are not symmetric. For comparison only.
     PaperPrinted,
 }
 

@@ -1,6 +1,6 @@
 //! The parameter set of the full car model, named after the paper's symbols.
 //!
-//! Defaults are the paper's Table 1, read with the corrections of `shared/domain.md`:
+//! Defaults are the paper's Table 1, read with the corrections of `docs/model.md`:
 //! `k_dy` is in N/m, `c` is 0.75 m, `e` is the seat's pitch lever and `f` its roll lever, and
 //! `h` (absent from Table 1) is our assumption of 0.5 m.
 
