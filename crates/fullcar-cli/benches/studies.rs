@@ -19,6 +19,7 @@ fn settings() -> StudySettings {
         dt: 0.001,
         method: Method::Exact,
         variant: ModelVariant::Energy,
+        nonlinear: Default::default(),
         comfort: Default::default(),
     }
 }

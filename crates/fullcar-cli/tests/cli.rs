@@ -38,6 +38,10 @@ fn simulate_writes_the_documented_csv() {
             "tyre_load_2",
             "tyre_load_3",
             "tyre_load_4",
+            "tyre_force_1",
+            "tyre_force_2",
+            "tyre_force_3",
+            "tyre_force_4",
         ]
         .map(String::from),
     );
@@ -53,7 +57,28 @@ fn simulate_writes_the_documented_csv() {
     assert!((last[1] - 125.0).abs() < 1e-9, "x = v t");
     assert!(
         rows.iter()
-            .all(|r| r.len() == 54 && r.iter().all(|v| v.is_finite()))
+            .all(|r| r.len() == 58 && r.iter().all(|v| v.is_finite()))
+    );
+    // The total tyre forces are the dynamic loads plus the static ones, which carry the car's
+    // weight: (100 + 2000 + 4·45) kg times the standard gravity the model uses, to rounding.
+    let (load, force) = (header.len() - 8, header.len() - 4);
+    let statics: Vec<f64> = (0..4)
+        .map(|w| rows[0][force + w] - rows[0][load + w])
+        .collect();
+    for r in &rows {
+        for w in 0..4 {
+            let difference = r[force + w] - r[load + w];
+            assert!(
+                (difference - statics[w]).abs() < 1e-9 * statics[w],
+                "{difference}"
+            );
+        }
+    }
+    let weight = (100.0 + 2000.0 + 4.0 * 45.0) * fullcar::model::GRAVITY;
+    let total: f64 = statics.iter().sum();
+    assert!(
+        (total - weight).abs() < 1e-9 * weight,
+        "{total} against {weight}"
     );
     // Standard output: a header line, a column line and one line per coordinate.
     let stdout = String::from_utf8(output.stdout).unwrap();

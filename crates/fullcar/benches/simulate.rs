@@ -39,7 +39,7 @@ fn paper_run_with_summary(bencher: divan::Bencher) {
     let comfort = ComfortSettings::default();
     bencher.bench(|| {
         let car = FullCar::new(divan::black_box(&params)).unwrap();
-        simulate_and_summarise(&car, &road, &settings, &comfort).unwrap()
+        simulate_and_summarise(&car, &Default::default(), &road, &settings, &comfort).unwrap()
     });
 }
 

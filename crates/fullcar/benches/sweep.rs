@@ -20,6 +20,7 @@ fn base(road: RoadSpec, outputs: Outputs) -> SweepBase {
         dt: 0.001,
         method: Method::Exact,
         variant: ModelVariant::Energy,
+        nonlinear: Default::default(),
         comfort: ComfortSettings::default(),
         outputs,
     }

@@ -26,6 +26,7 @@ fn main() -> Result<(), fullcar::Error> {
         dt: 0.001,
         method: Method::Exact,
         variant: ModelVariant::Energy,
+        nonlinear: Default::default(),
         comfort: ComfortSettings::default(),
         outputs: Outputs {
             comfort: true,

@@ -196,6 +196,15 @@ from_errors!(
     Outputs(crate::analysis::OutputsError),
 );
 
+impl From<crate::analysis::PlanError> for Error {
+    fn from(error: crate::analysis::PlanError) -> Self {
+        match error {
+            crate::analysis::PlanError::Comfort(e) => Error::Comfort(e),
+            crate::analysis::PlanError::Nonlinear(e) => Error::Param(e),
+        }
+    }
+}
+
 impl From<crate::numerics::DiscretiseError> for Error {
     fn from(error: crate::numerics::DiscretiseError) -> Self {
         Error::Run(error.into())

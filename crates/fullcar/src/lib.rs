@@ -31,7 +31,7 @@
 //! let car = FullCar::new(&params)?;                // K, C symmetric by construction
 //! let road = PaperSine::paper(car.wheelbase())?;   // eq. 20, A = 0.1 m, λ = 5 m, L = 25 m
 //! let settings = RunSettings::default();           // 20 m/s, 6.25 s, dt = 1 ms
-//! let (run, summary) = simulate_and_summarise(&car, &road, &settings, &ComfortSettings::default())?;
+//! let (run, summary) = simulate_and_summarise(&car, &Default::default(), &road, &settings, &ComfortSettings::default())?;
 //! assert_eq!(run.len(), 6251);
 //!
 //! let seat = summary.peaks.unwrap().acceleration[Coordinate::r_dz.index()];
@@ -62,6 +62,7 @@
 //!     dt: 0.001,
 //!     method: Method::Exact,
 //!     variant: ModelVariant::Energy,
+//!     nonlinear: Default::default(),                 // the paper\'s linear car
 //!     comfort: Default::default(),
 //!     outputs: Outputs::default(),
 //! };

@@ -153,8 +153,14 @@ fn a_car_standing_still_has_no_dynamic_metric() {
         dt: 0.001,
         method: Method::Exact,
     };
-    let (_, summary) =
-        simulate_and_summarise(&car, &road, &settings, &ComfortSettings::default()).unwrap();
+    let (_, summary) = simulate_and_summarise(
+        &car,
+        &Default::default(),
+        &road,
+        &settings,
+        &ComfortSettings::default(),
+    )
+    .unwrap();
     let (c, r, w) = groups(&summary);
     assert_eq!(
         (
@@ -204,8 +210,14 @@ fn metrics_follow_their_definitions_on_a_real_run() {
         k_y: 1.4,
         window: Some(1.0),
     };
-    let (run, summary): (Trajectory, _) =
-        simulate_and_summarise(&car, &road, &RunSettings::default(), &comfort).unwrap();
+    let (run, summary): (Trajectory, _) = simulate_and_summarise(
+        &car,
+        &Default::default(),
+        &road,
+        &RunSettings::default(),
+        &comfort,
+    )
+    .unwrap();
     let m = summary.comfort.unwrap();
     let a: Vec<f64> = run.weighted.iter().map(|w| w[0]).collect();
     let n = a.len() as f64;
@@ -230,8 +242,16 @@ fn metrics_follow_their_definitions_on_a_real_run() {
     let a_v = (m.seat_z.rms.powi(2) + (1.4 * m.seat_y.rms).powi(2)).sqrt();
     assert!((m.a_v / a_v - 1.0).abs() < 1e-12);
     // Comfort settings are checked.
-    let plan =
-        |comfort: ComfortSettings| Plan::new(&car, &Outputs::default(), &comfort, 6.25, 0.001);
+    let plan = |comfort: ComfortSettings| {
+        Plan::new(
+            &car,
+            &Default::default(),
+            &Outputs::default(),
+            &comfort,
+            6.25,
+            0.001,
+        )
+    };
     assert!(
         plan(ComfortSettings {
             window: Some(7.0),

@@ -12,7 +12,9 @@ use fullcar::analysis::{
     frequency_response, log_frequencies, range, static_tyre_loads, sweep, undamped_modes,
 };
 use fullcar::config::{RoadRequest, params_from_toml, parse_assignment, road, setting_value};
-use fullcar::model::{FullCar, ModelVariant, PARAMETERS, Params};
+use fullcar::model::{
+    BumpStop, Contact, DamperLaw, FullCar, ModelVariant, Nonlinear, PARAMETERS, Params,
+};
 use fullcar::numerics::{Discrete, Method, RunSettings, Siso, System, simulate};
 use fullcar::road::{
     BumpSettings, BumpShape, Iso8608, Iso8608Settings, PaperSine, PotholeSettings, Profile,
@@ -62,6 +64,47 @@ fn any_params() -> impl Strategy<Value = Params> {
         }
         params
     })
+}
+
+/// Nonlinear elements: mostly none or the unilateral tyre, sometimes stops and dampers of any
+/// values and tables of any points.
+fn any_nonlinear() -> impl Strategy<Value = Nonlinear> {
+    let table = prop::collection::vec((any_number(), any_number()), 0..5);
+    (
+        any::<bool>(),
+        prop::option::weighted(0.3, (any_number(), any_number(), any_number())),
+        prop::option::weighted(0.3, any_number()),
+        prop::option::weighted(0.2, table),
+    )
+        .prop_map(|(unilateral, stops, rebound, table)| {
+            let mut n = Nonlinear {
+                contact: if unilateral {
+                    Contact::Unilateral
+                } else {
+                    Contact::Linear
+                },
+                ..Nonlinear::default()
+            };
+            if let Some((k, jounce, gap)) = stops {
+                n.stops[0] = BumpStop {
+                    jounce: jounce.abs().min(1.0),
+                    rebound: gap.abs().min(1.0),
+                    stiffness: k.abs().min(1e7),
+                };
+                n.stops[3] = BumpStop {
+                    jounce,
+                    rebound: gap,
+                    stiffness: k,
+                };
+            }
+            if let Some(rebound) = rebound {
+                n.dampers[1] = DamperLaw::Asymmetric { rebound };
+            }
+            if let Some(points) = table {
+                n.dampers[2] = DamperLaw::Table(points);
+            }
+            n
+        })
 }
 
 fn any_method() -> impl Strategy<Value = Method> {
@@ -182,6 +225,7 @@ proptest! {
         method in any_method(),
         window in prop_oneof![3 => Just(None), 1 => any_number().prop_map(Some)],
         k_z in prop_oneof![3 => Just(1.0), 1 => any_number()],
+        nonlinear in any_nonlinear(),
     ) {
         let Ok(car) = FullCar::new(&params) else { return Ok(()); };
         // Mostly a whole number of steps (as a valid run needs), sometimes anything.
@@ -200,9 +244,12 @@ proptest! {
         RUNS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let _ = simulate(&car, road.as_ref(), &settings);
         let comfort = ComfortSettings { k_z, k_y: 1.0, window };
-        if let Ok(plan) = Plan::new(&car, &Outputs::default(), &comfort, duration, dt) {
+        if let Ok(plan) = Plan::new(&car, &nonlinear, &Outputs::default(), &comfort, duration, dt) {
             let _ = plan.run(road.as_ref(), &settings);
         }
+        let _ = nonlinear.validate();
+        let elements = nonlinear.elements(&car, &car.static_tyre_loads());
+        let _ = fullcar::numerics::simulate_nonlinear(&car, &elements, road.as_ref(), &settings);
         let _ = Discrete::new(&System::new(&car, &[]), dt, method);
     }
 
@@ -235,6 +282,7 @@ proptest! {
             dt: 0.001,
             method: Method::Exact,
             variant: ModelVariant::Energy,
+            nonlinear: Default::default(),
             comfort: ComfortSettings::default(),
             outputs: Outputs::default(),
         };

@@ -23,6 +23,7 @@ fn base(params: Params) -> SweepBase {
         dt: 0.001,
         method: Method::Exact,
         variant: ModelVariant::Energy,
+        nonlinear: Default::default(),
         comfort: ComfortSettings::default(),
         outputs: Outputs {
             velocity_peaks: true,

@@ -99,6 +99,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             dt: args.run.dt,
             method: args.run.method.into(),
             variant: args.run.model.into(),
+            nonlinear: Default::default(),
             comfort: Default::default(),
             // Only the peaks are compared: the weighting filters are not needed.
             outputs: Outputs {

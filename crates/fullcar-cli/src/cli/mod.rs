@@ -14,8 +14,8 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use fullcar::config::RoadRequest;
-use fullcar::config::{parse_assignment, read_params_file};
-use fullcar::model::{ModelVariant, Params};
+use fullcar::config::{parse_assignment, read_vehicle_file};
+use fullcar::model::{Contact, ModelVariant, Params, Vehicle};
 use fullcar::numerics::Method;
 use fullcar::road::{PaperSine, RoadSpec, SineSettings};
 
@@ -61,29 +61,54 @@ pub struct ModelArgs {
     /// TOML file of parameters (names as in `fullcar params`); unlisted ones keep Table 1 values.
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
-    /// Override one parameter, or a group of four wheels (k_wz, k_wy, c_wz, c_wy, k_r);
-    /// repeatable, applied after --config. SI units.
+    /// Override one parameter, or a group of four wheels (k_wz, k_wy, c_wz, c_wy, k_r), or a
+    /// setting of the stops and dampers (k_wz_stop, gap_wz_jounce, gap_wz_rebound,
+    /// c_wz_rebound, or one corner's: k_w1z_stop, …); repeatable, applied after --config. SI units.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
 }
 
 impl ModelArgs {
-    /// The parameters: Table 1, then the file, then each `--set` in order; not yet validated.
-    fn params(&self) -> Result<Params, fullcar::Error> {
-        let mut params = match &self.config {
-            Some(path) => read_params_file(path)?,
-            None => Params::default(),
+    /// The car: Table 1 and the paper's linear elements, then the file, then each `--set` in
+    /// order; not yet validated.
+    fn vehicle(&self) -> Result<Vehicle, fullcar::Error> {
+        let mut vehicle = match &self.config {
+            Some(path) => read_vehicle_file(path)?,
+            None => Vehicle::default(),
         };
         for text in &self.set {
             let (name, value) = parse_assignment(text, "--set")?;
-            params
+            vehicle
                 .set(&name, value)
                 .map_err(|source| fullcar::config::ConfigError::Param {
                     origin: "--set".to_string(),
                     source,
                 })?;
         }
-        Ok(params)
+        Ok(vehicle)
+    }
+
+    /// The paper's parameters of the car.
+    fn params(&self) -> Result<Params, fullcar::Error> {
+        Ok(self.vehicle()?.params)
+    }
+}
+
+/// How the tyres meet the road, as the command line names it.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ContactArg {
+    /// The paper's linear tyre, which can pull on the road.
+    Linear,
+    /// A tyre that only pushes: the wheel leaves the road when its load reaches zero.
+    Unilateral,
+}
+
+impl From<ContactArg> for Contact {
+    fn from(contact: ContactArg) -> Self {
+        match contact {
+            ContactArg::Linear => Contact::Linear,
+            ContactArg::Unilateral => Contact::Unilateral,
+        }
     }
 }
 
@@ -148,9 +173,24 @@ pub struct RunArgs {
     /// length, s_1..s_4 (wheel lags); m, repeatable.
     #[arg(long = "road-set", value_name = "KEY=VALUE")]
     road_set: Vec<String>,
+    /// How the tyres meet the road: linear (the paper's model, a tyre can pull) or unilateral
+    /// (a tyre only pushes; wheels leave the road), over the config's `contact` [default: the
+    /// config's, else linear].
+    #[arg(long, value_enum)]
+    contact: Option<ContactArg>,
 }
 
 impl RunArgs {
+    /// The car of `model` with this command's `--contact`, checked.
+    fn vehicle(&self, model: &ModelArgs) -> Result<Vehicle, fullcar::Error> {
+        let mut vehicle = model.vehicle()?;
+        if let Some(contact) = self.contact {
+            vehicle.nonlinear.contact = contact.into();
+        }
+        vehicle.nonlinear.validate()?;
+        Ok(vehicle)
+    }
+
     /// The paper's sine road with the `--road-set` changes, checked.
     fn sine_settings(&self) -> Result<SineSettings, fullcar::Error> {
         let settings = road_assignments(&self.road_set)?;

@@ -36,6 +36,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let settings = StudySettings {
         params: args.model.params()?,
+        nonlinear: Default::default(),
         road: args.run.sine_settings()?,
         dt: args.run.dt,
         method: args.run.method.into(),

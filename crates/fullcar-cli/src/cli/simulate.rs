@@ -57,7 +57,8 @@ pub struct SimulateArgs {
 }
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
-    let params = args.model.params()?;
+    let vehicle = args.run.vehicle(&args.model)?;
+    let params = vehicle.params.clone();
     let variant = args.run.model.into();
     let car = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
     let spec = args.road.spec(&args.run.road_set)?;
@@ -72,8 +73,13 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         dt: args.run.dt,
         method: args.run.method.into(),
     };
-    let (trajectory, metrics) =
-        simulate_and_summarise(&car, road.as_ref(), &settings, &args.comfort.settings())?;
+    let (trajectory, metrics) = simulate_and_summarise(
+        &car,
+        &vehicle.nonlinear,
+        road.as_ref(),
+        &settings,
+        &args.comfort.settings(),
+    )?;
     if let Some(path) = &args.out {
         let history = TimeHistory::new(&car, &trajectory);
         write_atomically(path, |out| write_trajectory_csv(out, &history))?;

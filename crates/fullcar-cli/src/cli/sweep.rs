@@ -138,8 +138,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         }
         _ => args.values.clone(),
     };
+    let vehicle = args.run.vehicle(&args.model)?;
     let base = SweepBase {
-        params: args.model.params()?,
+        params: vehicle.params.clone(),
+        nonlinear: vehicle.nonlinear.clone(),
         road: args.road.spec(&args.run.road_set)?,
         speed: args.speed,
         length: match args.distance {

@@ -2,13 +2,10 @@
 //! r.m.s. (MTVV), vibration dose value, crest factor and comfort band of the seat; dynamic tyre
 //! loads against the static ones; suspension and seat working space.
 
-use nalgebra::{DMatrix, DVector};
-
-use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
+use crate::model::{FullCar, N_WHEELS};
 use crate::{Setting, Vocabulary};
 
-/// Standard gravity, m/s² (only the static loads use it; the model is about equilibrium).
-pub const GRAVITY: f64 = 9.80665;
+pub use crate::model::GRAVITY;
 
 /// The crest factor above which ISO 2631-1 says the basic r.m.s. method may underestimate
 /// the vibration (clause 6.2.1), so MTVV or VDV should be reported too.
@@ -98,27 +95,9 @@ impl ComfortSettings {
     }
 }
 
-/// The static tyre loads, N: the model's deflection under gravity, `K q = −M g` on the vertical
-/// coordinates, read through the tyre springs. The four supports make the split statically
-/// indeterminate; the springs decide it, as they do on the real car. They sum to the weight.
+/// The static tyre loads, N: see [`FullCar::static_tyre_loads`].
 pub fn static_tyre_loads(car: &FullCar) -> [f64; N_WHEELS] {
-    let k = DMatrix::from_column_slice(N_DOF, N_DOF, car.stiffness().as_slice());
-    let gravity = DVector::from_fn(N_DOF, |i, _| {
-        if Coordinate::ALL[i].is_vertical() {
-            -car.mass()[i] * GRAVITY
-        } else {
-            0.0
-        }
-    });
-    // K is singular (the lateral drift), but gravity has no lateral part: the least-squares
-    // solution is the exact one with no drift. (The SVD is computed with both factors, so the
-    // solve cannot fail; were it to, the loads would be NaN, never a panic.)
-    let q = k
-        .svd(true, true)
-        .solve(&gravity, 1e-12)
-        .unwrap_or_else(|_| DVector::from_element(N_DOF, f64::NAN));
-    let k_r = car.params().k_r();
-    std::array::from_fn(|w| -k_r[w] * q[Coordinate::WHEEL_Z[w].index()])
+    car.static_tyre_loads()
 }
 
 /// The comfort metrics of one weighted axis.
@@ -156,8 +135,16 @@ pub struct RoadHolding {
     pub peak_dynamic_load: [f64; N_WHEELS],
     /// Largest unloading per wheel as a share of its static load (1 = the wheel leaves).
     pub unloading_ratio: [f64; N_WHEELS],
-    /// The first wheel (0-based) to leave the road and when, s; `None` if none does.
+    /// The first wheel (0-based) to leave the road and when, s (the first sample at which its
+    /// tyre would have to pull); `None` if none does.
     pub leaves_road: Option<(usize, f64)>,
+    /// How long each wheel is in the air, s (in the linear model: how long its tyre pulls on
+    /// the road), the crossings interpolated between samples.
+    pub airborne: [f64; N_WHEELS],
+    /// How many times each wheel leaves the road.
+    pub lift_offs: [f64; N_WHEELS],
+    /// When each wheel first leaves the road, s, interpolated between samples.
+    pub first_lift_off: [Option<f64>; N_WHEELS],
 }
 
 /// Working space over a run: how far each suspension corner and the seat deflect.
@@ -166,6 +153,10 @@ pub struct WorkingSpace {
     /// `(peak, r.m.s.)` deflection of each suspension corner, then the seat vertical and
     /// lateral, m.
     pub deflections: [(f64, f64); N_DEFLECTIONS],
+    /// How many times each corner meets its bump or rebound stop (0 without stops).
+    pub stop_contacts: [f64; N_WHEELS],
+    /// The largest force of each corner's stops, N (0 without stops).
+    pub peak_stop_force: [f64; N_WHEELS],
 }
 
 /// Number of deflections in [`WorkingSpace`]: four corners, the seat vertical and lateral.

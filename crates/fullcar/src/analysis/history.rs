@@ -2,30 +2,37 @@
 //! binding returns as a DataFrame.
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
-use crate::numerics::{Row, Signal, System, Trajectory};
+use crate::numerics::{Row, Sample, Signal, System, Trajectory};
 
 /// The time history of a recorded run, one row per sample.
 ///
 /// Columns: `t, x, r_1..r_4`, then `<q>, <q>_dot, <q>_ddot` for each coordinate of eq. 5, then
-/// the ISO 2631-1 weighted seat accelerations `a_wz, a_wy` (m/s²) and the dynamic tyre loads
-/// `tyre_load_1..4` (N, positive when the tyre is compressed more than at rest). SI units and
-/// radians.
+/// the ISO 2631-1 weighted seat accelerations `a_wz, a_wy` (m/s²), the dynamic tyre loads
+/// `tyre_load_1..4` (N, positive when the tyre is compressed more than at rest) and the total
+/// tyre forces `tyre_force_1..4` (N: static plus dynamic, never negative with unilateral
+/// contact). SI units and radians.
 #[derive(Clone, Debug)]
 pub struct TimeHistory<'a> {
     trajectory: &'a Trajectory,
     tyre_loads: Vec<Row>,
+    tyre_forces: Vec<Row>,
 }
 
 impl<'a> TimeHistory<'a> {
-    /// The time history of `trajectory`, a run of `car`.
+    /// The time history of `trajectory`, a run of `car` (with the nonlinear elements the
+    /// trajectory records).
     pub fn new(car: &FullCar, trajectory: &'a Trajectory) -> Self {
-        let system = System::new(car, &[]);
-        let tyre_loads = (0..N_WHEELS)
-            .map(|w| system.row(&Signal::TyreLoad(w)).unwrap_or_default())
-            .collect();
+        let loads = car.static_tyre_loads();
+        let system = System::with_nonlinear(car, &trajectory.elements, &loads, &[]);
+        let rows = |signal: fn(usize) -> Signal| {
+            (0..N_WHEELS)
+                .map(|w| system.row(&signal(w)).unwrap_or_default())
+                .collect()
+        };
         Self {
             trajectory,
-            tyre_loads,
+            tyre_loads: rows(Signal::TyreLoad),
+            tyre_forces: rows(Signal::TyreForce),
         }
     }
 
@@ -43,6 +50,7 @@ impl<'a> TimeHistory<'a> {
         }
         header.extend(["a_wz", "a_wy"].map(String::from));
         header.extend((1..=N_WHEELS).map(|i| format!("tyre_load_{i}")));
+        header.extend((1..=N_WHEELS).map(|i| format!("tyre_force_{i}")));
         header
     }
 
@@ -67,8 +75,15 @@ impl<'a> TimeHistory<'a> {
             row.extend([x[i], x[N_DOF + i], a[i]]);
         }
         row.extend(run.weighted[k]);
-        for load in &self.tyre_loads {
-            row.push(load.eval(u.as_slice(), x.as_slice(), &[]));
+        let psi = run.corrections.get(k).map_or(&[][..], Vec::as_slice);
+        let sample = Sample {
+            u: u.as_slice(),
+            x: x.as_slice(),
+            psi,
+            ..Sample::default()
+        };
+        for load in self.tyre_loads.iter().chain(&self.tyre_forces) {
+            row.push(load.eval(&sample));
         }
     }
 }

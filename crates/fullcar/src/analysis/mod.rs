@@ -23,7 +23,9 @@ pub use modes::{
     DampedKind, DampedMode, Shares, UndampedMode, damped_modes, mode_label, resonant_speed,
     undamped_modes,
 };
-pub use outputs::{Outputs, OutputsError, Peaks, Plan, RunSummary, simulate_and_summarise};
+pub use outputs::{
+    Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,
+};
 pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use studies::{
     Check, Claim, Finding, ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION,

@@ -7,12 +7,13 @@
 
 use super::comfort::{
     AxisComfort, Comfort, ComfortError, ComfortSettings, DEFLECTION_ELEMENTS, N_DEFLECTIONS,
-    RoadHolding, WorkingSpace, static_tyre_loads,
+    RoadHolding, WorkingSpace,
 };
-use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
+use crate::model::{Coordinate, ElementKind, FullCar, N_DOF, N_WHEELS, Nonlinear, ParamError};
 use crate::numerics::{
-    Accumulator, Discrete, LinearStepper, Probe, Reduced, Reducer, RunError, RunSettings,
-    SEAT_WEIGHTINGS, Signal, System, Trajectory, run_from_rest,
+    Accumulator, Discrete, DiscretiseError, LinearStepper, Method, N_STATE, Probe, PwlModel,
+    PwlStepper, Reduced, Reducer, RunError, RunSettings, SEAT_WEIGHTINGS, Sample, Signal, System,
+    Trajectory, run_from_rest,
 };
 use crate::road::Road;
 
@@ -114,6 +115,8 @@ pub struct RunSummary {
     pub road_holding: Option<RoadHolding>,
     /// Working space, if asked.
     pub working_space: Option<WorkingSpace>,
+    /// The mode switches of the run (0 for the linear car).
+    pub events: usize,
 }
 
 const CORNERS: [&str; N_WHEELS] = ["w1", "w2", "w3", "w4"];
@@ -129,15 +132,17 @@ impl RunSummary {
             comfort: outputs.comfort.then(Comfort::default),
             road_holding: outputs.road_holding.then(RoadHolding::default),
             working_space: outputs.working_space.then(WorkingSpace::default),
+            events: 0,
         }
     }
 
     /// The values as named columns, in the order of the command line's sweep CSV: the peaks
     /// (`max_abs_<q>`, `max_abs_<q>_ddot` for each coordinate), then comfort
     /// (`a_wz_rms, mtvv_z, vdv_z, crest_z`, the same for `y`, `a_v`), road holding
-    /// (`tyre_load_peak_w1..4`, `unloading_ratio_w1..4`, `leaves_road` 0/1) and working space
-    /// (`deflection_peak_*`, `deflection_rms_*` of `w1..w4, seat_z, seat_y`). Groups not asked
-    /// for have no columns.
+    /// (`tyre_load_peak_w1..4`, `unloading_ratio_w1..4`, `leaves_road` 0/1, `airborne_w1..4`
+    /// in s, `lift_offs_w1..4`) and working space (`deflection_peak_*`, `deflection_rms_*` of
+    /// `w1..w4, seat_z, seat_y`, `stop_contacts_w1..4`, `stop_force_peak_w1..4` in N). Groups
+    /// not asked for have no columns.
     pub fn columns(&self) -> Vec<(String, f64)> {
         let mut columns = Vec::new();
         if let Some(p) = &self.peaks {
@@ -165,14 +170,47 @@ impl RunSummary {
             }
             let leaves = f64::from(u8::from(r.leaves_road.is_some()));
             columns.push(("leaves_road".into(), leaves));
+            for (w, corner) in CORNERS.iter().enumerate() {
+                columns.push((format!("airborne_{corner}"), r.airborne[w]));
+            }
+            for (w, corner) in CORNERS.iter().enumerate() {
+                columns.push((format!("lift_offs_{corner}"), r.lift_offs[w]));
+            }
         }
         if let Some(w) = &self.working_space {
             for (d, name) in DEFLECTION_NAMES.iter().enumerate() {
                 columns.push((format!("deflection_peak_{name}"), w.deflections[d].0));
                 columns.push((format!("deflection_rms_{name}"), w.deflections[d].1));
             }
+            for (corner, name) in CORNERS.iter().enumerate() {
+                columns.push((format!("stop_contacts_{name}"), w.stop_contacts[corner]));
+            }
+            for (corner, name) in CORNERS.iter().enumerate() {
+                columns.push((format!("stop_force_peak_{name}"), w.peak_stop_force[corner]));
+            }
         }
         columns
+    }
+}
+
+/// Why a plan cannot be made: comfort settings, or nonlinear elements that are not allowed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlanError {
+    /// The comfort settings.
+    Comfort(ComfortError),
+    /// A setting of the nonlinear elements.
+    Nonlinear(ParamError),
+}
+
+impl From<ComfortError> for PlanError {
+    fn from(error: ComfortError) -> Self {
+        PlanError::Comfort(error)
+    }
+}
+
+impl From<ParamError> for PlanError {
+    fn from(error: ParamError) -> Self {
+        PlanError::Nonlinear(error)
     }
 }
 
@@ -186,21 +224,33 @@ pub struct Plan {
     probes: Vec<Probe>,
     system: System,
     static_loads: [f64; N_WHEELS],
+    /// Each corner's stop element, if it has stops.
+    stops: [Option<usize>; N_WHEELS],
     dt: f64,
 }
 
 impl Plan {
-    /// The probes of `outputs` for `car`, runs of `duration` s at step `dt` (the duration
-    /// decides the running-r.m.s. window when the standard's 1 s is longer).
+    /// The probes of `outputs` for `car` with its nonlinear elements, runs of `duration` s at
+    /// step `dt` (the duration decides the running-r.m.s. window when the standard's 1 s is
+    /// longer).
     pub fn new(
         car: &FullCar,
+        nonlinear: &Nonlinear,
         outputs: &Outputs,
         comfort: &ComfortSettings,
         duration: f64,
         dt: f64,
-    ) -> Result<Self, ComfortError> {
+    ) -> Result<Self, PlanError> {
         let window = comfort.window_samples(duration, dt)?;
-        let static_loads = static_tyre_loads(car);
+        nonlinear.validate()?;
+        let static_loads = car.static_tyre_loads();
+        let elements = nonlinear.elements(car, &static_loads);
+        let mut stops = [None; N_WHEELS];
+        for (e, element) in elements.iter().enumerate() {
+            if let ElementKind::Stop(corner) = element.kind {
+                stops[corner] = Some(e);
+            }
+        }
         let mut asked: Vec<(Signal, Vec<Reducer>)> = Vec::new();
         if outputs.peaks {
             let peak = || vec![Reducer::PeakAbs];
@@ -222,29 +272,49 @@ impl Plan {
             }
         }
         if outputs.road_holding {
-            for (w, load) in static_loads.iter().enumerate() {
-                // A wheel leaves the road when its unloading exceeds its static load.
+            for w in 0..N_WHEELS {
+                asked.push((Signal::TyreLoad(w), vec![Reducer::Max, Reducer::Min]));
+                // A wheel leaves the road when the force its tyre would need falls below zero.
+                let air = 0.0;
                 let reducers = vec![
-                    Reducer::Max,
-                    Reducer::Min,
-                    Reducer::FirstBelow { level: -load },
+                    Reducer::FirstBelow { level: air },
+                    Reducer::FirstTimeBelow { level: air },
+                    Reducer::TimeBelow { level: air },
+                    Reducer::CrossingsBelow { level: air },
                 ];
-                asked.push((Signal::TyreLoad(w), reducers));
+                asked.push((Signal::TyreContact(w), reducers));
             }
         }
         if outputs.working_space {
-            for name in DEFLECTION_ELEMENTS {
-                let element = car
-                    .elements()
+            let index = |name: &str| {
+                car.elements()
                     .iter()
                     .position(|e| e.stiffness_name() == name)
-                    .unwrap_or(usize::MAX);
+                    .unwrap_or(usize::MAX)
+            };
+            for name in DEFLECTION_ELEMENTS {
                 let reducers = vec![Reducer::PeakAbs, Reducer::SumSquares];
-                asked.push((Signal::Deflection(element), reducers));
+                asked.push((Signal::Deflection(index(name)), reducers));
+            }
+            for (corner, stop) in stops.iter().enumerate() {
+                if let Some(e) = stop {
+                    let gaps = nonlinear.stops[corner];
+                    asked.push((Signal::Element(*e), vec![Reducer::PeakAbs]));
+                    let suspension = index(&format!("k_w{}z", corner + 1));
+                    let reducers = vec![
+                        Reducer::CrossingsBelow {
+                            level: -gaps.jounce,
+                        },
+                        Reducer::CrossingsAbove {
+                            level: gaps.rebound,
+                        },
+                    ];
+                    asked.push((Signal::Deflection(suspension), reducers));
+                }
             }
         }
         let signals: Vec<Signal> = asked.iter().map(|(s, _)| *s).collect();
-        let system = System::new(car, &signals);
+        let system = System::with_nonlinear(car, &elements, &static_loads, &signals);
         // Every signal asked is one the system has (its filters were appended for it), so
         // each has a row; an unknown one would read as zero.
         let probes = asked
@@ -258,6 +328,7 @@ impl Plan {
             probes,
             system,
             static_loads,
+            stops,
             dt,
         })
     }
@@ -276,21 +347,50 @@ impl Plan {
     /// and none is kept, so the memory does not grow with the run's length.
     pub fn run(&self, road: &dyn Road, settings: &RunSettings) -> Result<RunSummary, RunError> {
         let steps = settings.steps()?;
-        let discrete = Discrete::new(&self.system, settings.dt, settings.method)?;
         let mut accumulator = Accumulator::new(&self.probes);
-        let mut stepper = LinearStepper::new(&discrete);
-        run_from_rest(
-            &mut stepper,
-            road,
-            settings.speed,
-            settings.dt,
-            steps,
-            &mut |k, u, x| {
-                let (car, filters) = x.split_at(x.len().min(crate::numerics::N_STATE));
-                accumulator.observe(k, u.as_slice(), car, filters);
-            },
-        );
-        Ok(self.summary(&accumulator.finish(), steps + 1))
+        let mut psi = vec![0.0; self.system.nonlinear().len()];
+        let system = &self.system;
+        let mut observe = |k: usize, u: &crate::numerics::Input, x: &[f64]| {
+            let (car, filters) = x.split_at(x.len().min(N_STATE));
+            system.corrections(u.as_slice(), car, &mut psi);
+            let sample = Sample {
+                u: u.as_slice(),
+                x: car,
+                xf: filters,
+                psi: &psi,
+            };
+            accumulator.observe(k, &sample);
+        };
+        let events = if system.nonlinear().is_empty() {
+            let discrete = Discrete::new(system, settings.dt, settings.method)?;
+            let mut stepper = LinearStepper::new(&discrete);
+            run_from_rest(
+                &mut stepper,
+                road,
+                settings.speed,
+                settings.dt,
+                steps,
+                &mut observe,
+            );
+            0
+        } else {
+            if settings.method != Method::Exact {
+                return Err(DiscretiseError::NonlinearNeedsExact(settings.method).into());
+            }
+            let mut stepper = PwlStepper::new(PwlModel::new(system, settings.dt)?);
+            run_from_rest(
+                &mut stepper,
+                road,
+                settings.speed,
+                settings.dt,
+                steps,
+                &mut observe,
+            );
+            stepper.events()
+        };
+        let mut summary = self.summary(&accumulator.finish(), steps + 1);
+        summary.events = events;
+        Ok(summary)
     }
 
     /// The summary of a recorded run: each probe evaluated at every sample, the weighted seat
@@ -306,15 +406,24 @@ impl Plan {
         let mut values = vec![0.0; self.probes.len()];
         for k in 0..trajectory.len() {
             let (u, x) = (&trajectory.inputs[k], &trajectory.states[k]);
+            let psi = trajectory.corrections.get(k).map_or(&[][..], Vec::as_slice);
+            let sample = Sample {
+                u: u.as_slice(),
+                x: x.as_slice(),
+                psi,
+                ..Sample::default()
+            };
             for ((value, probe), axis) in values.iter_mut().zip(&self.probes).zip(&axes) {
                 *value = match axis {
                     Some(axis) => trajectory.weighted[k][*axis],
-                    None => probe.row.eval(u.as_slice(), x.as_slice(), &[]),
+                    None => probe.row.eval(&sample),
                 };
             }
             accumulator.observe_values(k, &values);
         }
-        self.summary(&accumulator.finish(), trajectory.len())
+        let mut summary = self.summary(&accumulator.finish(), trajectory.len());
+        summary.events = trajectory.events;
+        summary
     }
 
     /// The summary from what the probes kept over a run of `samples` samples.
@@ -364,9 +473,14 @@ impl Plan {
                 ..RoadHolding::default()
             };
             for w in 0..N_WHEELS {
-                let (max, min, first) = (read.value(), read.value(), read.sample());
+                let (max, min) = (read.value(), read.value());
+                let (first, first_time) = (read.sample(), read.time());
+                let (airborne, lift_offs) = (read.value(), read.value());
                 road.peak_dynamic_load[w] = max.max(-min);
                 road.unloading_ratio[w] = (-min).max(0.0) / self.static_loads[w];
+                road.airborne[w] = airborne * dt;
+                road.lift_offs[w] = lift_offs;
+                road.first_lift_off[w] = first_time.map(|t| t * dt);
                 if let Some(k) = first {
                     let t = k as f64 * dt;
                     if road.leaves_road.is_none_or(|(_, earliest)| t < earliest) {
@@ -381,6 +495,12 @@ impl Plan {
             for d in &mut space.deflections {
                 let (peak, squares) = (read.value(), read.value());
                 *d = (peak, (squares / n).sqrt());
+            }
+            for (corner, stop) in self.stops.iter().enumerate() {
+                if stop.is_some() {
+                    space.peak_stop_force[corner] = read.value();
+                    space.stop_contacts[corner] = read.value() + read.value();
+                }
             }
             summary.working_space = Some(space);
         }
@@ -399,24 +519,31 @@ impl Reader<'_> {
     fn sample(&mut self) -> Option<usize> {
         self.0.next().and_then(|r| r.sample())
     }
+
+    fn time(&mut self) -> Option<f64> {
+        self.0.next().and_then(|r| r.time())
+    }
 }
 
-/// Runs the car over the road and records every sample, with the summary of everything
-/// ([`Outputs::default`]): what `fullcar simulate` reports.
+/// Runs the car (with its nonlinear elements) over the road and records every sample, with the
+/// summary of everything ([`Outputs::default`]): what `fullcar simulate` reports.
 pub fn simulate_and_summarise(
     car: &FullCar,
+    nonlinear: &Nonlinear,
     road: &dyn Road,
     settings: &RunSettings,
     comfort: &ComfortSettings,
 ) -> Result<(Trajectory, RunSummary), crate::Error> {
     let plan = Plan::new(
         car,
+        nonlinear,
         &Outputs::default(),
         comfort,
         settings.duration,
         settings.dt,
     )?;
-    let trajectory = crate::numerics::simulate(car, road, settings)?;
+    let elements = nonlinear.elements(car, &car.static_tyre_loads());
+    let trajectory = crate::numerics::simulate_nonlinear(car, &elements, road, settings)?;
     let summary = plan.summarise(&trajectory);
     Ok((trajectory, summary))
 }

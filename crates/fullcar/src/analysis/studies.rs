@@ -3,8 +3,8 @@
 
 use super::comfort::ComfortSettings;
 use super::outputs::{Outputs, Peaks, Plan, RunSummary};
-use crate::model::{Coordinate, FullCar, ModelVariant, Params};
-use crate::numerics::{Method, RunSettings, Trajectory, simulate};
+use crate::model::{Coordinate, FullCar, ModelVariant, Nonlinear, Params};
+use crate::numerics::{Method, RunSettings, Trajectory, simulate_nonlinear};
 use crate::road::{PaperSine, RoadSpec, SineSettings};
 
 use super::sweep::{RunLength, SweepBase, SweepError, range, sweep};
@@ -34,6 +34,8 @@ pub struct StudySettings {
     pub method: Method,
     /// Which equations the car follows.
     pub variant: ModelVariant,
+    /// The car's nonlinear elements (default: none, the paper's linear car).
+    pub nonlinear: Nonlinear,
     /// How comfort is evaluated.
     pub comfort: ComfortSettings,
 }
@@ -85,15 +87,19 @@ pub fn mass_study(settings: &StudySettings) -> Result<MassStudy, SweepError> {
         };
         let plan = Plan::new(
             &car,
+            &settings.nonlinear,
             &Outputs::default(),
             &settings.comfort,
             STUDY_DURATION,
             settings.dt,
         )?;
-        let run = simulate(&car, &road, &run_settings).map_err(|source| SweepError::Run {
-            name: "m_c".into(),
-            value: m_c,
-            source,
+        let elements = settings.nonlinear.elements(&car, &car.static_tyre_loads());
+        let run = simulate_nonlinear(&car, &elements, &road, &run_settings).map_err(|source| {
+            SweepError::Run {
+                name: "m_c".into(),
+                value: m_c,
+                source,
+            }
         })?;
         let summary = plan.summarise(&run);
         runs.push(run);
@@ -121,6 +127,7 @@ pub fn speed_study(
         dt: settings.dt,
         method: settings.method,
         variant: settings.variant,
+        nonlinear: settings.nonlinear.clone(),
         comfort: settings.comfort,
         outputs: Outputs::default(),
     };

@@ -6,9 +6,12 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use super::comfort::{ComfortError, ComfortSettings};
-use super::outputs::{Outputs, Plan, RunSummary};
-use crate::model::{FullCar, ModelVariant, ParamError, Params};
-use crate::numerics::{BatchRun, Discrete, Method, RunError, RunSettings, batch_reduce};
+use super::outputs::{Outputs, Plan, PlanError, RunSummary};
+use crate::model::{FullCar, ModelVariant, Nonlinear, ParamError, Params};
+use crate::numerics::{
+    BatchRun, Discrete, DiscretiseError, Method, PwlModel, RunError, RunSettings, Stepping,
+    batch_reduce,
+};
 use crate::road::{Road, RoadError, RoadSpec};
 use crate::{Setting, Vocabulary};
 
@@ -40,6 +43,8 @@ pub struct SweepBase {
     pub method: Method,
     /// Which equations the car follows.
     pub variant: ModelVariant,
+    /// The car's nonlinear elements (default: none, the paper's linear car).
+    pub nonlinear: Nonlinear,
     /// How comfort is evaluated.
     pub comfort: ComfortSettings,
     /// What each run reports (default: everything).
@@ -190,6 +195,15 @@ impl From<ComfortError> for SweepError {
     }
 }
 
+impl From<PlanError> for SweepError {
+    fn from(error: PlanError) -> Self {
+        match error {
+            PlanError::Comfort(e) => SweepError::Comfort(e),
+            PlanError::Nonlinear(e) => SweepError::Params(e),
+        }
+    }
+}
+
 /// The most values one sweep may hold: a million runs, hours of work.
 pub const MAX_SWEEP_VALUES: usize = 1_000_000;
 
@@ -325,18 +339,52 @@ pub fn sweep(
         let car = FullCar::with_variant(&base.params, base.variant)?;
         let road = base.road.build(car.wheelbase(), extent)?;
         let shortest = cars.iter().map(|c| c.2).min().unwrap_or(0) as f64 * base.dt;
-        let plan = Plan::new(&car, &base.outputs, &base.comfort, shortest, base.dt)?;
-        let discrete = Discrete::new(plan.system(), base.dt, base.method)
-            .map_err(|e| run_error(values[0], e.into()))?;
+        let plan = Plan::new(
+            &car,
+            &base.nonlinear,
+            &base.outputs,
+            &base.comfort,
+            shortest,
+            base.dt,
+        )?;
         let runs: Vec<BatchRun> = cars
             .iter()
             .map(|&(_, speed, steps)| BatchRun { speed, steps })
             .collect();
-        let reduced = batch_reduce(&discrete, road.as_ref(), &runs, plan.probes(), progress);
-        return Ok(reduced
+        let outcome = if plan.system().nonlinear().is_empty() {
+            let discrete = Discrete::new(plan.system(), base.dt, base.method)
+                .map_err(|e| run_error(values[0], e.into()))?;
+            batch_reduce(
+                Stepping::Linear(&discrete),
+                road.as_ref(),
+                &runs,
+                plan.probes(),
+                progress,
+            )
+        } else {
+            if base.method != Method::Exact {
+                let error = DiscretiseError::NonlinearNeedsExact(base.method);
+                return Err(run_error(values[0], error.into()));
+            }
+            let model = PwlModel::new(plan.system(), base.dt)
+                .map_err(|e| run_error(values[0], e.into()))?;
+            batch_reduce(
+                Stepping::Piecewise(&model),
+                road.as_ref(),
+                &runs,
+                plan.probes(),
+                progress,
+            )
+        };
+        return Ok(outcome
+            .reduced
             .iter()
+            .zip(&outcome.events)
             .zip(&runs)
-            .map(|(r, run)| plan.summary(r, run.steps + 1))
+            .map(|((r, events), run)| RunSummary {
+                events: *events,
+                ..plan.summary(r, run.steps + 1)
+            })
             .collect());
     }
 
@@ -356,7 +404,14 @@ pub fn sweep(
             }
         };
         let duration = *steps as f64 * base.dt;
-        let plan = Plan::new(&car, &base.outputs, &base.comfort, duration, base.dt)?;
+        let plan = Plan::new(
+            &car,
+            &base.nonlinear,
+            &base.outputs,
+            &base.comfort,
+            duration,
+            base.dt,
+        )?;
         let settings = RunSettings {
             speed: *speed,
             duration,

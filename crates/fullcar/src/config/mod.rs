@@ -7,7 +7,10 @@ mod roads;
 
 use std::path::{Path, PathBuf};
 
-pub use params::{params_from_toml, params_to_toml, parse_assignment, read_params_file};
+pub use params::{
+    params_from_toml, params_to_toml, parse_assignment, read_params_file, read_vehicle_file,
+    vehicle_from_toml, vehicle_to_toml,
+};
 pub use roads::{
     RoadRequest, read_profile_csv, read_road_file, road, road_to_toml, setting_value, sine_settings,
 };

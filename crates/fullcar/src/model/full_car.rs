@@ -1,11 +1,15 @@
 //! The full car assembled from its force elements: `M q̈ + C q̇ + K q = F r`.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 use super::coordinates::{Coordinate, N_DOF, N_WHEELS};
 use super::elements::{ForceElement, paper_elements};
 use super::equations::{ModelVariant, equations};
 use super::params::{ParamError, Params};
+
+/// Standard gravity, m/s²: it sets the static deflections and tyre loads; displacements are
+/// measured from the equilibrium it gives.
+pub const GRAVITY: f64 = 9.80665;
 
 /// The linear second-order model `M q̈ + C q̇ + K q = F r` of the 14-DOF car.
 ///
@@ -140,6 +144,30 @@ impl FullCar {
     /// The wheelbase `a + b`, m: how much later the rear wheels meet the road.
     pub fn wheelbase(&self) -> f64 {
         self.params.a + self.params.b
+    }
+
+    /// The static tyre loads, N: the model's deflection under gravity, `K q = −M g` on the
+    /// vertical coordinates, read through the tyre springs. The four supports make the split
+    /// statically indeterminate; the springs decide it, as they do on the real car. They sum
+    /// to the weight.
+    pub fn static_tyre_loads(&self) -> [f64; N_WHEELS] {
+        let k = DMatrix::from_column_slice(N_DOF, N_DOF, self.stiffness.as_slice());
+        let gravity = DVector::from_fn(N_DOF, |i, _| {
+            if Coordinate::ALL[i].is_vertical() {
+                -self.mass[i] * GRAVITY
+            } else {
+                0.0
+            }
+        });
+        // K is singular (the lateral drift), but gravity has no lateral part: the least-squares
+        // solution is the exact one with no drift. (The SVD is computed with both factors, so
+        // the solve cannot fail; were it to, the loads would be NaN, never a panic.)
+        let q = k
+            .svd(true, true)
+            .solve(&gravity, 1e-12)
+            .unwrap_or_else(|_| DVector::from_element(N_DOF, f64::NAN));
+        let k_r = self.params.k_r();
+        std::array::from_fn(|w| -k_r[w] * q[Coordinate::WHEEL_Z[w].index()])
     }
 
     /// Kinetic energy `½ q̇ᵀ M q̇`, J.

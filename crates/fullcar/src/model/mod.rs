@@ -4,6 +4,7 @@ mod coordinates;
 mod elements;
 mod equations;
 mod full_car;
+mod nonlinear;
 mod params;
 
 pub use coordinates::{Coordinate, N_DOF, N_WHEELS};
@@ -11,5 +12,11 @@ pub use elements::{ForceElement, Lever, Term, paper_elements};
 pub use equations::{
     Equation, EquationTerm, ModelVariant, equations, inertia_symbol, missing_terms,
 };
-pub use full_car::FullCar;
-pub use params::{GROUPS, PARAMETERS, ParamError, ParamInfo, ParamKind, Params, param_info};
+pub use full_car::{FullCar, GRAVITY};
+pub use nonlinear::{
+    BumpStop, Contact, DamperLaw, ElementKind, Nonlinear, NonlinearElement, PiecewiseLinear,
+    Variable,
+};
+pub use params::{
+    GROUPS, PARAMETERS, ParamError, ParamInfo, ParamKind, Params, Vehicle, param_info,
+};

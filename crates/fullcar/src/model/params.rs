@@ -88,6 +88,36 @@ pub enum ParamError {
         /// The nearest known name, if one is close.
         suggestion: Option<&'static str>,
     },
+    /// A word-valued setting with a word it does not take.
+    #[error("{name} = `{value}` is not allowed: use {allowed}")]
+    BadWord {
+        /// The setting.
+        name: &'static str,
+        /// The word given.
+        value: String,
+        /// The words allowed.
+        allowed: &'static str,
+    },
+    /// A setting of the nonlinear elements out of its range.
+    #[error("{name} = {value} is not allowed: {rule} ({unit})")]
+    InvalidSetting {
+        /// The setting (`gap_w2z_jounce`).
+        name: String,
+        /// Its value.
+        value: f64,
+        /// The rule broken.
+        rule: &'static str,
+        /// Its unit.
+        unit: &'static str,
+    },
+    /// A damper table that cannot be a damper.
+    #[error("{name}: {problem}")]
+    BadTable {
+        /// The table's name (`damper_w1z`).
+        name: String,
+        /// What is wrong with it.
+        problem: String,
+    },
     /// The value breaks the rule of the parameter's kind.
     #[error("{name} = {value} is not allowed: {rule} ({unit})")]
     Invalid {
@@ -208,6 +238,39 @@ fn group_of(name: &str) -> Option<String> {
 /// The per-wheel groups: each name sets all four wheels at once (`k_wz` sets `k_w1z`..`k_w4z`).
 pub const GROUPS: &[&str] = &["k_wz", "k_wy", "c_wz", "c_wy", "k_r"];
 
+/// A car as a user describes it: the paper's parameters and the elements beyond the linear
+/// model. What a parameter file holds.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Vehicle {
+    /// The paper's parameters (Table 1 by default).
+    pub params: Params,
+    /// Contact, stops and dampers (the paper's linear car by default).
+    pub nonlinear: super::Nonlinear,
+}
+
+impl Vehicle {
+    /// Sets one number by name: a parameter or group of the paper, or a scalar setting of the
+    /// nonlinear elements (`k_w1z_stop`, `gap_wz_jounce`, `c_w3z_rebound`, …).
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+        match self.params.set(name, value) {
+            Ok(()) => Ok(()),
+            Err(unknown) => {
+                if self.nonlinear.set(name, value)? {
+                    Ok(())
+                } else {
+                    Err(unknown)
+                }
+            }
+        }
+    }
+
+    /// Checks the parameters and the nonlinear settings.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.params.validate()?;
+        self.nonlinear.validate()
+    }
+}
+
 /// Looks up a parameter's description by name.
 pub fn param_info(name: &str) -> Option<&'static ParamInfo> {
     PARAMETERS.iter().find(|info| info.name == name)
@@ -294,7 +357,16 @@ fn nearest_name(name: &str) -> Option<&'static str> {
         PARAMETERS
             .iter()
             .map(|info| info.name)
-            .chain(GROUPS.iter().copied()),
+            .chain(GROUPS.iter().copied())
+            .chain(super::Nonlinear::NAMES)
+            .chain([
+                "contact",
+                "damper_wz",
+                "damper_w1z",
+                "damper_w2z",
+                "damper_w3z",
+                "damper_w4z",
+            ]),
     )
 }
 

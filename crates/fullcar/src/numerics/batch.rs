@@ -4,12 +4,13 @@
 //!
 //! The kernel knows rows and reducers, not what they mean: the analysis layer asks for them.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, SMatrix};
 use rayon::prelude::*;
 
 use super::discretise::Discrete;
-use super::reduce::{Probe, Reduced, Reducer};
-use super::state_space::N_STATE;
+use super::pwl::{Mode, ModeCache, PwlModel};
+use super::reduce::{Probe, Reduced, Reducer, fraction_below};
+use super::state_space::{Input, N_STATE};
 use super::system::Var;
 use crate::model::N_WHEELS;
 use crate::road::Road;
@@ -23,86 +24,198 @@ pub struct BatchRun {
     pub steps: usize,
 }
 
-/// Columns of the kernel's per-run variables: `[u[k] (4) | u[k+1] (4) | x (28) | x_f]`. The
-/// inputs come first so that, once the road is behind every run of a chunk, the products can
-/// skip them by starting at column `X`.
+/// How a batch steps: one linear discretisation, or the piecewise-linear car.
+#[derive(Clone, Copy)]
+pub enum Stepping<'a> {
+    /// Every run on the same linear map.
+    Linear(&'a Discrete),
+    /// The piecewise-linear car: the products take the linear mode's map, and every run that is
+    /// off it, or leaves it during a step, is stepped again on its own, exactly.
+    Piecewise(&'a PwlModel<'a>),
+}
+
+/// What a batch gives: the reductions of every run, and for a piecewise-linear car the events
+/// of each run and the distinct modes all runs met.
+#[derive(Clone, Debug, Default)]
+pub struct BatchOutcome {
+    /// One list of [`Reduced`] per run, in the order of the probes and their reducers.
+    pub reduced: Vec<Vec<Reduced>>,
+    /// Mode switches of each run.
+    pub events: Vec<usize>,
+    /// Distinct modes met over the batch.
+    pub modes: usize,
+}
+
+/// Columns of the kernel's per-run variables: `[u[k] (4) | u[k+1] (4) | x (28) | x_f | ψ | 1]`.
+/// The inputs come first so that, once the road is behind a run, the products can skip them by
+/// starting at column `X`; the corrections `ψ` and the constant are read by the probes only.
 const U0: usize = 0;
 const U1: usize = N_WHEELS;
 const X: usize = 2 * N_WHEELS;
 const XF: usize = X + N_STATE;
 
-/// A probe's row as `(column, coefficient)` terms over the kernel's variables.
-type Sparse = Vec<(usize, f64)>;
+/// Where the variables past the filters start: the corrections, then the constant.
+#[derive(Clone, Copy, Debug)]
+struct Layout {
+    /// First column of `ψ`.
+    psi: usize,
+    /// The constant's column.
+    one: usize,
+}
 
-fn column(var: Var) -> usize {
-    match var {
-        Var::Road(w) => U0 + w,
-        Var::State(j) => X + j,
-        Var::Filter(j) => XF + j,
+impl Layout {
+    fn column(&self, var: Var) -> usize {
+        match var {
+            Var::Road(w) => U0 + w,
+            Var::State(j) => X + j,
+            Var::Filter(j) => XF + j,
+            Var::Nonlinear(e) => self.psi + e,
+            Var::One => self.one,
+        }
+    }
+
+    fn columns(&self) -> usize {
+        self.one + 1
     }
 }
 
+/// A probe's row as `(column, coefficient)` terms over the kernel's variables.
+type Sparse = Vec<(usize, f64)>;
+
 /// What the probes of many runs from rest over one road keep, all runs with the same model and
-/// step: one list of [`Reduced`] per run, in the order of the probes and their reducers, as
-/// [`super::Accumulator`] gives for one run.
+/// step, as [`super::Accumulator`] gives for one run.
 ///
 /// Variables are stored runs-by-columns: column `j` holds variable `j` of every run, so that
 /// each step is two matrix products, `X' = Z[x, u] [Φ Γ0 Γ1]ᵀ` and
 /// `X_f' = Z [Φ_x Γ0_f Γ1_f Φ_f]ᵀ`, and every probe is a few vectorised sums over columns.
-/// Runs are split into chunks stepped in parallel; `progress` is called with the number of runs
-/// each chunk held.
+/// Runs are split into groups stepped in parallel; `progress` is called with the number of runs
+/// each group held.
 pub fn batch_reduce(
-    discrete: &Discrete,
+    stepping: Stepping,
     road: &dyn Road,
     runs: &[BatchRun],
     probes: &[Probe],
     progress: &(dyn Fn(usize) + Sync),
-) -> Vec<Vec<Reduced>> {
-    let filters = discrete.filters();
-    let order = filters.order;
+) -> BatchOutcome {
+    let (car, filters, dt) = match stepping {
+        Stepping::Linear(discrete) => {
+            let f = discrete.filters();
+            let car = (*discrete.phi(), *discrete.gamma0(), *discrete.gamma1());
+            let filters = (
+                f.phi_x.clone(),
+                f.phi_f.clone(),
+                f.gamma0.clone(),
+                f.gamma1.clone(),
+            );
+            (car, filters, discrete.dt())
+        }
+        Stepping::Piecewise(model) => {
+            let map = model.linear_map(&mut ModeCache::default());
+            let n = model.order();
+            let order = n - N_STATE;
+            let car = (
+                map.phi.fixed_view::<N_STATE, N_STATE>(0, 0).into_owned(),
+                map.gamma0
+                    .fixed_view::<N_STATE, N_WHEELS>(0, 0)
+                    .into_owned(),
+                map.gamma1
+                    .fixed_view::<N_STATE, N_WHEELS>(0, 0)
+                    .into_owned(),
+            );
+            let filters = (
+                map.phi.view((N_STATE, 0), (order, N_STATE)).into_owned(),
+                map.phi
+                    .view((N_STATE, N_STATE), (order, order))
+                    .into_owned(),
+                map.gamma0.rows(N_STATE, order).into_owned(),
+                map.gamma1.rows(N_STATE, order).into_owned(),
+            );
+            (car, filters, model.dt())
+        }
+    };
+    let (phi, gamma0, gamma1): (
+        SMatrix<f64, N_STATE, N_STATE>,
+        SMatrix<f64, N_STATE, N_WHEELS>,
+        SMatrix<f64, N_STATE, N_WHEELS>,
+    ) = car;
+    let (phi_x, phi_f, gamma0_f, gamma1_f) = filters;
+    let order = phi_f.nrows();
+    let elements = match stepping {
+        Stepping::Piecewise(model) => model.system().nonlinear().len(),
+        Stepping::Linear(_) => 0,
+    };
+    let layout = Layout {
+        psi: XF + order,
+        one: XF + order + elements,
+    };
     let mut step_t = DMatrix::<f64>::zeros(XF, N_STATE);
     step_t
         .view_mut((X, 0), (N_STATE, N_STATE))
-        .copy_from(&discrete.phi().transpose());
+        .copy_from(&phi.transpose());
     step_t
         .view_mut((U0, 0), (N_WHEELS, N_STATE))
-        .copy_from(&discrete.gamma0().transpose());
+        .copy_from(&gamma0.transpose());
     step_t
         .view_mut((U1, 0), (N_WHEELS, N_STATE))
-        .copy_from(&discrete.gamma1().transpose());
+        .copy_from(&gamma1.transpose());
     let mut filter_t = DMatrix::<f64>::zeros(XF + order, order);
     if order > 0 {
         filter_t
             .view_mut((X, 0), (N_STATE, order))
-            .copy_from(&filters.phi_x.transpose());
+            .copy_from(&phi_x.transpose());
         filter_t
             .view_mut((U0, 0), (N_WHEELS, order))
-            .copy_from(&filters.gamma0.transpose());
+            .copy_from(&gamma0_f.transpose());
         filter_t
             .view_mut((U1, 0), (N_WHEELS, order))
-            .copy_from(&filters.gamma1.transpose());
+            .copy_from(&gamma1_f.transpose());
         filter_t
             .view_mut((XF, 0), (order, order))
-            .copy_from(&filters.phi_f.transpose());
+            .copy_from(&phi_f.transpose());
     }
+    let sparse = |terms: &[(Var, f64)]| -> Sparse {
+        terms
+            .iter()
+            .map(|&(var, c)| (layout.column(var), c))
+            .filter(|(j, _)| *j < layout.columns())
+            .collect()
+    };
     let probes: Vec<(Sparse, Vec<Reducer>)> = probes
         .iter()
-        .map(|p| {
-            let terms = p
-                .row
-                .terms()
-                .iter()
-                .map(|&(var, c)| (column(var), c))
-                .filter(|(j, _)| *j < XF + order)
-                .collect();
-            (terms, p.reducers.clone())
-        })
+        .map(|p| (sparse(p.row.terms()), p.reducers.clone()))
         .collect();
+    let piecewise = match stepping {
+        Stepping::Piecewise(model) => Some(Piecewise {
+            model,
+            variables: model
+                .system()
+                .nonlinear()
+                .iter()
+                .map(|e| {
+                    let rate = e.rate.as_ref().map(|r| sparse(r.terms()));
+                    // The road's part of a deflection's rate: the coefficients of its heights.
+                    let road: Vec<(usize, f64)> = e
+                        .variable
+                        .terms()
+                        .iter()
+                        .filter_map(|&(var, c)| match var {
+                            Var::Road(w) => Some((w, c)),
+                            _ => None,
+                        })
+                        .collect();
+                    (sparse(e.variable.terms()), rate, road)
+                })
+                .collect(),
+        }),
+        Stepping::Linear(_) => None,
+    };
     let kernel = Kernel {
         step_t,
         filter_t,
         probes,
-        dt: discrete.dt(),
+        dt,
+        layout,
+        piecewise,
     };
 
     // One group of runs per core, dealt round-robin so that each holds slow and fast runs alike
@@ -118,31 +231,52 @@ pub fn batch_reduce(
         })
         .filter(|g| !g.is_empty())
         .collect();
-    let results: Vec<Vec<Vec<Reduced>>> = groups
+    let results: Vec<(Vec<Vec<Reduced>>, Vec<usize>, ModeCache)> = groups
         .par_iter()
         .map(|group| {
             let chunk: Vec<BatchRun> = group.iter().map(|&i| runs[i]).collect();
-            let reduced = kernel.run(road, &chunk);
+            let outcome = kernel.run(road, &chunk);
             progress(chunk.len());
-            reduced
+            outcome
         })
         .collect();
-    let mut out = vec![Vec::new(); runs.len()];
-    for (group, reduced) in groups.iter().zip(results) {
-        for (&i, r) in group.iter().zip(reduced) {
-            out[i] = r;
+    let mut out = BatchOutcome {
+        reduced: vec![Vec::new(); runs.len()],
+        events: vec![0; runs.len()],
+        modes: 0,
+    };
+    let mut modes: std::collections::HashSet<Mode> = std::collections::HashSet::new();
+    for (group, (reduced, events, cache)) in groups.iter().zip(results) {
+        for ((&i, r), e) in group.iter().zip(reduced).zip(events) {
+            out.reduced[i] = r;
+            out.events[i] = e;
         }
+        modes.extend(cache.modes().cloned());
     }
+    out.modes = modes.len();
     out
 }
 
-struct Kernel {
+/// The piecewise-linear part of a kernel: the model, and each element's variable, rate and
+/// road coefficients over the kernel's columns.
+struct Piecewise<'a> {
+    model: &'a PwlModel<'a>,
+    variables: Vec<Columns>,
+}
+
+/// An element's variable, its rate (for a deflection) and its road coefficients `(wheel, c)`,
+/// over the kernel's columns.
+type Columns = (Sparse, Option<Sparse>, Vec<(usize, f64)>);
+
+struct Kernel<'a> {
     /// `[Φ Γ0 Γ1]ᵀ`, 36 × 28.
     step_t: DMatrix<f64>,
     /// `[Φ_x Γ0_f Γ1_f Φ_f]ᵀ`, (36 + F) × F.
     filter_t: DMatrix<f64>,
     probes: Vec<(Sparse, Vec<Reducer>)>,
     dt: f64,
+    layout: Layout,
+    piecewise: Option<Piecewise<'a>>,
 }
 
 /// One reducer's accumulators, one slot per run.
@@ -155,6 +289,16 @@ enum Slots {
         max: Vec<f64>,
     },
     First(Vec<Option<usize>>),
+    /// An interval quantity (time below, crossings) and the previous sample of each run.
+    Interval {
+        previous: Vec<f64>,
+        total: Vec<f64>,
+    },
+    /// An interpolated first crossing and the previous sample.
+    FirstTime {
+        previous: Vec<f64>,
+        first: Vec<Option<f64>>,
+    },
 }
 
 impl Slots {
@@ -171,6 +315,16 @@ impl Slots {
                 max: vec![0.0; n],
             },
             Reducer::FirstBelow { .. } => Slots::First(vec![None; n]),
+            Reducer::FirstTimeBelow { .. } => Slots::FirstTime {
+                previous: vec![f64::NAN; n],
+                first: vec![None; n],
+            },
+            Reducer::TimeBelow { .. }
+            | Reducer::CrossingsBelow { .. }
+            | Reducer::CrossingsAbove { .. } => Slots::Interval {
+                previous: vec![f64::NAN; n],
+                total: vec![0.0; n],
+            },
         }
     }
 
@@ -179,6 +333,8 @@ impl Slots {
             Slots::Fold(v) => Reduced::Value(v[r]),
             Slots::Window { max, .. } => Reduced::Value(max[r]),
             Slots::First(k) => Reduced::Sample(k[r]),
+            Slots::Interval { total, .. } => Reduced::Value(total[r]),
+            Slots::FirstTime { first, .. } => Reduced::Time(first[r]),
         }
     }
 }
@@ -221,8 +377,12 @@ fn evaluate(out: &mut [f64], z: &[f64], n: usize, terms: &Sparse, rows: std::ops
     }
 }
 
-impl Kernel {
-    fn run(&self, road: &dyn Road, runs: &[BatchRun]) -> Vec<Vec<Reduced>> {
+impl Kernel<'_> {
+    fn run(
+        &self,
+        road: &dyn Road,
+        runs: &[BatchRun],
+    ) -> (Vec<Vec<Reduced>>, Vec<usize>, ModeCache) {
         // The product's micro-kernel takes runs eight at a time: pad with runs standing still
         // (speed 0, as long as the longest) so that no ragged edge is left, and drop them after.
         let wanted = runs.len();
@@ -244,13 +404,21 @@ impl Kernel {
             .iter()
             .map(|(_, reducers)| reducers.iter().map(|r| Slots::new(r, n)).collect())
             .collect();
-        let mut z = DMatrix::<f64>::zeros(n, columns);
-        let mut z_next = DMatrix::<f64>::zeros(n, columns);
+        let width = self.layout.columns();
+        let mut z = DMatrix::<f64>::zeros(n, width);
+        let mut z_next = DMatrix::<f64>::zeros(n, width);
+        z.column_mut(self.layout.one).fill(1.0);
+        z_next.column_mut(self.layout.one).fill(1.0);
         let mut buffer = vec![0.0; n];
         // Every run starts at x = 0, so all see the same first road heights.
         let u0 = road.heights(0.0);
         for (wheel, height) in u0.iter().enumerate() {
             z.column_mut(U0 + wheel).fill(*height);
+        }
+        let mut state = self.piecewise.as_ref().map(|p| PiecewiseState::new(p, n));
+        if let (Some(p), Some(st)) = (&self.piecewise, &mut state) {
+            st.start(p, z.as_slice(), n);
+            st.write_corrections(p, z.as_mut_slice(), n, self.layout);
         }
         let end = road.zero_beyond();
         // Whether each run's road heights are non-zero at the start and the end of the step.
@@ -307,16 +475,33 @@ impl Kernel {
             let (from, to) = (U1 * n, U0 * n);
             z_next.as_mut_slice()[to..to + N_WHEELS * n]
                 .copy_from_slice(&z.as_slice()[from..from + N_WHEELS * n]);
+            if let (Some(p), Some(st)) = (&self.piecewise, &mut state) {
+                st.fix_up(
+                    p,
+                    &z,
+                    &mut z_next,
+                    n,
+                    order,
+                    self.dt,
+                    self.layout,
+                    &mut buffer,
+                );
+            }
             std::mem::swap(&mut z, &mut z_next);
         }
-        (0..wanted)
+        let (events, cache) = match state {
+            Some(st) => (st.events, st.cache),
+            None => (vec![0; n], ModeCache::default()),
+        };
+        let reduced = (0..wanted)
             .map(|r| {
                 slots
                     .iter()
                     .flat_map(|probe| probe.iter().map(move |s| s.get(r)))
                     .collect()
             })
-            .collect()
+            .collect();
+        (reduced, events[..wanted].to_vec(), cache)
     }
 
     /// Adds sample `k` of every run still running to the accumulators.
@@ -430,6 +615,152 @@ impl Kernel {
     }
 }
 
+/// Each run's mode, events and element variables in a piecewise-linear batch.
+struct PiecewiseState {
+    modes: Vec<Mode>,
+    linear: Mode,
+    events: Vec<usize>,
+    cache: ModeCache,
+    /// Each element's variable at the current sample, one value per run.
+    values: Vec<Vec<f64>>,
+    /// The same at the end of the step being taken.
+    ends: Vec<Vec<f64>>,
+    /// A deflection's rate at the start and the end of the step.
+    rates: [Vec<f64>; 2],
+    /// The bounds of each element's linear segment.
+    bounds: Vec<(f64, f64)>,
+}
+
+impl PiecewiseState {
+    fn new(p: &Piecewise, n: usize) -> Self {
+        let elements = p.variables.len();
+        let linear = p.model.linear_mode();
+        let bounds = (0..elements)
+            .map(|e| p.model.segment_bounds(e, usize::from(linear[e])))
+            .collect();
+        Self {
+            modes: vec![linear.clone(); n],
+            linear,
+            events: vec![0; n],
+            cache: ModeCache::default(),
+            values: vec![vec![0.0; n]; elements],
+            ends: vec![vec![0.0; n]; elements],
+            rates: [vec![0.0; n], vec![0.0; n]],
+            bounds,
+        }
+    }
+
+    /// Each element's variable at the sample held in `z` (road heights in its `u[k]` columns).
+    fn values_at(p: &Piecewise, z: &[f64], n: usize, out: &mut [Vec<f64>]) {
+        for ((variable, _, _), values) in p.variables.iter().zip(out) {
+            evaluate(values, z, n, variable, 0..n);
+        }
+    }
+
+    /// The modes the runs start in, from their first sample.
+    fn start(&mut self, p: &Piecewise, z: &[f64], n: usize) {
+        Self::values_at(p, z, n, &mut self.values);
+        let nonlinear = p.model.system().nonlinear();
+        for (r, mode) in self.modes.iter_mut().enumerate() {
+            for (e, segment) in mode.iter_mut().enumerate() {
+                *segment = nonlinear[e].law.segment(self.values[e][r]) as u16;
+            }
+        }
+    }
+
+    /// The corrections `ψ` at the current sample into their columns.
+    fn write_corrections(&self, p: &Piecewise, z: &mut [f64], n: usize, layout: Layout) {
+        for (e, element) in p.model.system().nonlinear().iter().enumerate() {
+            let column = &mut z[(layout.psi + e) * n..(layout.psi + e + 1) * n];
+            for (c, s) in column.iter_mut().zip(&self.values[e]) {
+                *c = element.law.value(*s);
+            }
+        }
+    }
+
+    /// After the products have stepped every run on the linear mode: the runs off it, or that
+    /// may have left it during the step, are stepped again on their own, exactly; then the new
+    /// sample's variables and corrections. `z` holds the step's start (road heights at both
+    /// ends), `z_next` its end (`u[k+1]` already in its `u[k]` columns).
+    #[allow(clippy::too_many_arguments)]
+    fn fix_up(
+        &mut self,
+        p: &Piecewise,
+        z: &DMatrix<f64>,
+        z_next: &mut DMatrix<f64>,
+        n: usize,
+        order: usize,
+        dt: f64,
+        layout: Layout,
+        buffer: &mut [f64],
+    ) {
+        Self::values_at(p, z_next.as_slice(), n, &mut self.ends);
+        let mut restep = vec![false; n];
+        for (r, mode) in self.modes.iter().enumerate() {
+            restep[r] = *mode != self.linear;
+        }
+        for (e, (_, rate, road)) in p.variables.iter().enumerate() {
+            let (lo, hi) = self.bounds[e];
+            match rate {
+                Some(rate) => {
+                    // ṡ = g·q̇ + (road coefficients)·(u[k+1] − u[k]) / dt at both ends.
+                    for (end, zz) in [(0, z.as_slice()), (1, z_next.as_slice())] {
+                        evaluate(buffer, zz, n, rate, 0..n);
+                        self.rates[end].copy_from_slice(&buffer[..n]);
+                    }
+                    for r in 0..n {
+                        let road_rate: f64 = road
+                            .iter()
+                            .map(|&(w, c)| c * (z[(r, U1 + w)] - z[(r, U0 + w)]) / dt)
+                            .sum();
+                        let (m0, m1) = (
+                            (self.rates[0][r] + road_rate) * dt,
+                            (self.rates[1][r] + road_rate) * dt,
+                        );
+                        let (s0, s1) = (self.values[e][r], self.ends[e][r]);
+                        restep[r] |= super::pwl::may_leave(lo, hi, s0, s1, Some((m0, m1)));
+                    }
+                }
+                None => {
+                    for (r, again) in restep.iter_mut().enumerate().take(n) {
+                        let (s0, s1) = (self.values[e][r], self.ends[e][r]);
+                        *again |= super::pwl::may_leave(lo, hi, s0, s1, None);
+                    }
+                }
+            }
+        }
+        let states = N_STATE + order;
+        let mut x = vec![0.0; states];
+        let mut any = false;
+        for r in (0..n).filter(|&r| restep[r]) {
+            any = true;
+            for (j, value) in x.iter_mut().enumerate() {
+                *value = z[(r, X + j)];
+            }
+            let u0 = Input::from_fn(|w, _| z[(r, U0 + w)]);
+            let u1 = Input::from_fn(|w, _| z[(r, U1 + w)]);
+            let mut mode = std::mem::take(&mut self.modes[r]);
+            p.model.step(
+                &mut self.cache,
+                &mut mode,
+                &mut x,
+                &u0,
+                &u1,
+                &mut self.events[r],
+            );
+            self.modes[r] = mode;
+            for (j, value) in x.iter().enumerate() {
+                z_next[(r, X + j)] = *value;
+            }
+        }
+        if any {
+            Self::values_at(p, z_next.as_slice(), n, &mut self.ends);
+        }
+        std::mem::swap(&mut self.values, &mut self.ends);
+        self.write_corrections(p, z_next.as_mut_slice(), n, layout);
+    }
+}
+
 /// Applies one reducer to sample `k` of the runs `r`, `values[i]` being run `r.start + i`.
 /// The arithmetic is [`super::Accumulator`]'s, term for term.
 #[inline(always)]
@@ -503,6 +834,43 @@ fn reduce_columns(
                 if v < *level && f.is_none() {
                     *f = Some(k);
                 }
+            }
+        }
+        (Reducer::FirstTimeBelow { level }, Slots::FirstTime { previous, first }) => {
+            for ((f, p), &v) in first[r.clone()]
+                .iter_mut()
+                .zip(&mut previous[r])
+                .zip(values)
+            {
+                if f.is_none() && v < *level {
+                    *f = Some(if k == 0 {
+                        0.0
+                    } else {
+                        (k - 1) as f64 + (*level - *p) / (v - *p)
+                    });
+                }
+                *p = v;
+            }
+        }
+        (reducer, Slots::Interval { previous, total }) => {
+            for ((t, p), &v) in total[r.clone()]
+                .iter_mut()
+                .zip(&mut previous[r])
+                .zip(values)
+            {
+                if k > 0 {
+                    *t += match *reducer {
+                        Reducer::TimeBelow { level } => fraction_below(*p, v, level),
+                        Reducer::CrossingsBelow { level } => {
+                            f64::from(u8::from(*p >= level && v < level))
+                        }
+                        Reducer::CrossingsAbove { level } => {
+                            f64::from(u8::from(*p <= level && v > level))
+                        }
+                        _ => 0.0,
+                    };
+                }
+                *p = v;
             }
         }
         _ => {}

@@ -78,6 +78,8 @@ pub enum DiscretiseError {
     EigenvaluesFailed,
     /// The step is not a finite number of seconds above zero.
     BadStep(f64),
+    /// A nonlinear car asked to be stepped by a method other than `exact`.
+    NonlinearNeedsExact(Method),
     /// The step is so long for this model that `‖A dt‖` is beyond what the matrix exponential
     /// can scale down (its powers would overflow).
     TooLong {
@@ -105,6 +107,10 @@ impl DiscretiseError {
             DiscretiseError::TooLong { dt, scale } => format!(
                 "{} s is too long a step for this model: its largest |A dt| is {scale:.3e}, beyond the {MAX_SCALE:e} a matrix exponential can be computed from",
                 words.assignment(Setting::Dt, dt)
+            ),
+            DiscretiseError::NonlinearNeedsExact(method) => format!(
+                "{} is not allowed for the nonlinear car (unilateral contact, stops or damper curves): it is stepped exactly between events; use {exact}",
+                words.assignment(Setting::Method, method)
             ),
             DiscretiseError::BadStep(dt) => format!(
                 "{} is not allowed: it must be a finite number of seconds greater than zero",

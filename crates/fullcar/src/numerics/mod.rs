@@ -12,23 +12,25 @@
 mod batch;
 mod discretise;
 mod lti;
+mod pwl;
 mod reduce;
 mod simulate;
 mod state_space;
 mod system;
 mod weighting;
 
-pub use batch::{BatchRun, batch_reduce};
+pub use batch::{BatchOutcome, BatchRun, Stepping, batch_reduce};
 pub use discretise::{
-    Discrete, DiscretiseError, FilterBlock, Method, SEAT_WEIGHTINGS, euler_stability_limit,
-    first_order_hold,
+    Discrete, DiscretiseError, FilterBlock, MAX_SCALE, Method, SEAT_WEIGHTINGS,
+    euler_stability_limit, first_order_hold,
 };
 pub use lti::{Siso, TransferError};
+pub use pwl::{Mode, ModeCache, ModeMap, PwlModel, PwlStepper};
 pub use reduce::{Accumulator, Probe, Reduced, Reducer};
 pub use simulate::{
     LinearStepper, MAX_SAMPLES, MAX_SPEED, RunError, RunSettings, Stepper, Trajectory,
-    run_from_rest, sample_road, simulate, step,
+    run_from_rest, sample_road, simulate, simulate_nonlinear, step,
 };
 pub use state_space::{Input, N_STATE, State, StateSpace};
-pub use system::{Row, Signal, System, Var};
+pub use system::{ElementRows, Row, Sample, Signal, System, Var};
 pub use weighting::{Weighting, WeightingParameters};

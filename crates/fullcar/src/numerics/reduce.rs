@@ -3,7 +3,7 @@
 //! A [`Probe`] is a linear output and the reducers applied to it; the kernels evaluate the row
 //! at every sample and feed the reducers, knowing nothing of what the output means.
 
-use super::system::Row;
+use super::system::{Row, Sample};
 
 /// What a run keeps of one output `y[k]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,6 +29,39 @@ pub enum Reducer {
         /// The level.
         level: f64,
     },
+    /// The first time `y` falls below `level`, in samples, linearly interpolated between the
+    /// two samples around the crossing (so finer than a sample).
+    FirstTimeBelow {
+        /// The level.
+        level: f64,
+    },
+    /// How long `y < level`, in sample intervals, each interval's share found by linear
+    /// interpolation between its ends.
+    TimeBelow {
+        /// The level.
+        level: f64,
+    },
+    /// How many times `y` falls below `level` (from `≥ level` at one sample to `< level` at
+    /// the next).
+    CrossingsBelow {
+        /// The level.
+        level: f64,
+    },
+    /// How many times `y` rises above `level` (from `≤ level` to `> level`).
+    CrossingsAbove {
+        /// The level.
+        level: f64,
+    },
+}
+
+/// The share of the interval from `y0` to `y1` (linear between them) spent below `level`.
+pub(crate) fn fraction_below(y0: f64, y1: f64, level: f64) -> f64 {
+    match (y0 < level, y1 < level) {
+        (true, true) => 1.0,
+        (false, false) => 0.0,
+        (true, false) => (level - y0) / (y1 - y0),
+        (false, true) => 1.0 - (level - y0) / (y1 - y0),
+    }
 }
 
 /// What a reducer gives at the end of a run.
@@ -38,6 +71,9 @@ pub enum Reduced {
     Value(f64),
     /// The sample of a crossing, or `None` if it never happened.
     Sample(Option<usize>),
+    /// The time of a crossing in samples (a fraction between two), or `None` if it never
+    /// happened.
+    Time(Option<f64>),
 }
 
 impl Reduced {
@@ -45,7 +81,7 @@ impl Reduced {
     pub fn value(self) -> f64 {
         match self {
             Reduced::Value(v) => v,
-            Reduced::Sample(_) => f64::NAN,
+            Reduced::Sample(_) | Reduced::Time(_) => f64::NAN,
         }
     }
 
@@ -53,6 +89,15 @@ impl Reduced {
     pub fn sample(self) -> Option<usize> {
         match self {
             Reduced::Sample(k) => k,
+            Reduced::Value(_) | Reduced::Time(_) => None,
+        }
+    }
+
+    /// The time of a crossing in samples, or `None`.
+    pub fn time(self) -> Option<f64> {
+        match self {
+            Reduced::Time(t) => t,
+            Reduced::Sample(k) => k.map(|k| k as f64),
             Reduced::Value(_) => None,
         }
     }
@@ -81,8 +126,22 @@ impl Probe {
 #[derive(Clone, Debug)]
 enum State {
     Fold(f64),
-    Window { ring: Vec<f64>, sum: f64, max: f64 },
+    Window {
+        ring: Vec<f64>,
+        sum: f64,
+        max: f64,
+    },
     First(Option<usize>),
+    /// A quantity accumulated over intervals, with the previous sample.
+    Interval {
+        previous: f64,
+        total: f64,
+    },
+    /// An interpolated first crossing, with the previous sample.
+    FirstTime {
+        previous: f64,
+        first: Option<f64>,
+    },
 }
 
 impl State {
@@ -97,6 +156,16 @@ impl State {
                 max: 0.0,
             },
             Reducer::FirstBelow { .. } => State::First(None),
+            Reducer::FirstTimeBelow { .. } => State::FirstTime {
+                previous: f64::NAN,
+                first: None,
+            },
+            Reducer::TimeBelow { .. }
+            | Reducer::CrossingsBelow { .. }
+            | Reducer::CrossingsAbove { .. } => State::Interval {
+                previous: f64::NAN,
+                total: 0.0,
+            },
         }
     }
 }
@@ -122,11 +191,11 @@ impl Accumulator {
         }
     }
 
-    /// Adds sample `k`: road heights `u`, car state `x`, filter states `xf`.
-    pub fn observe(&mut self, k: usize, u: &[f64], x: &[f64], xf: &[f64]) {
+    /// Adds sample `k`.
+    pub fn observe(&mut self, k: usize, sample: &Sample) {
         let mut slot = 0;
         for probe in &self.probes {
-            let y = probe.row.eval(u, x, xf);
+            let y = probe.row.eval(sample);
             for reducer in &probe.reducers {
                 update(&mut self.states[slot], reducer, k, y);
                 slot += 1;
@@ -154,6 +223,8 @@ impl Accumulator {
                 // A window longer than the run never fills, and keeps 0.
                 State::Window { max, .. } => Reduced::Value(max),
                 State::First(k) => Reduced::Sample(k),
+                State::Interval { total, .. } => Reduced::Value(total),
+                State::FirstTime { first, .. } => Reduced::Time(first),
             })
             .collect()
     }
@@ -183,6 +254,32 @@ fn update(state: &mut State, reducer: &Reducer, k: usize, y: f64) {
         }
         (State::First(first), Reducer::FirstBelow { level }) if first.is_none() && y < *level => {
             *first = Some(k);
+        }
+        (State::FirstTime { previous, first }, Reducer::FirstTimeBelow { level }) => {
+            if first.is_none() && y < *level {
+                *first = Some(if k == 0 {
+                    0.0
+                } else {
+                    (k - 1) as f64 + (*level - *previous) / (y - *previous)
+                });
+            }
+            *previous = y;
+        }
+        (State::Interval { previous, total }, reducer) => {
+            if k > 0 {
+                let p = *previous;
+                *total += match *reducer {
+                    Reducer::TimeBelow { level } => fraction_below(p, y, level),
+                    Reducer::CrossingsBelow { level } => {
+                        f64::from(u8::from(p >= level && y < level))
+                    }
+                    Reducer::CrossingsAbove { level } => {
+                        f64::from(u8::from(p <= level && y > level))
+                    }
+                    _ => 0.0,
+                };
+            }
+            *previous = y;
         }
         _ => {}
     }

@@ -3,9 +3,10 @@
 use nalgebra::{DVector, DVectorView, SVector};
 
 use super::discretise::{Discrete, DiscretiseError, Method, SEAT_WEIGHTINGS};
+use super::pwl::{PwlModel, PwlStepper};
 use super::state_space::{Input, N_STATE, State};
-use super::system::{Row, Signal, System};
-use crate::model::{FullCar, N_DOF, N_WHEELS};
+use super::system::{Row, Sample, Signal, System};
+use crate::model::{FullCar, N_DOF, N_WHEELS, NonlinearElement};
 use crate::road::Road;
 use crate::{Setting, Vocabulary};
 
@@ -183,6 +184,16 @@ pub struct Trajectory {
     pub accelerations: Vec<SVector<f64, N_DOF>>,
     /// The seat accelerations weighted by ISO 2631-1, `[a_wz (Wk), a_wy (Wd)]`, m/s².
     pub weighted: Vec<[f64; 2]>,
+    /// The nonlinear elements' corrections `ψ` at each sample, one per element, N (empty for
+    /// the linear car).
+    pub corrections: Vec<Vec<f64>>,
+    /// The nonlinear elements the run was made with, in the order of `corrections` (empty for
+    /// the linear car).
+    pub elements: Vec<NonlinearElement>,
+    /// The mode switches of the run (0 for the linear car).
+    pub events: usize,
+    /// The distinct modes the run met (1 for the linear car).
+    pub modes: usize,
 }
 
 impl Trajectory {
@@ -324,14 +335,25 @@ pub fn simulate(
     road: &dyn Road,
     settings: &RunSettings,
 ) -> Result<Trajectory, RunError> {
+    simulate_nonlinear(car, &[], road, settings)
+}
+
+/// The same for the car with nonlinear elements (from [`crate::model::Nonlinear::elements`]),
+/// stepped exactly between events; with none it is [`simulate`], bit for bit. The nonlinear car
+/// takes the `exact` method only.
+pub fn simulate_nonlinear(
+    car: &FullCar,
+    elements: &[NonlinearElement],
+    road: &dyn Road,
+    settings: &RunSettings,
+) -> Result<Trajectory, RunError> {
     let steps = settings.steps()?;
     let weighted: Vec<Signal> = SEAT_WEIGHTINGS
         .iter()
         .map(|&(q, w)| Signal::Weighted(q, w))
         .collect();
-    let system = System::new(car, &weighted);
+    let system = System::with_nonlinear(car, elements, &car.static_tyre_loads(), &weighted);
     let rows: Vec<Row> = weighted.iter().filter_map(|s| system.row(s)).collect();
-    let discrete = Discrete::new(&system, settings.dt, settings.method)?;
     let ss = system.state_space();
     let mut trajectory = Trajectory {
         dt: settings.dt,
@@ -340,23 +362,63 @@ pub fn simulate(
         states: Vec::with_capacity(steps + 1),
         accelerations: Vec::with_capacity(steps + 1),
         weighted: Vec::with_capacity(steps + 1),
+        corrections: Vec::new(),
+        elements: elements.to_vec(),
+        events: 0,
+        modes: 1,
     };
-    let mut stepper = LinearStepper::new(&discrete);
-    run_from_rest(
-        &mut stepper,
-        road,
-        settings.speed,
-        settings.dt,
-        steps,
-        &mut |_, u, x| {
-            let (car_state, filters) = x.split_at(N_STATE);
-            let state = State::from_column_slice(car_state);
-            trajectory.accelerations.push(ss.accelerations(&state, u));
-            let seat = |axis: usize| rows[axis].eval(u.as_slice(), car_state, filters);
-            trajectory.weighted.push([seat(0), seat(1)]);
-            trajectory.inputs.push(*u);
-            trajectory.states.push(state);
-        },
-    );
+    let nonlinear = system.nonlinear();
+    let mut psi = vec![0.0; nonlinear.len()];
+    let mut record = |u: &Input, x: &[f64]| {
+        let (car_state, filters) = x.split_at(N_STATE);
+        let state = State::from_column_slice(car_state);
+        let mut acceleration = ss.accelerations(&state, u);
+        if !nonlinear.is_empty() {
+            system.corrections(u.as_slice(), car_state, &mut psi);
+            for (element, p) in nonlinear.iter().zip(&psi) {
+                acceleration += element.acceleration * *p;
+            }
+            trajectory.corrections.push(psi.clone());
+        }
+        trajectory.accelerations.push(acceleration);
+        let sample = Sample {
+            u: u.as_slice(),
+            x: car_state,
+            xf: filters,
+            psi: &psi,
+        };
+        let seat = |axis: usize| rows[axis].eval(&sample);
+        trajectory.weighted.push([seat(0), seat(1)]);
+        trajectory.inputs.push(*u);
+        trajectory.states.push(state);
+    };
+    if nonlinear.is_empty() {
+        let discrete = Discrete::new(&system, settings.dt, settings.method)?;
+        let mut stepper = LinearStepper::new(&discrete);
+        run_from_rest(
+            &mut stepper,
+            road,
+            settings.speed,
+            settings.dt,
+            steps,
+            &mut |_, u, x| record(u, x),
+        );
+    } else {
+        if settings.method != Method::Exact {
+            return Err(DiscretiseError::NonlinearNeedsExact(settings.method).into());
+        }
+        let model = PwlModel::new(&system, settings.dt)?;
+        let mut stepper = PwlStepper::new(model);
+        run_from_rest(
+            &mut stepper,
+            road,
+            settings.speed,
+            settings.dt,
+            steps,
+            &mut |_, u, x| record(u, x),
+        );
+        trajectory.events = stepper.events();
+        trajectory.modes = stepper.modes().len();
+    }
     Ok(trajectory)
 }

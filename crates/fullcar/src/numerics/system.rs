@@ -5,12 +5,14 @@
 //! a weighted seat acceleration); a [`System`] turns each into a [`Row`] over the variables of a
 //! sample, which the stepping code evaluates without knowing what it means.
 
-use nalgebra::{DMatrix, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 use super::lti::Siso;
 use super::state_space::{N_STATE, StateSpace};
 use super::weighting::Weighting;
-use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
+use crate::model::{
+    Coordinate, ElementKind, FullCar, N_DOF, N_WHEELS, NonlinearElement, PiecewiseLinear, Variable,
+};
 
 /// A variable a linear output reads at a sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -21,6 +23,23 @@ pub enum Var {
     State(usize),
     /// A state of the appended weighting filters (0-based).
     Filter(usize),
+    /// The correction `ψ` of a nonlinear element (0-based, in the system's order), N.
+    Nonlinear(usize),
+    /// The constant 1 (a row's constant term).
+    One,
+}
+
+/// The variables of one sample of a run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sample<'a> {
+    /// Road heights, m.
+    pub u: &'a [f64],
+    /// The car's state `[q; q̇]`.
+    pub x: &'a [f64],
+    /// The filters' states.
+    pub xf: &'a [f64],
+    /// The nonlinear elements' corrections `ψ`, N.
+    pub psi: &'a [f64],
 }
 
 /// A linear output `y = Σ c·v`, its terms summed in the order they are listed (so that two
@@ -43,17 +62,18 @@ impl Row {
         &self.terms
     }
 
-    /// The row at a sample: road heights `u`, car state `x` (28) and filter states `xf`.
-    /// A variable outside the slices reads as zero.
-    pub fn eval(&self, u: &[f64], x: &[f64], xf: &[f64]) -> f64 {
+    /// The row at a sample. A variable outside the sample's slices reads as zero.
+    pub fn eval(&self, sample: &Sample) -> f64 {
         let mut y = 0.0;
         for &(var, c) in &self.terms {
             let v = match var {
-                Var::Road(w) => u.get(w),
-                Var::State(j) => x.get(j),
-                Var::Filter(j) => xf.get(j),
+                Var::Road(w) => sample.u.get(w).copied(),
+                Var::State(j) => sample.x.get(j).copied(),
+                Var::Filter(j) => sample.xf.get(j).copied(),
+                Var::Nonlinear(e) => sample.psi.get(e).copied(),
+                Var::One => Some(1.0),
             };
-            y += c * v.copied().unwrap_or(0.0);
+            y += c * v.unwrap_or(0.0);
         }
         y
     }
@@ -70,9 +90,20 @@ pub enum Signal {
     Acceleration(Coordinate),
     /// The deflection `δ = gᵀq − r` of a force element, by its index among the car's elements, m.
     Deflection(usize),
-    /// The dynamic load `k_r (r − r_wz)` of a wheel's tyre (0-based wheel), N: positive when the
-    /// tyre is compressed more than at rest.
+    /// The dynamic load of a wheel's tyre (0-based wheel), N: the change of its force from the
+    /// static load, `k_r (r − r_wz)` while in contact; positive when the tyre is compressed more
+    /// than at rest.
     TyreLoad(usize),
+    /// The total force of a wheel's tyre on the road, N: its static load plus the dynamic load
+    /// (never negative with unilateral contact).
+    TyreForce(usize),
+    /// The force a wheel's tyre would have if it could pull on the road, N:
+    /// `W + k_r (r − r_wz)`. It equals the tyre force while the wheel is on the road; below
+    /// zero the wheel is in the air (or, in the linear model, the tyre pulls).
+    TyreContact(usize),
+    /// The correction `ψ` of a nonlinear element (0-based, in the system's order), N: a bump
+    /// stop's force, a damper's departure from the linear law.
+    Element(usize),
     /// A coordinate's acceleration weighted by an ISO 2631-1 filter, m/s²: the filter is
     /// appended to the system's states.
     Weighted(Coordinate, Weighting),
@@ -87,8 +118,30 @@ struct Appended {
     filter: Siso,
 }
 
+/// A nonlinear element as the numerics see it: the row of its variable `s` over a sample, its
+/// law `ψ(s)`, and what `ψ` does to the accelerations (`q̈ += −M⁻¹ g ψ`).
+#[derive(Clone, Debug)]
+pub struct ElementRows {
+    /// What it is.
+    pub kind: ElementKind,
+    /// `s` over the road heights and the car's state.
+    pub variable: Row,
+    /// `ṡ` over the car's state and the road's rate of change, for a deflection (its rate);
+    /// `None` for a rate.
+    pub rate: Option<Row>,
+    /// `ψ(s)`.
+    pub law: PiecewiseLinear,
+    /// The segment where the element behaves as in the paper.
+    pub linear_segment: usize,
+    /// `−g_i / m_i`: the acceleration of each coordinate per newton of `ψ`.
+    pub acceleration: SVector<f64, N_DOF>,
+    /// `g` of the element's force over the coordinates.
+    pub g: SVector<f64, N_DOF>,
+}
+
 /// The car's state space with the weighting filters of the weighted signals asked for
-/// appended to it: `[x; x_f]`, the filters driven by accelerations of the car.
+/// appended to it: `[x; x_f]`, the filters driven by accelerations of the car; and, for a
+/// nonlinear car, its nonlinear elements.
 ///
 /// ```
 /// use fullcar::model::{Coordinate, FullCar, Params};
@@ -109,12 +162,26 @@ pub struct System {
     order: usize,
     elements: Vec<(SVector<f64, N_DOF>, Option<usize>)>,
     k_r: [f64; N_WHEELS],
+    static_loads: [f64; N_WHEELS],
+    nonlinear: Vec<ElementRows>,
+    mass: SVector<f64, N_DOF>,
 }
 
 impl System {
     /// The car's state space, with one filter appended for each distinct weighted signal among
     /// `signals`, in the order they first appear.
     pub fn new(car: &FullCar, signals: &[Signal]) -> Self {
+        Self::with_nonlinear(car, &[], &car.static_tyre_loads(), signals)
+    }
+
+    /// The same with nonlinear elements (from [`crate::model::Nonlinear::elements`]); `W` the
+    /// static tyre loads, N, for the total tyre forces.
+    pub fn with_nonlinear(
+        car: &FullCar,
+        nonlinear: &[NonlinearElement],
+        static_loads: &[f64; N_WHEELS],
+        signals: &[Signal],
+    ) -> Self {
         let mut appended: Vec<Appended> = Vec::new();
         let mut order = 0;
         for signal in signals {
@@ -131,16 +198,43 @@ impl System {
                 order += states;
             }
         }
+        let mass = *car.mass();
+        let nonlinear = nonlinear
+            .iter()
+            .map(|e| {
+                let q_terms =
+                    |offset: usize| (0..N_DOF).map(move |j| (Var::State(offset + j), e.g[j]));
+                let (variable, rate) = match e.variable {
+                    Variable::Deflection => (
+                        Row::new(q_terms(0).chain(e.road.map(|w| (Var::Road(w), -1.0)))),
+                        Some(Row::new(q_terms(N_DOF))),
+                    ),
+                    Variable::Rate => (Row::new(q_terms(N_DOF)), None),
+                };
+                ElementRows {
+                    kind: e.kind,
+                    variable,
+                    rate,
+                    law: e.law.clone(),
+                    linear_segment: e.linear_segment,
+                    acceleration: SVector::from_fn(|i, _| -e.g[i] / mass[i]),
+                    g: e.g,
+                }
+            })
+            .collect();
         Self {
             ss: StateSpace::new(car),
             appended,
             order,
             elements: car.elements().iter().map(|e| (*e.g(), e.road())).collect(),
             k_r: car.params().k_r(),
+            static_loads: *static_loads,
+            nonlinear,
+            mass,
         }
     }
 
-    /// The car's own state space.
+    /// The car's own state space (the paper's linear car).
     pub fn state_space(&self) -> &StateSpace {
         &self.ss
     }
@@ -148,6 +242,29 @@ impl System {
     /// Number of appended filter states.
     pub fn filter_order(&self) -> usize {
         self.order
+    }
+
+    /// The nonlinear elements, in the order of [`Var::Nonlinear`].
+    pub fn nonlinear(&self) -> &[ElementRows] {
+        &self.nonlinear
+    }
+
+    /// The diagonal of the mass matrix.
+    pub fn mass(&self) -> &SVector<f64, N_DOF> {
+        &self.mass
+    }
+
+    /// The nonlinear corrections `ψ` at a sample of road heights `u` and car state `x`, into
+    /// `psi` (one per element).
+    pub fn corrections(&self, u: &[f64], x: &[f64], psi: &mut [f64]) {
+        let sample = Sample {
+            u,
+            x,
+            ..Sample::default()
+        };
+        for (p, e) in psi.iter_mut().zip(&self.nonlinear) {
+            *p = e.law.value(e.variable.eval(&sample));
+        }
     }
 
     /// The row that gives `signal` at a sample, or `None` for a weighted signal whose filter
@@ -161,7 +278,12 @@ impl System {
                 let i = N_DOF + q.index();
                 let x = (0..N_STATE).map(|j| (Var::State(j), a[(i, j)]));
                 let u = (0..N_WHEELS).map(|w| (Var::Road(w), b[(i, w)]));
-                Row::new(x.chain(u))
+                let psi = self
+                    .nonlinear
+                    .iter()
+                    .enumerate()
+                    .map(|(e, rows)| (Var::Nonlinear(e), rows.acceleration[q.index()]));
+                Row::new(x.chain(u).chain(psi))
             }
             Signal::Deflection(element) => {
                 let (g, road) = self.elements.get(element)?;
@@ -171,7 +293,37 @@ impl System {
             Signal::TyreLoad(w) => {
                 let k = *self.k_r.get(w)?;
                 let wheel = Coordinate::WHEEL_Z[w].index();
-                Row::new([(Var::State(wheel), -k), (Var::Road(w), k)])
+                // The tyre's force is k δ + ψ against its deflection δ = z − r: its change from
+                // the static load is −(k δ + ψ).
+                let psi = self
+                    .nonlinear
+                    .iter()
+                    .position(|e| e.kind == ElementKind::Tyre(w))
+                    .map(|e| (Var::Nonlinear(e), -1.0));
+                Row::new(
+                    [(Var::State(wheel), -k), (Var::Road(w), k)]
+                        .into_iter()
+                        .chain(psi),
+                )
+            }
+            Signal::TyreContact(w) => {
+                let k = *self.k_r.get(w)?;
+                let wheel = Coordinate::WHEEL_Z[w].index();
+                let static_load = *self.static_loads.get(w)?;
+                Row::new([
+                    (Var::State(wheel), -k),
+                    (Var::Road(w), k),
+                    (Var::One, static_load),
+                ])
+            }
+            Signal::TyreForce(w) => {
+                let load = self.row(&Signal::TyreLoad(w))?;
+                let static_load = *self.static_loads.get(w)?;
+                Row::new(load.terms.into_iter().chain([(Var::One, static_load)]))
+            }
+            Signal::Element(e) => {
+                self.nonlinear.get(e)?;
+                Row::new([(Var::Nonlinear(e), 1.0)])
             }
             Signal::Weighted(q, weighting) => {
                 let appended = self.appended.iter().find(|a| a.input == (q, weighting))?;
@@ -190,12 +342,25 @@ impl System {
     /// filters, each filter driven by its coordinate's acceleration (row `N_DOF + q` of
     /// `A x + B u`).
     pub fn augmented(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let (a, b, _) = self.augmented_with(self.ss.a(), self.ss.b(), &SVector::zeros());
+        (a, b)
+    }
+
+    /// The augmented state space of the car in another linear regime, `ẋ = A x + B u + e`
+    /// (a mode of the nonlinear car), with its filters: `(A_aug, B_aug, e_aug)`.
+    pub fn augmented_with(
+        &self,
+        a_car: &SMatrix<f64, N_STATE, N_STATE>,
+        b_car: &SMatrix<f64, N_STATE, N_WHEELS>,
+        e_car: &SVector<f64, N_STATE>,
+    ) -> (DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
         let n = N_STATE + self.order;
-        let (a_car, b_car) = (self.ss.a(), self.ss.b());
         let mut a = DMatrix::<f64>::zeros(n, n);
         a.view_mut((0, 0), (N_STATE, N_STATE)).copy_from(a_car);
         let mut b = DMatrix::<f64>::zeros(n, N_WHEELS);
         b.view_mut((0, 0), (N_STATE, N_WHEELS)).copy_from(b_car);
+        let mut e = DVector::<f64>::zeros(n);
+        e.rows_mut(0, N_STATE).copy_from(e_car);
         for appended in &self.appended {
             let (filter, offset) = (&appended.filter, N_STATE + appended.offset);
             let k = filter.order();
@@ -208,8 +373,9 @@ impl System {
                 for j in 0..N_WHEELS {
                     b[(offset + i, j)] = filter.b()[i] * b_car[(row, j)];
                 }
+                e[offset + i] = filter.b()[i] * e_car[row];
             }
         }
-        (a, b)
+        (a, b, e)
     }
 }

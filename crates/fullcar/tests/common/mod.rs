@@ -130,6 +130,18 @@ pub fn reference_summary(
     comfort: &fullcar::analysis::ComfortSettings,
     window: usize,
 ) -> fullcar::analysis::RunSummary {
+    reference_summary_with(car, run, comfort, window, fullcar::model::Contact::Linear)
+}
+
+/// The same for a run with the given tyre contact: a unilateral tyre's force is
+/// `max(0, W + k (r − z))`.
+pub fn reference_summary_with(
+    car: &fullcar::model::FullCar,
+    run: &fullcar::numerics::Trajectory,
+    comfort: &fullcar::analysis::ComfortSettings,
+    window: usize,
+    contact: fullcar::model::Contact,
+) -> fullcar::analysis::RunSummary {
     use fullcar::analysis::{
         AxisComfort, Comfort, Peaks, RoadHolding, RunSummary, WorkingSpace, static_tyre_loads,
     };
@@ -169,22 +181,47 @@ pub fn reference_summary(
         ..RoadHolding::default()
     };
     for w in 0..4 {
-        let loads: Vec<f64> = run
+        // The force the tyre would need, W + k (r − z); the unilateral tyre gives max(0, it).
+        let needed: Vec<f64> = run
             .states
             .iter()
             .zip(&run.inputs)
-            .map(|(x, u)| k_r[w] * (u[w] - x[Coordinate::WHEEL_Z[w].index()]))
+            .map(|(x, u)| static_loads[w] + k_r[w] * (u[w] - x[Coordinate::WHEEL_Z[w].index()]))
+            .collect();
+        let loads: Vec<f64> = needed
+            .iter()
+            .map(|&n| match contact {
+                fullcar::model::Contact::Unilateral => n.max(0.0) - static_loads[w],
+                fullcar::model::Contact::Linear => n - static_loads[w],
+            })
             .collect();
         let (max, min) = loads
             .iter()
             .fold((f64::MIN, f64::MAX), |(hi, lo), l| (hi.max(*l), lo.min(*l)));
         road.peak_dynamic_load[w] = max.max(-min);
         road.unloading_ratio[w] = (-min).max(0.0) / static_loads[w];
-        if let Some(k) = loads.iter().position(|l| *l < -static_loads[w]) {
+        if let Some(k) = needed.iter().position(|n| *n < 0.0) {
             let t = k as f64 * run.dt;
             if road.leaves_road.is_none_or(|(_, first)| t < first) {
                 road.leaves_road = Some((w, t));
             }
+            // Interpolated between the samples around the crossing.
+            road.first_lift_off[w] = Some(if k == 0 {
+                0.0
+            } else {
+                (k as f64 - 1.0 + needed[k - 1] / (needed[k - 1] - needed[k])) * run.dt
+            });
+        }
+        for pair in needed.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            road.airborne[w] += run.dt
+                * match (a < 0.0, b < 0.0) {
+                    (true, true) => 1.0,
+                    (false, false) => 0.0,
+                    (true, false) => a / (a - b),
+                    (false, true) => b / (b - a),
+                };
+            road.lift_offs[w] += f64::from(u8::from(a >= 0.0 && b < 0.0));
         }
     }
     let mut space = WorkingSpace::default();
@@ -215,6 +252,7 @@ pub fn reference_summary(
         }),
         road_holding: Some(road),
         working_space: Some(space),
+        events: run.events,
     }
 }
 
@@ -284,6 +322,19 @@ pub fn assert_same_summary(
             );
         }
         assert_eq!(x.leaves_road, y.leaves_road, "{what}: lift-off");
+        for w in 0..4 {
+            // Time in the air: the same interpolation; its sums carry rounding of the sample
+            // values, not of the times.
+            near(x.airborne[w], y.airborne[w], 1e-3, &format!("airborne {w}"));
+            assert_eq!(
+                x.lift_offs[w], y.lift_offs[w],
+                "{what}: lift-offs of wheel {w}"
+            );
+            match (x.first_lift_off[w], y.first_lift_off[w]) {
+                (Some(a), Some(b)) => near(a, b, 1.0, &format!("first lift-off {w}")),
+                (a, b) => assert_eq!(a, b, "{what}: first lift-off of wheel {w}"),
+            }
+        }
     }
     if let (Some(x), Some(y)) = (&a.working_space, &b.working_space) {
         for d in 0..6 {

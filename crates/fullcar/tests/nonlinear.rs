@@ -1,0 +1,597 @@
+//! The piecewise-linear car against independent computations: tyres that only push, bump and
+//! rebound stops, asymmetric dampers, stepped exactly between events.
+//!
+//! - With no breakpoint ever reached, the nonlinear path is the linear one.
+//! - Unilateral contact at 2000 kg and 20 m/s against an RK4 integration written here, with
+//!   its own lift-off and touch-down instants located by bisection on its own steps.
+//! - Invariants: the tyre force is never negative; road work = losses + stored energy, with
+//!   the tyres' and stops' piecewise potentials; the mirror image of a symmetric run.
+//! - The batched kernel against separate runs.
+
+mod common;
+
+use fullcar::analysis::{ComfortSettings, Outputs, RunLength, SweepBase, TimeHistory, sweep};
+use fullcar::model::{
+    Contact, Coordinate, DamperLaw, FullCar, ModelVariant, N_DOF, Nonlinear, Params,
+};
+use fullcar::numerics::{Method, RunSettings, Trajectory, simulate, simulate_nonlinear};
+use fullcar::road::{PaperSine, Road, RoadSpec, SineSettings};
+use nalgebra::{SMatrix, SVector};
+
+fn unilateral() -> Nonlinear {
+    Nonlinear {
+        contact: Contact::Unilateral,
+        ..Nonlinear::default()
+    }
+}
+
+fn run_nonlinear(
+    car: &FullCar,
+    nonlinear: &Nonlinear,
+    road: &dyn Road,
+    settings: &RunSettings,
+) -> Trajectory {
+    let elements = nonlinear.elements(car, &car.static_tyre_loads());
+    simulate_nonlinear(car, &elements, road, settings).unwrap()
+}
+
+#[test]
+fn with_no_breakpoint_reached_the_nonlinear_path_is_the_linear_one() {
+    // A 1 cm sine: no wheel comes near lifting (it would need ~4 cm of tyre travel), and the
+    // stops sit 30 cm away. The two paths step the same linear mode; they differ only in the
+    // exponential's arithmetic (the nonlinear one carries a fifth, zero, input): rounding,
+    // 1e-12 of each signal's peak.
+    let params = common::lopsided_params();
+    let car = FullCar::new(&params).unwrap();
+    let road = PaperSine::new(
+        &SineSettings {
+            amplitude: 0.01,
+            ..SineSettings::default()
+        },
+        car.wheelbase(),
+    )
+    .unwrap();
+    let mut nonlinear = unilateral();
+    nonlinear.set("k_wz_stop", 5e5).unwrap();
+    nonlinear.set("gap_wz_jounce", 0.3).unwrap();
+    nonlinear.set("gap_wz_rebound", 0.3).unwrap();
+    let settings = RunSettings::default();
+    let linear = simulate(&car, &road, &settings).unwrap();
+    let piecewise = run_nonlinear(&car, &nonlinear, &road, &settings);
+    assert_eq!(piecewise.events, 0, "no breakpoint is reached");
+    for i in 0..2 * N_DOF {
+        let peak = common::max_abs(linear.states.iter().map(|x| &x[i]));
+        let worst = linear
+            .states
+            .iter()
+            .zip(&piecewise.states)
+            .map(|(a, b)| (a[i] - b[i]).abs())
+            .fold(0.0, f64::max);
+        assert!(worst <= 1e-12 * peak, "state {i}: {worst:e} of {peak:e}");
+    }
+    for axis in 0..2 {
+        let peak = common::max_abs(linear.weighted.iter().map(|w| &w[axis]));
+        let worst = linear
+            .weighted
+            .iter()
+            .zip(&piecewise.weighted)
+            .map(|(a, b)| (a[axis] - b[axis]).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= 1e-12 * peak,
+            "weighted {axis}: {worst:e} of {peak:e}"
+        );
+    }
+}
+
+/// The reference: the unilateral car integrated by classic RK4 with `SUB` steps per sample,
+/// its lift-off and touch-down instants located by bisection on RK4 steps from the step's
+/// start. It reads the paper's linear car (M, K, C, F), the static loads and the road, and
+/// writes the tyre's law itself: the force on wheel i is `max(0, W_i + k_i (r_i − z_i))`.
+struct Reference {
+    states: Vec<SVector<f64, 28>>,
+    accelerations: Vec<SVector<f64, N_DOF>>,
+    /// `(wheel, time, lifting)` of every switch.
+    events: Vec<(usize, f64, bool)>,
+}
+
+fn reference(car: &FullCar, road: &dyn Road, speed: f64, dt: f64, samples: usize) -> Reference {
+    const SUB: usize = 50;
+    let m = *car.mass();
+    let (k, c, f) = (*car.stiffness(), *car.damping(), *car.road_input());
+    let loads = car.static_tyre_loads();
+    let k_r = car.params().k_r();
+    let wheel = |w: usize| Coordinate::WHEEL_Z[w].index();
+    let road_at = |t: f64| {
+        // The road as the exact method sees it: linear between the samples.
+        let j = ((t / dt).floor() as usize).min(samples.saturating_sub(2));
+        let (t0, t1) = (j as f64 * dt, (j + 1) as f64 * dt);
+        let (r0, r1) = (road.heights(speed * t0), road.heights(speed * t1));
+        let s = (t - t0) / dt;
+        std::array::from_fn::<f64, 4, _>(|w| r0[w] + s * (r1[w] - r0[w]))
+    };
+    // Contact force, the guard: W + k (r − z).
+    let contact =
+        |x: &SVector<f64, 28>, r: &[f64; 4], w: usize| loads[w] + k_r[w] * (r[w] - x[wheel(w)]);
+    let rate = |x: &SVector<f64, 28>,
+                t: f64,
+                air: &[bool; 4]|
+     -> (SVector<f64, 28>, SVector<f64, N_DOF>) {
+        let q = x.fixed_rows::<N_DOF>(0).into_owned();
+        let v = x.fixed_rows::<N_DOF>(N_DOF).into_owned();
+        let r = road_at(t);
+        let mut force = -(k * q) - c * v + f * nalgebra::Vector4::from(r);
+        for w in 0..4 {
+            if air[w] {
+                // The linear tyre's pull k (r − z) is not there; the static load is lost.
+                force[wheel(w)] -= k_r[w] * (r[w] - q[wheel(w)]) + loads[w];
+            }
+        }
+        let a = force.component_div(&m);
+        let mut dx = SVector::<f64, 28>::zeros();
+        dx.fixed_rows_mut::<N_DOF>(0).copy_from(&v);
+        dx.fixed_rows_mut::<N_DOF>(N_DOF).copy_from(&a);
+        (dx, a)
+    };
+    let rk4 = |x: &SVector<f64, 28>, t: f64, h: f64, air: &[bool; 4]| {
+        let k1 = rate(x, t, air).0;
+        let k2 = rate(&(x + k1 * (h / 2.0)), t + h / 2.0, air).0;
+        let k3 = rate(&(x + k2 * (h / 2.0)), t + h / 2.0, air).0;
+        let k4 = rate(&(x + k3 * h), t + h, air).0;
+        x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+    };
+    let mut x = SVector::<f64, 28>::zeros();
+    let mut air = [false; 4];
+    let mut out = Reference {
+        states: Vec::with_capacity(samples),
+        accelerations: Vec::with_capacity(samples),
+        events: Vec::new(),
+    };
+    let h = dt / SUB as f64;
+    for sample in 0..samples {
+        let t_sample = sample as f64 * dt;
+        out.states.push(x);
+        out.accelerations.push(rate(&x, t_sample, &air).1);
+        if sample + 1 == samples {
+            break;
+        }
+        for sub in 0..SUB {
+            let t0 = t_sample + sub as f64 * h;
+            let mut t = t0;
+            let end = t0 + h;
+            while t < end {
+                let next = rk4(&x, t, end - t, &air);
+                let r_end = road_at(end);
+                let switched = (0..4).find(|&w| (contact(&next, &r_end, w) <= 0.0) != air[w]);
+                let Some(w) = switched else {
+                    x = next;
+                    break;
+                };
+                // Bisect the instant the guard of wheel w reaches zero.
+                let (mut lo, mut hi) = (0.0, end - t);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    let trial = rk4(&x, t, mid, &air);
+                    if (contact(&trial, &road_at(t + mid), w) <= 0.0) != air[w] {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                x = rk4(&x, t, hi, &air);
+                t += hi;
+                air[w] = !air[w];
+                out.events.push((w, t, air[w]));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn unilateral_contact_agrees_with_an_independent_integrator() {
+    // 2000 kg (Table 1) at 20 m/s: the right rear wheel leaves the road near 0.92 s.
+    // Tolerances: the exact method is exact to rounding; the reference RK4 at 20 µs errs by
+    // about (ω h)⁵/120 ≈ 3e-17 per step for the fastest mode (ω ≈ 62 1/s), a few 1e-12 of a
+    // signal over the run, and locates each switch to the bisection's 1e-18 s. Peaks must
+    // agree to 1e-8 of their size; lift-off times to 1e-5 s and airborne times to 1e-4 s (the
+    // issue asks 1 ms: the library interpolates its crossings between 1 ms samples).
+    let params = Params::default();
+    let car = FullCar::new(&params).unwrap();
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let settings = RunSettings::default();
+    let nonlinear = unilateral();
+    let run = run_nonlinear(&car, &nonlinear, &road, &settings);
+    let samples = run.len();
+    let reference = reference(&car, &road, settings.speed, settings.dt, samples);
+    assert!(!reference.events.is_empty(), "a wheel lifts");
+    eprintln!(
+        "{} switches in the reference, {} in the library",
+        reference.events.len(),
+        run.events
+    );
+    assert_eq!(
+        run.events,
+        reference.events.len(),
+        "the same number of switches"
+    );
+    for i in 0..N_DOF {
+        let name = Coordinate::ALL[i].name();
+        let peak = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0, |m: f64, x| m.max(x.abs()));
+        let (ours, theirs) = (
+            peak(&mut run.states.iter().map(|x| x[i])),
+            peak(&mut reference.states.iter().map(|x| x[i])),
+        );
+        common::close(ours, theirs, 0.0, 1e-8, &format!("peak {name}"));
+        let (ours, theirs) = (
+            peak(&mut run.accelerations.iter().map(|a| a[i])),
+            peak(&mut reference.accelerations.iter().map(|a| a[i])),
+        );
+        common::close(ours, theirs, 0.0, 1e-8, &format!("peak {name}_ddot"));
+    }
+    let (_, summary) = fullcar::analysis::simulate_and_summarise(
+        &car,
+        &nonlinear,
+        &road,
+        &settings,
+        &ComfortSettings::default(),
+    )
+    .unwrap();
+    let holding = summary.road_holding.unwrap();
+    for w in 0..4 {
+        let mut airborne = 0.0;
+        let mut first = None;
+        let mut since = None;
+        for &(wheel, t, lifting) in &reference.events {
+            if wheel != w {
+                continue;
+            }
+            if lifting {
+                first.get_or_insert(t);
+                since = Some(t);
+            } else if let Some(t0) = since.take() {
+                airborne += t - t0;
+            }
+        }
+        if let Some(t0) = since {
+            airborne += (samples - 1) as f64 * settings.dt - t0;
+        }
+        eprintln!(
+            "wheel {}: airborne {:.6} s (reference {airborne:.6} s), first lift-off {:?} ({first:?})",
+            w + 1,
+            holding.airborne[w],
+            holding.first_lift_off[w]
+        );
+        // The library's airborne time interpolates the contact force linearly between 1 ms
+        // samples, which errs by dt²|φ''|/(8|φ'|) at each crossing, tens of µs: 1e-4 s.
+        assert!(
+            (holding.airborne[w] - airborne).abs() < 1e-4,
+            "wheel {} airborne",
+            w + 1
+        );
+        match (holding.first_lift_off[w], first) {
+            (Some(a), Some(b)) => assert!((a - b).abs() < 1e-5, "wheel {} lift-off", w + 1),
+            (None, None) => {}
+            other => panic!("wheel {}: lift-off {other:?}", w + 1),
+        }
+    }
+}
+
+#[test]
+fn a_unilateral_tyre_never_pulls_on_the_road() {
+    // 500 kg at 20 m/s: every wheel lifts (the linear tyre would pull by up to 306 % of the
+    // static load).
+    let params = Params {
+        m_c: 500.0,
+        ..Params::default()
+    };
+    let car = FullCar::new(&params).unwrap();
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let run = run_nonlinear(&car, &unilateral(), &road, &RunSettings::default());
+    assert!(
+        run.events >= 8,
+        "all four wheels lift and land: {}",
+        run.events
+    );
+    let history = TimeHistory::new(&car, &run);
+    let header = TimeHistory::header();
+    let forces: Vec<usize> = (1..=4)
+        .map(|w| {
+            header
+                .iter()
+                .position(|h| *h == format!("tyre_force_{w}"))
+                .unwrap()
+        })
+        .collect();
+    let mut row = Vec::new();
+    let mut airborne = 0;
+    for k in 0..history.len() {
+        history.row(k, &mut row);
+        for &j in &forces {
+            // Exactly zero in the air; ψ and the contact force cancel to rounding at most.
+            assert!(row[j] >= -1e-9, "sample {k}: tyre force {}", row[j]);
+            airborne += usize::from(row[j].abs() < 1e-9);
+        }
+    }
+    assert!(airborne > 100, "wheels spend time in the air");
+}
+
+/// `½ q̇ᵀ M q̇` plus every element's potential, the tyres' and the stops' written piecewise.
+fn stored(car: &FullCar, nonlinear: &Nonlinear, run: &Trajectory, k: usize) -> f64 {
+    let x = &run.states[k];
+    let q = x.fixed_rows::<N_DOF>(0).into_owned();
+    let v = x.fixed_rows::<N_DOF>(N_DOF).into_owned();
+    let r: [f64; 4] = run.inputs[k].into();
+    let loads = car.static_tyre_loads();
+    let mut energy = car.kinetic_energy(&v);
+    for e in car.elements() {
+        let delta = e.deflection(&q, &r);
+        energy += match e.road() {
+            Some(w) if nonlinear.contact == Contact::Unilateral => {
+                let (k, lift) = (e.stiffness(), loads[w] / e.stiffness());
+                if delta <= lift {
+                    0.5 * k * delta * delta
+                } else {
+                    loads[w] * delta - loads[w] * loads[w] / (2.0 * k)
+                }
+            }
+            _ => 0.5 * e.stiffness() * delta * delta,
+        };
+        if let Some(corner) = e
+            .stiffness_name()
+            .strip_prefix("k_w")
+            .and_then(|s| s.strip_suffix('z'))
+        {
+            let stop = nonlinear.stops[corner.parse::<usize>().unwrap() - 1];
+            let beyond = if delta < -stop.jounce {
+                delta + stop.jounce
+            } else if delta > stop.rebound {
+                delta - stop.rebound
+            } else {
+                0.0
+            };
+            energy += 0.5 * stop.stiffness * beyond * beyond;
+        }
+    }
+    energy
+}
+
+/// Road work, damper losses and the change in stored energy over a 2 s run at 20 m/s on the
+/// paper's sine (doubled to 2.5 cm so that tyres lift), by trapezoidal integration of the powers
+/// at dt = 5e-5 s; and the number of events.
+fn energy_balance(params: &Params, nonlinear: &Nonlinear) -> (f64, f64, f64, usize) {
+    let car = FullCar::new(params).unwrap();
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let dt = 5e-5;
+    let settings = RunSettings {
+        speed: 20.0,
+        duration: 2.0,
+        dt,
+        method: Method::Exact,
+    };
+    let run = run_nonlinear(&car, nonlinear, &road, &settings);
+    let loads = car.static_tyre_loads();
+    let power = |k: usize, r_dot: &[f64; 4]| {
+        let x = &run.states[k];
+        let q = x.fixed_rows::<N_DOF>(0).into_owned();
+        let v = x.fixed_rows::<N_DOF>(N_DOF).into_owned();
+        let r: [f64; 4] = run.inputs[k].into();
+        let (mut road_power, mut loss) = (0.0, 0.0);
+        for e in car.elements() {
+            if let Some(w) = e.road() {
+                // The road moves the tyre's foot: power −f(δ) ṙ, f the tyre's force law.
+                let delta = e.deflection(&q, &r);
+                let f = match nonlinear.contact {
+                    Contact::Unilateral => (e.stiffness() * delta).min(loads[w]),
+                    Contact::Linear => e.stiffness() * delta,
+                };
+                road_power -= f * r_dot[w];
+            }
+            let rate = e.g().dot(&v);
+            let c = match e
+                .stiffness_name()
+                .strip_prefix("k_w")
+                .and_then(|s| s.strip_suffix('z'))
+            {
+                Some(corner) => match nonlinear.dampers[corner.parse::<usize>().unwrap() - 1] {
+                    DamperLaw::Asymmetric { rebound } if rate > 0.0 => rebound,
+                    _ => e.damping(),
+                },
+                None => e.damping(),
+            };
+            loss += c * rate * rate;
+        }
+        (road_power, loss)
+    };
+    let (mut work, mut losses) = (0.0, 0.0);
+    for k in 0..run.len() - 1 {
+        let r_dot: [f64; 4] = ((run.inputs[k + 1] - run.inputs[k]) / dt).into();
+        let (p0, d0) = power(k, &r_dot);
+        let (p1, d1) = power(k + 1, &r_dot);
+        work += 0.5 * dt * (p0 + p1);
+        losses += 0.5 * dt * (d0 + d1);
+    }
+    let change = stored(&car, nonlinear, &run, run.len() - 1) - stored(&car, nonlinear, &run, 0);
+    (work, losses, change, run.events)
+}
+
+#[test]
+fn road_work_equals_losses_plus_stored_energy_with_unilateral_tyres_and_stops() {
+    // The trapezoidal rule's relative error on signals near 3 Hz is about (ω dt)²/12 ≈ 7e-8 at
+    // dt = 5e-5 s; a kink inside a step adds O(dt²) of that step's power: each balance must
+    // close to 1e-6. (A damper held on its rebound law while it compressed, a bug this test
+    // found, left 5e-3.)
+    let params = Params {
+        m_c: 900.0,
+        ..Params::default()
+    };
+    let mut all = unilateral();
+    all.set("k_wz_stop", 4e5).unwrap();
+    all.set("gap_wz_jounce", 0.07).unwrap();
+    all.set("gap_wz_rebound", 0.09).unwrap();
+    all.set("c_wz_rebound", 1800.0).unwrap();
+    let mut stops = Nonlinear::default();
+    stops.stops = all.stops;
+    let mut rebound = Nonlinear::default();
+    rebound.set("c_wz_rebound", 1800.0).unwrap();
+    for (label, nonlinear) in [
+        ("unilateral", unilateral()),
+        ("stops", stops),
+        ("rebound damping", rebound),
+        ("all three", all),
+    ] {
+        let (work, losses, change, events) = energy_balance(&params, &nonlinear);
+        let imbalance = (work - losses - change).abs() / work.abs();
+        eprintln!(
+            "{label}: {events} events, work {work:.5} J, losses {losses:.5} J, stored {change:.5} J, imbalance {imbalance:e}"
+        );
+        assert!(events > 2, "{label}: breakpoints are crossed");
+        assert!(losses > 0.1 * work, "{label}: the dampers matter");
+        assert!(imbalance < 1e-6, "{label}: energy imbalance {imbalance:e}");
+    }
+}
+
+#[test]
+fn the_mirror_image_of_a_unilateral_run_is_the_run_of_the_mirror_image() {
+    // A car symmetric left to right (f = 0), the road's left and right lags swapped: every
+    // vertical coordinate of the mirror run equals the original's mirrored, lateral and roll
+    // ones change sign. Both runs switch the same number of times at mirrored wheels.
+    let params = Params {
+        f: 0.0,
+        m_c: 700.0,
+        ..Params::default()
+    };
+    let car = FullCar::new(&params).unwrap();
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let [s1, s2, s3, s4] = road.lags();
+    let mirror_road = PaperSine::new(
+        &SineSettings {
+            s_1: Some(s2),
+            s_2: Some(s1),
+            s_3: Some(s4),
+            s_4: Some(s3),
+            ..SineSettings::default()
+        },
+        car.wheelbase(),
+    )
+    .unwrap();
+    let nonlinear = unilateral();
+    let settings = RunSettings::default();
+    let run = run_nonlinear(&car, &nonlinear, &road, &settings);
+    let mirror = run_nonlinear(&car, &nonlinear, &mirror_road, &settings);
+    assert!(run.events > 0);
+    assert_eq!(run.events, mirror.events);
+    use Coordinate::*;
+    let image = [
+        (r_dz, r_dz, 1.0),
+        (r_dy, r_dy, -1.0),
+        (r_cz, r_cz, 1.0),
+        (r_cy, r_cy, -1.0),
+        (theta_cy, theta_cy, 1.0),
+        (theta_cx, theta_cx, -1.0),
+        (r_w1z, r_w2z, 1.0),
+        (r_w3z, r_w4z, 1.0),
+        (r_w1y, r_w2y, -1.0),
+        (r_w3y, r_w4y, -1.0),
+    ];
+    for (a, b, sign) in image {
+        let scale = common::max_abs(run.states.iter().map(|x| &x[a.index()])).max(1e-12);
+        for (x, y) in run.states.iter().zip(&mirror.states) {
+            let error = (x[a.index()] - sign * y[b.index()]).abs();
+            assert!(
+                error <= 1e-9 * scale,
+                "{}: {error:e} of {scale:e}",
+                a.name()
+            );
+        }
+    }
+}
+
+fn sweep_base(nonlinear: Nonlinear) -> SweepBase {
+    SweepBase {
+        params: Params::default(),
+        road: RoadSpec::default(),
+        speed: 20.0,
+        length: RunLength::Duration(3.0),
+        dt: 0.001,
+        method: Method::Exact,
+        variant: ModelVariant::Energy,
+        nonlinear,
+        comfort: ComfortSettings::default(),
+        outputs: Outputs {
+            velocity_peaks: true,
+            ..Outputs::default()
+        },
+    }
+}
+
+#[test]
+fn a_batched_unilateral_speed_sweep_equals_separate_runs() {
+    // Speeds at which no wheel, one, or several lift; 17 runs so that the groups hold more than
+    // one micro-kernel's eight. The batch steps the runs on the road with matrix products and
+    // the others on their own: 1e-12, as for the linear kernel.
+    let mut nonlinear = unilateral();
+    nonlinear.set("c_w1z_rebound", 1500.0).unwrap();
+    let speeds: Vec<f64> = (0..17).map(|i| 4.0 + 2.7 * i as f64).collect();
+    let base = sweep_base(nonlinear.clone());
+    let runs = sweep(&base, "speed", &speeds, &|_| {}).unwrap();
+    let car = FullCar::new(&base.params).unwrap();
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let mut lifted = 0;
+    for (speed, batched) in speeds.iter().zip(&runs) {
+        let settings = RunSettings {
+            speed: *speed,
+            duration: 3.0,
+            dt: 0.001,
+            method: Method::Exact,
+        };
+        let run = run_nonlinear(&car, &nonlinear, &road, &settings);
+        let single = common::reference_summary_with(
+            &car,
+            &run,
+            &ComfortSettings::default(),
+            1000,
+            Contact::Unilateral,
+        );
+        common::assert_same_summary(batched, &single, 1e-12, &format!("{speed} m/s"));
+        assert_eq!(batched.events, run.events, "{speed} m/s: switches");
+        lifted += usize::from(
+            batched
+                .road_holding
+                .unwrap()
+                .airborne
+                .iter()
+                .any(|&a| a > 0.0),
+        );
+    }
+    assert!(lifted >= 3, "several runs lift a wheel: {lifted}");
+}
+
+#[test]
+fn bad_nonlinear_settings_are_refused() {
+    let car = FullCar::new(&Params::default()).unwrap();
+    let mut nonlinear = Nonlinear::default();
+    nonlinear.set("k_w2z_stop", -5.0).unwrap();
+    let error = fullcar::analysis::Plan::new(
+        &car,
+        &nonlinear,
+        &Outputs::default(),
+        &ComfortSettings::default(),
+        1.0,
+        0.001,
+    )
+    .unwrap_err();
+    assert!(format!("{error:?}").contains("k_w2z_stop"), "{error:?}");
+    let mut table = Nonlinear::default();
+    table.dampers[3] = DamperLaw::Table(vec![(0.0, 0.0)]);
+    assert!(table.validate().is_err());
+    let euler = RunSettings {
+        method: Method::Euler,
+        ..RunSettings::default()
+    };
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let elements = unilateral().elements(&car, &car.static_tyre_loads());
+    let error = simulate_nonlinear(&car, &elements, &road, &euler).unwrap_err();
+    assert!(error.to_string().contains("stepped exactly"), "{error}");
+    let _ = SMatrix::<f64, 1, 1>::zeros();
+}
