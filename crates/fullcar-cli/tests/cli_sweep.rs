@@ -24,7 +24,13 @@ fn the_paper_s_speed_sweep_has_471_rows_and_the_documented_columns() {
     // The swept name, 28 peaks, then 46 metrics: 9 of comfort, 4 × 4 + 1 of road holding, 12
     // of the working space, 4 × 2 of the stops.
     assert_eq!(header.len(), 1 + 28 + 9 + 17 + 12 + 8);
-    for name in ["a_wz_rms", "leaves_road", "airborne_w1", "lift_offs_w4", "stop_force_peak_w2"] {
+    for name in [
+        "a_wz_rms",
+        "leaves_road",
+        "airborne_w1",
+        "lift_offs_w4",
+        "stop_force_peak_w2",
+    ] {
         assert!(header.contains(&name.to_string()), "{name}");
     }
     assert_eq!(header[..3], ["speed", "max_abs_r_dz", "max_abs_r_dz_ddot"]);

@@ -41,7 +41,7 @@ pub struct EquationsArgs {
 }
 
 pub fn run(args: &EquationsArgs) -> anyhow::Result<()> {
-    let params = args.model.params()?;
+    let params = args.model.linear_params("equations")?;
     let car = FullCar::new(&params).map_err(fullcar::Error::from)?;
     let format = match args.format {
         FormatArg::Markdown => EquationFormat::Markdown,

@@ -80,7 +80,7 @@ pub struct FrfArgs {
 
 pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
     let response = Response::parse(&args.output).map_err(fullcar::Error::from)?;
-    let params = args.model.params()?;
+    let params = args.model.linear_params("frf")?;
     let car =
         FullCar::with_variant(&params, args.run.model.into()).map_err(fullcar::Error::from)?;
     let road = args.run.road(&params)?;
@@ -132,7 +132,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
         let (t_max, t_at) = largest(&transient);
         writeln!(
             out,
-            "fullcar frf: {} against speed ({} speeds), sine road A = {} m, λ = {} m",
+            "fullcar frf: {} against speed ({} speeds), sine road A = {} m, λ = {} m; the linear model, tyres in contact",
             response.name(),
             speeds.len(),
             road.amplitude(),
@@ -184,7 +184,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
                 });
         writeln!(
             out,
-            "fullcar frf: {} per metre of road at {description}, {} to {} Hz ({} points)",
+            "fullcar frf: {} per metre of road at {description}, {} to {} Hz ({} points); the linear model, tyres in contact",
             response.name(),
             frequencies[0],
             frequencies[frequencies.len() - 1],

@@ -66,11 +66,17 @@ pub struct ModelArgs {
     /// c_wz_rebound, or one corner's: k_w1z_stop, …); repeatable, applied after --config. SI units.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
+    /// How the tyres meet the road: linear (the paper's model, a tyre can pull) or unilateral
+    /// (a tyre only pushes; wheels leave the road), over the config's `contact` [default: the
+    /// config's, else linear].
+    #[arg(long, value_enum)]
+    contact: Option<ContactArg>,
 }
 
 impl ModelArgs {
     /// The car: Table 1 and the paper's linear elements, then the file, then each `--set` in
-    /// order; not yet validated.
+    /// order, then `--contact`; the nonlinear settings checked, the parameters not yet (a
+    /// sweep may override a bad one).
     fn vehicle(&self) -> Result<Vehicle, fullcar::Error> {
         let mut vehicle = match &self.config {
             Some(path) => read_vehicle_file(path)?,
@@ -85,12 +91,25 @@ impl ModelArgs {
                     source,
                 })?;
         }
+        if let Some(contact) = self.contact {
+            vehicle.nonlinear.contact = contact.into();
+        }
+        vehicle.nonlinear.validate()?;
         Ok(vehicle)
     }
 
-    /// The paper's parameters of the car.
-    fn params(&self) -> Result<Params, fullcar::Error> {
-        Ok(self.vehicle()?.params)
+    /// The paper's parameters of the car, for the commands that describe the linear model; a
+    /// note on standard error if the car has nonlinear elements, which do not act there.
+    fn linear_params(&self, command: &str) -> Result<Params, fullcar::Error> {
+        let vehicle = self.vehicle()?;
+        let parts = crate::output::nonlinear_parts(&vehicle.nonlinear);
+        if !parts.is_empty() {
+            eprintln!(
+                "fullcar {command}: note: describes the linear model, tyres in contact; the {} given do not act in it",
+                parts.join(", ")
+            );
+        }
+        Ok(vehicle.params)
     }
 }
 
@@ -173,24 +192,9 @@ pub struct RunArgs {
     /// length, s_1..s_4 (wheel lags); m, repeatable.
     #[arg(long = "road-set", value_name = "KEY=VALUE")]
     road_set: Vec<String>,
-    /// How the tyres meet the road: linear (the paper's model, a tyre can pull) or unilateral
-    /// (a tyre only pushes; wheels leave the road), over the config's `contact` [default: the
-    /// config's, else linear].
-    #[arg(long, value_enum)]
-    contact: Option<ContactArg>,
 }
 
 impl RunArgs {
-    /// The car of `model` with this command's `--contact`, checked.
-    fn vehicle(&self, model: &ModelArgs) -> Result<Vehicle, fullcar::Error> {
-        let mut vehicle = model.vehicle()?;
-        if let Some(contact) = self.contact {
-            vehicle.nonlinear.contact = contact.into();
-        }
-        vehicle.nonlinear.validate()?;
-        Ok(vehicle)
-    }
-
     /// The paper's sine road with the `--road-set` changes, checked.
     fn sine_settings(&self) -> Result<SineSettings, fullcar::Error> {
         let settings = road_assignments(&self.road_set)?;

@@ -40,7 +40,7 @@ pub struct ModesArgs {
 }
 
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
-    let params = args.model.params()?;
+    let params = args.model.linear_params("modes")?;
     let car = FullCar::new(&params).map_err(fullcar::Error::from)?;
     if !(args.lambda.is_finite() && args.lambda > 0.0) {
         return Err(fullcar::Error::from(fullcar::road::RoadError::Invalid {

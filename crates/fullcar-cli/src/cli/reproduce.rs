@@ -35,7 +35,7 @@ pub struct ReproduceArgs {
 pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let settings = StudySettings {
-        params: args.model.params()?,
+        params: args.model.vehicle()?.params,
         nonlinear: Default::default(),
         road: args.run.sine_settings()?,
         dt: args.run.dt,

@@ -39,7 +39,7 @@ pub struct RoadCommandArgs {
 }
 
 pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
-    let params = args.model.params()?;
+    let params = args.model.vehicle()?.params;
     params.validate().map_err(fullcar::Error::from)?;
     let spec = args.road.spec(&args.road_set)?;
     if !(args.length.is_finite() && args.length > 0.0) {

@@ -4,7 +4,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use crate::output::{
-    metrics_json, metrics_text, peaks_table, write_atomically, write_trajectory_csv,
+    describe_nonlinear, metrics_json, metrics_text, peaks_table, write_atomically,
+    write_trajectory_csv,
 };
 use clap::Args;
 use fullcar::analysis::{TimeHistory, peaks, simulate_and_summarise};
@@ -57,7 +58,7 @@ pub struct SimulateArgs {
 }
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
-    let vehicle = args.run.vehicle(&args.model)?;
+    let vehicle = args.model.vehicle()?;
     let params = vehicle.params.clone();
     let variant = args.run.model.into();
     let car = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
@@ -86,16 +87,19 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     }
 
     if let Some(path) = &args.metrics {
-        write_atomically(path, |out| out.write_all(metrics_json(&metrics).as_bytes()))?;
+        write_atomically(path, |out| {
+            out.write_all(metrics_json(&metrics, &vehicle.nonlinear).as_bytes())
+        })?;
     }
 
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
-        "fullcar simulate: {} road, {} model, {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
+        "fullcar simulate: {} road, {} model with {}, {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
          m_c = {} kg, h = {} m (h is our assumption, not in Table 1)",
         spec.name(),
         car.variant(),
+        describe_nonlinear(&vehicle.nonlinear),
         settings.method,
         settings.dt,
         trajectory.len(),
@@ -106,7 +110,14 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         params.h,
     )?;
     out.write_all(peaks_table(&peaks(&trajectory)).as_bytes())?;
-    out.write_all(metrics_text(&metrics).as_bytes())?;
+    out.write_all(metrics_text(&metrics, &vehicle.nonlinear).as_bytes())?;
+    if !trajectory.elements.is_empty() {
+        writeln!(
+            out,
+            "{} events (tyres leaving or meeting the road, stops engaging, dampers turning), {} distinct sets of active segments",
+            trajectory.events, trajectory.modes
+        )?;
+    }
     if let Some(path) = &args.out {
         writeln!(out, "time history written to {}", path.display())?;
     }

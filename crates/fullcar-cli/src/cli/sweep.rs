@@ -6,13 +6,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::output::{
-    sweep_header, sweep_row, write_atomically, write_sweep_csv, write_sweep_spread_csv,
+    describe_nonlinear, sweep_header, sweep_row, write_atomically, write_sweep_csv,
+    write_sweep_spread_csv,
 };
 use clap::Args;
 use fullcar::analysis::{
     Outputs, Peaks, RunLength, SweepBase, mean_and_spread, range, sweep_seeds,
 };
-use fullcar::model::Coordinate;
+use fullcar::model::{Contact, Coordinate};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
@@ -138,7 +139,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         }
         _ => args.values.clone(),
     };
-    let vehicle = args.run.vehicle(&args.model)?;
+    let vehicle = args.model.vehicle()?;
     let base = SweepBase {
         params: vehicle.params.clone(),
         nonlinear: vehicle.nonlinear.clone(),
@@ -198,11 +199,13 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
-        "fullcar sweep: {} over {} values ({} to {}), {} method, dt = {} s, in {:.3} s",
+        "fullcar sweep: {} over {} values ({} to {}), {} model with {}, {} method, dt = {} s, in {:.3} s",
         args.param,
         values.len(),
         values[0],
         values[values.len() - 1],
+        base.variant,
+        describe_nonlinear(&base.nonlinear),
         base.method,
         base.dt,
         elapsed.as_secs_f64(),
@@ -212,6 +215,32 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         writeln!(out, "columns: {}", header[1..].join(", "))?;
     } else {
         peaks_by_value(&mut out, &args.param, &values, &peaks)?;
+    }
+    let leaving = summaries
+        .iter()
+        .filter(|s| s.road_holding.is_some_and(|r| r.leaves_road.is_some()))
+        .count();
+    let events: usize = summaries.iter().map(|s| s.events).sum();
+    match base.nonlinear.contact {
+        _ if summaries.iter().all(|s| s.road_holding.is_none()) => {}
+        Contact::Linear if leaving > 0 => writeln!(
+            out,
+            "a wheel leaves the road at {leaving} of {} values: there the linear model does not hold \
+             (--contact unilateral lets the wheels leave the road)",
+            values.len()
+        )?,
+        Contact::Unilateral => writeln!(
+            out,
+            "a wheel leaves the road at {leaving} of {} values",
+            values.len()
+        )?,
+        Contact::Linear => writeln!(out, "no wheel leaves the road")?,
+    }
+    if events > 0 {
+        writeln!(
+            out,
+            "{events} events in all (tyres leaving or meeting the road, stops engaging, dampers turning)"
+        )?;
     }
     if let Some(path) = &args.out {
         if seeds.len() > 1 {

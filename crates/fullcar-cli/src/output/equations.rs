@@ -153,7 +153,10 @@ pub fn equations_document(
                 out,
                 "# Equations of motion of the 14-DOF full car (model `{variant}`)\n\n\
                  Written out from the force elements by Lagrange's equation. A dot above a \
-                 symbol is a time derivative; all quantities in SI units.\n"
+                 symbol is a time derivative; all quantities in SI units. These are the linear \
+                 model's equations, tyres in contact: unilateral tyres, stops and damper curves \
+                 add to an element's force a piecewise-linear correction ψ of its deflection or \
+                 rate (docs/model.md).\n"
             );
             for equation in &set {
                 let _ = writeln!(
@@ -169,7 +172,7 @@ pub fn equations_document(
         EquationFormat::Latex => {
             let _ = writeln!(
                 out,
-                "% Equations of motion of the 14-DOF full car (model {variant})"
+                "% Equations of motion of the 14-DOF full car (model {variant}): the linear model, tyres in contact"
             );
             let _ = writeln!(out, "\\begin{{align*}}");
             for (k, equation) in set.iter().enumerate() {

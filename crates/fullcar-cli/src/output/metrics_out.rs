@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use serde_json::{Value, json};
 
 use fullcar::analysis::{AxisComfort, CREST_LIMIT, RunSummary, comfort_band};
+use fullcar::model::{Contact, DamperLaw, Nonlinear};
 
 const DEFLECTIONS: [&str; 6] = ["w1", "w2", "w3", "w4", "seat_z", "seat_y"];
 
@@ -19,10 +20,59 @@ fn axis_json(a: &AxisComfort) -> Value {
     })
 }
 
-/// The metrics as a JSON document (SI units: m/s², m/s^1.75, N, m); the groups the summary
-/// holds.
-pub fn metrics_json(m: &RunSummary) -> String {
+/// The car's elements beyond the paper's linear ones, in a few words: "linear tyres",
+/// "unilateral tyres, bump and rebound stops, asymmetric dampers".
+pub fn describe_nonlinear(nonlinear: &Nonlinear) -> String {
+    let mut parts = nonlinear_parts(nonlinear);
+    if nonlinear.contact == Contact::Linear {
+        parts.insert(0, "linear tyres".into());
+    }
+    parts.join(", ")
+}
+
+/// What differs from the paper's linear car: "unilateral tyres", "bump and rebound stops",
+/// "asymmetric dampers", "tabulated dampers" (empty for the paper's car).
+pub fn nonlinear_parts(nonlinear: &Nonlinear) -> Vec<String> {
+    let mut parts = Vec::new();
+    if nonlinear.contact == Contact::Unilateral {
+        parts.push("unilateral tyres".to_string());
+    }
+    if has_stops(nonlinear) {
+        parts.push("bump and rebound stops".into());
+    }
+    let asymmetric = nonlinear
+        .dampers
+        .iter()
+        .any(|d| matches!(d, DamperLaw::Asymmetric { .. }));
+    let table = nonlinear
+        .dampers
+        .iter()
+        .any(|d| matches!(d, DamperLaw::Table(_)));
+    match (asymmetric, table) {
+        (true, true) => parts.push("asymmetric and tabulated dampers".into()),
+        (true, false) => parts.push("asymmetric dampers".into()),
+        (false, true) => parts.push("tabulated dampers".into()),
+        (false, false) => {}
+    }
+    parts
+}
+
+fn has_stops(nonlinear: &Nonlinear) -> bool {
+    nonlinear.stops.iter().any(|s| s.stiffness > 0.0)
+}
+
+/// The metrics as a JSON document (SI units: m/s², m/s^1.75, N, m, s); the groups the summary
+/// holds, and the model they were computed with.
+pub fn metrics_json(m: &RunSummary, nonlinear: &Nonlinear) -> String {
     let mut document = serde_json::Map::new();
+    document.insert(
+        "model".into(),
+        json!({
+            "contact": nonlinear.contact.name(),
+            "elements": describe_nonlinear(nonlinear),
+            "events": m.events,
+        }),
+    );
     if let Some(c) = &m.comfort {
         document.insert(
             "comfort".into(),
@@ -43,31 +93,44 @@ pub fn metrics_json(m: &RunSummary) -> String {
                 "peak_dynamic_load_n": r.peak_dynamic_load,
                 "unloading_ratio": r.unloading_ratio,
                 "leaves_road": r.leaves_road.map(|(w, t)| json!({"wheel": w + 1, "time_s": t})),
+                "airborne_s": r.airborne,
+                "lift_offs": r.lift_offs.map(|n| n as u64),
+                "first_lift_off_s": r.first_lift_off,
             }),
         );
     }
     if let Some(w) = &m.working_space {
-        let space: serde_json::Map<String, Value> = DEFLECTIONS
+        let mut space: serde_json::Map<String, Value> = DEFLECTIONS
             .iter()
             .zip(&w.deflections)
             .map(|(name, (peak, rms))| (name.to_string(), json!({"peak_m": peak, "rms_m": rms})))
             .collect();
+        if has_stops(nonlinear) {
+            space.insert(
+                "stops".into(),
+                json!({
+                    "contacts": w.stop_contacts.map(|n| n as u64),
+                    "peak_force_n": w.peak_stop_force,
+                }),
+            );
+        }
         document.insert("working_space".into(), Value::Object(space));
     }
     serde_json::to_string_pretty(&Value::Object(document)).unwrap_or_default() + "\n"
 }
 
-/// The metrics as a few lines of text for standard output; the groups the summary holds.
-pub fn metrics_text(summary: &RunSummary) -> String {
+/// The metrics as a few lines of text for standard output; the groups the summary holds,
+/// worded for the model they were computed with.
+pub fn metrics_text(summary: &RunSummary, nonlinear: &Nonlinear) -> String {
     let mut text = String::new();
     if let Some(c) = &summary.comfort {
         comfort_text(&mut text, c);
     }
     if let Some(r) = &summary.road_holding {
-        road_text(&mut text, r);
+        road_text(&mut text, r, nonlinear.contact);
     }
     if let Some(w) = &summary.working_space {
-        space_text(&mut text, w);
+        space_text(&mut text, w, has_stops(nonlinear));
     }
     text
 }
@@ -94,33 +157,77 @@ fn comfort_text(text: &mut String, m: &fullcar::analysis::Comfort) {
     );
 }
 
-fn road_text(text: &mut String, m: &fullcar::analysis::RoadHolding) {
-    let _ = writeln!(text, "road holding (dynamic tyre load k_r (r − r_wz)):");
+fn road_text(text: &mut String, m: &fullcar::analysis::RoadHolding, contact: Contact) {
+    let heading = match contact {
+        Contact::Linear => "road holding (linear tyres; dynamic tyre load k_r (r − r_wz)):",
+        Contact::Unilateral => {
+            "road holding (unilateral tyres: contact force max(0, W + k_r (r − r_wz))):"
+        }
+    };
+    let _ = writeln!(text, "{heading}");
     for w in 0..4 {
-        let _ = writeln!(
-            text,
+        let mut line = format!(
             "  wheel {}: static {:.0} N, peak dynamic {:.0} N, largest unloading {:.0} % of static",
             w + 1,
             m.static_loads[w],
             m.peak_dynamic_load[w],
             m.unloading_ratio[w] * 100.0
         );
-    }
-    match m.leaves_road {
-        Some((w, t)) => {
+        if m.lift_offs[w] > 0.0 {
+            let first = m.first_lift_off[w].unwrap_or(f64::NAN);
+            let times = if m.lift_offs[w] == 1.0 {
+                "once"
+            } else {
+                "times"
+            };
+            let count = if m.lift_offs[w] == 1.0 {
+                String::new()
+            } else {
+                format!("{} ", m.lift_offs[w])
+            };
+            line += &match contact {
+                Contact::Unilateral => format!(
+                    "; airborne {:.4} s, leaving {count}{times} (first at t = {first:.4} s)",
+                    m.airborne[w]
+                ),
+                Contact::Linear => format!(
+                    "; its tyre pulls on the road for {:.4} s, {count}{times} (first at t = {first:.4} s)",
+                    m.airborne[w]
+                ),
+            };
+        }
+        let _ = writeln!(text, "{line}");
+        if m.static_loads[w].is_nan() || m.static_loads[w] <= 0.0 {
             let _ = writeln!(
                 text,
-                "  wheel {} leaves the road at t = {t:.3} s: beyond that the linear model does not hold",
+                "  wheel {}'s static load is not positive: this car cannot stand on its wheels",
                 w + 1
             );
         }
-        None => {
+    }
+    match (m.leaves_road, contact) {
+        (Some((w, t)), Contact::Linear) => {
+            let _ = writeln!(
+                text,
+                "  wheel {} leaves the road at t = {t:.3} s: beyond that the linear model does not hold \
+                 (--contact unilateral lets the wheels leave the road)",
+                w + 1
+            );
+        }
+        (Some((w, t)), Contact::Unilateral) => {
+            let _ = writeln!(
+                text,
+                "  wheel {} is the first to leave the road, at t = {t:.3} s",
+                w + 1
+            );
+        }
+        (None, _) => {
             let _ = writeln!(text, "  no wheel leaves the road");
         }
     }
 }
 
-fn space_text(text: &mut String, m: &fullcar::analysis::WorkingSpace) {
+fn space_text(text: &mut String, m: &fullcar::analysis::WorkingSpace, stops: bool) {
     let _ = writeln!(text, "working space (peak / r.m.s. deflection):");
     let described = [
         "corner 1",
@@ -136,4 +243,20 @@ fn space_text(text: &mut String, m: &fullcar::analysis::WorkingSpace) {
         .map(|(name, (peak, rms))| format!("{name} {:.1}/{:.1} mm", peak * 1e3, rms * 1e3))
         .collect();
     let _ = writeln!(text, "  {}", parts.join(", "));
+    if stops {
+        let parts: Vec<String> = (0..4)
+            .map(|c| {
+                let contacts = match m.stop_contacts[c] {
+                    1.0 => "1 contact".to_string(),
+                    n => format!("{n} contacts"),
+                };
+                format!(
+                    "corner {} {contacts}, peak {:.0} N",
+                    c + 1,
+                    m.peak_stop_force[c]
+                )
+            })
+            .collect();
+        let _ = writeln!(text, "  stops: {}", parts.join("; "));
+    }
 }

@@ -26,7 +26,7 @@ pub use figure::{
 };
 pub use findings::{claim_text, computed_text, paper_text, tolerance_text};
 pub use frf_out::{frf_figure, speed_response_figure};
-pub use metrics_out::{metrics_json, metrics_text};
+pub use metrics_out::{describe_nonlinear, metrics_json, metrics_text, nonlinear_parts};
 pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
 pub use numbers::clean;
 pub use paper_figures::{comfort_figure, paper_figures};

@@ -84,7 +84,7 @@ pub fn modes_table(rows: &[ModeRow], lambda: f64) -> String {
     let mut text = String::new();
     let _ = writeln!(
         text,
-        "Undamped modes, K φ = ω² M φ (v = 2λf: the speed at which the sine road, λ = {lambda} m, meets the mode)"
+        "Undamped modes of the linear model (tyres in contact), K φ = ω² M φ (v = 2λf: the speed at which the sine road, λ = {lambda} m, meets the mode)"
     );
     let _ = writeln!(
         text,

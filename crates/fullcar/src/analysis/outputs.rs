@@ -242,7 +242,7 @@ impl Plan {
         dt: f64,
     ) -> Result<Self, PlanError> {
         let window = comfort.window_samples(duration, dt)?;
-        nonlinear.validate()?;
+        nonlinear.check(car)?;
         let static_loads = car.static_tyre_loads();
         let elements = nonlinear.elements(car, &static_loads);
         let mut stops = [None; N_WHEELS];

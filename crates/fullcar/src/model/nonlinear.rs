@@ -243,6 +243,31 @@ impl Nonlinear {
         Ok(true)
     }
 
+    /// The scalar settings per corner, `n` standing for the corner's digit: `(name, unit,
+    /// meaning)`.
+    pub const SETTINGS: [(&'static str, &'static str, &'static str); 4] = [
+        (
+            "c_wnz_rebound",
+            "N·s/m",
+            "damping in rebound (extension); compression keeps c_wnz",
+        ),
+        (
+            "k_wnz_stop",
+            "N/m",
+            "stiffness of the bump and rebound stops; 0 = no stops (the default)",
+        ),
+        (
+            "gap_wnz_jounce",
+            "m",
+            "clearance to the bump stop in compression, from static equilibrium (0.08)",
+        ),
+        (
+            "gap_wnz_rebound",
+            "m",
+            "clearance to the rebound stop in extension, from static equilibrium (0.1)",
+        ),
+    ];
+
     /// Every name [`Nonlinear::set`] takes: per corner, and the groups of four.
     pub const NAMES: [&'static str; 20] = [
         "c_wz_rebound",
@@ -266,6 +291,23 @@ impl Nonlinear {
         "gap_w3z_rebound",
         "gap_w4z_rebound",
     ];
+
+    /// Checks the settings and that they fit `car`: with unilateral contact, every wheel must
+    /// carry a positive static load (the equilibrium the displacements are measured from).
+    pub fn check(&self, car: &FullCar) -> Result<(), ParamError> {
+        self.validate()?;
+        if self.contact == Contact::Unilateral {
+            let loads = car.static_tyre_loads();
+            if let Some((wheel, &load)) = loads
+                .iter()
+                .enumerate()
+                .find(|(_, w)| w.is_nan() || **w <= 0.0)
+            {
+                return Err(ParamError::NotStanding { wheel, load });
+            }
+        }
+        Ok(())
+    }
 
     /// Checks every setting: clearances and stiffnesses from 0 (stiffness to 1e10 N/m), rebound
     /// coefficients from 0 to 1e9 N·s/m, damper tables of two or more points sorted by

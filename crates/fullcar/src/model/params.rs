@@ -118,6 +118,18 @@ pub enum ParamError {
         /// What is wrong with it.
         problem: String,
     },
+    /// With unilateral tyres, a car that cannot stand on all four wheels: the static load of a
+    /// wheel is not positive (the seat's levers put too much weight beyond an axle).
+    #[error(
+        "the static load of wheel {} is {load:.0} N: with unilateral contact every wheel must carry part of the weight at rest (move the seat's levers e, f back towards the centre of mass)",
+        .wheel + 1
+    )]
+    NotStanding {
+        /// The wheel, 0-based.
+        wheel: usize,
+        /// Its static load, N.
+        load: f64,
+    },
     /// The value breaks the rule of the parameter's kind.
     #[error("{name} = {value} is not allowed: {rule} ({unit})")]
     Invalid {
@@ -264,10 +276,10 @@ impl Vehicle {
         }
     }
 
-    /// Checks the parameters and the nonlinear settings.
+    /// Checks the parameters and the nonlinear settings; with unilateral contact, that every
+    /// wheel carries a positive static load.
     pub fn validate(&self) -> Result<(), ParamError> {
-        self.params.validate()?;
-        self.nonlinear.validate()
+        self.nonlinear.check(&super::FullCar::new(&self.params)?)
     }
 }
 
