@@ -142,6 +142,8 @@ fn check(name: &str, value: f64, ok: bool, rule: &'static str) -> Result<f64, Ro
 }
 
 const POSITIVE: &str = "must be greater than zero and at most 10 m";
+const LENGTH: &str = "must be from 0.001 m to 1e6 m";
+const START: &str = "must be from 0 to 1e6 m";
 
 impl Obstacle {
     /// An obstacle of `kind` for a car of wheelbase `a + b`, m; `height` is a bump's or a
@@ -156,9 +158,11 @@ impl Obstacle {
         wheelbase: f64,
     ) -> Result<Self, RoadError> {
         let height = if kind == ObstacleKind::Step {
-            check(name, height, height.is_finite(), "must be finite (m)")?
+            let ok = height.abs() <= super::MAX_HEIGHT;
+            check(name, height, ok, "must be from -10 m to 10 m")?
         } else {
-            check(name, height, height.is_finite() && height > 0.0, POSITIVE)?
+            let ok = height > 0.0 && height <= super::MAX_HEIGHT;
+            check(name, height, ok, POSITIVE)?
         };
         Ok(Self {
             kind,
@@ -166,21 +170,21 @@ impl Obstacle {
             length: check(
                 "length",
                 length,
-                length.is_finite() && length > 0.0,
-                POSITIVE,
+                (1e-3..=super::MAX_LENGTH).contains(&length),
+                LENGTH,
             )?,
             start: check(
                 "start",
                 start,
-                start.is_finite() && start >= 0.0,
-                "must be finite and zero or more (m)",
+                (0.0..=super::MAX_LENGTH).contains(&start),
+                START,
             )?,
             side,
             wheelbase: check(
                 "wheelbase",
                 wheelbase,
-                wheelbase.is_finite() && wheelbase >= 0.0,
-                "must be finite and zero or more (m)",
+                (0.0..=super::MAX_LENGTH).contains(&wheelbase),
+                START,
             )?,
         })
     }
