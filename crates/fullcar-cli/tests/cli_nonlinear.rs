@@ -218,6 +218,11 @@ fn bad_stops_and_dampers_are_refused() {
         &simulate(&["--contact", "unilateral", "--method", "euler"]),
         "exact",
     );
+    // Dampers so hard that the wheels' motion decays a million times faster than the step.
+    assert_refused_without_output(
+        &simulate(&["--contact", "unilateral", "--set", "c_wz=2.3e8"]),
+        "too long a step for this nonlinear car",
+    );
     // A seat so far behind the rear axle that the front wheels would have to pull at rest.
     assert_refused_without_output(
         &simulate(&[

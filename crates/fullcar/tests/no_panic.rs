@@ -247,9 +247,12 @@ proptest! {
         if let Ok(plan) = Plan::new(&car, &nonlinear, &Outputs::default(), &comfort, duration, dt) {
             let _ = plan.run(road.as_ref(), &settings);
         }
-        let _ = nonlinear.validate();
-        let elements = nonlinear.elements(&car, &car.static_tyre_loads());
-        let _ = fullcar::numerics::simulate_nonlinear(&car, &elements, road.as_ref(), &settings);
+        // The numerics take the elements of checked settings (a negative damper, say, makes a
+        // law that chatters, slowly but boundedly): unchecked ones go no further than here.
+        if nonlinear.check(&car).is_ok() {
+            let elements = nonlinear.elements(&car, &car.static_tyre_loads());
+            let _ = fullcar::numerics::simulate_nonlinear(&car, &elements, road.as_ref(), &settings);
+        }
         let _ = Discrete::new(&System::new(&car, &[]), dt, method);
     }
 

@@ -114,8 +114,12 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     if !trajectory.elements.is_empty() {
         writeln!(
             out,
-            "{} events (tyres leaving or meeting the road, stops engaging, dampers turning), {} distinct sets of active segments",
-            trajectory.events, trajectory.modes
+            "{} (tyres leaving or meeting the road, stops engaging, dampers turning), {} distinct sets of active segments",
+            match trajectory.events {
+                1 => "1 event".to_string(),
+                n => format!("{n} events"),
+            },
+            trajectory.modes
         )?;
     }
     if let Some(path) = &args.out {

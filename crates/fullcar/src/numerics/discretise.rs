@@ -88,6 +88,14 @@ pub enum DiscretiseError {
         /// The largest `|A_ij| dt`.
         scale: f64,
     },
+    /// A nonlinear car whose stiffest segment moves so much faster than the step that events
+    /// cannot be located within it (more than [`MAX_EVENT_RATE`] times faster).
+    TooStiff {
+        /// The step, s.
+        dt: f64,
+        /// The largest `|λ|` of the stiffest segment's state matrix, 1/s.
+        rate: f64,
+    },
 }
 
 impl DiscretiseError {
@@ -107,6 +115,14 @@ impl DiscretiseError {
             DiscretiseError::TooLong { dt, scale } => format!(
                 "{} s is too long a step for this model: its largest |A dt| is {scale:.3e}, beyond the {MAX_SCALE:e} a matrix exponential can be computed from",
                 words.assignment(Setting::Dt, dt)
+            ),
+            DiscretiseError::TooStiff { dt, rate } => format!(
+                "{} s is too long a step for this nonlinear car: its stiffest segment moves on a time scale of {:.3e} s, {:.0} times shorter, and events are located within a step only up to {MAX_EVENT_RATE:e} times; use {} {:.3e} or less (or softer stops, dampers or tyres)",
+                words.assignment(Setting::Dt, dt),
+                1.0 / rate,
+                rate * dt,
+                words.name(Setting::Dt),
+                MAX_EVENT_RATE / rate
             ),
             DiscretiseError::NonlinearNeedsExact(method) => format!(
                 "{} is not allowed for the nonlinear car (unilateral contact, stops or damper curves): it is stepped exactly between events; use {exact}",
@@ -155,6 +171,11 @@ pub struct FilterBlock {
     /// Weight of `u[k+1]`, `order × 4`.
     pub gamma1: DMatrix<f64>,
 }
+
+/// How many times faster than the step the stiffest segment of a nonlinear car may move
+/// (`max |λ| dt`): within a step the flow is followed by pieces of its Taylor series, about one
+/// per ten of this ratio, for every event.
+pub const MAX_EVENT_RATE: f64 = 1e3;
 
 /// The largest `|A_ij| dt` a step may have: the exponential's scaling and squaring needs the
 /// sixth and tenth powers of `A dt` to stay finite.

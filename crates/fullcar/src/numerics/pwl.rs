@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector, SVector};
 
-use super::discretise::{DiscretiseError, MAX_SCALE, first_order_hold};
+use super::discretise::{DiscretiseError, MAX_EVENT_RATE, MAX_SCALE, first_order_hold};
 use super::simulate::Stepper;
 use super::state_space::{Input, N_STATE};
 use super::system::{ElementRows, Sample, System, Var};
@@ -115,6 +115,35 @@ impl<'a> PwlModel<'a> {
         let scale = a.abs().max() * dt;
         if !(0.0..=MAX_SCALE).contains(&scale) {
             return Err(DiscretiseError::TooLong { dt, scale });
+        }
+        if !system.nonlinear().is_empty() {
+            // The fastest of the linear mode and the modes with every element on its most and
+            // on its least steep segment: stiffening and softening laws both covered.
+            let extreme = |pick: fn(f64, f64) -> bool| -> Mode {
+                system
+                    .nonlinear()
+                    .iter()
+                    .map(|e| {
+                        (0..e.law.segments())
+                            .reduce(|best, k| {
+                                let (a, b) = (e.law.affine(k).0, e.law.affine(best).0);
+                                if pick(a, b) { k } else { best }
+                            })
+                            .unwrap_or(0) as u16
+                    })
+                    .collect()
+            };
+            let rate = [
+                model.linear_mode(),
+                extreme(|a, b| a > b),
+                extreme(|a, b| a < b),
+            ]
+            .iter()
+            .map(|mode| spectral_bound(&model.continuous(mode).0))
+            .fold(0.0, f64::max);
+            if !(0.0..=MAX_EVENT_RATE).contains(&(rate * dt)) {
+                return Err(DiscretiseError::TooStiff { dt, rate });
+            }
         }
         Ok(model)
     }
@@ -354,6 +383,26 @@ impl<'a> PwlModel<'a> {
     }
 }
 
+/// An upper bound on the spectral radius of `a`, 1/s: `‖a¹⁶‖^(1/16)` in the ∞-norm (every
+/// norm of a power bounds the radius, and its root tends to it), by four squarings of `a`
+/// scaled to a largest entry of 1, so that no power overflows. An eigenvalue solver would be
+/// exact, but may iterate for ever on these badly scaled matrices.
+fn spectral_bound(a: &DMatrix<f64>) -> f64 {
+    let scale = a.amax();
+    if !(scale > 0.0 && scale.is_finite()) {
+        return if scale == 0.0 { 0.0 } else { f64::INFINITY };
+    }
+    let mut power = a / scale;
+    for _ in 0..4 {
+        power = &power * &power;
+    }
+    let norm = power
+        .row_iter()
+        .map(|r| r.iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    scale * norm.powf(1.0 / 16.0)
+}
+
 /// The bounds `[lo, hi)` of an element's segment.
 fn bounds(rows: &ElementRows, segment: usize) -> (f64, f64) {
     let breakpoints = rows.law.breakpoints();
@@ -453,6 +502,10 @@ fn illinois(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
     0.5 * (a + b)
 }
 
+/// The most pieces a flow over one step is cut into: a mode so stiff that it needs more (its
+/// `|A| dt` beyond about 1e5) is followed with its leading terms past that point.
+const MAX_PIECES: usize = 1 << 13;
+
 /// The exact flow of one mode from a state over part of a step, as pieces of its Taylor
 /// series: `x(h) = Σ c_n (h − h_p)^n` on each piece.
 struct Flow {
@@ -483,8 +536,15 @@ impl Flow {
     ) {
         let coefficients = match taylor(map, &x0, &u, slope, length) {
             Some(coefficients) => coefficients,
-            // A piece a trillionth of the step long: its first terms are all there is.
-            None if depth >= 40 => taylor_forced(map, &x0, &u, slope),
+            // A piece a trillionth of the step long, or a state no series converges from (a run
+            // that has overflowed), or as many pieces as a step can reasonably need: its first
+            // terms are all there is.
+            None if depth >= 40
+                || pieces.len() >= MAX_PIECES
+                || !x0.iter().all(|x| x.is_finite()) =>
+            {
+                taylor_forced(map, &x0, &u, slope)
+            }
             None => {
                 let half = 0.5 * length;
                 Self::cover(map, x0, u, slope, start, half, depth + 1, pieces);
@@ -671,6 +731,21 @@ mod tests {
         let s = |h: f64| h.sin();
         let (h, upward) = first_exit(&s, -0.5, 0.5, 6.0).unwrap();
         assert!((h - std::f64::consts::FRAC_PI_6).abs() < 1e-14 && upward);
+    }
+
+    #[test]
+    fn the_spectral_bound_bounds_the_radius_and_is_close_to_it() {
+        // An oscillator of ω = 1e4 rad/s written as the car's are (stiffness over mass below
+        // ones): eigenvalues ±iω, badly scaled; and a decay at −5e6 1/s.
+        let omega = 1e4;
+        let oscillator = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -omega * omega, 0.0]);
+        let bound = spectral_bound(&oscillator);
+        assert!((omega..2.0 * omega).contains(&bound), "{bound}");
+        let decay = DMatrix::from_row_slice(2, 2, &[-5e6, 0.0, 1.0, -1.0]);
+        let bound = spectral_bound(&decay);
+        assert!((5e6..1.2 * 5e6).contains(&bound), "{bound}");
+        assert_eq!(spectral_bound(&DMatrix::zeros(3, 3)), 0.0);
+        assert!(spectral_bound(&DMatrix::from_element(2, 2, f64::NAN)).is_infinite());
     }
 
     #[test]

@@ -338,9 +338,12 @@ pub fn simulate(
     simulate_nonlinear(car, &[], road, settings)
 }
 
-/// The same for the car with nonlinear elements (from [`crate::model::Nonlinear::elements`]),
-/// stepped exactly between events; with none it is [`simulate`], bit for bit. The nonlinear car
-/// takes the `exact` method only.
+/// The same for the car with nonlinear elements (from [`crate::model::Nonlinear::elements`] of
+/// settings that passed [`crate::model::Nonlinear::check`]), stepped exactly between events;
+/// with none it is [`simulate`], bit for bit. The nonlinear car takes the `exact` method only,
+/// and a step at most [`super::MAX_EVENT_RATE`] times its stiffest segment's time scale. Laws
+/// the check would refuse (a damper that pushes with the motion, say) may switch at every
+/// step, up to 64 times a step: slow, but bounded.
 pub fn simulate_nonlinear(
     car: &FullCar,
     elements: &[NonlinearElement],
