@@ -1,9 +1,10 @@
 //! Benchmarks of sweeps, all on the 2-core development machine's defaults: the paper's
 //! 471-speed sweep (6.25 s at dt = 1 ms, `exact`) with every output and with the 28 peaks only,
-//! and sweeps over a random ISO 8608 road, of 11 speeds and of 11 values of `k_wz`.
+//! the same with unilateral tyres (and with stops and rebound damping as well), and sweeps over
+//! a random ISO 8608 road, of 11 speeds and of 11 values of `k_wz`.
 
 use fullcar::analysis::{ComfortSettings, Outputs, RunLength, SweepBase, range, sweep};
-use fullcar::model::{ModelVariant, Params};
+use fullcar::model::{Contact, ModelVariant, Nonlinear, Params};
 use fullcar::numerics::Method;
 use fullcar::road::{Iso8608Settings, RoadSpec};
 
@@ -43,6 +44,40 @@ fn speed_sweep_471_peaks_only(bencher: divan::Bencher) {
         ..Outputs::none()
     };
     let base = base(RoadSpec::default(), outputs);
+    let speeds = range(3.0, 50.0, 0.1).unwrap();
+    bencher.bench(|| sweep(divan::black_box(&base), "speed", &speeds, &|_| {}).unwrap());
+}
+
+fn unilateral() -> Nonlinear {
+    Nonlinear {
+        contact: Contact::Unilateral,
+        ..Nonlinear::default()
+    }
+}
+
+/// The paper's sweep with every output and unilateral tyres: wheels leave the road at 268 of
+/// the 471 speeds. Target: ≤ 1.5 s.
+#[divan::bench(sample_count = 10)]
+fn speed_sweep_471_unilateral(bencher: divan::Bencher) {
+    let base = SweepBase {
+        nonlinear: unilateral(),
+        ..base(RoadSpec::default(), Outputs::default())
+    };
+    let speeds = range(3.0, 50.0, 0.1).unwrap();
+    bencher.bench(|| sweep(divan::black_box(&base), "speed", &speeds, &|_| {}).unwrap());
+}
+
+/// The same with bump and rebound stops (2e5 N/m at the default clearances) and rebound
+/// damping of 2000 N·s/m on every corner: every run switches its dampers twice a cycle.
+#[divan::bench(sample_count = 10)]
+fn speed_sweep_471_unilateral_stops_rebound(bencher: divan::Bencher) {
+    let mut nonlinear = unilateral();
+    nonlinear.set("k_wz_stop", 2e5).unwrap();
+    nonlinear.set("c_wz_rebound", 2000.0).unwrap();
+    let base = SweepBase {
+        nonlinear,
+        ..base(RoadSpec::default(), Outputs::default())
+    };
     let speeds = range(3.0, 50.0, 0.1).unwrap();
     bencher.bench(|| sweep(divan::black_box(&base), "speed", &speeds, &|_| {}).unwrap());
 }

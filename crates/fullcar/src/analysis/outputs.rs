@@ -9,11 +9,13 @@ use super::comfort::{
     AxisComfort, Comfort, ComfortError, ComfortSettings, DEFLECTION_ELEMENTS, N_DEFLECTIONS,
     RoadHolding, WorkingSpace,
 };
-use crate::model::{Coordinate, ElementKind, FullCar, N_DOF, N_WHEELS, Nonlinear, ParamError};
+use crate::model::{
+    Contact, Coordinate, ElementKind, FullCar, N_DOF, N_WHEELS, Nonlinear, ParamError,
+};
 use crate::numerics::{
-    Accumulator, Discrete, DiscretiseError, LinearStepper, Method, N_STATE, Probe, PwlModel,
-    PwlStepper, Reduced, Reducer, RunError, RunSettings, SEAT_WEIGHTINGS, Sample, Signal, System,
-    Trajectory, run_from_rest,
+    Accumulator, Discrete, DiscretiseError, Excursions, LinearStepper, Method, N_STATE, Probe,
+    PwlModel, PwlStepper, Reduced, Reducer, RunError, RunSettings, SEAT_WEIGHTINGS, Sample, Signal,
+    System, Trajectory, run_from_rest,
 };
 use crate::road::Road;
 
@@ -272,17 +274,19 @@ impl Plan {
             }
         }
         if outputs.road_holding {
-            for w in 0..N_WHEELS {
-                asked.push((Signal::TyreLoad(w), vec![Reducer::Max, Reducer::Min]));
-                // A wheel leaves the road when the force its tyre would need falls below zero.
-                let air = 0.0;
-                let reducers = vec![
-                    Reducer::FirstBelow { level: air },
-                    Reducer::FirstTimeBelow { level: air },
-                    Reducer::TimeBelow { level: air },
-                    Reducer::CrossingsBelow { level: air },
-                ];
-                asked.push((Signal::TyreContact(w), reducers));
+            for (w, &load) in static_loads.iter().enumerate() {
+                // A wheel leaves the road when the force its tyre would need, W + k_r (r − r_wz),
+                // falls below zero. With linear tyres that is the dynamic load falling below −W,
+                // read on the load's own row; a unilateral tyre's load stops at −W, so there the
+                // would-be force has a row of its own.
+                let mut reducers = vec![Reducer::Max, Reducer::Min];
+                if nonlinear.contact == Contact::Unilateral {
+                    asked.push((Signal::TyreLoad(w), reducers));
+                    asked.push((Signal::TyreContact(w), vec![Reducer::Below { level: 0.0 }]));
+                } else {
+                    reducers.push(Reducer::Below { level: -load });
+                    asked.push((Signal::TyreLoad(w), reducers));
+                }
             }
         }
         if outputs.working_space {
@@ -302,7 +306,7 @@ impl Plan {
                     asked.push((Signal::Element(*e), vec![Reducer::PeakAbs]));
                     let suspension = index(&format!("k_w{}z", corner + 1));
                     let reducers = vec![
-                        Reducer::CrossingsBelow {
+                        Reducer::Below {
                             level: -gaps.jounce,
                         },
                         Reducer::CrossingsAbove {
@@ -473,15 +477,13 @@ impl Plan {
                 ..RoadHolding::default()
             };
             for w in 0..N_WHEELS {
-                let (max, min) = (read.value(), read.value());
-                let (first, first_time) = (read.sample(), read.time());
-                let (airborne, lift_offs) = (read.value(), read.value());
+                let (max, min, air) = (read.value(), read.value(), read.excursions());
                 road.peak_dynamic_load[w] = max.max(-min);
                 road.unloading_ratio[w] = (-min).max(0.0) / self.static_loads[w];
-                road.airborne[w] = airborne * dt;
-                road.lift_offs[w] = lift_offs;
-                road.first_lift_off[w] = first_time.map(|t| t * dt);
-                if let Some(k) = first {
+                road.airborne[w] = air.time * dt;
+                road.lift_offs[w] = air.count as f64;
+                road.first_lift_off[w] = air.first_time.map(|t| t * dt);
+                if let Some(k) = air.first_sample {
                     let t = k as f64 * dt;
                     if road.leaves_road.is_none_or(|(_, earliest)| t < earliest) {
                         road.leaves_road = Some((w, t));
@@ -499,7 +501,8 @@ impl Plan {
             for (corner, stop) in self.stops.iter().enumerate() {
                 if stop.is_some() {
                     space.peak_stop_force[corner] = read.value();
-                    space.stop_contacts[corner] = read.value() + read.value();
+                    let bump = read.excursions().count as f64;
+                    space.stop_contacts[corner] = bump + read.value();
                 }
             }
             summary.working_space = Some(space);
@@ -516,12 +519,10 @@ impl Reader<'_> {
         self.0.next().map_or(f64::NAN, |r| r.value())
     }
 
-    fn sample(&mut self) -> Option<usize> {
-        self.0.next().and_then(|r| r.sample())
-    }
-
-    fn time(&mut self) -> Option<f64> {
-        self.0.next().and_then(|r| r.time())
+    fn excursions(&mut self) -> Excursions {
+        self.0
+            .next()
+            .map_or(Excursions::default(), |r| r.excursions())
     }
 }
 

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use super::discretise::Discrete;
 use super::pwl::{Mode, ModeCache, PwlModel};
-use super::reduce::{Probe, Reduced, Reducer, fraction_below};
+use super::reduce::{Excursions, Probe, Reduced, Reducer};
 use super::state_space::{Input, N_STATE};
 use super::system::Var;
 use crate::model::N_WHEELS;
@@ -288,16 +288,15 @@ enum Slots {
         sum: Vec<f64>,
         max: Vec<f64>,
     },
-    First(Vec<Option<usize>>),
-    /// An interval quantity (time below, crossings) and the previous sample of each run.
-    Interval {
+    /// Crossings upwards and the previous sample of each run.
+    Above {
         previous: Vec<f64>,
-        total: Vec<f64>,
+        count: Vec<f64>,
     },
-    /// An interpolated first crossing and the previous sample.
-    FirstTime {
+    /// Excursions below and the previous sample of each run.
+    Below {
         previous: Vec<f64>,
-        first: Vec<Option<f64>>,
+        excursions: Vec<Excursions>,
     },
 }
 
@@ -314,16 +313,13 @@ impl Slots {
                 sum: vec![0.0; n],
                 max: vec![0.0; n],
             },
-            Reducer::FirstBelow { .. } => Slots::First(vec![None; n]),
-            Reducer::FirstTimeBelow { .. } => Slots::FirstTime {
+            Reducer::CrossingsAbove { .. } => Slots::Above {
                 previous: vec![f64::NAN; n],
-                first: vec![None; n],
+                count: vec![0.0; n],
             },
-            Reducer::TimeBelow { .. }
-            | Reducer::CrossingsBelow { .. }
-            | Reducer::CrossingsAbove { .. } => Slots::Interval {
+            Reducer::Below { .. } => Slots::Below {
                 previous: vec![f64::NAN; n],
-                total: vec![0.0; n],
+                excursions: vec![Excursions::default(); n],
             },
         }
     }
@@ -332,9 +328,8 @@ impl Slots {
         match self {
             Slots::Fold(v) => Reduced::Value(v[r]),
             Slots::Window { max, .. } => Reduced::Value(max[r]),
-            Slots::First(k) => Reduced::Sample(k[r]),
-            Slots::Interval { total, .. } => Reduced::Value(total[r]),
-            Slots::FirstTime { first, .. } => Reduced::Time(first[r]),
+            Slots::Above { count, .. } => Reduced::Value(count[r]),
+            Slots::Below { excursions, .. } => Reduced::Below(excursions[r]),
         }
     }
 }
@@ -827,51 +822,40 @@ fn reduce_columns(
                 }
             }
         }
-        (Reducer::FirstBelow { level }, Slots::First(first))
-            if values.iter().any(|&v| v < *level) =>
-        {
-            for (f, &v) in first[r].iter_mut().zip(values) {
-                if v < *level && f.is_none() {
-                    *f = Some(k);
+        (Reducer::CrossingsAbove { level }, Slots::Above { previous, count }) => {
+            let level = *level;
+            if k > 0 && values.iter().any(|&v| v > level) {
+                for ((c, p), &v) in count[r.clone()]
+                    .iter_mut()
+                    .zip(&previous[r.clone()])
+                    .zip(values)
+                {
+                    *c += f64::from(u8::from(*p <= level && v > level));
                 }
             }
+            previous[r].copy_from_slice(values);
         }
-        (Reducer::FirstTimeBelow { level }, Slots::FirstTime { previous, first }) => {
-            for ((f, p), &v) in first[r.clone()]
-                .iter_mut()
-                .zip(&mut previous[r])
-                .zip(values)
-            {
-                if f.is_none() && v < *level {
-                    *f = Some(if k == 0 {
-                        0.0
-                    } else {
-                        (k - 1) as f64 + (*level - *p) / (v - *p)
-                    });
+        (
+            Reducer::Below { level },
+            Slots::Below {
+                previous,
+                excursions,
+            },
+        ) => {
+            let level = *level;
+            // Nothing to add unless a run is below the level at either end of the step (the
+            // usual case, tyres rarely lifting, costs two comparisons and a copy per run).
+            let quiet = |x: &[f64]| x.iter().all(|&v| v >= level);
+            if !(quiet(values) && (k == 0 || quiet(&previous[r.clone()]))) {
+                for ((e, &p), &v) in excursions[r.clone()]
+                    .iter_mut()
+                    .zip(&previous[r.clone()])
+                    .zip(values)
+                {
+                    e.add(k, p, v, level);
                 }
-                *p = v;
             }
-        }
-        (reducer, Slots::Interval { previous, total }) => {
-            for ((t, p), &v) in total[r.clone()]
-                .iter_mut()
-                .zip(&mut previous[r])
-                .zip(values)
-            {
-                if k > 0 {
-                    *t += match *reducer {
-                        Reducer::TimeBelow { level } => fraction_below(*p, v, level),
-                        Reducer::CrossingsBelow { level } => {
-                            f64::from(u8::from(*p >= level && v < level))
-                        }
-                        Reducer::CrossingsAbove { level } => {
-                            f64::from(u8::from(*p <= level && v > level))
-                        }
-                        _ => 0.0,
-                    };
-                }
-                *p = v;
-            }
+            previous[r].copy_from_slice(values);
         }
         _ => {}
     }

@@ -21,12 +21,12 @@ mod weighting;
 
 pub use batch::{BatchOutcome, BatchRun, Stepping, batch_reduce};
 pub use discretise::{
-    Discrete, DiscretiseError, FilterBlock, MAX_SCALE, Method, SEAT_WEIGHTINGS,
+    Discrete, DiscretiseError, FilterBlock, MAX_EVENT_RATE, MAX_SCALE, Method, SEAT_WEIGHTINGS,
     euler_stability_limit, first_order_hold,
 };
 pub use lti::{Siso, TransferError};
 pub use pwl::{Mode, ModeCache, ModeMap, PwlModel, PwlStepper};
-pub use reduce::{Accumulator, Probe, Reduced, Reducer};
+pub use reduce::{Accumulator, Excursions, Probe, Reduced, Reducer};
 pub use simulate::{
     LinearStepper, MAX_SAMPLES, MAX_SPEED, RunError, RunSettings, Stepper, Trajectory,
     run_from_rest, sample_road, simulate, simulate_nonlinear, step,

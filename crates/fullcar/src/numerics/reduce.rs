@@ -24,26 +24,9 @@ pub enum Reducer {
         /// Samples in the window (at least 1).
         window: usize,
     },
-    /// The first sample at which `y < level`.
-    FirstBelow {
-        /// The level.
-        level: f64,
-    },
-    /// The first time `y` falls below `level`, in samples, linearly interpolated between the
-    /// two samples around the crossing (so finer than a sample).
-    FirstTimeBelow {
-        /// The level.
-        level: f64,
-    },
-    /// How long `y < level`, in sample intervals, each interval's share found by linear
-    /// interpolation between its ends.
-    TimeBelow {
-        /// The level.
-        level: f64,
-    },
-    /// How many times `y` falls below `level` (from `≥ level` at one sample to `< level` at
-    /// the next).
-    CrossingsBelow {
+    /// The excursions of `y` below `level`: when it first falls below, how long it stays
+    /// below and how many times it falls below (see [`Excursions`]).
+    Below {
         /// The level.
         level: f64,
     },
@@ -64,41 +47,64 @@ pub(crate) fn fraction_below(y0: f64, y1: f64, level: f64) -> f64 {
     }
 }
 
+/// The excursions of an output below a level over a run, times in samples.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Excursions {
+    /// The first sample below the level, or `None`.
+    pub first_sample: Option<usize>,
+    /// When it first falls below, interpolated linearly between the samples around the
+    /// crossing (0 if it starts below), or `None`.
+    pub first_time: Option<f64>,
+    /// How long it is below, in sample intervals, each interval's share interpolated.
+    pub time: f64,
+    /// How many times it falls below: from `≥ level` at one sample to `< level` at the next
+    /// (a run that starts below does not count it).
+    pub count: usize,
+}
+
+impl Excursions {
+    /// Adds the interval from the previous sample `p` (sample `k − 1`) to `y` (sample `k`); at
+    /// `k = 0`, the first sample alone.
+    #[inline]
+    pub(crate) fn add(&mut self, k: usize, p: f64, y: f64, level: f64) {
+        if y < level && self.first_sample.is_none() {
+            self.first_sample = Some(k);
+            self.first_time = Some(if k == 0 {
+                0.0
+            } else {
+                (k - 1) as f64 + (level - p) / (y - p)
+            });
+        }
+        if k > 0 {
+            self.time += fraction_below(p, y, level);
+            self.count += usize::from(p >= level && y < level);
+        }
+    }
+}
+
 /// What a reducer gives at the end of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Reduced {
-    /// A number (every reducer but the crossing).
+    /// A number (every reducer but [`Reducer::Below`]).
     Value(f64),
-    /// The sample of a crossing, or `None` if it never happened.
-    Sample(Option<usize>),
-    /// The time of a crossing in samples (a fraction between two), or `None` if it never
-    /// happened.
-    Time(Option<f64>),
+    /// The excursions below a level.
+    Below(Excursions),
 }
 
 impl Reduced {
-    /// The number, or `NaN` for a crossing.
+    /// The number, or `NaN` for excursions.
     pub fn value(self) -> f64 {
         match self {
             Reduced::Value(v) => v,
-            Reduced::Sample(_) | Reduced::Time(_) => f64::NAN,
+            Reduced::Below(_) => f64::NAN,
         }
     }
 
-    /// The sample of a crossing, or `None`.
-    pub fn sample(self) -> Option<usize> {
+    /// The excursions, or none for a number.
+    pub fn excursions(self) -> Excursions {
         match self {
-            Reduced::Sample(k) => k,
-            Reduced::Value(_) | Reduced::Time(_) => None,
-        }
-    }
-
-    /// The time of a crossing in samples, or `None`.
-    pub fn time(self) -> Option<f64> {
-        match self {
-            Reduced::Time(t) => t,
-            Reduced::Sample(k) => k.map(|k| k as f64),
-            Reduced::Value(_) => None,
+            Reduced::Below(e) => e,
+            Reduced::Value(_) => Excursions::default(),
         }
     }
 }
@@ -131,16 +137,15 @@ enum State {
         sum: f64,
         max: f64,
     },
-    First(Option<usize>),
-    /// A quantity accumulated over intervals, with the previous sample.
-    Interval {
+    /// Crossings upwards, with the previous sample.
+    Above {
         previous: f64,
-        total: f64,
+        count: f64,
     },
-    /// An interpolated first crossing, with the previous sample.
-    FirstTime {
+    /// Excursions below, with the previous sample.
+    Below {
         previous: f64,
-        first: Option<f64>,
+        excursions: Excursions,
     },
 }
 
@@ -155,16 +160,13 @@ impl State {
                 sum: 0.0,
                 max: 0.0,
             },
-            Reducer::FirstBelow { .. } => State::First(None),
-            Reducer::FirstTimeBelow { .. } => State::FirstTime {
+            Reducer::CrossingsAbove { .. } => State::Above {
                 previous: f64::NAN,
-                first: None,
+                count: 0.0,
             },
-            Reducer::TimeBelow { .. }
-            | Reducer::CrossingsBelow { .. }
-            | Reducer::CrossingsAbove { .. } => State::Interval {
+            Reducer::Below { .. } => State::Below {
                 previous: f64::NAN,
-                total: 0.0,
+                excursions: Excursions::default(),
             },
         }
     }
@@ -222,9 +224,8 @@ impl Accumulator {
                 State::Fold(v) => Reduced::Value(v),
                 // A window longer than the run never fills, and keeps 0.
                 State::Window { max, .. } => Reduced::Value(max),
-                State::First(k) => Reduced::Sample(k),
-                State::Interval { total, .. } => Reduced::Value(total),
-                State::FirstTime { first, .. } => Reduced::Time(first),
+                State::Above { count, .. } => Reduced::Value(count),
+                State::Below { excursions, .. } => Reduced::Below(excursions),
             })
             .collect()
     }
@@ -252,33 +253,20 @@ fn update(state: &mut State, reducer: &Reducer, k: usize, y: f64) {
                 *max = max.max(*sum / w as f64);
             }
         }
-        (State::First(first), Reducer::FirstBelow { level }) if first.is_none() && y < *level => {
-            *first = Some(k);
-        }
-        (State::FirstTime { previous, first }, Reducer::FirstTimeBelow { level }) => {
-            if first.is_none() && y < *level {
-                *first = Some(if k == 0 {
-                    0.0
-                } else {
-                    (k - 1) as f64 + (*level - *previous) / (y - *previous)
-                });
+        (State::Above { previous, count }, Reducer::CrossingsAbove { level }) => {
+            if k > 0 {
+                *count += f64::from(u8::from(*previous <= *level && y > *level));
             }
             *previous = y;
         }
-        (State::Interval { previous, total }, reducer) => {
-            if k > 0 {
-                let p = *previous;
-                *total += match *reducer {
-                    Reducer::TimeBelow { level } => fraction_below(p, y, level),
-                    Reducer::CrossingsBelow { level } => {
-                        f64::from(u8::from(p >= level && y < level))
-                    }
-                    Reducer::CrossingsAbove { level } => {
-                        f64::from(u8::from(p <= level && y > level))
-                    }
-                    _ => 0.0,
-                };
-            }
+        (
+            State::Below {
+                previous,
+                excursions,
+            },
+            Reducer::Below { level },
+        ) => {
+            excursions.add(k, *previous, y, *level);
             *previous = y;
         }
         _ => {}
