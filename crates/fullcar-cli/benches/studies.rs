@@ -1,11 +1,15 @@
-//! Benchmark of everything `reproduce` does, figures included (target ≤ 2 s on 2 cores). The
-//! sweeps alone are benchmarked in the core crate (`crates/fullcar/benches/sweep.rs`).
+//! Benchmark of everything `reproduce` does, figures included (target ≤ 2 s on 2 cores): both
+//! studies with the paper's linear tyres and again with unilateral ones, Figures 3-9 and the
+//! summary. The sweeps alone are benchmarked in the core crate (`crates/fullcar/benches`).
 
-use fullcar::analysis::{StudySettings, explain_peaks, findings, mass_study, speed_study};
+use fullcar::analysis::{
+    StudySettings, explain_peaks, findings, mass_study, speed_study, unilateral_study,
+};
 use fullcar::model::{ModelVariant, Params};
 use fullcar::numerics::Method;
 use fullcar_cli::output::{
-    comfort_figure, paper_figures, render_png, render_svg, summary_markdown, write_figure_csv,
+    comfort_figure, contact_figure, paper_figures, render_png, render_svg, summary_markdown,
+    write_figure_csv,
 };
 
 fn main() {
@@ -34,6 +38,8 @@ fn reproduce_everything(bencher: divan::Bencher) {
         let results = findings(&mass, &speed);
         let mut figures = paper_figures(&mass, &speed);
         figures.push(comfort_figure(&speed));
+        let unilateral = unilateral_study(&settings).unwrap();
+        figures.push(contact_figure(&speed, &unilateral.speed));
         for figure in figures {
             let stem = dir.path().join(&figure.name);
             let mut csv =
@@ -43,6 +49,14 @@ fn reproduce_everything(bencher: divan::Bencher) {
             render_svg(&figure, &stem.with_extension("svg")).unwrap();
         }
         let explanations = explain_peaks(&settings, &speed).unwrap();
-        summary_markdown(&results, &explanations, &mass, &speed, &settings, &[])
+        summary_markdown(
+            &results,
+            &explanations,
+            &mass,
+            &speed,
+            &settings,
+            Some(&unilateral),
+            &[],
+        )
     });
 }

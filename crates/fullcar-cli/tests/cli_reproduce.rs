@@ -4,7 +4,7 @@ mod common;
 
 use common::fullcar;
 
-const FIGURES: [&str; 6] = ["fig3", "fig4", "fig5", "fig6", "fig7", "fig8"];
+const FIGURES: [&str; 7] = ["fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9"];
 
 #[test]
 fn reproduce_writes_every_figure_its_data_and_a_computed_summary() {
@@ -75,6 +75,50 @@ fn reproduce_writes_every_figure_its_data_and_a_computed_summary() {
         ),
         None => assert!(light.ends_with("| no |"), "{light}"),
     }
+    // Figure 9's section: the airborne times of the 2000 kg run are the library's unilateral
+    // run's (itself checked against an independent integrator in the core's tests).
+    assert!(
+        summary.contains("## When the tyres may leave the road"),
+        "{summary}"
+    );
+    assert!(summary.contains("findings still hold**"), "{summary}");
+    let nonlinear = fullcar::model::Nonlinear {
+        contact: fullcar::model::Contact::Unilateral,
+        ..Default::default()
+    };
+    let car = fullcar::model::FullCar::new(&fullcar::model::Params::default()).unwrap();
+    let road = fullcar::road::PaperSine::paper(car.wheelbase()).unwrap();
+    let (_, metrics) = fullcar::analysis::simulate_and_summarise(
+        &car,
+        &nonlinear,
+        &road,
+        &Default::default(),
+        &comfort,
+    )
+    .unwrap();
+    let airborne = metrics.road_holding.unwrap().airborne;
+    let row = summary
+        .lines()
+        .find(|l| l.starts_with("| 2000 kg |") && l.contains(" s ("))
+        .expect("the 2000 kg airborne row");
+    for (w, &time) in airborne.iter().enumerate() {
+        if time > 0.0 {
+            assert!(
+                row.contains(&format!("{time:.3} s")),
+                "wheel {}: {row}",
+                w + 1
+            );
+        }
+    }
+    assert!(
+        airborne.iter().any(|&t| t > 0.0),
+        "a wheel of the 2000 kg car lifts"
+    );
+    let fig9 = std::fs::read_to_string(results.join("fig9.csv")).unwrap();
+    assert!(
+        fig9.starts_with("speed,max_abs_r_dz_ddot_linear,max_abs_r_dz_ddot_unilateral"),
+        "fig9 header"
+    );
 }
 
 #[test]
@@ -115,6 +159,9 @@ fn reproduce_runs_with_the_paper_s_forward_euler() {
         .success();
     let summary = std::fs::read_to_string(dir.path().join("euler/summary.md")).unwrap();
     assert!(summary.contains("Method `euler`"), "{summary}");
+    // The unilateral car is stepped exactly only: no Figure 9, and the summary says why.
+    assert!(summary.contains("used the `euler` method"), "{summary}");
+    assert!(!dir.path().join("euler/fig9.png").exists());
 }
 
 #[test]

@@ -29,6 +29,6 @@ pub use frf_out::{frf_figure, speed_response_figure};
 pub use metrics_out::{describe_nonlinear, metrics_json, metrics_text, nonlinear_parts};
 pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
 pub use numbers::clean;
-pub use paper_figures::{comfort_figure, paper_figures};
+pub use paper_figures::{comfort_figure, contact_figure, paper_figures};
 pub use report::summary_markdown;
 pub use table::peaks_table;

@@ -247,6 +247,54 @@ pub fn comfort_figure(speed: &SpeedStudy) -> Figure {
     }
 }
 
+/// Figure 9 (beyond the paper): the peaks of the speed sweep with the paper's linear tyres and
+/// with unilateral ones, side by side: the passenger's and the body's vertical acceleration, the
+/// roll and the pitch.
+pub fn contact_figure(linear: &SpeedStudy, unilateral: &SpeedStudy) -> Figure {
+    use Coordinate::*;
+    let panels = [
+        (
+            r_dz,
+            Signal::Acceleration,
+            "passenger vertical acceleration",
+        ),
+        (r_cz, Signal::Acceleration, "body vertical acceleration"),
+        (theta_cx, Signal::Displacement, "roll angle"),
+        (theta_cy, Signal::Displacement, "pitch angle"),
+    ];
+    let panels = panels
+        .iter()
+        .zip(LETTERS)
+        .map(|(&(q, signal, what), letter)| {
+            let series = |study: &SpeedStudy, label: &str, suffix: &str| Series {
+                label: label.to_string(),
+                column: format!("max_abs_{}_{suffix}", column(q, signal)),
+                y: study.peaks().iter().map(|p| peak(p, q, signal)).collect(),
+            };
+            Panel {
+                title: format!("{letter} peak {what}"),
+                y_label: format!("max |{}| ({})", column(q, signal), unit(q, signal)),
+                series: vec![
+                    series(linear, "linear tyres (the paper's)", "linear"),
+                    series(unilateral, "unilateral tyres", "unilateral"),
+                ],
+                threshold: None,
+                log_y: false,
+            }
+        })
+        .collect();
+    Figure {
+        name: "fig9".into(),
+        title: "Figure 9 (beyond the paper): tyres that can pull against tyres that leave the road"
+            .into(),
+        x_label: "v (m/s)".into(),
+        x_column: "speed".into(),
+        x: linear.speeds.clone(),
+        panels,
+        log_x: false,
+    }
+}
+
 impl Figure {
     /// Puts `who` into the panel titles after the peak word (`peak passenger vertical …`).
     fn with_prefix(mut self, who: &str) -> Self {

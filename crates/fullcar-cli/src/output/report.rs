@@ -5,11 +5,12 @@ use std::fmt::Write as _;
 
 use fullcar::analysis::{
     CREST_LIMIT, Finding, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
-    STUDY_SPEEDS, SpeedStudy, StudySettings, comfort_band,
+    STUDY_SPEEDS, SpeedStudy, StudySettings, UnilateralStudy, comfort_band,
 };
-use fullcar::model::{ModelVariant, PARAMETERS, Params};
+use fullcar::model::{Coordinate, ModelVariant, PARAMETERS, Params};
 
 use super::findings::{claim_text, computed_text, paper_text, tolerance_text};
+use super::metrics_out::nonlinear_parts;
 
 /// The summary as Markdown.
 pub fn summary_markdown(
@@ -18,6 +19,7 @@ pub fn summary_markdown(
     mass: &MassStudy,
     speed: &SpeedStudy,
     settings: &StudySettings,
+    unilateral: Option<&UnilateralStudy>,
     files: &[String],
 ) -> String {
     let mut md = String::new();
@@ -41,10 +43,11 @@ pub fn summary_markdown(
         let (figure, claim) = claim_text(f.claim);
         let _ = writeln!(
             md,
-            "| {figure} | {claim} | {} | {} | {} | {} |",
-            paper_text(f),
-            computed_text(f),
-            tolerance_text(f.claim),
+            "| {figure} | {} | {} | {} | {} | {} |",
+            cell(claim),
+            cell(&paper_text(f)),
+            cell(&computed_text(f)),
+            cell(tolerance_text(f.claim)),
             if f.agrees() { "yes" } else { "**no**" }
         );
     }
@@ -137,6 +140,17 @@ pub fn summary_markdown(
             settings.params.m_c
         ),
     };
+    match unilateral {
+        Some(unilateral) => unilateral_section(&mut md, findings, speed, unilateral),
+        None => {
+            let _ = writeln!(
+                md,
+                "\n## When the tyres may leave the road\n\nNot computed: the unilateral model \
+                 is stepped exactly between events, and this reproduction used the `{}` method.",
+                settings.method
+            );
+        }
+    }
     let _ = writeln!(md, "\n## Assumptions in force\n");
     let _ = writeln!(
         md,
@@ -206,6 +220,167 @@ pub fn summary_markdown(
         let _ = writeln!(md, "- `{file}`");
     }
     md
+}
+
+/// The section on the unilateral model: the findings in both models, the airborne time of each
+/// wheel in the mass study, and where in the speed sweep the models part.
+fn unilateral_section(
+    md: &mut String,
+    linear: &[Finding],
+    speed: &SpeedStudy,
+    contrast: &UnilateralStudy,
+) {
+    let _ = writeln!(
+        md,
+        "\n## When the tyres may leave the road (beyond the paper)\n"
+    );
+    let extra = nonlinear_parts(&contrast.settings.nonlinear);
+    let _ = writeln!(
+        md,
+        "The paper's tyres are linear springs that pull the wheel down to the road when its load \
+         would go negative. Here the same studies are run again with {}: a tyre's force is \
+         `max(0, W + k_r (r − r_wz))`, so a wheel leaves the road, flies under gravity and its \
+         suspension, and lands. Figure 9 sets the peaks of both models side by side. The \
+         paper's findings, with the same tolerances:\n",
+        extra.join(", ")
+    );
+    let _ = writeln!(
+        md,
+        "| figure | the paper says | paper | linear tyres | unilateral tyres | still holds |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    let mut holding = 0;
+    for (l, u) in linear.iter().zip(&contrast.findings) {
+        let (figure, claim) = claim_text(u.claim);
+        holding += usize::from(u.agrees());
+        let verdict = match (l.agrees(), u.agrees()) {
+            (true, true) => "yes",
+            (true, false) => "**no**",
+            (false, true) => "yes (not with linear tyres)",
+            (false, false) => "no (nor with linear tyres)",
+        };
+        let _ = writeln!(
+            md,
+            "| {figure} | {} | {} | {} | {} | {verdict} |",
+            cell(claim),
+            cell(&paper_text(u)),
+            cell(&computed_text(l)),
+            cell(&computed_text(u)),
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n**{holding} of {} findings still hold** when the tyres may leave the road.\n",
+        contrast.findings.len()
+    );
+    let _ = writeln!(
+        md,
+        "How long each wheel is airborne in the mass study's runs ({STUDY_SPEED} m/s, \
+         {STUDY_DURATION} s), and how many times it leaves the road; events count every \
+         lift-off and landing (and stop or damper switch):\n"
+    );
+    let _ = writeln!(
+        md,
+        "| m_c | wheel 1 | wheel 2 | wheel 3 | wheel 4 | events |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    for (m_c, summary) in contrast.mass.masses.iter().zip(&contrast.mass.summaries) {
+        let Some(r) = &summary.road_holding else {
+            continue;
+        };
+        let cells: Vec<String> = (0..4)
+            .map(|w| match r.lift_offs[w] {
+                0.0 => "on the road".to_string(),
+                1.0 => format!("{:.3} s (once)", r.airborne[w]),
+                n => format!("{:.3} s ({n} times)", r.airborne[w]),
+            })
+            .collect();
+        let _ = writeln!(
+            md,
+            "| {m_c} kg | {} | {} |",
+            cells.join(" | "),
+            summary.events
+        );
+    }
+    // Where the two sweeps part: the largest relative difference of each figure's peaks.
+    let airborne_speeds = contrast
+        .speed
+        .summaries
+        .iter()
+        .filter(|s| {
+            s.road_holding
+                .is_some_and(|r| r.lift_offs.iter().any(|&n| n > 0.0))
+        })
+        .count();
+    let events: usize = contrast.speed.summaries.iter().map(|s| s.events).sum();
+    let _ = writeln!(
+        md,
+        "\nIn the speed sweep ({} kg), a wheel leaves the road at {airborne_speeds} of {} speeds \
+         ({events} events in all). Where the peaks part most:\n",
+        contrast.settings.params.m_c,
+        contrast.speed.speeds.len()
+    );
+    let _ = writeln!(
+        md,
+        "| response | largest difference | at | linear tyres | unilateral tyres |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|");
+    let (linear_peaks, unilateral_peaks) = (speed.peaks(), contrast.speed.peaks());
+    for (name, q, acceleration) in [
+        ("passenger vertical acceleration", Coordinate::r_dz, true),
+        ("body vertical acceleration", Coordinate::r_cz, true),
+        ("roll angle", Coordinate::theta_cx, false),
+        ("pitch angle", Coordinate::theta_cy, false),
+    ] {
+        let i = q.index();
+        let pick = |p: &fullcar::analysis::Peaks| {
+            if acceleration {
+                p.acceleration[i]
+            } else {
+                p.displacement[i]
+            }
+        };
+        let (mut worst, mut at, mut pair) = (0.0, speed.speeds[0], (0.0, 0.0));
+        for ((v, l), u) in speed
+            .speeds
+            .iter()
+            .zip(&linear_peaks)
+            .zip(&unilateral_peaks)
+        {
+            let (a, b) = (pick(l), pick(u));
+            let difference = (b / a - 1.0).abs();
+            if difference > worst {
+                (worst, at, pair) = (difference, *v, (a, b));
+            }
+        }
+        let unit = if acceleration {
+            format!("{}/s²", q.unit())
+        } else {
+            q.unit().to_string()
+        };
+        let _ = writeln!(
+            md,
+            "| {name} | {:.1} % | {at} m/s | {} {unit} | {} {unit} |",
+            worst * 100.0,
+            significant(pair.0, 4),
+            significant(pair.1, 4)
+        );
+    }
+}
+
+/// Text for a Markdown table cell: a `|` would end the cell, so it is escaped.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
+/// `x` to `digits` significant digits, in fixed notation: `significant(0.0123456, 3)` is
+/// `0.0123`.
+fn significant(x: f64, digits: i32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let decimals = (digits - 1 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.decimals$}")
 }
 
 /// `name = value` for every parameter that differs from Table 1's default.

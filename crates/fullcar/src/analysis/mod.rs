@@ -29,8 +29,8 @@ pub use outputs::{
 pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use studies::{
     Check, Claim, Finding, ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION,
-    STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, SpeedStudy, StudySettings, Tolerance, explain_peaks,
-    findings, mass_study, settling_distance, speed_study,
+    STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, SpeedStudy, StudySettings, Tolerance, UnilateralStudy,
+    explain_peaks, findings, mass_study, settling_distance, speed_study, unilateral_study,
 };
 pub use sweep::{
     MAX_SWEEP_VALUES, RunLength, SweepBase, SweepError, mean_and_spread, range, sweep, sweep_seeds,

@@ -3,7 +3,7 @@
 
 use super::comfort::ComfortSettings;
 use super::outputs::{Outputs, Peaks, Plan, RunSummary};
-use crate::model::{Coordinate, FullCar, ModelVariant, Nonlinear, Params};
+use crate::model::{Contact, Coordinate, FullCar, ModelVariant, Nonlinear, Params};
 use crate::numerics::{Method, RunSettings, Trajectory, simulate_nonlinear};
 use crate::road::{PaperSine, RoadSpec, SineSettings};
 
@@ -133,6 +133,37 @@ pub fn speed_study(
     };
     let summaries = sweep(&base, "speed", &speeds, progress)?;
     Ok(SpeedStudy { speeds, summaries })
+}
+
+/// The paper's two studies again with unilateral tyres (Figure 9): what becomes of its findings
+/// when a wheel may leave the road.
+#[derive(Clone, Debug)]
+pub struct UnilateralStudy {
+    /// The studies' settings, with unilateral tyres (and whatever other elements were given).
+    pub settings: StudySettings,
+    /// The mass study.
+    pub mass: MassStudy,
+    /// The speed sweep.
+    pub speed: SpeedStudy,
+    /// The paper's findings checked on them, with the same tolerances.
+    pub findings: Vec<Finding>,
+}
+
+/// Runs both studies with `settings`' car on unilateral tyres (its stops and dampers kept).
+/// The unilateral car is stepped exactly only: with another method, a
+/// [`DiscretiseError::NonlinearNeedsExact`](crate::numerics::DiscretiseError) error.
+pub fn unilateral_study(settings: &StudySettings) -> Result<UnilateralStudy, SweepError> {
+    let mut settings = settings.clone();
+    settings.nonlinear.contact = Contact::Unilateral;
+    let mass = mass_study(&settings)?;
+    let speed = speed_study(&settings, &|_| {})?;
+    let findings = findings(&mass, &speed);
+    Ok(UnilateralStudy {
+        settings,
+        mass,
+        speed,
+        findings,
+    })
 }
 
 /// A statement the paper makes about its studies, each checked by [`findings`].
