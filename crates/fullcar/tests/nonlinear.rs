@@ -16,7 +16,7 @@ use fullcar::model::{
 };
 use fullcar::numerics::{Method, RunSettings, Trajectory, simulate, simulate_nonlinear};
 use fullcar::road::{PaperSine, Road, RoadSpec, SineSettings};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
 fn unilateral() -> Nonlinear {
     Nonlinear {
@@ -593,5 +593,55 @@ fn bad_nonlinear_settings_are_refused() {
     let elements = unilateral().elements(&car, &car.static_tyre_loads());
     let error = simulate_nonlinear(&car, &elements, &road, &euler).unwrap_err();
     assert!(error.to_string().contains("stepped exactly"), "{error}");
-    let _ = SMatrix::<f64, 1, 1>::zeros();
+}
+
+#[test]
+fn a_damper_table_on_the_asymmetric_law_runs_as_the_asymmetric_law() {
+    // Two descriptions of one force law: a table through (-1, -c), (0, 0), (1, c_r), extended
+    // with its end slopes, is the asymmetric damper, and a table along c v is the linear one.
+    // The laws are the same lines, so the runs differ only in how the slopes are computed
+    // (f/v from the table): rounding, 1e-12 of each signal's peak.
+    let params = Params::default();
+    let car = FullCar::new(&params).unwrap();
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let settings = RunSettings::default();
+    let c = params.c_wz()[0];
+    let mut asymmetric = unilateral();
+    asymmetric.set("c_wz_rebound", 3.0 * c).unwrap();
+    let mut table = unilateral();
+    table.dampers =
+        std::array::from_fn(|_| DamperLaw::Table(vec![(-1.0, -c), (0.0, 0.0), (1.0, 3.0 * c)]));
+    let a = run_nonlinear(&car, &asymmetric, &road, &settings);
+    let b = run_nonlinear(&car, &table, &road, &settings);
+    let mut linear_table = unilateral();
+    linear_table.dampers =
+        std::array::from_fn(|_| DamperLaw::Table(vec![(-2.0, -2.0 * c), (0.5, 0.5 * c)]));
+    let l = run_nonlinear(&car, &unilateral(), &road, &settings);
+    let m = run_nonlinear(&car, &linear_table, &road, &settings);
+    for (x, y) in [(&a, &b), (&l, &m)] {
+        for i in 0..N_DOF {
+            let peak = x.states.iter().map(|q| q[i].abs()).fold(0.0, f64::max);
+            let worst = x
+                .states
+                .iter()
+                .zip(&y.states)
+                .map(|(p, q)| (p[i] - q[i]).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst <= 1e-12 * peak.max(1e-30),
+                "coordinate {i}: {worst} of {peak}"
+            );
+        }
+    }
+    // The asymmetric law does change the run: the comparison above is not of equal runs.
+    let gap = a
+        .states
+        .iter()
+        .zip(&l.states)
+        .map(|(p, q)| (p[0] - q[0]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        gap > 1e-4,
+        "rebound damping changes the body's heave: {gap}"
+    );
 }
