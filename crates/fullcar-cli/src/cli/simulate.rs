@@ -114,12 +114,15 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     if !trajectory.elements.is_empty() {
         writeln!(
             out,
-            "{} (tyres leaving or meeting the road, stops engaging, dampers turning), {} distinct sets of active segments",
+            "{} (tyres leaving or meeting the road, stops engaging, dampers turning), {}",
             match trajectory.events {
                 1 => "1 event".to_string(),
                 n => format!("{n} events"),
             },
-            trajectory.modes
+            match trajectory.modes {
+                1 => "1 set of active segments".to_string(),
+                n => format!("{n} distinct sets of active segments"),
+            }
         )?;
     }
     if let Some(path) = &args.out {
