@@ -33,7 +33,11 @@ fn main() -> ExitCode {
                 }
                 None => {
                     eprintln!("fullcar: error: {error}");
-                    ExitCode::FAILURE
+                    if error.downcast_ref::<fullcar_cli::cli::Usage>().is_some() {
+                        ExitCode::from(2)
+                    } else {
+                        ExitCode::FAILURE
+                    }
                 }
             }
         }
@@ -47,6 +51,19 @@ fn clap_exit(error: clap::Error) -> ExitCode {
         ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
             let _ = error.print();
             ExitCode::SUCCESS
+        }
+        ErrorKind::InvalidUtf8 => {
+            // clap does not say which: name the first argument that is not UTF-8 text.
+            let bad = std::env::args_os()
+                .enumerate()
+                .skip(1)
+                .find(|(_, a)| a.to_str().is_none())
+                .map(|(i, a)| format!("argument {i} `{}`", a.to_string_lossy()));
+            eprintln!(
+                "fullcar: error: {} is not UTF-8 text: names, numbers and settings must be (file paths need not)",
+                bad.unwrap_or_else(|| "an argument".into())
+            );
+            ExitCode::from(2)
         }
         _ => {
             // clap's message is its first line plus, for missing arguments, the indented lines

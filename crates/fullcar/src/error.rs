@@ -75,6 +75,22 @@ impl Setting {
     }
 }
 
+/// A number as a message shows it: shortest round-trip, in plain decimal from 1e-4 to 1e15 and
+/// in scientific notation beyond (`1e308`, not 309 digits; `1e-50`, not 52 zeros).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}
+
 /// How a face names the settings in its messages.
 pub trait Vocabulary {
     /// The setting's name (`dt`, `--dt`).

@@ -51,23 +51,23 @@ pub struct FrfArgs {
     #[arg(long, value_enum, default_value_t = InputArg::Wheel1)]
     input: InputArg,
     /// Speed for --input paper-road, m/s.
-    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
     speed: f64,
     /// Lowest frequency, Hz (default 0.1); with --against-speed, the lowest speed, m/s (default 3).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     from: Option<f64>,
     /// Highest frequency, Hz (default 30); with --against-speed, the highest speed, m/s (default 50).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     to: Option<f64>,
     /// Number of log-spaced frequencies.
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 400, allow_hyphen_values = true, value_parser = frf_points)]
     points: usize,
     /// Instead: the steady-state amplitude on the endless paper road against speed, beside the
     /// transient peak of the sweep over the finite road.
     #[arg(long)]
     against_speed: bool,
     /// Speed step with --against-speed, m/s.
-    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
     step: f64,
     /// Write the data here as CSV (f_hz, magnitude, phase_deg; or speed, steady_amplitude,
     /// transient_peak).
@@ -76,6 +76,16 @@ pub struct FrfArgs {
     /// Draw the figure to STEM.png and STEM.svg.
     #[arg(long, value_name = "STEM")]
     plot: Option<PathBuf>,
+}
+
+/// `--points`: a whole number, the range itself checked by the library.
+fn frf_points(text: &str) -> Result<usize, String> {
+    text.trim().parse().map_err(|_| {
+        format!(
+            "it must be a whole number from 2 to {}",
+            fullcar::analysis::MAX_FREQUENCIES
+        )
+    })
 }
 
 pub fn run(args: &FrfArgs) -> anyhow::Result<()> {

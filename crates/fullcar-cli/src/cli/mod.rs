@@ -182,7 +182,7 @@ pub struct RunArgs {
         long,
         default_value_t = 0.001,
         value_name = "S",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     dt: f64,
     /// Discretisation method.
@@ -211,14 +211,14 @@ impl RunArgs {
 #[derive(Debug, Args)]
 pub struct ComfortArgs {
     /// Comfort factor k_z of the seat's vertical axis in the total value a_v (seat surface: 1).
-    #[arg(long = "k-z", default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(long = "k-z", default_value_t = 1.0, allow_hyphen_values = true)]
     k_z: f64,
     /// Comfort factor k_y of the seat's lateral axis (seat surface: 1).
-    #[arg(long = "k-y", default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(long = "k-y", default_value_t = 1.0, allow_hyphen_values = true)]
     k_y: f64,
     /// Integration time of the running r.m.s. for MTVV, s [default: ISO 2631-1's 1 s, or the
     /// whole run if shorter].
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
     window: Option<f64>,
 }
 
@@ -247,8 +247,29 @@ pub struct RoadArgs {
     #[arg(long, value_name = "FILE")]
     road_csv: Option<PathBuf>,
     /// Seed of the random phases of --road iso8608.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = whole_u64)]
     seed: Option<u64>,
+}
+
+/// Bad input that only the command line can see (two outputs on one file, an output that is an
+/// input, a flag's value out of its range): one line, exit code 2.
+#[derive(Debug)]
+pub struct Usage(pub String);
+
+impl std::fmt::Display for Usage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Usage {}
+
+/// A whole number for a count or a seed: clap's own message for `-1` or `1e3` says only
+/// "invalid digit".
+pub(crate) fn whole_u64(text: &str) -> Result<u64, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("it must be a whole number from 0 to {}", u64::MAX))
 }
 
 /// The `--road-set KEY=VALUE` texts as `(key, value)`, values kept as text: each road parses

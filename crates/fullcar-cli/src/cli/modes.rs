@@ -32,7 +32,12 @@ pub struct ModesArgs {
     #[arg(long, value_enum, default_value_t = FormatArg::Table)]
     format: FormatArg,
     /// Half-wavelength λ of the sine road, for the speed v = 2λf at which it meets each mode, m.
-    #[arg(long, default_value_t = 5.0, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 5.0,
+        value_name = "M",
+        allow_hyphen_values = true
+    )]
     lambda: f64,
     /// Write to this file instead of standard output (whole or not at all).
     #[arg(long, value_name = "FILE")]

@@ -28,7 +28,12 @@ pub struct RoadCommandArgs {
     #[arg(long = "road-set", value_name = "KEY=VALUE")]
     road_set: Vec<String>,
     /// Length of road to write or draw, m.
-    #[arg(long, default_value_t = 30.0, value_name = "M")]
+    #[arg(
+        long,
+        default_value_t = 30.0,
+        value_name = "M",
+        allow_hyphen_values = true
+    )]
     length: f64,
     /// Write the heights under the four wheels every 1 cm as CSV (x, r_1..r_4).
     #[arg(long, value_name = "FILE")]
@@ -38,16 +43,19 @@ pub struct RoadCommandArgs {
     plot: Option<PathBuf>,
 }
 
+/// The longest road `fullcar road` writes or draws, m.
+const MAX_ROAD_COMMAND_LENGTH: f64 = 1e4;
+
 pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     let params = args.model.vehicle()?.params;
     params.validate().map_err(fullcar::Error::from)?;
     let spec = args.road.spec(&args.road_set)?;
-    if !(args.length.is_finite() && args.length > 0.0) {
-        return Err(fullcar::Error::from(fullcar::road::RoadError::Invalid {
-            name: "--length".into(),
-            value: args.length,
-            rule: "must be finite and greater than zero (m)",
-        })
+    // Written every 1 cm: a million rows (about 60 MB of CSV) at most.
+    if !(0.01..=MAX_ROAD_COMMAND_LENGTH).contains(&args.length) {
+        return Err(super::Usage(format!(
+            "--length {} is not allowed: it must be from 0.01 to 10000 m (the profile is sampled every 1 cm, a million rows at most)",
+            fullcar::Num(args.length)
+        ))
         .into());
     }
     let road = spec

@@ -37,7 +37,7 @@ pub struct SimulateArgs {
         long,
         default_value_t = 20.0,
         value_name = "M_PER_S",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     speed: f64,
     /// Duration of the run, s; a whole number of steps of --dt.
@@ -45,7 +45,7 @@ pub struct SimulateArgs {
         long,
         default_value_t = 6.25,
         value_name = "S",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     duration: f64,
     /// Write the comfort, road-holding and working-space metrics here as JSON.

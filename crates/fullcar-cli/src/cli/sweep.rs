@@ -11,7 +11,7 @@ use crate::output::{
 };
 use clap::Args;
 use fullcar::analysis::{
-    Outputs, Peaks, RunLength, SweepBase, mean_and_spread, range, sweep_seeds,
+    Outputs, Peaks, RunLength, SweepBase, mean_and_spread, range, seed_range, sweep_seeds,
 };
 use fullcar::model::{Contact, Coordinate};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -37,27 +37,27 @@ pub struct SweepArgs {
     road: RoadArgs,
     /// With --road iso8608: repeat the sweep on this many random roads (seeds --seed, --seed+1,
     /// …) and report the mean and the standard deviation of every column over them.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::whole_u64)]
     seeds: u64,
     /// Constant speed v for sweeps of a parameter, m/s.
     #[arg(
         long,
         default_value_t = 20.0,
         value_name = "M_PER_S",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     speed: f64,
     /// What to sweep: `speed` (m/s), a parameter name, or a group of four wheels (k_wz, …).
     #[arg(long, value_name = "NAME")]
     param: String,
     /// First value of the range.
-    #[arg(long, allow_negative_numbers = true, requires_all = ["to", "step"], conflicts_with = "values")]
+    #[arg(long, allow_hyphen_values = true, requires_all = ["to", "step"], conflicts_with = "values")]
     from: Option<f64>,
     /// Last value of the range, included when it is on the grid of --step.
-    #[arg(long, allow_negative_numbers = true, requires_all = ["from", "step"])]
+    #[arg(long, allow_hyphen_values = true, requires_all = ["from", "step"])]
     to: Option<f64>,
     /// Step of the range; its sign must lead from --from to --to.
-    #[arg(long, allow_negative_numbers = true, requires_all = ["from", "to"])]
+    #[arg(long, allow_hyphen_values = true, requires_all = ["from", "to"])]
     step: Option<f64>,
     /// The values as a list instead of a range: v1,v2,…
     #[arg(
@@ -72,7 +72,7 @@ pub struct SweepArgs {
         long,
         default_value_t = 6.25,
         value_name = "S",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     duration: f64,
     /// Length of road for each run instead, m: each run lasts distance / v.
@@ -80,7 +80,7 @@ pub struct SweepArgs {
         long,
         value_name = "M",
         conflicts_with = "duration",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     distance: Option<f64>,
     /// Which column groups each run reports, comma-separated: peaks, comfort, road-holding,
@@ -166,7 +166,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         super::warn_if_undersampled(probe.as_ref(), fastest, base.dt);
     }
     let first_seed = args.road.seed.unwrap_or(0);
-    let seeds: Vec<u64> = (first_seed..first_seed + args.seeds).collect();
+    let seeds = seed_range(first_seed, args.seeds).map_err(fullcar::Error::from)?;
     let progress = Progress::new(values.len() * seeds.len());
     let start = Instant::now();
     let per_seed = sweep_seeds(&base, &args.param, &values, &seeds, &|runs| {

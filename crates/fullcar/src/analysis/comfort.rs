@@ -3,7 +3,7 @@
 //! loads against the static ones; suspension and seat working space.
 
 use crate::model::{FullCar, N_WHEELS};
-use crate::{Setting, Vocabulary};
+use crate::{Num, Setting, Vocabulary};
 
 pub use crate::model::GRAVITY;
 
@@ -61,11 +61,11 @@ impl ComfortError {
         match self {
             ComfortError::BadFactor { setting, value } => format!(
                 "{} is not allowed: a comfort factor must be finite and zero or more",
-                words.assignment(*setting, value)
+                words.assignment(*setting, &Num(*value))
             ),
             ComfortError::BadWindow { window, duration } => format!(
                 "{} s is not allowed: it must be greater than zero and no longer than the run ({duration} s)",
-                words.assignment(Setting::Window, window)
+                words.assignment(Setting::Window, &Num(*window))
             ),
         }
     }

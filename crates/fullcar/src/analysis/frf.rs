@@ -6,7 +6,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
 use crate::road::PaperSine;
-use crate::{Setting, Vocabulary};
+use crate::{Num, Setting, Vocabulary};
 
 /// Which derivative of a coordinate a response is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,7 +58,8 @@ impl FrfError {
     pub fn describe(&self, words: &dyn Vocabulary) -> String {
         match self {
             FrfError::UnknownResponse { name, suggestion } => format!(
-                "unknown response `{name}`{}: use a coordinate name, optionally with _dot or _ddot (r_dz, r_dz_dot, r_dz_ddot, …)",
+                "unknown response `{}`{}: use a coordinate name, optionally with _dot or _ddot (r_dz, r_dz_dot, r_dz_ddot, …)",
+                crate::names::excerpt(name),
                 suggestion
                     .as_ref()
                     .map(|s| format!(" (did you mean `{s}`?)"))
@@ -66,8 +67,8 @@ impl FrfError {
             ),
             FrfError::BadRange { from, to } => format!(
                 "frequency range {} {} Hz is not allowed: both must be from 1e-6 to 1e6 Hz, with {} below {}",
-                words.assignment(Setting::From, from),
-                words.assignment(Setting::To, to),
+                words.assignment(Setting::From, &Num(*from)),
+                words.assignment(Setting::To, &Num(*to)),
                 words.name(Setting::From),
                 words.name(Setting::To)
             ),
@@ -80,7 +81,7 @@ impl FrfError {
             ),
             FrfError::BadSpeed(speed) => format!(
                 "{} is not allowed: the paper's road needs a finite speed greater than zero (m/s)",
-                words.assignment(Setting::Speed, speed)
+                words.assignment(Setting::Speed, &Num(*speed))
             ),
         }
     }

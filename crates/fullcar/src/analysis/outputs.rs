@@ -49,7 +49,7 @@ impl Default for Outputs {
 
 /// An output group name that does not exist.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("unknown output group `{0}`: the groups are {groups}", groups = Outputs::GROUPS.join(", "))]
+#[error("unknown output group `{}`: the groups are {groups}", crate::names::excerpt(&.0), groups = Outputs::GROUPS.join(", "))]
 pub struct OutputsError(pub String);
 
 impl Outputs {

@@ -13,7 +13,7 @@ use crate::numerics::{
     batch_reduce,
 };
 use crate::road::{Road, RoadError, RoadSpec};
-use crate::{Setting, Vocabulary};
+use crate::{Num, Setting, Vocabulary};
 
 /// How long each run of a sweep lasts.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -106,6 +106,13 @@ pub enum SweepError {
     NoSeeds,
     /// Several seeds asked for on a road that is not random.
     SeedsNeedRandomRoad(String),
+    /// The seeds `first, first + 1, …` would run past `u64::MAX`.
+    SeedsOverflow {
+        /// The first seed.
+        first: u64,
+        /// How many seeds.
+        count: u64,
+    },
     /// One run's settings.
     Run {
         /// The swept name.
@@ -126,33 +133,35 @@ impl SweepError {
                 name,
                 value,
                 source,
-            } => format!("sweep value {value} of {name}: {source}"),
+            } => format!("sweep value {} of {name}: {source}", Num(*value)),
             SweepError::Empty => "the sweep has no values".to_string(),
             SweepError::TooManyValues(count) => format!(
-                "the sweep would have {count:.0} values, more than the {MAX_SWEEP_VALUES} one sweep may hold"
+                "the sweep would have {} values, more than the {MAX_SWEEP_VALUES} one sweep may hold",
+                Num(count.round())
             ),
             SweepError::BadStep(step) => format!(
                 "{} is not allowed: it must be a finite number other than zero",
-                words.assignment(Setting::Step, step)
+                words.assignment(Setting::Step, &Num(*step))
             ),
             SweepError::BadBound { setting, value } => format!(
                 "{} is not allowed: it must be a finite number",
-                words.assignment(*setting, value)
+                words.assignment(*setting, &Num(*value))
             ),
             SweepError::WrongSign { from, to, step } => format!(
                 "{} goes the wrong way from {} to {}: use {}",
-                words.assignment(Setting::Step, step),
-                words.assignment(Setting::From, from),
-                words.assignment(Setting::To, to),
-                words.assignment(Setting::Step, &-step)
+                words.assignment(Setting::Step, &Num(*step)),
+                words.assignment(Setting::From, &Num(*from)),
+                words.assignment(Setting::To, &Num(*to)),
+                words.assignment(Setting::Step, &Num(-step))
             ),
             SweepError::ZeroSpeedDistance { distance, speed } => format!(
-                "{} m at speed {speed} m/s: the speed must be greater than zero",
-                words.assignment(Setting::Distance, distance)
+                "{} m at speed {} m/s: the speed must be greater than zero",
+                words.assignment(Setting::Distance, &Num(*distance)),
+                Num(*speed)
             ),
             SweepError::BadDistance(distance) => format!(
                 "{} is not allowed: it must be a finite number of metres greater than zero",
-                words.assignment(Setting::Distance, distance)
+                words.assignment(Setting::Distance, &Num(*distance))
             ),
             SweepError::Params(e) => e.to_string(),
             SweepError::Road(e) => e.to_string(),
@@ -160,6 +169,14 @@ impl SweepError {
             SweepError::NoSeeds => format!(
                 "{} is not allowed: at least one road",
                 words.assignment(Setting::Seeds, &0)
+            ),
+            SweepError::SeedsOverflow { first, count } => format!(
+                "{} with {} runs past the largest seed {}: use a smaller {} or fewer {}",
+                words.assignment(Setting::Seed, first),
+                words.assignment(Setting::Seeds, count),
+                u64::MAX,
+                words.name(Setting::Seed),
+                words.name(Setting::Seeds)
             ),
             SweepError::SeedsNeedRandomRoad(road) => format!(
                 "{} needs {}: the road `{road}` has no seed",
@@ -170,7 +187,7 @@ impl SweepError {
                 name,
                 value,
                 source,
-            } => format!("at {name} = {value}: {}", source.describe(words)),
+            } => format!("at {name} = {}: {}", Num(*value), source.describe(words)),
         }
     }
 }
@@ -219,7 +236,8 @@ pub fn range(from: f64, to: f64, step: f64) -> Result<Vec<f64>, SweepError> {
     if !step.is_finite() || step == 0.0 {
         return Err(SweepError::BadStep(step));
     }
-    let intervals = (to - from) / step;
+    // Divided first: `to − from` overflows for bounds near ±f64::MAX.
+    let intervals = to / step - from / step;
     if intervals < -1e-9 {
         return Err(SweepError::WrongSign { from, to, step });
     }
@@ -429,6 +447,21 @@ pub fn sweep(
             Ok(summary)
         })
         .collect()
+}
+
+/// The seeds `first, first + 1, …`, `count` of them: at least one, at most
+/// [`MAX_SWEEP_VALUES`], and none past `u64::MAX`.
+pub fn seed_range(first: u64, count: u64) -> Result<Vec<u64>, SweepError> {
+    if count == 0 {
+        return Err(SweepError::NoSeeds);
+    }
+    if count > MAX_SWEEP_VALUES as u64 {
+        return Err(SweepError::TooManyValues(count as f64));
+    }
+    if first.checked_add(count - 1).is_none() {
+        return Err(SweepError::SeedsOverflow { first, count });
+    }
+    Ok((0..count).map(|i| first + i).collect())
 }
 
 /// The same sweep on one random road per seed (the road's `seed` setting replaced by each):

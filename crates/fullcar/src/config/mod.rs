@@ -29,6 +29,22 @@ pub enum ConfigError {
         /// What the system said.
         source: std::io::Error,
     },
+    /// The file is larger than [`MAX_INPUT_BYTES`].
+    #[error("{} is larger than the {} MiB an input file may be", path.display(), limit >> 20)]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The limit, bytes.
+        limit: u64,
+    },
+    /// The file is not UTF-8 text.
+    #[error("{} is not UTF-8 text (byte {at} is not)", path.display())]
+    NotText {
+        /// The file.
+        path: PathBuf,
+        /// The offset of the first byte that is not.
+        at: usize,
+    },
     /// The file is not valid TOML.
     #[error("{origin} is not valid TOML (line {line}): {message}")]
     Malformed {
@@ -40,7 +56,7 @@ pub enum ConfigError {
         message: String,
     },
     /// A key's value is not a number.
-    #[error("{origin}: `{key}` must be a number, found {found}")]
+    #[error("{origin}: `{}` must be a number, found {}", crate::names::excerpt(.key), crate::names::excerpt(.found))]
     NotANumber {
         /// Where the text came from.
         origin: String,
@@ -58,7 +74,7 @@ pub enum ConfigError {
         source: ParamError,
     },
     /// A road's kind is missing or unknown.
-    #[error("{origin}: {found}: the roads are {}", crate::road::RoadSpec::NAMES.join(", "))]
+    #[error("{origin}: {}: the roads are {}", crate::names::excerpt(.found), crate::road::RoadSpec::NAMES.join(", "))]
     RoadKind {
         /// Where it came from.
         origin: String,
@@ -94,7 +110,7 @@ pub enum ConfigError {
         message: String,
     },
     /// An override is not of the form `NAME=VALUE` with a number for `VALUE`.
-    #[error("{origin} `{text}` is not NAME=VALUE with a number for VALUE")]
+    #[error("{origin} `{}` is not NAME=VALUE with a number for VALUE", crate::names::excerpt(.text))]
     BadAssignment {
         /// Where it came from (`--set`).
         origin: String,
@@ -113,11 +129,31 @@ impl ConfigError {
     }
 }
 
+/// The largest input file read: 64 MiB, room for a measured profile of two million rows;
+/// `/dev/zero` or a runaway file is refused instead of filling memory.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
 /// The text of a file, or the error that names it.
 fn read_text(path: &Path) -> Result<String, ConfigError> {
-    std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+    use std::io::Read;
+    let read_error = |source| ConfigError::Read {
         path: path.to_path_buf(),
         source,
+    };
+    let file = std::fs::File::open(path).map_err(read_error)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read_error)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(ConfigError::TooLarge {
+            path: path.to_path_buf(),
+            limit: MAX_INPUT_BYTES,
+        });
+    }
+    String::from_utf8(bytes).map_err(|e| ConfigError::NotText {
+        path: path.to_path_buf(),
+        at: e.utf8_error().valid_up_to(),
     })
 }
 

@@ -279,9 +279,12 @@ pub fn read_profile_csv(path: &Path) -> Result<Profile, ConfigError> {
         }
         let mut values = [0.0; 3];
         for (value, field) in values.iter_mut().zip(record.iter()) {
-            *value = field
-                .parse()
-                .map_err(|_| line_error(line, format!("`{field}` is not a number")))?;
+            *value = field.parse().map_err(|_| {
+                line_error(
+                    line,
+                    format!("`{}` is not a number", crate::names::excerpt(field)),
+                )
+            })?;
         }
         distance.push(values[0]);
         right.push(values[1]);
@@ -299,7 +302,11 @@ pub fn read_profile_csv(path: &Path) -> Result<Profile, ConfigError> {
             previous,
         } => line_error(
             sample + 2,
-            format!("distance {distance} does not increase (previous {previous})"),
+            format!(
+                "distance {} does not increase (previous {})",
+                crate::Num(distance),
+                crate::Num(previous)
+            ),
         ),
         source => ConfigError::Road {
             origin: origin.clone(),

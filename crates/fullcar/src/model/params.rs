@@ -81,7 +81,7 @@ pub struct ParamInfo {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParamError {
     /// The name is neither a parameter nor a group of them.
-    #[error("unknown parameter `{name}`{}", suggestion_text(.suggestion))]
+    #[error("unknown parameter `{}`{}", crate::names::excerpt(.name), suggestion_text(.suggestion))]
     Unknown {
         /// The name given.
         name: String,
@@ -89,7 +89,7 @@ pub enum ParamError {
         suggestion: Option<&'static str>,
     },
     /// A word-valued setting with a word it does not take.
-    #[error("{name} = `{value}` is not allowed: use {allowed}")]
+    #[error("{name} = `{}` is not allowed: use {allowed}", crate::names::excerpt(.value))]
     BadWord {
         /// The setting.
         name: &'static str,
@@ -99,7 +99,7 @@ pub enum ParamError {
         allowed: &'static str,
     },
     /// A setting of the nonlinear elements out of its range.
-    #[error("{name} = {value} is not allowed: {rule} ({unit})")]
+    #[error("{name} = {} is not allowed: {rule} ({unit})", crate::Num(*.value))]
     InvalidSetting {
         /// The setting (`gap_w2z_jounce`).
         name: String,
@@ -131,7 +131,7 @@ pub enum ParamError {
         load: f64,
     },
     /// The value breaks the rule of the parameter's kind.
-    #[error("{name} = {value} is not allowed: {rule} ({unit})")]
+    #[error("{name} = {} is not allowed: {rule} ({unit})", crate::Num(*.value))]
     Invalid {
         /// The parameter.
         name: &'static str,

@@ -13,7 +13,7 @@ use super::state_space::{N_STATE, StateSpace};
 use super::system::System;
 use super::weighting::Weighting;
 use crate::model::{Coordinate, N_WHEELS};
-use crate::{Setting, Vocabulary};
+use crate::{Num, Setting, Vocabulary};
 
 /// How the continuous model is turned into a step-to-step map.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -58,7 +58,12 @@ impl FromStr for Method {
             .iter()
             .find(|(_, name)| *name == s)
             .map(|(m, _)| *m)
-            .ok_or_else(|| format!("unknown method `{s}`: use exact, euler or rk4"))
+            .ok_or_else(|| {
+                format!(
+                    "unknown method `{}`: use exact, euler or rk4",
+                    crate::names::excerpt(s)
+                )
+            })
     }
 }
 
@@ -98,14 +103,28 @@ pub enum DiscretiseError {
     },
 }
 
+/// `x` rounded to `digits` significant digits, for a limit shown to a reader.
+fn significant(x: f64, digits: i32) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+    if scale.is_finite() && scale > 0.0 {
+        (x * scale).round() / scale
+    } else {
+        x
+    }
+}
+
 impl DiscretiseError {
     /// The error in one line, the settings named in `words`.
     pub fn describe(&self, words: &dyn Vocabulary) -> String {
         let exact = words.assignment(Setting::Method, &"exact");
         match self {
             DiscretiseError::EulerUnstable { dt, limit } => format!(
-                "{} s is beyond forward Euler's stability limit of {limit:.6} s for this model: use a smaller {} or {exact}",
-                words.assignment(Setting::Dt, dt),
+                "{} s is beyond forward Euler's stability limit of {} s for this model: use a smaller {} or {exact}",
+                words.assignment(Setting::Dt, &Num(*dt)),
+                Num(significant(*limit, 4)),
                 words.name(Setting::Dt)
             ),
             DiscretiseError::EulerNeverStable => format!(
@@ -114,11 +133,11 @@ impl DiscretiseError {
             ),
             DiscretiseError::TooLong { dt, scale } => format!(
                 "{} s is too long a step for this model: its largest |A dt| is {scale:.3e}, beyond the {MAX_SCALE:e} a matrix exponential can be computed from",
-                words.assignment(Setting::Dt, dt)
+                words.assignment(Setting::Dt, &Num(*dt))
             ),
             DiscretiseError::TooStiff { dt, rate } => format!(
                 "{} s is too long a step for this nonlinear car: its stiffest segment moves on a time scale of {:.3e} s, {:.0} times shorter, and events are located within a step only up to {MAX_EVENT_RATE:e} times; use {} {:.3e} or less (or softer stops, dampers or tyres)",
-                words.assignment(Setting::Dt, dt),
+                words.assignment(Setting::Dt, &Num(*dt)),
                 1.0 / rate,
                 rate * dt,
                 words.name(Setting::Dt),
@@ -130,7 +149,7 @@ impl DiscretiseError {
             ),
             DiscretiseError::BadStep(dt) => format!(
                 "{} is not allowed: it must be a finite number of seconds greater than zero",
-                words.assignment(Setting::Dt, dt)
+                words.assignment(Setting::Dt, &Num(*dt))
             ),
             DiscretiseError::EigenvaluesFailed => format!(
                 "the eigenvalues of the state matrix did not converge, so forward Euler's stability limit is unknown: use {exact} or rk4"

@@ -8,7 +8,7 @@ use super::state_space::{Input, N_STATE, State};
 use super::system::{Row, Sample, Signal, System};
 use crate::model::{FullCar, N_DOF, N_WHEELS, NonlinearElement};
 use crate::road::Road;
-use crate::{Setting, Vocabulary};
+use crate::{Num, Setting, Vocabulary};
 
 /// The most samples one run may hold (about 3.7 GB of results): a guard against a typo such
 /// as `--dt 1e-9` filling the memory.
@@ -65,16 +65,16 @@ impl RunError {
         match self {
             RunError::NotPositive { setting, value } => format!(
                 "{} is not allowed: it must be a finite number of seconds greater than zero",
-                words.assignment(*setting, value)
+                words.assignment(*setting, &Num(*value))
             ),
             RunError::BadSpeed(speed) => format!(
                 "{} is not allowed: it must be from 0 to {MAX_SPEED} m/s",
-                words.assignment(Setting::Speed, speed)
+                words.assignment(Setting::Speed, &Num(*speed))
             ),
             RunError::StepLongerThanRun { dt, duration } => format!(
                 "{} s is larger than {} s: the run would have no step",
-                words.assignment(Setting::Dt, dt),
-                words.assignment(Setting::Duration, duration)
+                words.assignment(Setting::Dt, &Num(*dt)),
+                words.assignment(Setting::Duration, &Num(*duration))
             ),
             RunError::NotWholeSteps {
                 dt,
@@ -82,8 +82,8 @@ impl RunError {
                 steps,
             } => format!(
                 "{} s is not a whole number of {} s steps ({steps:.4}): choose a {} that divides it",
-                words.assignment(Setting::Duration, duration),
-                words.assignment(Setting::Dt, dt),
+                words.assignment(Setting::Duration, &Num(*duration)),
+                words.assignment(Setting::Dt, &Num(*dt)),
                 words.name(Setting::Dt)
             ),
             RunError::TooManySamples {
@@ -91,9 +91,10 @@ impl RunError {
                 duration,
                 samples,
             } => format!(
-                "{} s at {} s is {samples} samples, more than the {MAX_SAMPLES} one run may hold",
-                words.assignment(Setting::Duration, duration),
-                words.assignment(Setting::Dt, dt)
+                "{} s at {} s is {} samples, more than the {MAX_SAMPLES} one run may hold",
+                words.assignment(Setting::Duration, &Num(*duration)),
+                words.assignment(Setting::Dt, &Num(*dt)),
+                Num(samples.round())
             ),
             RunError::Discretise(e) => e.describe(words),
         }

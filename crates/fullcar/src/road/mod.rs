@@ -49,10 +49,10 @@ pub trait Road: Send + Sync {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RoadError {
     /// An ISO 8608 class outside A-H.
-    #[error("road class `{0}` is not allowed: ISO 8608 classes are A to H")]
+    #[error("road class `{}` is not allowed: ISO 8608 classes are A to H", crate::names::excerpt(&.0))]
     BadClass(String),
     /// A setting's value is not allowed.
-    #[error("road setting {name} = {value} is not allowed: {rule}")]
+    #[error("road setting {name} = {} is not allowed: {rule}", crate::Num(*.value))]
     Invalid {
         /// The setting.
         name: String,
@@ -96,7 +96,7 @@ pub enum RoadError {
         sample: usize,
     },
     /// Distances not strictly increasing.
-    #[error("sample {sample}: distance {distance} does not increase (previous {previous})")]
+    #[error("sample {sample}: distance {} does not increase (previous {})", crate::Num(*.distance), crate::Num(*.previous))]
     ProfileNotIncreasing {
         /// The 0-based sample.
         sample: usize,
