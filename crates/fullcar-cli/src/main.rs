@@ -7,6 +7,7 @@ use clap::Parser;
 use clap::error::ErrorKind;
 
 fn main() -> ExitCode {
+    fullcar_cli::output::interrupts::install();
     let arguments = match fullcar_cli::cli::Cli::try_parse() {
         Ok(arguments) => arguments,
         Err(error) => return clap_exit(error),
@@ -33,7 +34,11 @@ fn main() -> ExitCode {
                 }
                 None => {
                     eprintln!("fullcar: error: {error}");
-                    if error.downcast_ref::<fullcar_cli::cli::Usage>().is_some() {
+                    if error.downcast_ref::<fullcar_cli::cli::Usage>().is_some()
+                        || error
+                            .downcast_ref::<fullcar_cli::output::SameFile>()
+                            .is_some()
+                    {
                         ExitCode::from(2)
                     } else {
                         ExitCode::FAILURE
@@ -49,8 +54,23 @@ fn main() -> ExitCode {
 fn clap_exit(error: clap::Error) -> ExitCode {
     match error.kind() {
         ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
-            let _ = error.print();
-            ExitCode::SUCCESS
+            use std::io::IsTerminal;
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
+            let rendered = error.render();
+            let text = if out.is_terminal() {
+                rendered.ansi().to_string()
+            } else {
+                rendered.to_string()
+            };
+            match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("fullcar: error: cannot write the help to standard output: {e}");
+                    ExitCode::FAILURE
+                }
+            }
         }
         ErrorKind::InvalidUtf8 => {
             // clap does not say which: name the first argument that is not UTF-8 text.
@@ -92,9 +112,17 @@ fn clap_exit(error: clap::Error) -> ExitCode {
 }
 
 fn is_broken_pipe(error: &anyhow::Error) -> bool {
-    error.chain().any(|cause| {
-        cause
-            .downcast_ref::<std::io::Error>()
-            .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
-    })
+    error.chain().any(cause_is_broken_pipe)
+}
+
+/// A closed pipe, also when a writer wrapped it (the CSV writer's error inside an I/O error).
+fn cause_is_broken_pipe(cause: &(dyn std::error::Error + 'static)) -> bool {
+    if let Some(e) = cause.downcast_ref::<std::io::Error>() {
+        return e.kind() == std::io::ErrorKind::BrokenPipe
+            || e.get_ref().is_some_and(|inner| cause_is_broken_pipe(inner));
+    }
+    if let Some(csv::ErrorKind::Io(e)) = cause.downcast_ref::<csv::Error>().map(csv::Error::kind) {
+        return e.kind() == std::io::ErrorKind::BrokenPipe;
+    }
+    cause.source().is_some_and(cause_is_broken_pipe)
 }

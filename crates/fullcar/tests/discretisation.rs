@@ -8,7 +8,7 @@ mod common;
 use fullcar::model::{FullCar, N_DOF, Params};
 use fullcar::numerics::{
     Discrete, Input, Method, N_STATE, RunSettings, State, StateSpace, System,
-    euler_stability_limit, sample_road, simulate, step,
+    euler_stability_limit, rk4_stability_limit, sample_road, simulate, step,
 };
 use fullcar::road::PaperSine;
 
@@ -209,6 +209,47 @@ fn euler_stability_limit_is_where_euler_starts_to_grow() {
     assert!(peak(1.03 * limit) > 1e3, "just beyond the limit it grows");
     let err = Discrete::new(&system(&car), 1.01 * limit, Method::Euler).unwrap_err();
     assert!(err.to_string().contains("stability limit"), "{err}");
+}
+
+#[test]
+fn rk4_stability_limit_is_where_rk4_starts_to_grow() {
+    // RK4's map on the free car is R(A dt) = I + A dt + (A dt)²/2 + (A dt)³/6 + (A dt)⁴/24,
+    // written out here from the method's definition; released from a 1 cm heave (no lateral
+    // momentum, so the drift mode stays still), its response decays inside the limit and
+    // grows beyond it.
+    let car = FullCar::new(&Params::default()).unwrap();
+    let ss = StateSpace::new(&car);
+    let limit = rk4_stability_limit(&ss).unwrap();
+    let euler = euler_stability_limit(&ss).unwrap();
+    assert!(
+        limit > 2.0 * euler,
+        "RK4's region is larger: {limit} against {euler}"
+    );
+    let tail = |dt: f64| {
+        let z = ss.a() * dt;
+        let identity = nalgebra::SMatrix::<f64, N_STATE, N_STATE>::identity();
+        let phi =
+            identity + z * (identity + z * (identity / 2.0 + z * (identity / 6.0 + z / 24.0)));
+        let mut x = State::zeros();
+        x[fullcar::model::Coordinate::r_cz.index()] = 0.01;
+        let steps = (60.0 / dt) as usize;
+        let mut tail: f64 = 0.0;
+        for k in 0..steps {
+            x = phi * x;
+            if k > steps / 2 {
+                tail = tail.max(x.abs().max());
+            }
+        }
+        tail
+    };
+    assert!(
+        tail(0.97 * limit) < 0.01,
+        "just inside the limit the response decays"
+    );
+    assert!(tail(1.03 * limit) > 1e3, "just beyond the limit it grows");
+    let err = Discrete::new(&system(&car), 1.01 * limit, Method::Rk4).unwrap_err();
+    assert!(err.to_string().contains("RK4's stability limit"), "{err}");
+    assert!(Discrete::new(&system(&car), 0.99 * limit, Method::Rk4).is_ok());
 }
 
 #[test]

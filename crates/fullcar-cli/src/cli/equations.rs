@@ -54,7 +54,13 @@ pub fn run(args: &EquationsArgs) -> anyhow::Result<()> {
         args.compare_paper,
     );
     match &args.out {
-        Some(path) => crate::output::write_atomically(path, |w| w.write_all(text.as_bytes()))?,
+        Some(path) => {
+            let mut outputs = crate::output::OutputFiles::new();
+            args.model.declare_inputs(&mut outputs);
+            let slot = outputs.add("--out", path)?;
+            outputs.write(slot, |w| w.write_all(text.as_bytes()))?;
+            outputs.commit()?;
+        }
         None => std::io::stdout().lock().write_all(text.as_bytes())?,
     }
     Ok(())

@@ -4,7 +4,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use crate::output::{
-    Figure, frf_figure, save_figure, speed_response_figure, write_atomically, write_figure_csv,
+    Figure, OutputFiles, frf_figure, save_figure, speed_response_figure, write_figure_csv,
 };
 use clap::{Args, ValueEnum};
 use fullcar::analysis::{
@@ -89,12 +89,30 @@ fn frf_points(text: &str) -> Result<usize, String> {
 }
 
 pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
+    let mut outputs = OutputFiles::new();
+    args.model.declare_inputs(&mut outputs);
+    let csv = args
+        .out
+        .as_ref()
+        .map(|p| outputs.add("--out", p))
+        .transpose()?;
+    let plots = match &args.plot {
+        Some(stem) => ["png", "svg"]
+            .iter()
+            .map(|extension| {
+                let path = stem.with_extension(extension);
+                outputs.add("--plot", &path).map(|slot| (slot, path))
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?,
+        None => Vec::new(),
+    };
     let response = Response::parse(&args.output).map_err(fullcar::Error::from)?;
     let params = args.model.linear_params("frf")?;
     let car =
         FullCar::with_variant(&params, args.run.model.into()).map_err(fullcar::Error::from)?;
     let road = args.run.road(&params)?;
-    let mut out = std::io::stdout().lock();
+    // The report is held until the files have landed.
+    let mut out: Vec<u8> = Vec::new();
 
     let figure: Figure = if args.against_speed {
         let speeds = range(args.from.unwrap_or(3.0), args.to.unwrap_or(50.0), args.step)
@@ -208,16 +226,16 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
         frf_figure(response, &description, &frequencies, &values)
     };
 
-    if let Some(path) = &args.out {
-        write_atomically(path, |w| write_figure_csv(w, &figure))?;
-        writeln!(out, "data written to {}", path.display())?;
+    if let (Some(slot), Some(path)) = (csv, &args.out) {
+        outputs.write(slot, |w| write_figure_csv(w, &figure))?;
+        writeln!(out, "data written to {}", super::shown(path))?;
     }
-    if let Some(stem) = &args.plot {
-        for extension in ["png", "svg"] {
-            let path = stem.with_extension(extension);
-            save_figure(&figure, &path)?;
-            writeln!(out, "figure written to {}", path.display())?;
-        }
+    for (slot, path) in plots {
+        save_figure(&figure, &mut outputs, slot)?;
+        writeln!(out, "figure written to {}", path.display())?;
     }
+    let mut report = super::report(&outputs);
+    outputs.commit()?;
+    report.write_all(&out)?;
     Ok(())
 }

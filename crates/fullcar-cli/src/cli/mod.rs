@@ -171,6 +171,46 @@ impl From<ModelArg> for ModelVariant {
     }
 }
 
+impl ModelArgs {
+    /// Records the parameter file as an input, which no output may replace.
+    fn declare_inputs(&self, outputs: &mut crate::output::OutputFiles) {
+        if let Some(path) = &self.config {
+            outputs.input("--config", path);
+        }
+    }
+}
+
+impl RoadArgs {
+    /// Records the road file and the measured profile as inputs.
+    fn declare_inputs(&self, outputs: &mut crate::output::OutputFiles) {
+        if let Some(path) = &self.road_file {
+            outputs.input("--road-file", path);
+        }
+        if let Some(path) = &self.road_csv {
+            outputs.input("--road-csv", path);
+        }
+    }
+}
+
+/// Where a command's report goes: standard output, or standard error when an output file is
+/// standard output (`--out -`), so that the file's bytes are not mixed with words.
+fn report(outputs: &crate::output::OutputFiles) -> Box<dyn std::io::Write> {
+    if outputs.uses_stdout() {
+        Box::new(std::io::stderr())
+    } else {
+        Box::new(std::io::stdout().lock())
+    }
+}
+
+/// An output path as the report names it.
+fn shown(path: &std::path::Path) -> String {
+    if path.as_os_str() == "-" {
+        "standard output".into()
+    } else {
+        path.display().to_string()
+    }
+}
+
 /// The options of a run other than its speed and length: model, step, method and road.
 #[derive(Debug, Args)]
 pub struct RunArgs {
@@ -307,17 +347,72 @@ impl RoadArgs {
 }
 
 /// Warns on standard error when a run at `speed` with step `dt` samples the road too coarsely
-/// for its content: samples `v·dt` apart resolve wavenumbers up to `1 / (2 v dt)`.
-fn warn_if_undersampled(road: &dyn fullcar::road::Road, speed: f64, dt: f64) {
+/// for its content (samples `v·dt` apart resolve wavenumbers up to `1 / (2 v dt)`), or samples
+/// the response too coarsely for its peaks (fewer than 10 samples a period of the car's fastest
+/// mode, or of the sine road's frequency).
+fn warn_if_undersampled(
+    road: &dyn fullcar::road::Road,
+    spec: &RoadSpec,
+    car: &fullcar::model::FullCar,
+    speed: f64,
+    dt: f64,
+) {
     let spacing = speed * dt;
     if let Some(n) = road.max_wavenumber()
         && spacing > 0.0
         && n > 1.0 / (2.0 * spacing)
     {
         eprintln!(
-            "fullcar: warning: the road has content up to {n:.3} cycles/m, but at {speed} m/s samples {spacing} m apart resolve only {:.3}: use a smaller --dt",
-            1.0 / (2.0 * spacing)
+            "fullcar: warning: the road has content up to {} cycles/m, but at {} m/s samples {} m apart resolve only {}: use a smaller --dt",
+            fullcar::Num(significant(n)),
+            fullcar::Num(speed),
+            fullcar::Num(significant(spacing)),
+            fullcar::Num(significant(1.0 / (2.0 * spacing)))
         );
+    }
+    // Peaks are read from the samples: a sine sampled N times a period can read up to
+    // 1 − cos(π/N) low (5 % at N = 10). What sets the peaks: the car's fastest mode and, on the
+    // paper's sine, the road's one frequency v / 2λ.
+    let fastest_mode = fullcar::analysis::undamped_modes(car)
+        .iter()
+        .map(|m| m.frequency_hz)
+        .fold(0.0, f64::max);
+    let mut sources = vec![(fastest_mode, "the car's fastest mode")];
+    if let RoadSpec::PaperSine(settings) = spec {
+        sources.push((speed / (2.0 * settings.lambda), "the sine road's frequency"));
+    }
+    if let Some((frequency, what)) = sources
+        .into_iter()
+        .filter(|(f, _)| f.is_finite() && f * dt > 0.1)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+    {
+        let per_period = 1.0 / (frequency * dt);
+        let low = if per_period > 1.0 {
+            1.0 - (std::f64::consts::PI / per_period).cos()
+        } else {
+            1.0
+        };
+        eprintln!(
+            "fullcar: warning: --dt {} s samples {what} ({} Hz) {} times a period: peaks read from the samples may be up to {:.0} % low; use --dt {} or less",
+            fullcar::Num(dt),
+            fullcar::Num(significant(frequency)),
+            fullcar::Num(significant(per_period)),
+            100.0 * low,
+            fullcar::Num(significant(0.1 / frequency))
+        );
+    }
+}
+
+/// `x` to 4 significant digits, for a warning.
+fn significant(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(3 - x.abs().log10().floor() as i32);
+    if scale.is_finite() {
+        (x * scale).round() / scale
+    } else {
+        x
     }
 }
 

@@ -5,9 +5,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::output::{
-    OutputError, StagedDirectory, claim_text, comfort_figure, computed_text, contact_figure,
-    paper_figures, paper_text, render_png, render_svg, summary_markdown, write_atomically,
-    write_figure_csv,
+    OutputError, OutputFiles, claim_text, comfort_figure, computed_text, contact_figure,
+    paper_figures, paper_text, save_figure, summary_markdown, write_figure_csv,
 };
 use clap::Args;
 use fullcar::analysis::{
@@ -39,6 +38,33 @@ pub struct ReproduceArgs {
 
 pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     let start = Instant::now();
+    // Every file is declared, and checked, before any work: Figures 3-8, Figure 9 when the
+    // method is exact, summary.md.
+    let mut outputs = OutputFiles::new();
+    args.model.declare_inputs(&mut outputs);
+    if args.out.as_os_str() == "-" || (args.out.exists() && !args.out.is_dir()) {
+        return Err(OutputError {
+            path: args.out.clone(),
+            source: std::io::Error::other("it is not a directory, and reproduce writes a directory of files"),
+        }
+        .into());
+    }
+    let mut names: Vec<String> = (3..=8).map(|n| format!("fig{n}")).collect();
+    if Method::from(args.run.method) == Method::Exact {
+        names.push("fig9".into());
+    }
+    let mut files: Vec<String> = names
+        .iter()
+        .flat_map(|name| ["csv", "png", "svg"].map(|extension| format!("{name}.{extension}")))
+        .collect();
+    files.push("summary.md".into());
+    let mut slots = std::collections::HashMap::new();
+    for file in &files {
+        slots.insert(
+            file.clone(),
+            outputs.add_in_directory("--out", &args.out.join(file))?,
+        );
+    }
     let vehicle = args.model.vehicle()?;
     // The paper's studies are of the paper's linear car.
     let settings = StudySettings {
@@ -68,28 +94,41 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         None
     };
     let computed = start.elapsed();
+    // The sweep's fastest run, 50 m/s, and the lightest car of the mass study sample most
+    // coarsely; the paper's car stands for both in the warning.
+    if let Ok(car) = fullcar::model::FullCar::with_variant(&settings.params, settings.variant)
+        && let Ok(road) = fullcar::road::PaperSine::new(&settings.road, car.wheelbase())
+    {
+        super::warn_if_undersampled(
+            &road,
+            &fullcar::road::RoadSpec::PaperSine(settings.road.clone()),
+            &car,
+            50.0,
+            settings.dt,
+        );
+    }
     if let Some(contrast) = &contrast {
         figures.push(contact_figure(&speed, &contrast.speed));
     }
 
-    let mut staged = StagedDirectory::new(&args.out)?;
+    let slot = |file: String| {
+        slots
+            .get(&file)
+            .copied()
+            .ok_or_else(|| anyhow::anyhow!("internal: {file} was not declared"))
+    };
     for figure in &figures {
-        let csv = staged.file(&format!("{}.csv", figure.name));
-        write_atomically(&csv, |out| write_figure_csv(out, figure))?;
+        outputs.write(slot(format!("{}.csv", figure.name))?, |out| {
+            write_figure_csv(out, figure)
+        })?;
         for extension in ["png", "svg"] {
-            let path = staged.file(&format!("{}.{extension}", figure.name));
-            let drawn = match extension {
-                "png" => render_png(figure, &path),
-                _ => render_svg(figure, &path),
-            };
-            drawn.map_err(|message| OutputError {
-                path: args.out.join(format!("{}.{extension}", figure.name)),
-                source: std::io::Error::other(message),
-            })?;
+            save_figure(
+                figure,
+                &mut outputs,
+                slot(format!("{}.{extension}", figure.name))?,
+            )?;
         }
     }
-    let mut files = staged.files().to_vec();
-    files.push("summary.md".into());
     let summary = summary_markdown(
         &results,
         &explanations,
@@ -99,11 +138,11 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         contrast.as_ref(),
         &files,
     );
-    let path = staged.file("summary.md");
-    write_atomically(&path, |out| out.write_all(summary.as_bytes()))?;
-    staged.commit()?;
-
-    let mut out = std::io::stdout().lock();
+    outputs.write(slot("summary.md".into())?, |out| {
+        out.write_all(summary.as_bytes())
+    })?;
+    let mut out = super::report(&outputs);
+    outputs.commit()?;
     let agreed = results.iter().filter(|f| f.agrees()).count();
     writeln!(
         out,

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
 
-use crate::output::{Figure, Panel, Series, save_figure, write_atomically, write_figure_csv};
+use crate::output::{Figure, OutputFiles, Panel, Series, save_figure, write_figure_csv};
 use clap::Args;
 
 use fullcar::road::RoadSpec;
@@ -47,6 +47,21 @@ pub struct RoadCommandArgs {
 const MAX_ROAD_COMMAND_LENGTH: f64 = 1e4;
 
 pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
+    let mut outputs = OutputFiles::new();
+    args.model.declare_inputs(&mut outputs);
+    args.road.declare_inputs(&mut outputs);
+    let csv = args
+        .out
+        .as_ref()
+        .map(|p| outputs.add("--out", p))
+        .transpose()?;
+    let plots = match &args.plot {
+        Some(stem) => ["png", "svg"]
+            .iter()
+            .map(|extension| outputs.add("--plot", &stem.with_extension(extension)))
+            .collect::<anyhow::Result<Vec<_>>>()?,
+        None => Vec::new(),
+    };
     let params = args.model.vehicle()?.params;
     params.validate().map_err(fullcar::Error::from)?;
     let spec = args.road.spec(&args.road_set)?;
@@ -74,7 +89,6 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
                 .join(", ")
         );
     }
-    std::io::stdout().lock().write_all(text.as_bytes())?;
 
     let x: Vec<f64> = (0..=(args.length * 100.0).round() as usize)
         .map(|k| k as f64 * 0.01)
@@ -109,13 +123,14 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
         ],
         log_x: false,
     };
-    if let Some(path) = &args.out {
-        write_atomically(path, |w| write_figure_csv(w, &figure))?;
+    if let Some(slot) = csv {
+        outputs.write(slot, |w| write_figure_csv(w, &figure))?;
     }
-    if let Some(stem) = &args.plot {
-        for extension in ["png", "svg"] {
-            save_figure(&figure, &stem.with_extension(extension))?;
-        }
+    for slot in plots {
+        save_figure(&figure, &mut outputs, slot)?;
     }
+    let mut out = super::report(&outputs);
+    outputs.commit()?;
+    out.write_all(text.as_bytes())?;
     Ok(())
 }

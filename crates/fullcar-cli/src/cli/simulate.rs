@@ -4,15 +4,14 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use crate::output::{
-    describe_nonlinear, metrics_json, metrics_text, peaks_table, write_atomically,
-    write_trajectory_csv,
+    OutputFiles, describe_nonlinear, metrics_json, metrics_text, peaks_table, write_trajectory_csv,
 };
 use clap::Args;
 use fullcar::analysis::{TimeHistory, peaks, simulate_and_summarise};
 use fullcar::model::FullCar;
 use fullcar::numerics::RunSettings;
 
-use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
+use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs, shown};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar simulate --out run.csv                    # the paper's run: 20 m/s, 6.25 s, dt = 1 ms
@@ -58,6 +57,20 @@ pub struct SimulateArgs {
 }
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
+    // Every output checked before any work: none may be an input or another output.
+    let mut outputs = OutputFiles::new();
+    args.model.declare_inputs(&mut outputs);
+    args.road.declare_inputs(&mut outputs);
+    let csv = args
+        .out
+        .as_ref()
+        .map(|p| outputs.add("--out", p))
+        .transpose()?;
+    let json = args
+        .metrics
+        .as_ref()
+        .map(|p| outputs.add("--metrics", p))
+        .transpose()?;
     let vehicle = args.model.vehicle()?;
     let params = vehicle.params.clone();
     let variant = args.run.model.into();
@@ -66,7 +79,6 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let road = spec
         .build(params.a + params.b, args.speed.max(0.0) * args.duration)
         .map_err(fullcar::Error::from)?;
-    super::warn_if_undersampled(road.as_ref(), args.speed, args.run.dt);
 
     let settings = RunSettings {
         speed: args.speed,
@@ -81,18 +93,20 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         &settings,
         &args.comfort.settings(),
     )?;
-    if let Some(path) = &args.out {
+    // After the run: a refused setting is the one line said.
+    super::warn_if_undersampled(road.as_ref(), &spec, &car, args.speed, args.run.dt);
+    if let Some(slot) = csv {
         let history = TimeHistory::new(&car, &trajectory);
-        write_atomically(path, |out| write_trajectory_csv(out, &history))?;
+        outputs.write(slot, |out| write_trajectory_csv(out, &history))?;
     }
-
-    if let Some(path) = &args.metrics {
-        write_atomically(path, |out| {
+    if let Some(slot) = json {
+        outputs.write(slot, |out| {
             out.write_all(metrics_json(&metrics, &vehicle.nonlinear).as_bytes())
         })?;
     }
+    let mut out = super::report(&outputs);
+    outputs.commit()?;
 
-    let mut out = std::io::stdout().lock();
     writeln!(
         out,
         "fullcar simulate: {} road, {} model with {}, {} method, dt = {} s, {} samples; {} m/s for {} s ({} m); \
@@ -126,10 +140,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         )?;
     }
     if let Some(path) = &args.out {
-        writeln!(out, "time history written to {}", path.display())?;
+        writeln!(out, "time history written to {}", shown(path))?;
     }
     if let Some(path) = &args.metrics {
-        writeln!(out, "metrics written to {}", path.display())?;
+        writeln!(out, "metrics written to {}", shown(path))?;
     }
     Ok(())
 }

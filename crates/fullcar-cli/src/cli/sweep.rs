@@ -6,14 +6,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::output::{
-    describe_nonlinear, sweep_header, sweep_row, write_atomically, write_sweep_csv,
+    OutputFiles, describe_nonlinear, sweep_header, sweep_row, write_sweep_csv,
     write_sweep_spread_csv,
 };
 use clap::Args;
 use fullcar::analysis::{
     Outputs, Peaks, RunLength, SweepBase, mean_and_spread, range, seed_range, sweep_seeds,
 };
-use fullcar::model::{Contact, Coordinate};
+use fullcar::model::{Contact, Coordinate, FullCar};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
@@ -133,6 +133,14 @@ impl Progress {
 }
 
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
+    let mut outputs = OutputFiles::new();
+    args.model.declare_inputs(&mut outputs);
+    args.road.declare_inputs(&mut outputs);
+    let csv = args
+        .out
+        .as_ref()
+        .map(|p| outputs.add("--out", p))
+        .transpose()?;
     let values = match (args.from, args.to, args.step) {
         (Some(from), Some(to), Some(step)) => {
             range(from, to, step).map_err(fullcar::Error::from)?
@@ -156,15 +164,6 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         outputs: Outputs::from_names(args.outputs.iter().map(String::as_str))
             .map_err(fullcar::Error::from)?,
     };
-    // The fastest run samples the road most coarsely: warn if it cannot resolve the profile.
-    let fastest = if args.param == "speed" {
-        values.iter().copied().fold(0.0, f64::max)
-    } else {
-        args.speed
-    };
-    if let Ok(probe) = base.road.build(base.params.a + base.params.b, 1.0) {
-        super::warn_if_undersampled(probe.as_ref(), fastest, base.dt);
-    }
     let first_seed = args.road.seed.unwrap_or(0);
     let seeds = seed_range(first_seed, args.seeds).map_err(fullcar::Error::from)?;
     let progress = Progress::new(values.len() * seeds.len());
@@ -174,12 +173,25 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     })
     .map_err(fullcar::Error::from)?;
     let elapsed = start.elapsed();
+    // After the sweep (a refused setting is the one line said): the fastest run samples the
+    // road most coarsely; warn if it cannot resolve the profile or the peaks.
+    let fastest = if args.param == "speed" {
+        values.iter().copied().fold(0.0, f64::max)
+    } else {
+        args.speed
+    };
+    if let Ok(probe) = base.road.build(base.params.a + base.params.b, 1.0)
+        && let Ok(car) = FullCar::with_variant(&base.params, base.variant)
+    {
+        super::warn_if_undersampled(probe.as_ref(), &base.road, &car, fastest, base.dt);
+    }
+
     progress.bar.finish_and_clear();
     let summaries = &per_seed[0];
     let header = sweep_header(&args.param, &base.outputs);
-    if let Some(path) = &args.out {
+    if let Some(slot) = csv {
         if seeds.len() == 1 {
-            write_atomically(path, |out| {
+            outputs.write(slot, |out| {
                 write_sweep_csv(out, &header, &values, summaries)
             })?;
         } else {
@@ -190,13 +202,14 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                     mean_and_spread(&rows)
                 })
                 .unzip();
-            write_atomically(path, |out| {
+            outputs.write(slot, |out| {
                 write_sweep_spread_csv(out, &header, &values, &means, &spreads)
             })?;
         }
     }
 
-    let mut out = std::io::stdout().lock();
+    let mut out = super::report(&outputs);
+    outputs.commit()?;
     writeln!(
         out,
         "fullcar sweep: {} over {} values ({} to {}), {} model with {}, {} method, dt = {} s, in {:.3} s",
@@ -243,15 +256,16 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         )?;
     }
     if let Some(path) = &args.out {
+        let path = super::shown(path);
         if seeds.len() > 1 {
             writeln!(
                 out,
                 "(the table is seed {first_seed}'s; mean and standard deviation over {} seeds written to {})",
                 seeds.len(),
-                path.display()
+                path
             )?;
         } else {
-            writeln!(out, "results written to {}", path.display())?;
+            writeln!(out, "results written to {path}")?;
         }
     }
     Ok(())

@@ -258,18 +258,23 @@ pub fn render_svg(figure: &Figure, path: &Path) -> Result<(), String> {
     draw_figure(&root, figure).map_err(|e| e.to_string())
 }
 
-/// Renders the figure to `path` as PNG or SVG (by its extension) through a temporary file
-/// beside it, so that a failure leaves nothing behind and overwrites nothing.
-pub fn save_figure(figure: &Figure, path: &Path) -> Result<(), super::OutputError> {
+/// Renders the figure into an output as PNG or SVG (by the extension it was asked with).
+pub fn save_figure(
+    figure: &Figure,
+    outputs: &mut super::OutputFiles,
+    slot: super::Slot,
+) -> Result<(), super::OutputError> {
+    let path = outputs.shown(slot).to_path_buf();
     let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     if extension != "png" && extension != "svg" {
         return Err(super::OutputError {
-            path: path.to_path_buf(),
+            path,
             source: std::io::Error::other("a figure file must end in .png or .svg"),
         });
     }
-    super::atomic::write_beside(path, &format!(".{extension}"), |temporary| {
-        let drawn = if extension == "png" {
+    let png = extension == "png";
+    outputs.write_path(slot, &format!(".{extension}"), |temporary| {
+        let drawn = if png {
             render_png(figure, temporary)
         } else {
             render_svg(figure, temporary)

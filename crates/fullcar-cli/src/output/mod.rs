@@ -2,10 +2,10 @@
 //!
 //! Nothing here computes a response; it reads settings in and writes results out.
 
-mod atomic;
 mod csv_out;
 mod equations;
 mod figure;
+mod files;
 mod findings;
 mod frf_out;
 mod metrics_out;
@@ -15,7 +15,6 @@ mod paper_figures;
 mod report;
 mod table;
 
-pub use atomic::{OutputError, StagedDirectory, write_atomically};
 pub use csv_out::{
     sweep_header, sweep_row, write_sweep_csv, write_sweep_spread_csv, write_trajectory_csv,
 };
@@ -24,6 +23,7 @@ pub use figure::{
     FIGURE_SIZE, Figure, Panel, Series, Threshold, draw_figure, register_embedded_font, render_png,
     render_svg, save_figure, write_figure_csv,
 };
+pub use files::{OutputError, OutputFiles, SameFile, Slot, interrupts};
 pub use findings::{claim_text, computed_text, paper_text, tolerance_text};
 pub use frf_out::{frf_figure, speed_response_figure};
 pub use metrics_out::{describe_nonlinear, metrics_json, metrics_text, nonlinear_parts};

@@ -53,6 +53,13 @@ pub enum ComfortError {
         /// The run's duration, s.
         duration: f64,
     },
+    /// The running-r.m.s. window is shorter than one step.
+    WindowBelowStep {
+        /// The window, s.
+        window: f64,
+        /// The step, s.
+        dt: f64,
+    },
 }
 
 impl ComfortError {
@@ -64,8 +71,14 @@ impl ComfortError {
                 words.assignment(*setting, &Num(*value))
             ),
             ComfortError::BadWindow { window, duration } => format!(
-                "{} s is not allowed: it must be greater than zero and no longer than the run ({duration} s)",
-                words.assignment(Setting::Window, &Num(*window))
+                "{} s is not allowed: it must be greater than zero and no longer than the run ({} s)",
+                words.assignment(Setting::Window, &Num(*window)),
+                Num(*duration)
+            ),
+            ComfortError::WindowBelowStep { window, dt } => format!(
+                "{} s is not allowed: a running r.m.s. needs at least one step, {}",
+                words.assignment(Setting::Window, &Num(*window)),
+                words.assignment(Setting::Dt, &Num(*dt))
             ),
         }
     }
@@ -87,6 +100,10 @@ impl ComfortSettings {
             Some(window) => {
                 if !(window.is_finite() && window > 0.0 && window <= duration * (1.0 + 1e-9)) {
                     return Err(ComfortError::BadWindow { window, duration });
+                }
+                // To rounding: a window of one step is allowed.
+                if window < dt * (1.0 - 1e-9) {
+                    return Err(ComfortError::WindowBelowStep { window, dt });
                 }
                 window
             }

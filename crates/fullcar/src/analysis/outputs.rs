@@ -354,7 +354,12 @@ impl Plan {
         let mut accumulator = Accumulator::new(&self.probes);
         let mut psi = vec![0.0; self.system.nonlinear().len()];
         let system = &self.system;
+        let mut finite = true;
         let mut observe = |k: usize, u: &crate::numerics::Input, x: &[f64]| {
+            if k == steps {
+                // A non-finite state stays non-finite: the last sample tells.
+                finite = x.iter().all(|v| v.is_finite());
+            }
             let (car, filters) = x.split_at(x.len().min(N_STATE));
             system.corrections(u.as_slice(), car, &mut psi);
             let sample = Sample {
@@ -392,6 +397,9 @@ impl Plan {
             );
             stepper.events()
         };
+        if !finite {
+            return Err(RunError::NotFinite);
+        }
         let mut summary = self.summary(&accumulator.finish(), steps + 1);
         summary.events = events;
         Ok(summary)

@@ -394,6 +394,9 @@ pub fn sweep(
                 progress,
             )
         };
+        if let Some(r) = outcome.finite.iter().position(|f| !f) {
+            return Err(run_error(values[r], RunError::NotFinite));
+        }
         return Ok(outcome
             .reduced
             .iter()

@@ -44,7 +44,13 @@ pub struct BatchOutcome {
     pub events: Vec<usize>,
     /// Distinct modes met over the batch.
     pub modes: usize,
+    /// Whether each run's state stayed finite (a run that overflows stays non-finite to its end).
+    pub finite: Vec<bool>,
 }
+
+/// What one group of runs gives: per run its reductions, its events and whether it stayed
+/// finite; and the modes the group met.
+type GroupOutcome = (Vec<Vec<Reduced>>, Vec<usize>, ModeCache, Vec<bool>);
 
 /// Columns of the kernel's per-run variables: `[u[k] (4) | u[k+1] (4) | x (28) | x_f | ψ | 1]`.
 /// The inputs come first so that, once the road is behind a run, the products can skip them by
@@ -231,7 +237,7 @@ pub fn batch_reduce(
         })
         .filter(|g| !g.is_empty())
         .collect();
-    let results: Vec<(Vec<Vec<Reduced>>, Vec<usize>, ModeCache)> = groups
+    let results: Vec<GroupOutcome> = groups
         .par_iter()
         .map(|group| {
             let chunk: Vec<BatchRun> = group.iter().map(|&i| runs[i]).collect();
@@ -244,12 +250,14 @@ pub fn batch_reduce(
         reduced: vec![Vec::new(); runs.len()],
         events: vec![0; runs.len()],
         modes: 0,
+        finite: vec![true; runs.len()],
     };
     let mut modes: std::collections::HashSet<Mode> = std::collections::HashSet::new();
-    for (group, (reduced, events, cache)) in groups.iter().zip(results) {
-        for ((&i, r), e) in group.iter().zip(reduced).zip(events) {
+    for (group, (reduced, events, cache, finite)) in groups.iter().zip(results) {
+        for (((&i, r), e), f) in group.iter().zip(reduced).zip(events).zip(finite) {
             out.reduced[i] = r;
             out.events[i] = e;
+            out.finite[i] = f;
         }
         modes.extend(cache.modes().cloned());
     }
@@ -377,7 +385,7 @@ impl Kernel<'_> {
         &self,
         road: &dyn Road,
         runs: &[BatchRun],
-    ) -> (Vec<Vec<Reduced>>, Vec<usize>, ModeCache) {
+    ) -> GroupOutcome {
         // The product's micro-kernel takes runs eight at a time: pad with runs standing still
         // (speed 0, as long as the longest) so that no ragged edge is left, and drop them after.
         let wanted = runs.len();
@@ -496,7 +504,10 @@ impl Kernel<'_> {
                     .collect()
             })
             .collect();
-        (reduced, events[..wanted].to_vec(), cache)
+        let finite = (0..wanted)
+            .map(|r| (X..columns).all(|c| z[(r, c)].is_finite()))
+            .collect();
+        (reduced, events[..wanted].to_vec(), cache, finite)
     }
 
     /// Adds sample `k` of every run still running to the accumulators.

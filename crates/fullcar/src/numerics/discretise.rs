@@ -79,6 +79,13 @@ pub enum DiscretiseError {
     },
     /// The model has an undamped oscillation, on which forward Euler grows at any step.
     EulerNeverStable,
+    /// RK4 grows at this step for this model.
+    Rk4Unstable {
+        /// The step asked for, s.
+        dt: f64,
+        /// The largest stable step, s.
+        limit: f64,
+    },
     /// The eigenvalues needed for Euler's stability limit could not be computed.
     EigenvaluesFailed,
     /// The step is not a finite number of seconds above zero.
@@ -127,6 +134,12 @@ impl DiscretiseError {
                 Num(significant(*limit, 4)),
                 words.name(Setting::Dt)
             ),
+            DiscretiseError::Rk4Unstable { dt, limit } => format!(
+                "{} s is beyond RK4's stability limit of {} s for this model: use a smaller {} or {exact}",
+                words.assignment(Setting::Dt, &Num(*dt)),
+                Num(significant(*limit, 4)),
+                words.name(Setting::Dt)
+            ),
             DiscretiseError::EulerNeverStable => format!(
                 "forward Euler is unstable at every {} for this model (it has an undamped mode): use {exact} or rk4",
                 words.name(Setting::Dt)
@@ -152,7 +165,7 @@ impl DiscretiseError {
                 words.assignment(Setting::Dt, &Num(*dt))
             ),
             DiscretiseError::EigenvaluesFailed => format!(
-                "the eigenvalues of the state matrix did not converge, so forward Euler's stability limit is unknown: use {exact} or rk4"
+                "the eigenvalues of the state matrix did not converge, so the method's stability limit is unknown: use {exact}"
             ),
         }
     }
@@ -264,7 +277,13 @@ impl Discrete {
                     SMatrix::zeros(),
                 )
             }
-            Method::Rk4 => runge_kutta_4(ss, dt),
+            Method::Rk4 => {
+                let limit = rk4_stability_limit(ss).ok_or(DiscretiseError::EigenvaluesFailed)?;
+                if dt >= limit {
+                    return Err(DiscretiseError::Rk4Unstable { dt, limit });
+                }
+                runge_kutta_4(ss, dt)
+            }
         };
         Ok(Self {
             method,
@@ -382,6 +401,54 @@ fn runge_kutta_4(ss: &StateSpace, dt: f64) -> Blocks {
     let k4 = rate(&(&x0 + &k3 * dt), &u_end);
     let x1 = &x0 + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
     split(&x1)
+}
+
+/// The growth factor of one RK4 step on `ẋ = λ x`: `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`.
+fn rk4_growth(z: nalgebra::Complex<f64>) -> f64 {
+    let one = nalgebra::Complex::new(1.0, 0.0);
+    (one + z * (one + z * (one / 2.0 + z * (one / 6.0 + z / 24.0)))).norm()
+}
+
+/// The largest step for which classic RK4 does not grow: `|R(λ dt)| ≤ 1` for every eigenvalue
+/// `λ` of `A` away from zero, `R` the method's polynomial.
+///
+/// Along each ray `λ h`, `h > 0`, the stability region of RK4 reaches from the origin to a
+/// radius between 2.6 and 2.9 (2.785 on the negative real axis, 2√2 on the imaginary one);
+/// that radius is found by a scan of 0.001 and bisection to 1e-12 relative. Eigenvalues at
+/// zero (the drift) are left out, as for Euler. `None` when the eigenvalues cannot be computed.
+pub fn rk4_stability_limit(ss: &StateSpace) -> Option<f64> {
+    let eigenvalues = ss.eigenvalues()?;
+    let scale = ss.a().abs().max();
+    let mut limit = f64::INFINITY;
+    for lambda in eigenvalues {
+        let size = lambda.norm();
+        if size <= 1e-7 * scale {
+            continue;
+        }
+        let direction = lambda / size;
+        // Rounding in R near the imaginary axis: |R| may exceed 1 by a few ulps.
+        let grows = |r: f64| rk4_growth(direction * r) > 1.0 + 1e-12;
+        let mut inside = 0.0;
+        let mut r = 0.0;
+        while r < 4.0 {
+            r += 1e-3;
+            if grows(r) {
+                break;
+            }
+            inside = r;
+        }
+        let mut outside = r;
+        for _ in 0..60 {
+            let middle = 0.5 * (inside + outside);
+            if grows(middle) {
+                outside = middle;
+            } else {
+                inside = middle;
+            }
+        }
+        limit = limit.min(inside / size);
+    }
+    Some(limit)
 }
 
 /// The largest step for which forward Euler does not grow: `|1 + λ dt| < 1` for every

@@ -22,7 +22,7 @@ mod weighting;
 pub use batch::{BatchOutcome, BatchRun, Stepping, batch_reduce};
 pub use discretise::{
     Discrete, DiscretiseError, FilterBlock, MAX_EVENT_RATE, MAX_SCALE, Method, SEAT_WEIGHTINGS,
-    euler_stability_limit, first_order_hold,
+    euler_stability_limit, first_order_hold, rk4_stability_limit,
 };
 pub use lti::{Siso, TransferError};
 pub use pwl::{Mode, ModeCache, ModeMap, PwlModel, PwlStepper};

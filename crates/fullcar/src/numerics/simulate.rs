@@ -57,6 +57,8 @@ pub enum RunError {
     },
     /// The discretisation cannot be used (forward Euler beyond its limit).
     Discretise(DiscretiseError),
+    /// The response overflowed: some state is infinite or not a number by the end of the run.
+    NotFinite,
 }
 
 impl RunError {
@@ -97,6 +99,11 @@ impl RunError {
                 Num(samples.round())
             ),
             RunError::Discretise(e) => e.describe(words),
+            RunError::NotFinite => format!(
+                "the response is not finite (it overflowed): the car or the step is beyond what can be computed; use {} or a smaller {}",
+                words.assignment(Setting::Method, &"exact"),
+                words.name(Setting::Dt)
+            ),
         }
     }
 }
@@ -423,6 +430,14 @@ pub fn simulate_nonlinear(
         );
         trajectory.events = stepper.events();
         trajectory.modes = stepper.modes().len();
+    }
+    // A non-finite state stays non-finite under the linear maps: the last sample tells.
+    if !trajectory
+        .states
+        .last()
+        .is_some_and(|x| x.iter().all(|v| v.is_finite()))
+    {
+        return Err(RunError::NotFinite);
     }
     Ok(trajectory)
 }
