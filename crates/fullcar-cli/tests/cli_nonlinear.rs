@@ -218,10 +218,24 @@ fn bad_stops_and_dampers_are_refused() {
         &simulate(&["--contact", "unilateral", "--method", "euler"]),
         "exact",
     );
-    // Dampers so hard that the wheels' motion decays a million times faster than the step.
+    // Dampers so hard that the wheels' motion decays thousands of times faster than a 10 ms
+    // step (and harder still: refused for any step, as beyond what the numerics resolve).
+    assert_refused_without_output(
+        &simulate(&[
+            "--contact",
+            "unilateral",
+            "--set",
+            "c_wz=2.3e7",
+            "--dt",
+            "0.01",
+            "--duration",
+            "5",
+        ]),
+        "too long a step for this nonlinear car",
+    );
     assert_refused_without_output(
         &simulate(&["--contact", "unilateral", "--set", "c_wz=2.3e8"]),
-        "too long a step for this nonlinear car",
+        "c_w1z = 230000000 is too strongly damped",
     );
     // A seat so far behind the rear axle that the front wheels would have to pull at rest.
     assert_refused_without_output(

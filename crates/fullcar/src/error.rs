@@ -91,6 +91,23 @@ impl fmt::Display for Num {
     }
 }
 
+/// `x` rounded to `digits` significant digits, for a number shown to a reader (a limit, a
+/// frequency in a warning); exact in the digits kept (no `999999999999.9999`).
+pub fn significant(x: f64, digits: i32) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let shift = digits - 1 - x.abs().log10().floor() as i32;
+    let rounded = if shift >= 0 {
+        let scale = 10f64.powi(shift);
+        (x * scale).round() / scale
+    } else {
+        let scale = 10f64.powi(-shift);
+        (x / scale).round() * scale
+    };
+    if rounded.is_finite() { rounded } else { x }
+}
+
 /// How a face names the settings in its messages.
 pub trait Vocabulary {
     /// The setting's name (`dt`, `--dt`).

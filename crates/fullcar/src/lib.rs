@@ -84,7 +84,7 @@ mod names;
 pub mod numerics;
 pub mod road;
 
-pub use error::{Error, ErrorKind, Num, Plain, Setting, Vocabulary};
+pub use error::{Error, ErrorKind, Num, Plain, Setting, Vocabulary, significant};
 
 /// The README's Rust examples, compiled and run as doctests so that they work as pasted.
 #[cfg(doctest)]

@@ -364,10 +364,10 @@ fn warn_if_undersampled(
     {
         eprintln!(
             "fullcar: warning: the road has content up to {} cycles/m, but at {} m/s samples {} m apart resolve only {}: use a smaller --dt",
-            fullcar::Num(significant(n)),
+            fullcar::Num(fullcar::significant(n, 4)),
             fullcar::Num(speed),
-            fullcar::Num(significant(spacing)),
-            fullcar::Num(significant(1.0 / (2.0 * spacing)))
+            fullcar::Num(fullcar::significant(spacing, 4)),
+            fullcar::Num(fullcar::significant(1.0 / (2.0 * spacing), 4))
         );
     }
     // Peaks are read from the samples: a sine sampled N times a period can read up to
@@ -387,7 +387,7 @@ fn warn_if_undersampled(
         .max_by(|a, b| a.0.total_cmp(&b.0))
     {
         let per_period = 1.0 / (frequency * dt);
-        let low = if per_period > 1.0 {
+        let low = if per_period > 2.0 {
             1.0 - (std::f64::consts::PI / per_period).cos()
         } else {
             1.0
@@ -395,24 +395,11 @@ fn warn_if_undersampled(
         eprintln!(
             "fullcar: warning: --dt {} s samples {what} ({} Hz) {} times a period: peaks read from the samples may be up to {:.0} % low; use --dt {} or less",
             fullcar::Num(dt),
-            fullcar::Num(significant(frequency)),
-            fullcar::Num(significant(per_period)),
+            fullcar::Num(fullcar::significant(frequency, 4)),
+            fullcar::Num(fullcar::significant(per_period, 4)),
             100.0 * low,
-            fullcar::Num(significant(0.1 / frequency))
+            fullcar::Num(fullcar::significant(0.1 / frequency, 4))
         );
-    }
-}
-
-/// `x` to 4 significant digits, for a warning.
-fn significant(x: f64) -> f64 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
-    let scale = 10f64.powi(3 - x.abs().log10().floor() as i32);
-    if scale.is_finite() {
-        (x * scale).round() / scale
-    } else {
-        x
     }
 }
 

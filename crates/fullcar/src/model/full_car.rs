@@ -39,6 +39,56 @@ pub struct FullCar {
     variant: ModelVariant,
 }
 
+/// The highest natural frequency one element may make on its own, `sqrt(k gᵀM⁻¹g) / 2π`, Hz.
+///
+/// The largest `ω²` of the car is at most the sum of its elements' `k gᵀM⁻¹g`, and a symmetric
+/// eigensolver resolves the others to about 1e-16 of it: with every element below 10 kHz the
+/// modes down to a few mHz keep their own frequencies, instead of reading as rigid (a 1 g wheel
+/// on a 1e10 N/m tyre rings at 500 kHz and made the body's modes look like the drift).
+pub const MAX_ELEMENT_HZ: f64 = 1e4;
+
+/// The fastest decay one damper may make on its own, `c gᵀM⁻¹g`, 1/s: at 1e6 its time scale
+/// is a microsecond, a thousandth of the default step.
+pub const MAX_ELEMENT_RATE: f64 = 1e6;
+
+/// Refuses elements too stiff or too strongly damped for their masses: see [`MAX_ELEMENT_HZ`].
+fn check_conditioning(
+    elements: &[ForceElement],
+    mass: &SVector<f64, N_DOF>,
+) -> Result<(), ParamError> {
+    for element in elements {
+        let reach: f64 = element
+            .g()
+            .iter()
+            .zip(mass.iter())
+            .map(|(g, m)| g * g / m)
+            .sum();
+        let frequency = (element.stiffness() * reach).sqrt() / (2.0 * std::f64::consts::PI);
+        if frequency > MAX_ELEMENT_HZ {
+            return Err(ParamError::IllConditioned {
+                element: format!("{} = {}", element.stiffness_name(), crate::Num(element.stiffness())),
+                damping: false,
+                value: frequency,
+                limit: MAX_ELEMENT_HZ,
+            });
+        }
+        let rate = element.damping() * reach;
+        if rate > MAX_ELEMENT_RATE {
+            return Err(ParamError::IllConditioned {
+                element: format!(
+                    "{} = {}",
+                    element.damping_name().unwrap_or("damping"),
+                    crate::Num(element.damping())
+                ),
+                damping: true,
+                value: rate,
+                limit: MAX_ELEMENT_RATE,
+            });
+        }
+    }
+    Ok(())
+}
+
 impl FullCar {
     /// Validates the parameters and assembles the energy-consistent model from the paper's
     /// force elements.
@@ -57,6 +107,7 @@ impl FullCar {
             p.m_w, p.m_w,
         ]);
         let elements = paper_elements(p);
+        check_conditioning(&elements, &mass)?;
         let mut stiffness = SMatrix::<f64, N_DOF, N_DOF>::zeros();
         let mut damping = SMatrix::<f64, N_DOF, N_DOF>::zeros();
         let mut road_input = SMatrix::<f64, N_DOF, N_WHEELS>::zeros();

@@ -130,6 +130,27 @@ pub enum ParamError {
         /// Its static load, N.
         load: f64,
     },
+    /// An element so stiff or so strongly damped for the masses it moves that the car's modes
+    /// would span more than the numerics resolve beside one another.
+    #[error(
+        "{element} is too {} for the masses it moves: alone it makes a {} of {} {}, beyond the {} {} fullcar resolves beside the body's modes (soften it, or make the masses heavier)",
+        if *.damping { "strongly damped" } else { "stiff" },
+        if *.damping { "decay rate" } else { "natural frequency" },
+        crate::Num(crate::significant(*.value, 4)),
+        if *.damping { "1/s" } else { "Hz" },
+        crate::Num(*.limit),
+        if *.damping { "1/s" } else { "Hz" }
+    )]
+    IllConditioned {
+        /// The element's stiffness or damping name (`k_r1`, `c_dz`) and its value.
+        element: String,
+        /// Whether it is the damping (else the stiffness).
+        damping: bool,
+        /// `sqrt(k gᵀM⁻¹g) / 2π` (Hz) or `c gᵀM⁻¹g` (1/s).
+        value: f64,
+        /// The most allowed, in the same unit.
+        limit: f64,
+    },
     /// The value breaks the rule of the parameter's kind.
     #[error("{name} = {} is not allowed: {rule} ({unit})", crate::Num(*.value))]
     Invalid {

@@ -110,19 +110,6 @@ pub enum DiscretiseError {
     },
 }
 
-/// `x` rounded to `digits` significant digits, for a limit shown to a reader.
-fn significant(x: f64, digits: i32) -> f64 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
-    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
-    if scale.is_finite() && scale > 0.0 {
-        (x * scale).round() / scale
-    } else {
-        x
-    }
-}
-
 impl DiscretiseError {
     /// The error in one line, the settings named in `words`.
     pub fn describe(&self, words: &dyn Vocabulary) -> String {
@@ -131,13 +118,13 @@ impl DiscretiseError {
             DiscretiseError::EulerUnstable { dt, limit } => format!(
                 "{} s is beyond forward Euler's stability limit of {} s for this model: use a smaller {} or {exact}",
                 words.assignment(Setting::Dt, &Num(*dt)),
-                Num(significant(*limit, 4)),
+                Num(crate::significant(*limit, 4)),
                 words.name(Setting::Dt)
             ),
             DiscretiseError::Rk4Unstable { dt, limit } => format!(
                 "{} s is beyond RK4's stability limit of {} s for this model: use a smaller {} or {exact}",
                 words.assignment(Setting::Dt, &Num(*dt)),
-                Num(significant(*limit, 4)),
+                Num(crate::significant(*limit, 4)),
                 words.name(Setting::Dt)
             ),
             DiscretiseError::EulerNeverStable => format!(
