@@ -403,6 +403,28 @@ fn warn_if_undersampled(
     }
 }
 
+/// The memory the system can give this process now, bytes (`MemAvailable` of
+/// `/proc/meminfo`); `None` where that is not known.
+fn available_memory() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Refuses, before it starts, work that needs more memory than is available (with room for the
+/// rest of the process: at most 80 % of it).
+fn check_memory(needed: f64, what: &str) -> Result<(), Usage> {
+    match available_memory() {
+        Some(available) if needed > 0.8 * available => Err(Usage(format!(
+            "{what} would need about {:.1} GB of memory, more than the {:.1} GB available: use a shorter --duration or a longer --dt",
+            needed / 1e9,
+            available / 1e9
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {

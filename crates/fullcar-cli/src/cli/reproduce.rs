@@ -45,7 +45,9 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     if args.out.as_os_str() == "-" || (args.out.exists() && !args.out.is_dir()) {
         return Err(OutputError {
             path: args.out.clone(),
-            source: std::io::Error::other("it is not a directory, and reproduce writes a directory of files"),
+            source: std::io::Error::other(
+                "it is not a directory, and reproduce writes a directory of files",
+            ),
         }
         .into());
     }

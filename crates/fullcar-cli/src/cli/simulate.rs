@@ -9,7 +9,7 @@ use crate::output::{
 use clap::Args;
 use fullcar::analysis::{TimeHistory, peaks, simulate_and_summarise};
 use fullcar::model::FullCar;
-use fullcar::numerics::RunSettings;
+use fullcar::numerics::{RunSettings, trajectory_bytes};
 
 use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs, shown};
 
@@ -75,17 +75,27 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let params = vehicle.params.clone();
     let variant = args.run.model.into();
     let car = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
-    let spec = args.road.spec(&args.run.road_set)?;
-    let road = spec
-        .build(params.a + params.b, args.speed.max(0.0) * args.duration)
-        .map_err(fullcar::Error::from)?;
-
     let settings = RunSettings {
         speed: args.speed,
         duration: args.duration,
         dt: args.run.dt,
         method: args.run.method.into(),
     };
+    // The run's own settings first: a bad speed is named as the speed, not as the road it would
+    // need.
+    settings.steps().map_err(fullcar::Error::from)?;
+    let spec = args.road.spec(&args.run.road_set)?;
+    let road = spec
+        .build(params.a + params.b, args.speed.max(0.0) * args.duration)
+        .map_err(fullcar::Error::from)?;
+
+    // The whole history is held (about 380 bytes a sample): refuse what the machine cannot hold.
+    let steps = settings.steps().map_err(fullcar::Error::from)?;
+    let elements = vehicle
+        .nonlinear
+        .elements(&car, &car.static_tyre_loads())
+        .len();
+    super::check_memory(trajectory_bytes(steps + 1, elements), "the time history")?;
     let (trajectory, metrics) = simulate_and_summarise(
         &car,
         &vehicle.nonlinear,

@@ -33,6 +33,6 @@ pub use studies::{
     explain_peaks, findings, mass_study, settling_distance, speed_study, unilateral_study,
 };
 pub use sweep::{
-    MAX_SWEEP_VALUES, RunLength, SweepBase, SweepError, mean_and_spread, range, seed_range, sweep,
-    sweep_seeds,
+    MAX_SWEEP_SAMPLES, MAX_SWEEP_VALUES, RunLength, SweepBase, SweepError, mean_and_spread, range,
+    seed_range, sweep, sweep_seeds,
 };

@@ -69,6 +69,10 @@ pub enum SweepError {
     Empty,
     /// The sweep has more values than [`MAX_SWEEP_VALUES`].
     TooManyValues(f64),
+    /// More seeds than [`MAX_SWEEP_VALUES`].
+    TooManySeeds(u64),
+    /// The runs of the sweep add up to more samples than [`MAX_SWEEP_SAMPLES`].
+    TooMuchWork(f64),
     /// The step of a range is zero or not finite.
     BadStep(f64),
     /// A bound of a range is not finite.
@@ -138,6 +142,15 @@ impl SweepError {
             SweepError::TooManyValues(count) => format!(
                 "the sweep would have {} values, more than the {MAX_SWEEP_VALUES} one sweep may hold",
                 Num(count.round())
+            ),
+            SweepError::TooManySeeds(count) => format!(
+                "{} is not allowed: at most {MAX_SWEEP_VALUES} roads",
+                words.assignment(Setting::Seeds, count)
+            ),
+            SweepError::TooMuchWork(samples) => format!(
+                "the sweep's runs add up to {} samples, more than the {MAX_SWEEP_SAMPLES:e} one sweep may compute (hours of work): use fewer values, a shorter run or a longer {}",
+                Num(crate::significant(*samples, 4)),
+                words.name(Setting::Dt)
             ),
             SweepError::BadStep(step) => format!(
                 "{} is not allowed: it must be a finite number other than zero",
@@ -223,6 +236,11 @@ impl From<PlanError> for SweepError {
 
 /// The most values one sweep may hold: a million runs, hours of work.
 pub const MAX_SWEEP_VALUES: usize = 1_000_000;
+
+/// The most samples all the runs of one sweep may add up to: 1e10, about ten minutes of the
+/// batched kernel on two cores (the 471-speed sweep is 2.9 million samples in 0.2 s), hours
+/// for a parameter sweep.
+pub const MAX_SWEEP_SAMPLES: f64 = 1e10;
 
 /// The values `from, from + step, …` up to `to`, inclusive when `to` is on the grid (to 1e-9
 /// of a step). Each value is rounded to the decimals of `from` and `step`, so 3 to 50 by 0.1
@@ -342,6 +360,10 @@ pub fn sweep(
         let steps = steps_at(base, name, value, speed)?;
         cars.push((params, speed, steps));
     }
+    let work: f64 = cars.iter().map(|c| c.2 as f64 + 1.0).sum();
+    if work > MAX_SWEEP_SAMPLES {
+        return Err(SweepError::TooMuchWork(work));
+    }
     let run_error = |value: f64, source: RunError| SweepError::Run {
         name: name.to_string(),
         value,
@@ -459,7 +481,7 @@ pub fn seed_range(first: u64, count: u64) -> Result<Vec<u64>, SweepError> {
         return Err(SweepError::NoSeeds);
     }
     if count > MAX_SWEEP_VALUES as u64 {
-        return Err(SweepError::TooManyValues(count as f64));
+        return Err(SweepError::TooManySeeds(count));
     }
     if first.checked_add(count - 1).is_none() {
         return Err(SweepError::SeedsOverflow { first, count });

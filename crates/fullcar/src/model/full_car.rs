@@ -56,23 +56,28 @@ fn check_conditioning(
     elements: &[ForceElement],
     mass: &SVector<f64, N_DOF>,
 ) -> Result<(), ParamError> {
+    let reach = |element: &ForceElement| -> f64 {
+        let g = element.g();
+        g.iter().zip(mass.iter()).map(|(g, m)| g * g / m).sum()
+    };
     for element in elements {
-        let reach: f64 = element
-            .g()
-            .iter()
-            .zip(mass.iter())
-            .map(|(g, m)| g * g / m)
-            .sum();
-        let frequency = (element.stiffness() * reach).sqrt() / (2.0 * std::f64::consts::PI);
+        let frequency =
+            (element.stiffness() * reach(element)).sqrt() / (2.0 * std::f64::consts::PI);
         if frequency > MAX_ELEMENT_HZ {
             return Err(ParamError::IllConditioned {
-                element: format!("{} = {}", element.stiffness_name(), crate::Num(element.stiffness())),
+                element: format!(
+                    "{} = {}",
+                    element.stiffness_name(),
+                    crate::Num(element.stiffness())
+                ),
                 damping: false,
                 value: frequency,
                 limit: MAX_ELEMENT_HZ,
             });
         }
-        let rate = element.damping() * reach;
+    }
+    for element in elements {
+        let rate = element.damping() * reach(element);
         if rate > MAX_ELEMENT_RATE {
             return Err(ParamError::IllConditioned {
                 element: format!(

@@ -136,7 +136,7 @@ pub enum ParamError {
         "{element} is too {} for the masses it moves: alone it makes a {} of {} {}, beyond the {} {} fullcar resolves beside the body's modes (soften it, or make the masses heavier)",
         if *.damping { "strongly damped" } else { "stiff" },
         if *.damping { "decay rate" } else { "natural frequency" },
-        crate::Num(crate::significant(*.value, 4)),
+        crate::Num(crate::significant(*.value, 6)),
         if *.damping { "1/s" } else { "Hz" },
         crate::Num(*.limit),
         if *.damping { "1/s" } else { "Hz" }

@@ -381,11 +381,7 @@ fn evaluate(out: &mut [f64], z: &[f64], n: usize, terms: &Sparse, rows: std::ops
 }
 
 impl Kernel<'_> {
-    fn run(
-        &self,
-        road: &dyn Road,
-        runs: &[BatchRun],
-    ) -> GroupOutcome {
+    fn run(&self, road: &dyn Road, runs: &[BatchRun]) -> GroupOutcome {
         // The product's micro-kernel takes runs eight at a time: pad with runs standing still
         // (speed 0, as long as the longest) so that no ragged edge is left, and drop them after.
         let wanted = runs.len();

@@ -14,6 +14,23 @@ use crate::{Num, Setting, Vocabulary};
 /// as `--dt 1e-9` filling the memory.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
+/// The memory a [`Trajectory`] of `samples` samples holds, bytes, with `elements` nonlinear
+/// elements: road heights, state, accelerations and weighted seat accelerations per sample, and
+/// the elements' corrections (about 380 bytes a sample for the linear car: 3.8 GB at
+/// [`MAX_SAMPLES`]).
+pub fn trajectory_bytes(samples: usize, elements: usize) -> f64 {
+    let per_sample = std::mem::size_of::<Input>()
+        + std::mem::size_of::<State>()
+        + std::mem::size_of::<SVector<f64, N_DOF>>()
+        + std::mem::size_of::<[f64; 2]>()
+        + if elements > 0 {
+            std::mem::size_of::<Vec<f64>>() + 8 * elements
+        } else {
+            0
+        };
+    samples as f64 * per_sample as f64
+}
+
 /// The highest speed a run may have, m/s (Mach 3: beyond any road vehicle, and bounded so that
 /// a road is never asked for at distances a double cannot step through).
 pub const MAX_SPEED: f64 = 1000.0;
