@@ -372,7 +372,6 @@ fn messages_name_the_value_and_what_is_allowed() {
         run_case(&c);
     }
     if Path::new("/dev/full").exists() {
-        let dir = tempfile::tempdir().unwrap();
         let full = std::fs::OpenOptions::new()
             .write(true)
             .open("/dev/full")
