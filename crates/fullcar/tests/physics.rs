@@ -237,3 +237,46 @@ fn road_work_equals_damping_losses_plus_stored_energy() {
     );
     assert!(imbalance < 2e-6, "energy imbalance {imbalance:e}");
 }
+
+/// A road of the user's own that breaks down after 1 m: NaN heights from there on.
+struct Broken;
+
+impl Road for Broken {
+    fn heights(&self, x: f64) -> [f64; 4] {
+        if x < 1.0 { [0.01; 4] } else { [f64::NAN; 4] }
+    }
+}
+
+#[test]
+fn a_run_that_goes_non_finite_is_an_error_not_a_table_of_zeros() {
+    // The peaks are maxima, which skip NaN: without the check the run's table would show the
+    // peaks of its first metre and say nothing of the rest.
+    let car = FullCar::new(&Params::default()).unwrap();
+    let error = simulate(&car, &Broken, &settings(1.0, 0.001)).unwrap_err();
+    assert_eq!(error, fullcar::numerics::RunError::NotFinite);
+    assert!(error.to_string().contains("not finite"), "{error}");
+    // The batched kernel says which runs went bad: the one that stands still (0 m/s never
+    // reaches the broken metre) stays finite, the moving one does not.
+    let plan = fullcar::analysis::Plan::new(
+        &car,
+        &Default::default(),
+        &fullcar::analysis::Outputs::default(),
+        &Default::default(),
+        1.0,
+        0.001,
+    )
+    .unwrap();
+    let discrete = fullcar::numerics::Discrete::new(plan.system(), 0.001, Method::Exact).unwrap();
+    let runs = [0.0, 20.0].map(|speed| fullcar::numerics::BatchRun { speed, steps: 1000 });
+    let outcome = fullcar::numerics::batch_reduce(
+        fullcar::numerics::Stepping::Linear(&discrete),
+        &Broken,
+        &runs,
+        plan.probes(),
+        &|_| {},
+    );
+    assert_eq!(outcome.finite, [true, false]);
+    // And through a run of a plan, as a parameter sweep makes it.
+    let error = plan.run(&Broken, &settings(1.0, 0.001)).unwrap_err();
+    assert_eq!(error, fullcar::numerics::RunError::NotFinite);
+}
