@@ -101,27 +101,32 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     };
     let figure = Figure {
         name: "road".into(),
-        title: format!("Road `{}`: heights under the wheels", spec.name()),
+        title: format!("Road {}: heights under the wheels", spec.name()),
         x_label: "x, distance travelled by the front axle (m)".into(),
         x_column: "x".into(),
         x,
         panels: vec![
             Panel {
                 title: "front wheels".into(),
-                y_label: "height (m)".into(),
+                y_label: "road height r_i (mm)".into(),
                 series: vec![wheel(0, "r_1, right front"), wheel(1, "r_2, left front")],
-                threshold: None,
+                thresholds: Vec::new(),
                 log_y: false,
+                scale: 1000.0,
+                underlay: true,
             },
             Panel {
                 title: "rear wheels (one wheelbase later)".into(),
-                y_label: "height (m)".into(),
+                y_label: "road height r_i (mm)".into(),
                 series: vec![wheel(2, "r_3, right rear"), wheel(3, "r_4, left rear")],
-                threshold: None,
+                thresholds: Vec::new(),
                 log_y: false,
+                scale: 1000.0,
+                underlay: true,
             },
         ],
         log_x: false,
+        x2: None,
     };
     if let Some(slot) = csv {
         outputs.write(slot, |w| write_figure_csv(w, &figure))?;

@@ -7,6 +7,7 @@ use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 /// One line of a panel.
@@ -20,10 +21,10 @@ pub struct Series {
     pub y: Vec<f64>,
 }
 
-/// A horizontal reference line, such as the ISO 2631 level.
+/// A horizontal reference line, such as the ISO 2631 level, drawn dashed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Threshold {
-    /// Its height, in the panel's unit.
+    /// Its height, in the panel's SI unit (as the series).
     pub value: f64,
     /// Legend text.
     pub label: String,
@@ -36,12 +37,42 @@ pub struct Panel {
     pub title: String,
     /// y-axis label with its unit.
     pub y_label: String,
-    /// The lines.
+    /// The lines, in SI units (as the CSV has them).
     pub series: Vec<Series>,
-    /// An optional reference line.
-    pub threshold: Option<Threshold>,
+    /// Reference lines; one outside the data's range is left out rather than stretch the axis.
+    pub thresholds: Vec<Threshold>,
     /// A logarithmic y axis (for magnitudes spanning decades).
     pub log_y: bool,
+    /// The factor from the SI values to the unit drawn (1000 for mm, 180/π for degrees); the
+    /// CSV keeps SI.
+    pub scale: f64,
+    /// The first series drawn wide and pale under the others, so that where two curves are
+    /// equal both still show (two models side by side).
+    pub underlay: bool,
+}
+
+impl Panel {
+    /// A panel of linear axes in SI units with no reference line.
+    pub fn new(title: impl Into<String>, y_label: impl Into<String>, series: Vec<Series>) -> Self {
+        Self {
+            title: title.into(),
+            y_label: y_label.into(),
+            series,
+            thresholds: Vec::new(),
+            log_y: false,
+            scale: 1.0,
+            underlay: false,
+        }
+    }
+}
+
+/// A second x axis along the top, a multiple of the first (distance `v·t` over time).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SecondaryX {
+    /// Its values per unit of the first axis (the speed, for metres over seconds).
+    pub scale: f64,
+    /// Its label with its unit.
+    pub label: String,
 }
 
 /// A figure: a title, up to four panels in a 2 × 2 grid, one shared x axis.
@@ -61,6 +92,8 @@ pub struct Figure {
     pub panels: Vec<Panel>,
     /// A logarithmic x axis (for frequencies).
     pub log_x: bool,
+    /// A second x axis along the top of every panel.
+    pub x2: Option<SecondaryX>,
 }
 
 /// Size of the rendered figures, pixels.
@@ -89,41 +122,314 @@ pub fn register_embedded_font() {
     });
 }
 
-/// Tick labels without float noise: 10 significant digits, shortest form, no "-0".
-fn tick(value: &f64) -> String {
-    if *value == 0.0 || !value.is_finite() {
-        return "0".to_string();
+/// A tick label on a linear axis spanning `span`: as many decimals as a step of that axis
+/// needs (a tenth of the span, one more digit), trailing zeros cut, no "-0". A tick computed as
+/// `lo + k·step` that should be 0 reads `0`, not `-1.387e-17`.
+pub fn tick_label(value: f64, span: f64) -> String {
+    if !value.is_finite() {
+        return value.to_string();
     }
-    let digits = 9 - value.abs().log10().floor() as i32;
-    let scale = 10f64.powi(digits.clamp(-300, 300));
-    let rounded = (value * scale).round() / scale;
-    if rounded == 0.0 {
+    let step = if span.is_finite() && span > 0.0 {
+        span / 10.0
+    } else {
+        value.abs().max(1e-300)
+    };
+    let decimals = (1 - step.log10().floor() as i32).clamp(0, 17) as usize;
+    let text = format!("{value:.decimals$}");
+    let text = if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    };
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         "0".to_string()
     } else {
-        rounded.to_string()
+        text
     }
+}
+
+/// A tick label on a logarithmic axis: three significant digits, shortest form (0.002, 50,
+/// 1e-5).
+pub fn log_tick_label(value: f64) -> String {
+    fullcar::Num(fullcar::significant(value, 3)).to_string()
+}
+
+/// The 1-2-5 points of a logarithmic axis from `lo` to `hi`, for its labels: plotters labels
+/// only the decades, which leaves one or two labels on a short axis.
+fn log_key_points(lo: f64, hi: f64) -> Vec<f64> {
+    let mut points = Vec::new();
+    if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
+        return points;
+    }
+    let decades = (hi / lo).log10();
+    let mantissas: &[f64] = if decades > 6.0 {
+        &[1.0]
+    } else if decades > 2.5 {
+        &[1.0, 3.0]
+    } else {
+        &[1.0, 2.0, 5.0]
+    };
+    let mut decade = 10f64.powi(lo.log10().floor() as i32);
+    while decade <= hi {
+        for m in mantissas {
+            let v = m * decade;
+            if v >= lo && v <= hi {
+                points.push(fullcar::significant(v, 3));
+            }
+        }
+        decade *= 10.0;
+    }
+    points
 }
 
 type DrawResult<T, DB> = Result<T, DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-/// The y range of a panel with 5 % padding, never empty.
-fn y_range(panel: &Panel) -> (f64, f64) {
-    let values = panel
+/// Fixed parts of a panel's chart, pixels.
+const MARGIN: u32 = 12;
+const CAPTION: u32 = 32;
+const X_LABELS: u32 = 45;
+const Y_LABELS: u32 = 80;
+const LEGEND_FONT: u32 = 14;
+/// plotters' legend: the sample line's area, the margin inside the box, the offset from the
+/// plot's corner.
+const LEGEND_SAMPLE: u32 = 30;
+const LEGEND_MARGIN: u32 = 10;
+const LEGEND_OFFSET: u32 = 5;
+/// Room above the plot for a second x axis: its tick labels and its description.
+const X2_ROOM: u32 = 34;
+
+/// A corner of the plot for the legend.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Corner {
+    /// Top right.
+    UpperRight,
+    /// Top left.
+    UpperLeft,
+    /// Bottom right.
+    LowerRight,
+    /// Bottom left.
+    LowerLeft,
+}
+
+/// How a panel is laid out: its drawn y range and where its legend goes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelLayout {
+    /// The y range drawn, in the drawn unit (`scale` applied).
+    pub y: (f64, f64),
+    /// The reference lines drawn (those inside the data's range).
+    pub thresholds: Vec<Threshold>,
+    /// The legend's corner and its box as fractions of the plot, `(x0, x1, y0, y1)` from the
+    /// bottom left; none for a single series, which its axis label names.
+    pub legend: Option<(Corner, (f64, f64, f64, f64))>,
+}
+
+/// The plot's size in pixels inside a panel area of `area` pixels.
+fn plot_size(area: (u32, u32), figure: &Figure) -> (f64, f64) {
+    let top = if figure.x2.is_some() { X2_ROOM } else { 0 };
+    let w = area.0.saturating_sub(2 * MARGIN + Y_LABELS).max(1);
+    let h = area
+        .1
+        .saturating_sub(2 * MARGIN + CAPTION + X_LABELS + top)
+        .max(1);
+    (w as f64, h as f64)
+}
+
+/// Where `v` falls between `lo` and `hi`, 0 to 1, on a linear or logarithmic axis.
+fn fraction(v: f64, lo: f64, hi: f64, log: bool) -> f64 {
+    if log {
+        (v.max(f64::MIN_POSITIVE).ln() - lo.ln()) / (hi.ln() - lo.ln())
+    } else {
+        (v - lo) / (hi - lo)
+    }
+}
+
+/// Whether the segment from `a` to `b` meets the rectangle `(x0, x1, y0, y1)` (Liang–Barsky).
+fn segment_meets(a: (f64, f64), b: (f64, f64), r: (f64, f64, f64, f64)) -> bool {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - r.0),
+        (dx, r.1 - a.0),
+        (-dy, a.1 - r.2),
+        (dy, r.3 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// The drawn y values of a panel's series: scaled, finite (positive on a log axis).
+fn drawn_values(panel: &Panel) -> impl Iterator<Item = f64> + '_ {
+    panel
         .series
         .iter()
-        .flat_map(|s| s.y.iter().copied())
-        .chain(panel.threshold.as_ref().map(|t| t.value))
-        .filter(|y| y.is_finite());
-    let (lo, hi) = values.fold((f64::MAX, f64::MIN), |(lo, hi), y| (lo.min(y), hi.max(y)));
-    if lo > hi {
-        return (-1.0, 1.0);
-    }
-    let pad = if hi > lo {
-        0.05 * (hi - lo)
+        .flat_map(|s| s.y.iter().map(|y| y * panel.scale))
+        .filter(move |y| y.is_finite() && (!panel.log_y || *y > 0.0))
+}
+
+/// Lays a panel out in a plot of `plot` pixels: the y range of its data (padded), its
+/// reference lines that fall inside it, and a legend in the first corner that no line passes
+/// through; if every corner is crossed, the range grows at the top to leave room above the data.
+pub fn layout_panel(figure: &Figure, panel: &Panel, plot: (f64, f64)) -> PanelLayout {
+    let (lo, hi) =
+        drawn_values(panel).fold((f64::MAX, f64::MIN), |(lo, hi), y| (lo.min(y), hi.max(y)));
+    let (mut lo, mut hi) = if lo > hi {
+        if panel.log_y {
+            (1e-3, 1.0)
+        } else {
+            (-1.0, 1.0)
+        }
+    } else if panel.log_y {
+        (lo / 1.5, hi * 1.5)
     } else {
-        lo.abs().max(1e-12) * 0.1
+        let pad = if hi > lo {
+            0.05 * (hi - lo)
+        } else {
+            lo.abs().max(1e-12) * 0.1
+        };
+        (lo - pad, hi + pad)
     };
-    (lo - pad, hi + pad)
+    let thresholds: Vec<Threshold> = panel
+        .thresholds
+        .iter()
+        .filter(|t| (lo..=hi).contains(&(t.value * panel.scale)))
+        .cloned()
+        .collect();
+    let labels: Vec<&str> = panel
+        .series
+        .iter()
+        .map(|s| s.label.as_str())
+        .chain(thresholds.iter().map(|t| t.label.as_str()))
+        .collect();
+    if panel.series.len() < 2 && thresholds.is_empty() {
+        return PanelLayout {
+            y: (lo, hi),
+            thresholds,
+            legend: None,
+        };
+    }
+    register_embedded_font();
+    let font = ("sans-serif", LEGEND_FONT).into_font();
+    let text_width = labels
+        .iter()
+        .map(|l| {
+            font.box_size(l)
+                .map_or(l.chars().count() as f64 * 8.5, |(w, _)| w as f64)
+        })
+        .fold(0.0, f64::max);
+    let line = LEGEND_FONT as f64 * 1.35;
+    // A tenth more than plotters draws, so that a line grazing the box counts as crossing it.
+    let width = 1.1 * (text_width + (LEGEND_SAMPLE + 2 * LEGEND_MARGIN) as f64);
+    let height = 1.1 * (labels.len() as f64 * line + (2 * LEGEND_MARGIN) as f64);
+    let (fx, fy) = ((width / plot.0).min(1.0), (height / plot.1).min(1.0));
+    let (ox, oy) = (LEGEND_OFFSET as f64 / plot.0, LEGEND_OFFSET as f64 / plot.1);
+    let boxes = [
+        (
+            Corner::UpperRight,
+            (1.0 - ox - fx, 1.0 - ox, 1.0 - oy - fy, 1.0 - oy),
+        ),
+        (Corner::UpperLeft, (ox, ox + fx, 1.0 - oy - fy, 1.0 - oy)),
+        (Corner::LowerRight, (1.0 - ox - fx, 1.0 - ox, oy, oy + fy)),
+        (Corner::LowerLeft, (ox, ox + fx, oy, oy + fy)),
+    ];
+    let x_lo = figure.x.first().copied().unwrap_or(0.0);
+    let x_hi = figure.x.last().copied().unwrap_or(1.0).max(x_lo + 1e-12);
+    let clear = |r: (f64, f64, f64, f64), lo: f64, hi: f64| {
+        let at = |x: f64, y: f64| {
+            (
+                fraction(x, x_lo, x_hi, figure.log_x),
+                fraction(y, lo, hi, panel.log_y),
+            )
+        };
+        let lines = panel.series.iter().all(|s| {
+            let points: Vec<(f64, f64)> = figure
+                .x
+                .iter()
+                .zip(&s.y)
+                .map(|(&x, &y)| (x, y * panel.scale))
+                .filter(|(_, y)| y.is_finite() && (!panel.log_y || *y > 0.0))
+                .map(|(x, y)| at(x, y))
+                .collect();
+            !points.windows(2).any(|w| segment_meets(w[0], w[1], r))
+                && !points.first().is_some_and(|&p| segment_meets(p, p, r))
+        });
+        lines
+            && thresholds.iter().all(|t| {
+                let y = fraction(t.value * panel.scale, lo, hi, panel.log_y);
+                !segment_meets((0.0, y), (1.0, y), r)
+            })
+    };
+    if let Some((corner, r)) = boxes.iter().find(|(_, r)| clear(*r, lo, hi)) {
+        return PanelLayout {
+            y: (lo, hi),
+            thresholds,
+            legend: Some((*corner, *r)),
+        };
+    }
+    // Room above the data: the top of the axis moves up until the data stay below the box.
+    let room = 1.0 - fy - 2.0 * oy;
+    if panel.log_y {
+        hi = (lo.ln() + (hi.ln() - lo.ln()) / room.max(0.2)).exp();
+    } else {
+        hi = lo + (hi - lo) / room.max(0.2);
+    }
+    if !panel.log_y && lo > 0.0 && lo < 0.05 * hi {
+        lo = 0.0f64.min(lo);
+    }
+    PanelLayout {
+        y: (lo, hi),
+        thresholds,
+        legend: Some((Corner::UpperRight, boxes[0].1)),
+    }
+}
+
+/// The panel areas of a figure under its title, as it is drawn.
+fn panel_areas<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    figure: &Figure,
+) -> DrawResult<Vec<DrawingArea<DB, Shift>>, DB> {
+    let body = root.titled(&figure.title, ("sans-serif", 28).into_font().color(&BLACK))?;
+    let grid = match figure.panels.len() {
+        0 | 1 => (1, 1),
+        2 => (2, 1),
+        _ => (2, 2),
+    };
+    Ok(body.split_evenly(grid))
+}
+
+/// The layout of each panel of a figure drawn at [`FIGURE_SIZE`], as [`draw_figure`] makes it.
+pub fn figure_layouts(figure: &Figure) -> Vec<PanelLayout> {
+    register_embedded_font();
+    let mut svg = String::new();
+    let root = SVGBackend::with_string(&mut svg, FIGURE_SIZE).into_drawing_area();
+    match panel_areas(&root, figure) {
+        Ok(areas) => areas
+            .iter()
+            .zip(&figure.panels)
+            .map(|(area, panel)| {
+                layout_panel(figure, panel, plot_size(area.dim_in_pixel(), figure))
+            })
+            .collect(),
+        Err(_) => Vec::new(),
+    }
 }
 
 /// Draws a figure on any plotters backend.
@@ -133,59 +439,51 @@ pub fn draw_figure<DB: DrawingBackend>(
 ) -> DrawResult<(), DB> {
     register_embedded_font();
     root.fill(&WHITE)?;
-    let body = root.titled(&figure.title, ("sans-serif", 28).into_font().color(&BLACK))?;
-    let grid = match figure.panels.len() {
-        0 | 1 => (1, 1),
-        2 => (2, 1),
-        _ => (2, 2),
-    };
-    let areas = body.split_evenly(grid);
+    let areas = panel_areas(root, figure)?;
     let x_lo = figure.x.first().copied().unwrap_or(0.0);
     let x_hi = figure.x.last().copied().unwrap_or(1.0).max(x_lo + 1e-12);
     for (area, panel) in areas.iter().zip(&figure.panels) {
-        let (y_lo, y_hi) = y_range(panel);
+        let layout = layout_panel(figure, panel, plot_size(area.dim_in_pixel(), figure));
+        let (y_lo, y_hi) = layout.y;
         // Each combination of axis kinds is its own coordinate type in plotters.
+        let x_keys = log_key_points(x_lo, x_hi);
+        let y_keys = log_key_points(y_lo, y_hi);
         match (figure.log_x, panel.log_y) {
-            (false, false) => draw_panel(area, figure, panel, x_lo..x_hi, y_lo..y_hi)?,
-            (true, false) => draw_panel(area, figure, panel, (x_lo..x_hi).log_scale(), y_lo..y_hi)?,
-            (false, true) => {
-                let (lo, hi) = positive_range(panel);
-                draw_panel(area, figure, panel, x_lo..x_hi, (lo..hi).log_scale())?
-            }
-            (true, true) => {
-                let (lo, hi) = positive_range(panel);
-                draw_panel(
-                    area,
-                    figure,
-                    panel,
-                    (x_lo..x_hi).log_scale(),
-                    (lo..hi).log_scale(),
-                )?
-            }
+            (false, false) => draw_panel(area, figure, panel, &layout, x_lo..x_hi, y_lo..y_hi)?,
+            (true, false) => draw_panel(
+                area,
+                figure,
+                panel,
+                &layout,
+                (x_lo..x_hi).log_scale().with_key_points(x_keys),
+                y_lo..y_hi,
+            )?,
+            (false, true) => draw_panel(
+                area,
+                figure,
+                panel,
+                &layout,
+                x_lo..x_hi,
+                (y_lo..y_hi).log_scale().with_key_points(y_keys),
+            )?,
+            (true, true) => draw_panel(
+                area,
+                figure,
+                panel,
+                &layout,
+                (x_lo..x_hi).log_scale().with_key_points(x_keys),
+                (y_lo..y_hi).log_scale().with_key_points(y_keys),
+            )?,
         }
     }
     root.present()
-}
-
-/// The range of the positive values of a panel, a little wider, for a logarithmic axis.
-fn positive_range(panel: &Panel) -> (f64, f64) {
-    let (lo, hi) = panel
-        .series
-        .iter()
-        .flat_map(|s| s.y.iter().copied())
-        .filter(|y| y.is_finite() && *y > 0.0)
-        .fold((f64::MAX, f64::MIN), |(lo, hi), y| (lo.min(y), hi.max(y)));
-    if lo > hi {
-        (1e-3, 1.0)
-    } else {
-        (lo / 1.5, hi * 1.5)
-    }
 }
 
 fn draw_panel<DB, X, Y>(
     area: &DrawingArea<DB, Shift>,
     figure: &Figure,
     panel: &Panel,
+    layout: &PanelLayout,
     x_spec: X,
     y_spec: Y,
 ) -> DrawResult<(), DB>
@@ -198,51 +496,137 @@ where
 {
     let x_lo = figure.x.first().copied().unwrap_or(0.0);
     let x_hi = figure.x.last().copied().unwrap_or(1.0);
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(80)
-        .build_cartesian_2d(x_spec, y_spec)?;
+    let (y_lo, y_hi) = layout.y;
+    let x_span = x_hi - x_lo;
+    let y_span = y_hi - y_lo;
+    let x_label = |v: &f64| {
+        if figure.log_x {
+            log_tick_label(*v)
+        } else {
+            tick_label(*v, x_span)
+        }
+    };
+    let y_label = |v: &f64| {
+        if panel.log_y {
+            log_tick_label(*v)
+        } else {
+            tick_label(*v, y_span)
+        }
+    };
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .margin(MARGIN)
+        .x_label_area_size(X_LABELS)
+        .y_label_area_size(Y_LABELS);
+    if figure.x2.is_some() {
+        // The caption drawn here, and room under it for the second axis's labels.
+        let font = ("sans-serif", 20).into_font();
+        let width = font.box_size(&panel.title).map_or(0, |(w, _)| w as i32);
+        let centre = area.dim_in_pixel().0 as i32 / 2;
+        area.draw(&Text::new(
+            panel.title.clone(),
+            (centre - width / 2, MARGIN as i32),
+            font,
+        ))?;
+        builder.margin_top(MARGIN + CAPTION + X2_ROOM);
+    } else {
+        builder.caption(&panel.title, ("sans-serif", 20));
+    }
+    let mut chart = builder.build_cartesian_2d(x_spec, y_spec)?;
     chart
         .configure_mesh()
         .x_desc(&figure.x_label)
         .y_desc(&panel.y_label)
         .label_style(("sans-serif", 14))
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
+        .x_label_formatter(&x_label)
+        .y_label_formatter(&y_label)
         .axis_desc_style(("sans-serif", 16))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     for (k, series) in panel.series.iter().enumerate() {
         let colour = COLOURS[k % COLOURS.len()];
-        let points = figure.x.iter().copied().zip(series.y.iter().copied());
-        chart
-            .draw_series(LineSeries::new(points, colour.stroke_width(2)))?
-            .label(&series.label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
-            });
+        let style = if panel.underlay && k == 0 {
+            colour.mix(0.45).stroke_width(6)
+        } else {
+            colour.stroke_width(2)
+        };
+        let points = figure
+            .x
+            .iter()
+            .copied()
+            .zip(series.y.iter().map(|y| y * panel.scale));
+        let drawn = chart.draw_series(LineSeries::new(points, style))?;
+        if layout.legend.is_some() {
+            drawn
+                .label(&series.label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+        }
     }
-    if let Some(threshold) = &panel.threshold {
+    for threshold in &layout.thresholds {
         let style = BLACK.stroke_width(1);
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(x_lo, threshold.value), (x_hi, threshold.value)],
-                8,
-                6,
-                style,
-            ))?
-            .label(&threshold.label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+        let y = threshold.value * panel.scale;
+        let drawn =
+            chart.draw_series(DashedLineSeries::new([(x_lo, y), (x_hi, y)], 8, 6, style))?;
+        if layout.legend.is_some() {
+            // Dashed in the legend as in the plot.
+            drawn.label(&threshold.label).legend(move |(x, y)| {
+                DashedPathElement::new(vec![(x, y), (x + 24, y)], 6, 4, style)
+            });
+        }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .label_font(("sans-serif", 14))
-        .draw()?;
+    if let Some((corner, _)) = layout.legend {
+        chart
+            .configure_series_labels()
+            .position(match corner {
+                Corner::UpperRight => SeriesLabelPosition::UpperRight,
+                Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+                Corner::LowerRight => SeriesLabelPosition::LowerRight,
+                Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+            })
+            .margin(LEGEND_MARGIN)
+            .legend_area_size(LEGEND_SAMPLE)
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(160, 160, 160))
+            .label_font(("sans-serif", LEGEND_FONT))
+            .draw()?;
+    }
+    if let Some(x2) = &figure.x2 {
+        // The same axis in the other unit along the top (distance over time): ticks at round
+        // values of it, placed through the chart's own mapping, and its description above them.
+        let (a, b) = (x_lo * x2.scale, x_hi * x2.scale);
+        let span = b - a;
+        let raw = span / 6.0;
+        let magnitude = 10f64.powi(raw.log10().floor() as i32);
+        let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+            .iter()
+            .map(|m| m * magnitude)
+            .find(|s| *s >= raw)
+            .unwrap_or(10.0 * magnitude);
+        let base = area.get_base_pixel();
+        let font = ("sans-serif", 14).into_font();
+        let mut value = (a / step).ceil() * step;
+        while value <= b + 1e-9 * span {
+            let (px, py) = chart.backend_coord(&(value / x2.scale, y_hi));
+            let (px, py) = (px - base.0, py - base.1);
+            area.draw(&PathElement::new(
+                vec![(px, py), (px, py - 5)],
+                BLACK.stroke_width(1),
+            ))?;
+            let text = tick_label(value, span);
+            let width = font.box_size(&text).map_or(0, |(w, _)| w as i32);
+            area.draw(&Text::new(text, (px - width / 2, py - 20), font.clone()))?;
+            value += step;
+        }
+        let (left, top) = chart.backend_coord(&(x_lo, y_hi));
+        let (right, _) = chart.backend_coord(&(x_hi, y_hi));
+        let desc = ("sans-serif", 14).into_font();
+        let width = desc.box_size(&x2.label).map_or(0, |(w, _)| w as i32);
+        area.draw(&Text::new(
+            x2.label.clone(),
+            ((left + right) / 2 - base.0 - width / 2, top - base.1 - 36),
+            desc,
+        ))?;
+    }
     Ok(())
 }
 
@@ -316,11 +700,13 @@ mod tests {
                 column: format!("y{n}"),
                 y: x.iter().map(|v| (v * n as f64).sin()).collect(),
             }],
-            threshold: Some(Threshold {
+            thresholds: vec![Threshold {
                 value: 0.49,
                 label: "level".into(),
-            }),
+            }],
             log_y: n == 4,
+            scale: 1.0,
+            underlay: false,
         };
         Figure {
             name: "test".into(),
@@ -330,6 +716,7 @@ mod tests {
             panels: (1..=4).map(panel).collect(),
             x,
             log_x: false,
+            x2: None,
         }
     }
 
@@ -355,12 +742,17 @@ mod tests {
     }
 
     #[test]
-    fn tick_labels_have_no_float_noise() {
-        assert_eq!(tick(&5.0), "5");
-        assert_eq!(tick(&-0.0), "0");
-        assert_eq!(tick(&0.30000000000000004), "0.3");
-        assert_eq!(tick(&-0.015), "-0.015");
-        assert_eq!(tick(&12500.0), "12500");
+    fn tick_labels_have_the_decimals_of_their_step() {
+        assert_eq!(tick_label(5.0, 20.0), "5");
+        assert_eq!(tick_label(-0.0, 1.0), "0");
+        assert_eq!(tick_label(0.30000000000000004, 1.0), "0.3");
+        assert_eq!(tick_label(-0.015, 0.1), "-0.015");
+        assert_eq!(tick_label(12500.0, 40000.0), "12500");
+        assert_eq!(tick_label(-1.3877787807814457e-17, 0.28), "0");
+        assert_eq!(
+            log_key_points(0.1, 30.0),
+            [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0]
+        );
     }
 
     #[test]

@@ -29,8 +29,10 @@ pub fn frf_figure(
                     column: "magnitude".into(),
                     y: values.iter().map(|h| h.norm()).collect(),
                 }],
-                threshold: None,
+                thresholds: Vec::new(),
                 log_y: true,
+                scale: 1.0,
+                underlay: false,
             },
             Panel {
                 title: "phase, unwrapped".into(),
@@ -40,11 +42,14 @@ pub fn frf_figure(
                     column: "phase_deg".into(),
                     y: unwrapped_phase_deg(values),
                 }],
-                threshold: None,
+                thresholds: Vec::new(),
                 log_y: false,
+                scale: 1.0,
+                underlay: false,
             },
         ],
         log_x: true,
+        x2: None,
     }
 }
 
@@ -78,9 +83,12 @@ pub fn speed_response_figure(
                     y: transient.to_vec(),
                 },
             ],
-            threshold: None,
+            thresholds: Vec::new(),
             log_y: false,
+            scale: 1.0,
+            underlay: false,
         }],
         log_x: false,
+        x2: None,
     }
 }

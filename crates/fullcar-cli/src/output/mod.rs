@@ -20,8 +20,9 @@ pub use csv_out::{
 };
 pub use equations::{EquationFormat, equation_line, equations_document};
 pub use figure::{
-    FIGURE_SIZE, Figure, Panel, Series, Threshold, draw_figure, register_embedded_font, render_png,
-    render_svg, save_figure, write_figure_csv,
+    Corner, FIGURE_SIZE, Figure, Panel, PanelLayout, SecondaryX, Series, Threshold, draw_figure,
+    figure_layouts, log_tick_label, register_embedded_font, render_png, render_svg, save_figure,
+    tick_label, write_figure_csv,
 };
 pub use files::{OutputError, OutputFiles, SameFile, Slot, interrupts};
 pub use findings::{claim_text, computed_text, paper_text, tolerance_text};

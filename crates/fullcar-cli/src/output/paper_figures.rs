@@ -1,10 +1,10 @@
 //! The paper's Figures 3-7 laid out from the studies' results: which signal goes in which
 //! panel, with labels and units. Selection only; nothing is computed here.
 
-use fullcar::analysis::{ISO_2631_LEVEL, MassStudy, Peaks, SpeedStudy};
+use fullcar::analysis::{COMFORT_BANDS, ISO_2631_LEVEL, MassStudy, Peaks, SpeedStudy};
 use fullcar::model::{Coordinate, N_DOF};
 
-use super::figure::{Figure, Panel, Series, Threshold};
+use super::figure::{Figure, Panel, SecondaryX, Series, Threshold};
 
 /// Which signal of a coordinate a panel shows.
 #[derive(Clone, Copy)]
@@ -13,10 +13,24 @@ enum Signal {
     Acceleration,
 }
 
-fn unit(q: Coordinate, signal: Signal) -> String {
+/// The paper's symbol of a coordinate, or of its second derivative: `r_dz`, `d²r_dz/dt²`,
+/// `θ_cx` (a combining diaeresis, `r̈`, does not sit on its letter in the figures' font).
+fn symbol(q: Coordinate, signal: Signal) -> String {
+    let name = q.name().replacen("theta", "θ", 1);
     match signal {
-        Signal::Displacement => q.unit().to_string(),
-        Signal::Acceleration => format!("{}/s²", q.unit()),
+        Signal::Displacement => name,
+        Signal::Acceleration => format!("d²{name}/dt²"),
+    }
+}
+
+/// How a signal is drawn: the unit and the factor from SI (millimetres, degrees; the CSV keeps
+/// metres and radians).
+fn drawn_unit(q: Coordinate, signal: Signal) -> (&'static str, f64) {
+    match (signal, q.unit()) {
+        (Signal::Displacement, "rad") => ("°", 180.0 / std::f64::consts::PI),
+        (Signal::Displacement, _) => ("mm", 1000.0),
+        (Signal::Acceleration, "rad") => ("rad/s²", 1.0),
+        (Signal::Acceleration, _) => ("m/s²", 1.0),
     }
 }
 
@@ -57,7 +71,8 @@ fn mass_figure(
         .zip(LETTERS)
         .map(|(&(q, signal, what), letter)| Panel {
             title: format!("{letter} {who} {what}"),
-            y_label: format!("{} ({})", column(q, signal), unit(q, signal)),
+            y_label: format!("{what} {} ({})", symbol(q, signal), drawn_unit(q, signal).0),
+            scale: drawn_unit(q, signal).1,
             series: study
                 .masses
                 .iter()
@@ -73,21 +88,28 @@ fn mass_figure(
                     },
                 })
                 .collect(),
-            threshold: None,
+            thresholds: Vec::new(),
             log_y: false,
+            underlay: false,
         })
         .collect();
     Figure {
         name: name.to_string(),
         title: format!(
-            "{}: effect of body mass on the {who}, 20 m/s",
-            name.replace("fig", "Figure ")
+            "{}: effect of body mass on the {who}, {} m/s",
+            name.replace("fig", "Figure "),
+            first.speed
         ),
         x_label: "t (s)".into(),
         x_column: "t".into(),
         x,
         panels,
         log_x: false,
+        // The paper states its claims in metres of road (60 m, 120 m).
+        x2: Some(SecondaryX {
+            scale: first.speed,
+            label: "distance travelled x = v t (m)".into(),
+        }),
     }
 }
 
@@ -110,19 +132,25 @@ fn speed_figure(
         .zip(LETTERS)
         .map(|(&(q, signal, what), letter)| {
             let linear_acceleration = matches!(signal, Signal::Acceleration) && q.unit() == "m";
+            let (unit, scale) = drawn_unit(q, signal);
             Panel {
                 title: format!("{letter} peak {what}"),
-                y_label: format!("max |{}| ({})", column(q, signal), unit(q, signal)),
+                y_label: format!("peak {what} |{}| ({unit})", symbol(q, signal)),
                 series: vec![Series {
-                    label: format!("max |{}|", column(q, signal)),
+                    label: format!("peak |{}|", symbol(q, signal)),
                     column: format!("max_abs_{}", column(q, signal)),
                     y: study.peaks().iter().map(|p| peak(p, q, signal)).collect(),
                 }],
-                threshold: linear_acceleration.then(|| Threshold {
-                    value: ISO_2631_LEVEL,
-                    label: format!("ISO 2631 level quoted by the paper, {ISO_2631_LEVEL} m/s²"),
-                }),
+                thresholds: linear_acceleration
+                    .then(|| Threshold {
+                        value: ISO_2631_LEVEL,
+                        label: format!("ISO 2631 level quoted by the paper, {ISO_2631_LEVEL} m/s²"),
+                    })
+                    .into_iter()
+                    .collect(),
                 log_y: false,
+                scale,
+                underlay: false,
             }
         })
         .collect();
@@ -134,6 +162,7 @@ fn speed_figure(
         x: study.speeds.clone(),
         panels,
         log_x: false,
+        x2: None,
     }
 }
 
@@ -192,49 +221,58 @@ pub fn comfort_figure(speed: &SpeedStudy) -> Figure {
         .map(|s| s.road_holding.unwrap_or_default())
         .collect();
     let m = &comfort;
+    // The lower edges of the reaction bands of ISO 2631-1 Annex C (which overlap).
+    let bands = COMFORT_BANDS
+        .iter()
+        .skip(1)
+        .map(|(lo, _, name)| Threshold {
+            value: *lo,
+            label: format!("{lo} m/s²: {name} from here (Annex C)"),
+        })
+        .collect();
     let weighted = Panel {
-        title: "(a) seat weighted r.m.s. acceleration (ISO 2631-1)".into(),
-        y_label: "a_w (m/s²)".into(),
-        series: vec![
-            series(
-                "a_wz, vertical (Wk)",
-                "a_wz_rms",
-                m.iter().map(|x| x.seat_z.rms).collect(),
-            ),
-            series(
-                "a_wy, lateral (Wd)",
-                "a_wy_rms",
-                m.iter().map(|x| x.seat_y.rms).collect(),
-            ),
-            series("a_v, total", "a_v", m.iter().map(|x| x.a_v).collect()),
-        ],
-        threshold: Some(Threshold {
-            value: 0.315,
-            label: "0.315 m/s²: below it, not uncomfortable (Annex C)".into(),
-        }),
-        log_y: false,
+        thresholds: bands,
+        ..Panel::new(
+            "(a) seat weighted r.m.s. acceleration (ISO 2631-1)",
+            "weighted r.m.s. a_w (m/s²)",
+            vec![
+                series(
+                    "a_wz, vertical (Wk)",
+                    "a_wz_rms",
+                    m.iter().map(|x| x.seat_z.rms).collect(),
+                ),
+                series(
+                    "a_wy, lateral (Wd)",
+                    "a_wy_rms",
+                    m.iter().map(|x| x.seat_y.rms).collect(),
+                ),
+                series("a_v, total", "a_v", m.iter().map(|x| x.a_v).collect()),
+            ],
+        )
     };
     let tyres = Panel {
-        title: "(b) peak dynamic tyre load".into(),
-        y_label: "max |k_r (r − r_wz)| (N)".into(),
-        series: (0..4)
-            .map(|w| {
-                series(
-                    &format!("wheel {}", w + 1),
-                    &format!("tyre_load_peak_w{}", w + 1),
-                    road.iter().map(|x| x.peak_dynamic_load[w]).collect(),
-                )
-            })
-            .chain([series(
-                "smallest static load",
-                "static_load_min",
-                road.iter()
-                    .map(|x| x.static_loads.iter().copied().fold(f64::MAX, f64::min))
-                    .collect(),
-            )])
-            .collect(),
-        threshold: None,
-        log_y: false,
+        thresholds: vec![Threshold {
+            value: 1.0,
+            label: "100 %: the tyre's load reaches zero, the wheel lifts".into(),
+        }],
+        scale: 100.0,
+        ..Panel::new(
+            "(b) largest unloading of each tyre, as a share of its static load",
+            "largest unloading −k_r (r − r_wz) / W (%)",
+            (0..4)
+                .map(|w| {
+                    series(
+                        &format!(
+                            "wheel {} ({})",
+                            w + 1,
+                            ["right front", "left front", "right rear", "left rear"][w]
+                        ),
+                        &format!("unloading_ratio_w{}", w + 1),
+                        road.iter().map(|x| x.unloading_ratio[w]).collect(),
+                    )
+                })
+                .collect(),
+        )
     };
     Figure {
         name: "fig8".into(),
@@ -244,6 +282,7 @@ pub fn comfort_figure(speed: &SpeedStudy) -> Figure {
         x: speed.speeds.clone(),
         panels: vec![weighted, tyres],
         log_x: false,
+        x2: None,
     }
 }
 
@@ -271,15 +310,18 @@ pub fn contact_figure(linear: &SpeedStudy, unilateral: &SpeedStudy) -> Figure {
                 column: format!("max_abs_{}_{suffix}", column(q, signal)),
                 y: study.peaks().iter().map(|p| peak(p, q, signal)).collect(),
             };
+            let (unit, scale) = drawn_unit(q, signal);
             Panel {
-                title: format!("{letter} peak {what}"),
-                y_label: format!("max |{}| ({})", column(q, signal), unit(q, signal)),
-                series: vec![
-                    series(linear, "linear tyres (the paper's)", "linear"),
-                    series(unilateral, "unilateral tyres", "unilateral"),
-                ],
-                threshold: None,
-                log_y: false,
+                scale,
+                underlay: true,
+                ..Panel::new(
+                    format!("{letter} peak {what}"),
+                    format!("peak {what} |{}| ({unit})", symbol(q, signal)),
+                    vec![
+                        series(linear, "linear tyres (the paper's)", "linear"),
+                        series(unilateral, "unilateral tyres", "unilateral"),
+                    ],
+                )
             }
         })
         .collect();
@@ -292,6 +334,7 @@ pub fn contact_figure(linear: &SpeedStudy, unilateral: &SpeedStudy) -> Figure {
         x: linear.speeds.clone(),
         panels,
         log_x: false,
+        x2: None,
     }
 }
 

@@ -40,6 +40,22 @@ pub struct StudySettings {
     pub comfort: ComfortSettings,
 }
 
+impl Default for StudySettings {
+    /// The paper's studies: Table 1, its sine road, 1 ms exact steps, the energy model with
+    /// linear tyres, ISO 2631-1's comfort settings.
+    fn default() -> Self {
+        Self {
+            params: Params::default(),
+            road: SineSettings::default(),
+            dt: 0.001,
+            method: Method::Exact,
+            variant: ModelVariant::Energy,
+            nonlinear: Nonlinear::default(),
+            comfort: ComfortSettings::default(),
+        }
+    }
+}
+
 /// Figures 3-4: one run per body mass at 20 m/s for 6.25 s.
 #[derive(Clone, Debug)]
 pub struct MassStudy {
