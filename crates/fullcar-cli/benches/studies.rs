@@ -57,6 +57,7 @@ fn reproduce_everything(bencher: divan::Bencher) {
             &settings,
             Some(&unilateral),
             &[],
+            &Default::default(),
         )
     });
 }

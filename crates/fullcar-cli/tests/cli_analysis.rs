@@ -80,7 +80,7 @@ fn frf_writes_its_data_and_figure() {
         dir.path(),
         &[
             "frf",
-            "--output",
+            "--response",
             "theta_cx",
             "--against-speed",
             "--from",
@@ -103,7 +103,7 @@ fn frf_writes_its_data_and_figure() {
         dir.path(),
         &[
             "frf",
-            "--output",
+            "--response",
             "r_cy",
             "--input",
             "paper-road",
@@ -116,20 +116,23 @@ fn frf_writes_its_data_and_figure() {
 #[test]
 fn bad_frf_input_is_refused() {
     assert_refused(
-        &["frf", "--output", "r_dz_acc"],
+        &["frf", "--response", "r_dz_acc"],
         "unknown response `r_dz_acc`",
     );
-    assert_refused(&["frf", "--output", "r_dz", "--from", "0"], "--from 0");
+    assert_refused(&["frf", "--response", "r_dz", "--from", "0"], "--from 0");
     assert_refused(
-        &["frf", "--output", "r_dz", "--from", "5", "--to", "2"],
+        &["frf", "--response", "r_dz", "--from", "5", "--to", "2"],
         "--from 5 --to 2",
     );
-    assert_refused(&["frf", "--output", "r_dz", "--from", "-1"], "--from -1");
-    assert_refused(&["frf", "--output", "r_dz", "--points", "1"], "--points 1");
+    assert_refused(&["frf", "--response", "r_dz", "--from", "-1"], "--from -1");
+    assert_refused(
+        &["frf", "--response", "r_dz", "--points", "1"],
+        "--points 1",
+    );
     assert_refused(
         &[
             "frf",
-            "--output",
+            "--response",
             "r_dz",
             "--input",
             "paper-road",
@@ -139,7 +142,14 @@ fn bad_frf_input_is_refused() {
         "--speed 0",
     );
     assert_refused(
-        &["frf", "--output", "r_dz", "--against-speed", "--step", "0"],
+        &[
+            "frf",
+            "--response",
+            "r_dz",
+            "--against-speed",
+            "--step",
+            "0",
+        ],
         "--step 0",
     );
     assert_refused(&["modes", "--lambda", "0", "--set", "m_c=1"], "--lambda");

@@ -181,7 +181,7 @@ fn the_linear_only_commands_say_so_and_note_what_they_leave_out() {
     let dir = tempfile::tempdir().unwrap();
     for command in [
         vec!["modes"],
-        vec!["frf", "--output", "r_dz"],
+        vec!["frf", "--response", "r_dz"],
         vec!["equations"],
     ] {
         let output = fullcar(dir.path()).args(&command).output().unwrap();

@@ -163,7 +163,7 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
     });
     let frf = any_flag(
         &["--from", "--to", "--points", "--speed", "--step"],
-        &["--output", "--input"],
+        &["--response", "--input"],
         &["--set"],
     )
     .boxed();
@@ -179,7 +179,7 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
         ),
         with(&["sweep", "--param", "k_wz", "--values", "2e4,3e4"], sweep),
         range,
-        with(&["frf", "--output", "r_dz", "--points", "20"], frf),
+        with(&["frf", "--response", "r_dz", "--points", "20"], frf),
         with(&["road", "--length", "5"], road),
         with(&["modes"], modes),
         with(&["params"], params),

@@ -171,7 +171,7 @@ fn panics_and_aborts_end_in_one_line() {
             "at most 1000000 roads",
         ),
         case(
-            "frf --output r_dz --points 18446744073709551615",
+            "frf --response r_dz --points 18446744073709551615",
             2,
             "--points",
         ),
@@ -181,7 +181,7 @@ fn panics_and_aborts_end_in_one_line() {
             2,
             "1000000",
         ),
-        case("frf --output r_dz --points 1e12", 2, "whole number"),
+        case("frf --response r_dz --points 1e12", 2, "whole number"),
         case("road --length 1e7 --out o.csv", 2, "10000 m"),
         case("simulate --road iso8608 --speed 1e6", 2, "--speed 1000000"),
         case("simulate --road measured --road-csv /dev/zero", 2, "64 MiB"),
@@ -207,7 +207,7 @@ fn what_used_to_hang_is_refused_before_the_numerics() {
             2,
             "amplitude = 1e308",
         ),
-        case("frf --output r_dz --to 1e308 --plot f", 2, "--to 1e308"),
+        case("frf --response r_dz --to 1e308 --plot f", 2, "--to 1e308"),
         case(
             "road --road iso8608 --road-set n_max=1e6",
             2,
@@ -246,10 +246,18 @@ fn outputs_never_harm_what_was_there() {
         ),
         case("simulate --out o.csv --metrics o.csv", 2, "same file"),
         case("simulate --out o.csv --metrics ./o.csv", 2, "same file"),
-        case("frf --output r_dz --out out.png --plot out", 2, "same file"),
+        case(
+            "frf --response r_dz --out out.png --plot out",
+            2,
+            "same file",
+        ),
         // Every output checked before any is written.
         case("simulate --out old.csv --metrics nodir/m.json", 1, "nodir"),
-        case("frf --output r_dz --out old.csv --plot nodir/f", 1, "nodir"),
+        case(
+            "frf --response r_dz --out old.csv --plot nodir/f",
+            1,
+            "nodir",
+        ),
         case("road --out old.csv --plot nodir/f", 1, "nodir"),
         // A read-only file is refused, a directory is not a file.
         case("simulate --out ro.csv", 1, "read-only"),
@@ -304,7 +312,7 @@ fn silently_wrong_results_are_errors_or_warnings() {
         case("simulate --set c_dz=1e100", 2, "c_dz = 1e100"),
         case("simulate --speed 1e308", 2, "--speed 1e308"),
         case("modes --set k_r=1e40", 2, "k_r1 = 1e40"),
-        case("frf --output r_dz --to 1e308", 2, "1e308"),
+        case("frf --response r_dz --to 1e308", 2, "1e308"),
         // Groups first, then single values, whatever the order in the file.
         case("params --config order.toml", 0, "k_w1z = 2000.0"),
         case(
@@ -350,7 +358,7 @@ fn messages_name_the_value_and_what_is_allowed() {
         ),
         case("simulate --dt -inf", 2, "--dt -inf"),
         case("simulate --road iso8608 --seed -1", 2, "whole number"),
-        case("frf --output r_dz --points -5", 2, "whole number from 2"),
+        case("frf --response r_dz --points -5", 2, "whole number from 2"),
         case("simulate --set e=1e308", 2, "e = 1e308 is not allowed"),
         case(
             "simulate --set k_wz=1e10 --method euler",

@@ -113,3 +113,43 @@ fn the_modes_that_explain_the_paper_s_speed_peaks_are_labelled_by_what_moves() {
     assert!(label(0.98).starts_with("body bounce"), "{}", label(0.98));
     assert!(label(1.89).starts_with("body pitch"), "{}", label(1.89));
 }
+
+#[test]
+fn the_four_wheel_hop_modes_are_told_apart_by_their_pattern() {
+    // Table 1's car: four hop modes near 10 Hz, one each of bounce, pitch, roll and warp (the
+    // patterns are orthogonal, so each mode is nearly one of them), in the undamped and the
+    // damped modes alike.
+    use fullcar::analysis::{damped_modes, undamped_modes, wheel_pattern};
+    use fullcar::model::Coordinate;
+    let car = fullcar::model::FullCar::new(&fullcar::model::Params::default()).unwrap();
+    let hop = |shares: &[f64]| {
+        (0..4)
+            .map(|w| shares[Coordinate::r_w1z.index() + w])
+            .sum::<f64>()
+    };
+    let undamped: Vec<_> = undamped_modes(&car)
+        .into_iter()
+        .filter(|m| hop(&m.shares) > 0.5)
+        .map(|m| {
+            wheel_pattern(std::array::from_fn(|w| {
+                m.shape[Coordinate::r_w1z.index() + w]
+            }))
+            .unwrap()
+        })
+        .collect();
+    let damped: Vec<_> = damped_modes(&car)
+        .unwrap()
+        .into_iter()
+        .filter(|m| hop(&m.shares) > 0.5)
+        .map(|m| wheel_pattern(m.wheels).unwrap())
+        .collect();
+    for patterns in [undamped, damped] {
+        let mut names: Vec<&str> = patterns.iter().map(|p| p.0).collect();
+        names.sort();
+        assert_eq!(names, ["bounce", "pitch", "roll", "warp"], "{patterns:?}");
+        assert!(patterns.iter().all(|p| p.1 > 0.9), "{patterns:?}");
+    }
+    // A wheel alone is a quarter of each pattern.
+    let alone = wheel_pattern([1.0, 0.0, 0.0, 0.0]).unwrap();
+    assert!((alone.1 - 0.25).abs() < 1e-12);
+}

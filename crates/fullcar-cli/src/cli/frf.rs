@@ -12,15 +12,16 @@ use fullcar::analysis::{
     log_frequencies, range, steady_state_against_speed, sweep,
 };
 use fullcar::model::FullCar;
+use fullcar::numerics::Method;
 use fullcar::road::RoadSpec;
 
 use super::{ModelArgs, RunArgs};
 
 pub const EXAMPLES: &str = "Examples:
-  fullcar frf --output r_dz_ddot --plot seat             # seat acceleration per metre of road, wheel 1
-  fullcar frf --output theta_cx --input paper-road --speed 10 --out roll.csv
-  fullcar frf --output r_cz_ddot --input in-phase --from 0.5 --to 20 --points 200
-  fullcar frf --output r_dz_ddot --against-speed --plot seat_speed   # steady state vs the sweep's peaks";
+  fullcar frf --response r_dz_ddot --plot seat             # seat acceleration per metre of road, wheel 1
+  fullcar frf --response theta_cx --input paper-road --speed 10 --out roll.csv
+  fullcar frf --response r_cz_ddot --input in-phase --from 0.5 --to 20 --points 200
+  fullcar frf --response r_dz_ddot --against-speed --plot seat_speed   # steady state vs the sweep's peaks";
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum InputArg {
@@ -45,8 +46,9 @@ pub struct FrfArgs {
     #[command(flatten)]
     run: RunArgs,
     /// The response, named as in the simulate CSV: r_dz, r_dz_dot, r_dz_ddot, theta_cx, …
-    #[arg(long, value_name = "NAME")]
-    output: String,
+    /// (`--output` is the old name).
+    #[arg(long, value_name = "NAME", alias = "output")]
+    response: String,
     /// Where the road acts.
     #[arg(long, value_enum, default_value_t = InputArg::Wheel1)]
     input: InputArg,
@@ -106,7 +108,25 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             .collect::<anyhow::Result<Vec<_>>>()?,
         None => Vec::new(),
     };
-    let response = Response::parse(&args.output).map_err(fullcar::Error::from)?;
+    let response = Response::parse(&args.response).map_err(fullcar::Error::from)?;
+    // The frequency response is exact and takes no step: --dt and --method set the transient
+    // sweep of --against-speed only, --speed the paper's road input only.
+    if !args.against_speed {
+        let defaults = (0.001, fullcar::numerics::Method::Exact);
+        if (args.run.dt, Method::from(args.run.method)) != defaults {
+            return Err(super::Usage(
+                "--dt and --method set the time-stepped sweep of --against-speed; the frequency response itself is exact and has no step".into(),
+            )
+            .into());
+        }
+        if args.speed != 20.0 && !matches!(args.input, InputArg::PaperRoad) {
+            return Err(super::Usage(format!(
+                "--speed {} is for --input paper-road (the wheels' delays) or --against-speed; the other inputs do not depend on the speed",
+                fullcar::Num(args.speed)
+            ))
+            .into());
+        }
+    }
     let params = args.model.linear_params("frf")?;
     let car =
         FullCar::with_variant(&params, args.run.model.into()).map_err(fullcar::Error::from)?;

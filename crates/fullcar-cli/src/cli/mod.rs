@@ -29,10 +29,11 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Drive the car over the paper's sine road and write the time history.
+    /// One run over a road (the paper's sine by default): peaks, comfort, road holding, and
+    /// with --out the whole time history.
     #[command(after_help = simulate::EXAMPLES)]
     Simulate(simulate::SimulateArgs),
-    /// Peaks of every response as one parameter, or the speed, takes a range of values.
+    /// Peaks, comfort and road holding as one parameter, or the speed, takes a range of values.
     #[command(after_help = sweep::EXAMPLES)]
     Sweep(sweep::SweepArgs),
     /// Every study of the paper, as data, figures and a summary, from one command.
@@ -228,8 +229,9 @@ pub struct RunArgs {
     /// Discretisation method.
     #[arg(long, value_enum, default_value_t = MethodArg::Exact)]
     method: MethodArg,
-    /// Change a setting of the sine road (eq. 20): amplitude, lambda (half-wavelength),
-    /// length, s_1..s_4 (wheel lags); m, repeatable.
+    /// Change a setting of the road, KEY=VALUE, repeatable: for the paper's sine (eq. 20)
+    /// amplitude, lambda (half-wavelength), length, s_1..s_4 (wheel lags), m; for another
+    /// --road its own (`fullcar road --road NAME` prints them).
     #[arg(long = "road-set", value_name = "KEY=VALUE")]
     road_set: Vec<String>,
 }

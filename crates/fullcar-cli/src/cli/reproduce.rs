@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::output::{
-    OutputError, OutputFiles, claim_text, comfort_figure, computed_text, contact_figure,
-    paper_figures, paper_text, save_figure, summary_markdown, write_figure_csv,
+    OutputError, OutputFiles, Provenance, ResultFile, claim_text, comfort_figure, computed_text,
+    contact_figure, paper_figures, paper_text, save_figure, summary_markdown, write_figure_csv,
 };
 use clap::Args;
 use fullcar::analysis::{
@@ -131,6 +131,32 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
             )?;
         }
     }
+    let described: Vec<ResultFile> = figures
+        .iter()
+        .flat_map(|figure| {
+            [
+                ("csv", "the data behind it, SI units"),
+                ("png", "bitmap"),
+                ("svg", "vector"),
+            ]
+            .map(|(extension, kind)| ResultFile {
+                name: format!("{}.{extension}", figure.name),
+                description: format!("{} ({kind})", figure.title),
+            })
+        })
+        .chain([ResultFile {
+            name: "summary.md".into(),
+            description: "this summary".into(),
+        }])
+        .collect();
+    let provenance = Provenance {
+        command: std::iter::once("fullcar".to_string())
+            .chain(std::env::args().skip(1))
+            .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+            .collect::<Vec<_>>()
+            .join(" "),
+        parameters: fullcar::config::vehicle_to_toml(&vehicle),
+    };
     let summary = summary_markdown(
         &results,
         &explanations,
@@ -138,7 +164,8 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         &speed,
         &settings,
         contrast.as_ref(),
-        &files,
+        &described,
+        &provenance,
     );
     outputs.write(slot("summary.md".into())?, |out| {
         out.write_all(summary.as_bytes())

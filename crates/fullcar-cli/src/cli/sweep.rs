@@ -280,7 +280,7 @@ fn peaks_by_value(
 ) -> std::io::Result<()> {
     writeln!(
         out,
-        "{:<9} {:>12} {:>12} {:>12} {:>12}",
+        "{:<9} {:>12} {:>12} {:>12} {:>12}  units",
         "response",
         "largest |q|",
         &format!("at {param}"),
@@ -298,9 +298,10 @@ fn peaks_by_value(
             };
         let (d, d_at) = largest(&|k| peaks[k].displacement[i]);
         let (a, a_at) = largest(&|k| peaks[k].acceleration[i]);
+        let unit = q.unit();
         writeln!(
             out,
-            "{:<9} {d:>12.5e} {d_at:>12} {a:>12.5e} {a_at:>12}",
+            "{:<9} {d:>12.5e} {d_at:>12} {a:>12.5e} {a_at:>12}  {unit}, {unit}/s²",
             q.name()
         )?;
     }

@@ -1,7 +1,7 @@
 //! The paper's findings in words: what each claims, what the paper and we have, the tolerance.
 //! The numbers are the analysis layer's ([`fullcar::analysis::findings`]).
 
-use fullcar::analysis::{Claim, Finding};
+use fullcar::analysis::{Claim, Finding, Tolerance};
 
 /// Where the paper shows it and what it says.
 pub fn claim_text(claim: Claim) -> (&'static str, &'static str) {
@@ -162,4 +162,59 @@ pub fn tolerance_text(claim: Claim) -> &'static str {
         }
         Claim::SeatAboveIsoLevel | Claim::BodyAboveIsoLevel => "none: a threshold",
     }
+}
+
+/// The unit a claim's checks are in, and the factor to show them in it.
+fn check_unit(claim: Claim) -> (&'static str, f64) {
+    match claim {
+        Claim::SeatAccelerationLight | Claim::SeatAccelerationHeavy => ("m/s²", 1.0),
+        Claim::SeatAccelerationFalls | Claim::BodyAccelerationFalls => ("", 1.0),
+        Claim::SeatSettlesLight | Claim::SeatSettlesHeavy => ("m", 1.0),
+        Claim::SeatLateralUnchanged => ("points of spread", 100.0),
+        Claim::BodyLateralFalls => ("in the ratio", 1.0),
+        Claim::SeatVerticalPeakSpeed
+        | Claim::SeatLateralPeakSpeed
+        | Claim::RollPeakSpeed
+        | Claim::PitchPeakSpeed
+        | Claim::BodyAccelerationRises => ("m/s", 1.0),
+        Claim::SeatAboveIsoLevel | Claim::BodyAboveIsoLevel => ("m/s²", 1.0),
+    }
+}
+
+/// How far inside (or outside) its tolerance a finding is: its tightest check's margin, in
+/// the tolerance's terms.
+pub fn margin_text(f: &Finding) -> String {
+    let Some(check) = f
+        .checks
+        .iter()
+        .min_by(|a, b| a.margin().total_cmp(&b.margin()))
+    else {
+        return "—".into();
+    };
+    let margin = check.margin();
+    if margin == f64::INFINITY {
+        return "unbounded (not settled by the run's end)".into();
+    }
+    let side = if check.passes() {
+        "inside by"
+    } else {
+        "outside by"
+    };
+    let (unit, factor) = check_unit(f.claim);
+    let amount = crate::output::clean(fullcar::significant(margin.abs() * factor, 3));
+    match check.tolerance {
+        Tolerance::Relative(r) => format!(
+            "{side} {} % (of ±{} %)",
+            crate::output::clean(fullcar::significant(margin.abs() * 100.0, 3)),
+            crate::output::clean(r * 100.0)
+        ),
+        Tolerance::Absolute(a) => {
+            format!(
+                "{side} {amount} {unit} (of ±{} {unit})",
+                crate::output::clean(a)
+            )
+        }
+        Tolerance::Above | Tolerance::Below => format!("{side} {amount} {unit}"),
+    }
+    .replace("  ", " ")
 }

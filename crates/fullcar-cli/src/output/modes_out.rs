@@ -4,7 +4,9 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use fullcar::analysis::{DampedKind, DampedMode, UndampedMode, mode_label, resonant_speed};
+use fullcar::analysis::{
+    DampedKind, DampedMode, UndampedMode, mode_label_with_wheels, resonant_speed,
+};
 use fullcar::model::Coordinate;
 
 /// One row of the modes report, undamped or damped, as written to JSON and CSV.
@@ -53,8 +55,11 @@ pub fn mode_rows(undamped: &[UndampedMode], damped: &[DampedMode], lambda: f64) 
             eigenvalue_im: m.omega_squared.max(0.0).sqrt(),
             resonant_speed_m_per_s: (!m.rigid).then(|| resonant_speed(m.frequency_hz, lambda)),
             multiplicity: 1,
-            label: mode_label(&m.shares),
-            shares: m.shares.to_vec(),
+            label: mode_label_with_wheels(
+                &m.shares,
+                std::array::from_fn(|w| m.shape[fullcar::model::Coordinate::r_w1z.index() + w]),
+            ),
+            shares: shown_shares(&m.shares),
         })
         .collect();
     rows.extend(damped.iter().enumerate().map(|(k, m)| ModeRow {
@@ -73,8 +78,8 @@ pub fn mode_rows(undamped: &[UndampedMode], damped: &[DampedMode], lambda: f64) 
         resonant_speed_m_per_s:
             (m.kind == DampedKind::Oscillatory).then(|| resonant_speed(m.frequency_hz, lambda)),
         multiplicity: m.multiplicity,
-        label: mode_label(&m.shares),
-        shares: m.shares.to_vec(),
+        label: mode_label_with_wheels(&m.shares, m.wheels),
+        shares: shown_shares(&m.shares),
     }));
     rows
 }
@@ -202,4 +207,19 @@ pub fn modes_csv(rows: &[ModeRow]) -> String {
         writer.write_record(&record).expect("in memory");
     }
     String::from_utf8(writer.into_inner().expect("in memory")).expect("UTF-8")
+}
+
+/// Energy shares as a table shows them: they sum to 1, so a share below 1e-12 is the
+/// eigensolver's rounding (1.5e-32) and reads 0; the others keep 12 digits.
+fn shown_shares(shares: &[f64]) -> Vec<f64> {
+    shares
+        .iter()
+        .map(|&s| {
+            if s.abs() < 1e-12 {
+                0.0
+            } else {
+                fullcar::significant(s, 12)
+            }
+        })
+        .collect()
 }

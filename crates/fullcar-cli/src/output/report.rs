@@ -4,15 +4,41 @@
 use std::fmt::Write as _;
 
 use fullcar::analysis::{
-    CREST_LIMIT, Finding, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
-    STUDY_SPEEDS, SpeedStudy, StudySettings, UnilateralStudy, comfort_band,
+    CREST_LIMIT, Claim, Finding, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES,
+    STUDY_SPEED, STUDY_SPEEDS, SpeedStudy, StudySettings, UnilateralStudy, comfort_band,
 };
 use fullcar::model::{Coordinate, ModelVariant, PARAMETERS, Params};
 
-use super::findings::{claim_text, computed_text, paper_text, tolerance_text};
+use super::findings::{claim_text, computed_text, margin_text, paper_text, tolerance_text};
 use super::metrics_out::nonlinear_parts;
 
+/// Where a summary came from: the command that made it and the car it ran.
+#[derive(Clone, Debug, Default)]
+pub struct Provenance {
+    /// The command line, as typed.
+    pub command: String,
+    /// The car's parameters as `fullcar params` prints them (hashed into the summary).
+    pub parameters: String,
+}
+
+/// A file of the results and what it holds.
+#[derive(Clone, Debug)]
+pub struct ResultFile {
+    /// Its name in the results directory.
+    pub name: String,
+    /// What it holds, in words.
+    pub description: String,
+}
+
+/// FNV-1a, 64 bits: a short fingerprint of the parameters, to tell two summaries' cars apart.
+fn fingerprint(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |hash, byte| {
+        (hash ^ u64::from(byte)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
 /// The summary as Markdown.
+#[allow(clippy::too_many_arguments)]
 pub fn summary_markdown(
     findings: &[Finding],
     explanations: &[PeakExplanation],
@@ -20,7 +46,8 @@ pub fn summary_markdown(
     speed: &SpeedStudy,
     settings: &StudySettings,
     unilateral: Option<&UnilateralStudy>,
-    files: &[String],
+    files: &[ResultFile],
+    provenance: &Provenance,
 ) -> String {
     let mut md = String::new();
     let agreed = findings.iter().filter(|f| f.agrees()).count();
@@ -28,29 +55,40 @@ pub fn summary_markdown(
     let _ = writeln!(md, "# Reproduction of the paper's studies\n");
     let _ = writeln!(
         md,
-        "Computed by fullcar {} from the 14-DOF model assembled from the paper's energy \
+        "The studies of M. Eroğlu, *Investigation of Lateral and Vertical Dynamic Responses of a \
+         Full Car Model Exposed to Sine Road Input*, Sakarya University Journal of Science \
+         (SAUJS), computed by fullcar {} from the 14-DOF model assembled from the paper's energy \
          functions. **{agreed} of {} findings agree** within the stated tolerance.\n",
         env!("CARGO_PKG_VERSION"),
         findings.len()
     );
+    let _ = writeln!(
+        md,
+        "- Command: `{}`\n- Car: parameters fingerprint `{:016x}` (FNV-1a of the car as \
+         `fullcar params` prints it; the changes from Table 1 are under Assumptions)\n",
+        provenance.command.replace('`', "'"),
+        fingerprint(&provenance.parameters)
+    );
     let _ = writeln!(md, "## Findings\n");
     let _ = writeln!(
         md,
-        "| figure | the paper says | paper | computed | tolerance | agrees |"
+        "| figure | the paper says | paper | computed | tolerance | margin | agrees |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
     for f in findings {
         let (figure, claim) = claim_text(f.claim);
         let _ = writeln!(
             md,
-            "| {figure} | {} | {} | {} | {} | {} |",
+            "| {figure} | {} | {} | {} | {} | {} | {} |",
             cell(claim),
             cell(&paper_text(f)),
             cell(&computed_text(f)),
             cell(tolerance_text(f.claim)),
+            cell(&margin_text(f)),
             if f.agrees() { "yes" } else { "**no**" }
         );
     }
+    diagnoses(&mut md, findings, mass);
 
     let _ = writeln!(md, "\n## Which mode makes each peak of the speed sweep\n");
     let _ = writeln!(
@@ -89,14 +127,22 @@ pub fn summary_markdown(
     );
     let _ = writeln!(
         md,
-        "| m_c | a_wz | a_wy | a_v | Annex C | MTVV z | VDV z | crest z | worst unloading | leaves the road |"
+        "| m_c | a_wz | a_wy | a_v | Annex C | MTVV z | VDV z | crest z | worst unloading | first to leave the road |"
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
     for (m_c, summary) in mass.masses.iter().zip(&mass.summaries) {
         let (Some(c), Some(r)) = (&summary.comfort, &summary.road_holding) else {
             continue;
         };
-        let unloading = r.unloading_ratio.iter().copied().fold(0.0, f64::max);
+        let (worst_wheel, unloading) =
+            r.unloading_ratio
+                .iter()
+                .copied()
+                .enumerate()
+                .fold(
+                    (0, 0.0),
+                    |best, (w, u)| if u > best.1 { (w, u) } else { best },
+                );
         let leaves = match r.leaves_road {
             Some((w, t)) => format!("**yes**: wheel {} at {t:.3} s", w + 1),
             None => "no".to_string(),
@@ -108,14 +154,15 @@ pub fn summary_markdown(
         };
         let _ = writeln!(
             md,
-            "| {m_c} kg | {:.3} m/s² | {:.3} m/s² | {:.3} m/s² | {} | {:.3} m/s² | {:.3} m/s^1.75 | {crest} | {:.0} % | {leaves} |",
+            "| {m_c} kg | {:.3} m/s² | {:.3} m/s² | {:.3} m/s² | {} | {:.3} m/s² | {:.3} m/s^1.75 | {crest} | {:.0} % (wheel {}) | {leaves} |",
             c.seat_z.rms,
             c.seat_y.rms,
             c.a_v,
             comfort_band(c.a_v),
             c.seat_z.mtvv,
             c.seat_z.vdv,
-            unloading * 100.0
+            unloading * 100.0,
+            worst_wheel + 1
         );
     }
     let leaving: Vec<f64> = speed
@@ -199,7 +246,7 @@ pub fn summary_markdown(
     ]
     .into_iter()
     .chain(["s_1", "s_2", "s_3", "s_4"].into_iter().zip(lags))
-    .map(|(name, value)| format!("{name} = {value} m"))
+    .map(|(name, value)| format!("{name} = {} m", super::clean(value)))
     .collect();
     let _ = writeln!(md, "- Road (eq. 20): {}.", road_text.join(", "));
     let changed = changed_parameters(p);
@@ -216,10 +263,53 @@ pub fn summary_markdown(
         fullcar::analysis::ISO_2631_LEVEL
     );
     let _ = writeln!(md, "\n## Files\n");
+    let _ = writeln!(md, "| file | what |\n|---|---|");
     for file in files {
-        let _ = writeln!(md, "- `{file}`");
+        let _ = writeln!(md, "| `{}` | {} |", file.name, cell(&file.description));
+    }
+    // Each figure shown, as a reader of this file on a forge or in an editor sees it.
+    for file in files.iter().filter(|f| f.name.ends_with(".png")) {
+        let _ = writeln!(md, "\n![{}]({})", file.description, file.name);
     }
     md
+}
+
+/// Why each finding that differs does: the numbers behind it.
+fn diagnoses(md: &mut String, findings: &[Finding], mass: &MassStudy) {
+    let differing: Vec<&Finding> = findings.iter().filter(|f| !f.agrees()).collect();
+    if differing.is_empty() {
+        return;
+    }
+    let _ = writeln!(md, "\n### Where a finding differs, and why\n");
+    for f in differing {
+        let (figure, claim) = claim_text(f.claim);
+        match (f.claim, f.details.as_slice()) {
+            (Claim::BodyAccelerationFalls, [light, heavy, seat_light, seat_heavy]) => {
+                let _ = writeln!(
+                    md,
+                    "- **{figure}, {claim}.** At the body's centre of mass (`r_cz`) the peak falls \
+                     from {light:.2} to {heavy:.2} m/s², {:.2} times. Where the seat stands on the \
+                     body, `r_cz − e θ_cy + f θ_cx` \
+                     (e = {} m, f = {} m), the peak falls from {seat_light:.2} to \
+                     {seat_heavy:.2} m/s², {:.2} times: the paper's \"about 3 times\" holds \
+                     there, once the body's pitch and roll at the seat (`−e θ̈_cy + f θ̈_cx`) are \
+                     added. Its Figure 4(c) may show the body under the passenger; the text does \
+                     not say, so `r_cz` keeps its meaning here.",
+                    light / heavy,
+                    super::clean(mass.params.e),
+                    super::clean(mass.params.f),
+                    seat_light / seat_heavy
+                );
+            }
+            _ => {
+                let _ = writeln!(
+                    md,
+                    "- **{figure}, {claim}.** Computed {}; no diagnosis is computed for it.",
+                    computed_text(f)
+                );
+            }
+        }
+    }
 }
 
 /// The section on the unilateral model: the findings in both models, the airborne time of each
@@ -273,6 +363,58 @@ fn unilateral_section(
         "\n**{holding} of {} findings still hold** when the tyres may leave the road.\n",
         contrast.findings.len()
     );
+    let airborne_light: f64 = contrast
+        .mass
+        .summaries
+        .first()
+        .and_then(|s| s.road_holding)
+        .map_or(0.0, |r| r.airborne.iter().sum());
+    let lifting_speeds = contrast
+        .speed
+        .summaries
+        .iter()
+        .filter(|s| {
+            s.road_holding
+                .is_some_and(|r| r.lift_offs.iter().any(|&n| n > 0.0))
+        })
+        .count();
+    for (l, u) in linear.iter().zip(&contrast.findings) {
+        if !l.agrees() || u.agrees() {
+            continue;
+        }
+        let (figure, claim) = claim_text(u.claim);
+        let why = match u.claim {
+            Claim::SeatLateralUnchanged
+            | Claim::BodyLateralFalls
+            | Claim::SeatAccelerationLight => {
+                format!(
+                    "it rests on the light cars, which leave the road: at {} kg the wheels are \
+                     airborne {airborne_light:.2} s in all over the run, where the paper's tyres \
+                     pull them down",
+                    contrast.mass.masses.first().copied().unwrap_or(0.0)
+                )
+            }
+            _ => format!(
+                "it rests on the speed sweep at {} kg, where a wheel leaves the road at \
+                 {lifting_speeds} of {} speeds and every landing is a jolt",
+                contrast.settings.params.m_c,
+                contrast.speed.speeds.len()
+            ),
+        };
+        let _ = writeln!(
+            md,
+            "- **{figure}, {claim}**: {} with linear tyres, {} with unilateral ones; {why}.",
+            computed_text(l),
+            computed_text(u)
+        );
+    }
+    if linear
+        .iter()
+        .zip(&contrast.findings)
+        .any(|(l, u)| l.agrees() && !u.agrees())
+    {
+        let _ = writeln!(md);
+    }
     let _ = writeln!(
         md,
         "How long each wheel is airborne in the mass study's runs ({STUDY_SPEED} m/s, \
@@ -353,17 +495,18 @@ fn unilateral_section(
                 (worst, at, pair) = (difference, *v, (a, b));
             }
         }
-        let unit = if acceleration {
-            format!("{}/s²", q.unit())
-        } else {
-            q.unit().to_string()
+        // Angles in degrees, as the figures draw them.
+        let (unit, factor) = match (acceleration, q.unit()) {
+            (true, unit) => (format!("{unit}/s²"), 1.0),
+            (false, "rad") => ("°".to_string(), 180.0 / std::f64::consts::PI),
+            (false, unit) => (unit.to_string(), 1.0),
         };
         let _ = writeln!(
             md,
             "| {name} | {:.1} % | {at} m/s | {} {unit} | {} {unit} |",
             worst * 100.0,
-            significant(pair.0, 4),
-            significant(pair.1, 4)
+            significant(pair.0 * factor, 4),
+            significant(pair.1 * factor, 4)
         );
     }
 }

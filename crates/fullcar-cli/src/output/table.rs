@@ -8,14 +8,14 @@ use fullcar::analysis::ResponsePeaks;
 /// time of the peak acceleration.
 pub fn peaks_table(peaks: &[ResponsePeaks]) -> String {
     let mut text = format!(
-        "{:<9} {:>12} {:>12} {:>12} {:>8}  {}\n",
-        "response", "max |q|", "max |q_dot|", "max |q_ddot|", "at t (s)", "units"
+        "{:<9} {:>12} {:>12} {:>12} {:>9}  {}\n",
+        "response", "max |q|", "max |q_dot|", "max |q_ddot|", "q_ddot at", "units"
     );
     for p in peaks {
         let unit = p.coordinate.unit();
         let _ = writeln!(
             text,
-            "{:<9} {:>12.5e} {:>12.5e} {:>12.5e} {:>8.3}  {unit}, {unit}/s, {unit}/s²",
+            "{:<9} {:>12.5e} {:>12.5e} {:>12.5e} {:>7.3} s  {unit}, {unit}/s, {unit}/s²",
             p.coordinate.name(),
             p.displacement.value,
             p.velocity.value,

@@ -20,8 +20,8 @@ pub use frf::{
 };
 pub use history::TimeHistory;
 pub use modes::{
-    DampedKind, DampedMode, Shares, UndampedMode, damped_modes, mode_label, resonant_speed,
-    undamped_modes,
+    DampedKind, DampedMode, Shares, UndampedMode, damped_modes, mode_label, mode_label_with_wheels,
+    resonant_speed, undamped_modes, wheel_pattern,
 };
 pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,

@@ -24,6 +24,52 @@ pub struct UndampedMode {
     pub rigid: bool,
 }
 
+/// How the four wheels move against one another in a mode: their vertical motions
+/// `r_w1z..r_w4z` (right front, left front, right rear, left rear) projected on the four
+/// patterns in phase (bounce), front against rear (pitch), right against left (roll) and
+/// diagonally (warp), which are orthogonal: the name of the largest and its share of the
+/// wheels' motion. `None` when the wheels do not move vertically.
+pub fn wheel_pattern(wheels: [f64; 4]) -> Option<(&'static str, f64)> {
+    let total: f64 = wheels.iter().map(|w| w * w).sum();
+    if total <= 0.0 || !total.is_finite() {
+        return None;
+    }
+    [
+        ("bounce", [1.0, 1.0, 1.0, 1.0]),
+        ("pitch", [1.0, 1.0, -1.0, -1.0]),
+        ("roll", [1.0, -1.0, 1.0, -1.0]),
+        ("warp", [1.0, -1.0, -1.0, 1.0]),
+    ]
+    .into_iter()
+    .map(|(name, p)| {
+        let dot: f64 = wheels.iter().zip(p).map(|(w, p)| w * p).sum();
+        (name, dot * dot / (4.0 * total))
+    })
+    .max_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// The wheels' vertical motions in a shape (indices of `r_w1z..r_w4z`).
+fn wheel_motions(shape: impl Fn(usize) -> f64) -> [f64; 4] {
+    std::array::from_fn(|w| shape(Coordinate::r_w1z.index() + w))
+}
+
+/// [`mode_label`], led for a wheel-hop mode (the wheels' vertical motion holding half its
+/// energy or more) by the pattern of the four wheels: `"wheel hop, pitch pattern 96 %: wheel 1
+/// hop 30 %, …"`.
+pub fn mode_label_with_wheels(shares: &Shares, wheels: [f64; 4]) -> String {
+    let label = mode_label(shares);
+    let hop: f64 = (0..4).map(|w| shares[Coordinate::r_w1z.index() + w]).sum();
+    match wheel_pattern(wheels) {
+        Some((pattern, share)) if hop >= 0.5 => {
+            format!(
+                "wheel hop, {pattern} pattern {:.0} %: {label}",
+                share * 100.0
+            )
+        }
+        _ => label,
+    }
+}
+
 /// How a damped mode moves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DampedKind {
@@ -54,6 +100,9 @@ pub struct DampedMode {
     pub kind: DampedKind,
     /// How many times this eigenvalue occurs (the four lateral wheels share theirs).
     pub multiplicity: usize,
+    /// The wheels' vertical motions `r_w1z..r_w4z` in the eigenvector, turned so that the
+    /// largest is real: their pattern ([`wheel_pattern`]).
+    pub wheels: [f64; 4],
 }
 
 fn normalised(mut shares: Shares) -> Shares {
@@ -164,6 +213,7 @@ pub fn damped_modes(car: &FullCar) -> Option<Vec<DampedMode>> {
             residual: (ss.a() * position).norm() / (scale * position.norm()),
             kind: DampedKind::Rigid,
             multiplicity: eigenvalues.iter().filter(|l| l.norm() <= zero).count(),
+            wheels: [0.0; 4],
         });
     }
     let mut found: Vec<(Complex<f64>, DVector<Complex<f64>>)> = Vec::new();
@@ -183,6 +233,16 @@ pub fn damped_modes(car: &FullCar) -> Option<Vec<DampedMode>> {
         let v = inverse_iteration(&a, lambda, start, &same);
         let residual = (&a * &v - &v * lambda).norm() / (a.norm() * v.norm());
         let shares = normalised(std::array::from_fn(|i| car.mass()[i] * v[i].norm_sqr()));
+        let largest = (0..4)
+            .map(|w| v[Coordinate::r_w1z.index() + w])
+            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+            .unwrap_or(Complex::new(1.0, 0.0));
+        let turn = if largest.norm() > 0.0 {
+            largest.conj() / largest.norm()
+        } else {
+            Complex::new(1.0, 0.0)
+        };
+        let wheels = wheel_motions(|i| (v[i] * turn).re);
         found.push((lambda, v));
         // A repeated eigenvalue is one mode of higher multiplicity.
         if !same.is_empty()
@@ -217,6 +277,7 @@ pub fn damped_modes(car: &FullCar) -> Option<Vec<DampedMode>> {
                 DampedKind::Overdamped
             },
             multiplicity: 1,
+            wheels,
         });
     }
     Some(modes)

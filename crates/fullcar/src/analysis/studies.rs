@@ -65,6 +65,8 @@ pub struct MassStudy {
     pub runs: Vec<Trajectory>,
     /// Everything each run reports: peaks, comfort, road holding and working space.
     pub summaries: Vec<RunSummary>,
+    /// The car the masses were set on.
+    pub params: Params,
 }
 
 /// Figures 5-7: the peaks of every response at each speed.
@@ -125,6 +127,7 @@ pub fn mass_study(settings: &StudySettings) -> Result<MassStudy, SweepError> {
         masses: STUDY_MASSES.to_vec(),
         runs,
         summaries,
+        params: settings.params.clone(),
     })
 }
 
@@ -333,7 +336,8 @@ fn speed_of_largest(study: &SpeedStudy, peak: impl Fn(&Peaks) -> f64) -> (f64, f
 ///
 /// - seat acceleration at 500 / 3000 kg: the peak against 18 / 6, ±20 % (read off a figure);
 /// - seat and body acceleration fall: the ratio 500/3000 kg against 3, ±20 %; details: the two
-///   peaks;
+///   peaks (for the body, then the two peaks of the body's acceleration under the seat,
+///   `r_cz − e θ_cy + f θ_cx`);
 /// - seat settles at 500 kg: the distance after which `|r_dz|` stays below 2 % of its peak,
 ///   against 60 ± 20; at 3000 kg, against more than 120 (`+∞` when not by the run's end);
 ///   detail: the run's length;
@@ -397,10 +401,28 @@ pub fn findings(mass: &MassStudy, speed: &SpeedStudy) -> Vec<Finding> {
         vec![seat[light], seat[heavy]],
     ));
     let body = by_mass(r_cz, true);
+    // The body where the seat stands on it, r_cz − e θ_cy + f θ_cx (the seat element's body
+    // end): the point a passenger-side accelerometer would read.
+    let (e, f) = (mass.params.e, mass.params.f);
+    let under_seat: Vec<f64> = mass
+        .runs
+        .iter()
+        .map(|run| {
+            run_peak(run, |k| {
+                let a = &run.accelerations[k];
+                a[r_cz.index()] - e * a[theta_cy.index()] + f * a[theta_cx.index()]
+            })
+        })
+        .collect();
     out.push(finding(
         Claim::BodyAccelerationFalls,
         vec![check(body[light] / body[heavy], 3.0, read)],
-        vec![body[light], body[heavy]],
+        vec![
+            body[light],
+            body[heavy],
+            under_seat[light],
+            under_seat[heavy],
+        ],
     ));
 
     let settled = |i: usize| settling_distance(&mass.runs[i], r_dz).unwrap_or(f64::INFINITY);
