@@ -202,3 +202,46 @@ fn equations_print_in_both_formats_and_compare_with_the_paper() {
         ],
     );
 }
+
+#[test]
+fn matrices_are_exported_with_named_rows_and_read_back_as_the_model() {
+    // The long CSV read back: every entry of the library's matrices, named, to the last digit
+    // (shortest round-trip floats); and the JSON has the same matrices.
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args(["matrices", "--set", "m_c=500", "--out", "m.csv"])
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let mut params = fullcar::model::Params::default();
+    params.set("m_c", 500.0).unwrap();
+    let car = fullcar::model::FullCar::new(&params).unwrap();
+    let matrices = fullcar::analysis::model_matrices(&car);
+    let text = std::fs::read_to_string(dir.path().join("m.csv")).unwrap();
+    let mut rows = 0;
+    for line in text.lines().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let m = matrices.iter().find(|m| m.name == fields[0]).unwrap();
+        let i = m.rows.iter().position(|r| r == fields[1]).unwrap();
+        let j = m.columns.iter().position(|c| c == fields[2]).unwrap();
+        assert_eq!(fields[3].parse::<f64>().unwrap(), m.values[i][j], "{line}");
+        rows += 1;
+    }
+    let expected: usize = matrices
+        .iter()
+        .map(|m| m.rows.len() * m.columns.len())
+        .sum();
+    assert_eq!(rows, expected);
+    let json = fullcar(dir.path())
+        .args(["matrices", "--format", "json"])
+        .output()
+        .unwrap();
+    let document: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    for name in ["M", "C", "K", "F", "A", "B", "C_y", "D_y"] {
+        assert!(document[name]["values"].is_array(), "{name}");
+    }
+}

@@ -117,3 +117,37 @@ proptest! {
         prop_assert!(car.mass().iter().all(|&m| m > 0.0));
     }
 }
+
+#[test]
+fn the_exported_matrices_are_the_model_s_state_space() {
+    // From M, C, K, F as exported, the state space written out here: A = [0 I; −M⁻¹K −M⁻¹C],
+    // B = [0; M⁻¹F], and the outputs' acceleration rows the lower half of A and B.
+    let car = FullCar::new(&common::lopsided_params()).unwrap();
+    let matrices = fullcar::analysis::model_matrices(&car);
+    let get = |name: &str| matrices.iter().find(|m| m.name == name).unwrap();
+    let (m, c, k, f) = (get("M"), get("C"), get("K"), get("F"));
+    let (a, b, cy, dy) = (get("A"), get("B"), get("C_y"), get("D_y"));
+    assert_eq!(m.rows[0], "r_dz");
+    assert_eq!(a.rows[14], "r_dz_dot");
+    assert_eq!(cy.rows[28], "r_dz_ddot");
+    assert_eq!(f.columns, ["r_1", "r_2", "r_3", "r_4"]);
+    let n = 14;
+    for i in 0..n {
+        for j in 0..n {
+            let expected_upper = f64::from(u8::from(i == j));
+            assert_eq!(a.values[i][j], 0.0);
+            assert_eq!(a.values[i][n + j], expected_upper);
+            let lower_k = -k.values[i][j] / m.values[i][i];
+            let lower_c = -c.values[i][j] / m.values[i][i];
+            assert!((a.values[n + i][j] - lower_k).abs() <= 1e-12 * lower_k.abs().max(1.0));
+            assert!((a.values[n + i][n + j] - lower_c).abs() <= 1e-12 * lower_c.abs().max(1.0));
+            assert_eq!(cy.values[2 * n + i][j], a.values[n + i][j]);
+        }
+        for w in 0..4 {
+            assert_eq!(b.values[i][w], 0.0);
+            let expected = f.values[i][w] / m.values[i][i];
+            assert!((b.values[n + i][w] - expected).abs() <= 1e-12 * expected.abs().max(1.0));
+            assert_eq!(dy.values[2 * n + i][w], b.values[n + i][w]);
+        }
+    }
+}

@@ -2,6 +2,7 @@
 
 mod equations;
 mod frf;
+mod matrices;
 mod modes;
 mod params;
 mod reproduce;
@@ -45,6 +46,9 @@ enum Command {
     /// Steady-state frequency response from the road to any response, or against speed.
     #[command(after_help = frf::EXAMPLES)]
     Frf(frf::FrfArgs),
+    /// The model's matrices M, C, K, F and A, B, C_y, D_y with named rows and columns.
+    #[command(after_help = matrices::EXAMPLES)]
+    Matrices(matrices::MatricesArgs),
     /// The 14 equations of motion written out from the model, symbolically.
     #[command(after_help = equations::EXAMPLES)]
     Equations(equations::EquationsArgs),
@@ -434,6 +438,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(args) => sweep::run(&args),
         Command::Reproduce(args) => reproduce::run(&args),
         Command::Equations(args) => equations::run(&args),
+        Command::Matrices(args) => matrices::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::Frf(args) => frf::run(&args),
         Command::Road(args) => road::run(&args),

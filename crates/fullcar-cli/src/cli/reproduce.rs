@@ -150,11 +150,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         }])
         .collect();
     let provenance = Provenance {
-        command: std::iter::once("fullcar".to_string())
-            .chain(std::env::args().skip(1))
-            .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
-            .collect::<Vec<_>>()
-            .join(" "),
+        command: crate::output::command_line(),
         parameters: fullcar::config::vehicle_to_toml(&vehicle),
     };
     let summary = summary_markdown(

@@ -4,7 +4,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use crate::output::{
-    OutputFiles, describe_nonlinear, metrics_json, metrics_text, peaks_table, write_trajectory_csv,
+    OutputFiles, RunMetadata, command_line, describe_nonlinear, metadata_json, metrics_json,
+    metrics_text, peaks_table, write_trajectory_csv,
 };
 use clap::Args;
 use fullcar::analysis::{TimeHistory, peaks, simulate_and_summarise};
@@ -47,9 +48,14 @@ pub struct SimulateArgs {
         allow_hyphen_values = true
     )]
     duration: f64,
-    /// Write the comfort, road-holding and working-space metrics here as JSON.
+    /// Write the comfort, road-holding and working-space metrics here as JSON (with the run's
+    /// metadata under `run`).
     #[arg(long, value_name = "FILE")]
     metrics: Option<PathBuf>,
+    /// Write what the run was made from (version, command, road, step, every parameter) here as
+    /// JSON, beside a CSV that has no room for it.
+    #[arg(long, value_name = "FILE")]
+    meta: Option<PathBuf>,
     /// Write the time history here as CSV (t, x, r_1..r_4, then q, q_dot, q_ddot of each
     /// coordinate, a_wz, a_wy, tyre_load_1..4, tyre_force_1..4); written whole or not at all;
     /// `-` for standard output.
@@ -71,6 +77,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .metrics
         .as_ref()
         .map(|p| outputs.add("--metrics", p))
+        .transpose()?;
+    let meta_file = args
+        .meta
+        .as_ref()
+        .map(|p| outputs.add("--meta", p))
         .transpose()?;
     let vehicle = args.model.vehicle()?;
     let params = vehicle.params.clone();
@@ -105,15 +116,41 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         &args.comfort.settings(),
     )?;
     // After the run: a refused setting is the one line said.
+    if let fullcar::road::RoadSpec::Measured(profile) = &spec {
+        // The front wheels pass the profile's end first; from there they see its last
+        // heights held.
+        let covered = settings.speed * settings.duration;
+        if covered > profile.length() {
+            eprintln!(
+                "fullcar: warning: the run covers {} m but the profile is {} m long: beyond its end the wheels see its last heights held",
+                fullcar::Num(fullcar::significant(covered, 4)),
+                fullcar::Num(fullcar::significant(profile.length(), 4))
+            );
+        }
+    }
     super::warn_if_undersampled(road.as_ref(), &spec, &car, args.speed, args.run.dt);
     if let Some(slot) = csv {
         let history = TimeHistory::new(&car, &trajectory);
         outputs.write(slot, |out| write_trajectory_csv(out, &history))?;
     }
+    let meta = RunMetadata {
+        command: command_line(),
+        road: spec.name().to_string(),
+        road_file: fullcar::config::road_to_toml(&spec, args.road.road_csv.as_deref()),
+        speed: settings.speed,
+        duration: Some(settings.duration),
+        dt: settings.dt,
+        method: settings.method.to_string(),
+        model: car.variant().to_string(),
+        vehicle: vehicle.clone(),
+    };
     if let Some(slot) = json {
         outputs.write(slot, |out| {
-            out.write_all(metrics_json(&metrics, &vehicle.nonlinear).as_bytes())
+            out.write_all(metrics_json(&metrics, &vehicle.nonlinear, &meta).as_bytes())
         })?;
+    }
+    if let Some(slot) = meta_file {
+        outputs.write(slot, |out| out.write_all(metadata_json(&meta).as_bytes()))?;
     }
     let mut out = super::report(&outputs);
     outputs.commit()?;
@@ -155,6 +192,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.metrics {
         writeln!(out, "metrics written to {}", shown(path))?;
+    }
+    if let Some(path) = &args.meta {
+        writeln!(out, "metadata written to {}", shown(path))?;
     }
     Ok(())
 }

@@ -6,8 +6,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::output::{
-    OutputFiles, describe_nonlinear, sweep_header, sweep_row, write_sweep_csv,
-    write_sweep_spread_csv,
+    OutputFiles, RunMetadata, command_line, describe_nonlinear, metadata_json, sweep_header,
+    sweep_row, write_sweep_csv, write_sweep_spread_csv,
 };
 use clap::Args;
 use fullcar::analysis::{
@@ -96,6 +96,10 @@ pub struct SweepArgs {
     /// (max_abs_<q> and max_abs_<q>_ddot, then comfort, road holding, working space).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Write what the sweep was made from (version, command, road, step, every parameter of
+    /// the base car) here as JSON.
+    #[arg(long, value_name = "FILE")]
+    meta: Option<PathBuf>,
 }
 
 /// A progress bar on standard error that appears only when it is a terminal and the sweep has
@@ -140,6 +144,11 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         .out
         .as_ref()
         .map(|p| outputs.add("--out", p))
+        .transpose()?;
+    let meta_file = args
+        .meta
+        .as_ref()
+        .map(|p| outputs.add("--meta", p))
         .transpose()?;
     let values = match (args.from, args.to, args.step) {
         (Some(from), Some(to), Some(step)) => {
@@ -208,6 +217,23 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         }
     }
 
+    if let Some(slot) = meta_file {
+        let meta = RunMetadata {
+            command: command_line(),
+            road: base.road.name().to_string(),
+            road_file: fullcar::config::road_to_toml(&base.road, args.road.road_csv.as_deref()),
+            speed: base.speed,
+            duration: match base.length {
+                RunLength::Duration(d) => Some(d),
+                RunLength::Distance(_) => None,
+            },
+            dt: base.dt,
+            method: base.method.to_string(),
+            model: base.variant.to_string(),
+            vehicle: vehicle.clone(),
+        };
+        outputs.write(slot, |out| out.write_all(metadata_json(&meta).as_bytes()))?;
+    }
     let mut out = super::report(&outputs);
     outputs.commit()?;
     writeln!(

@@ -63,8 +63,76 @@ fn has_stops(nonlinear: &Nonlinear) -> bool {
 
 /// The metrics as a JSON document (SI units: m/s², m/s^1.75, N, m, s); the groups the summary
 /// holds, and the model they were computed with.
-pub fn metrics_json(m: &RunSummary, nonlinear: &Nonlinear) -> String {
+/// What a run or a sweep was made from, for the JSON beside its results: the version, the
+/// command line, the road, the step and method, and every parameter.
+#[derive(Clone, Debug, Default)]
+pub struct RunMetadata {
+    /// The command line, as typed.
+    pub command: String,
+    /// The road's name (`paper-sine`).
+    pub road: String,
+    /// The road as a road file (`fullcar road` prints the same).
+    pub road_file: String,
+    /// Speed, m/s (the base speed of a parameter sweep).
+    pub speed: f64,
+    /// Each run's duration, s (or none, for a sweep that keeps the distance).
+    pub duration: Option<f64>,
+    /// Step, s.
+    pub dt: f64,
+    /// Discretisation method.
+    pub method: String,
+    /// Model variant.
+    pub model: String,
+    /// The car: every parameter and the nonlinear elements.
+    pub vehicle: fullcar::model::Vehicle,
+}
+
+/// The metadata as a JSON value.
+pub fn metadata_value(meta: &RunMetadata) -> serde_json::Value {
+    let parameters: serde_json::Map<String, serde_json::Value> = fullcar::model::PARAMETERS
+        .iter()
+        .map(|p| {
+            (
+                p.name.to_string(),
+                json!(meta.vehicle.params.get(p.name).unwrap_or(f64::NAN)),
+            )
+        })
+        .collect();
+    json!({
+        "fullcar": env!("CARGO_PKG_VERSION"),
+        "command": meta.command,
+        "road": {"type": meta.road, "file": meta.road_file},
+        "speed_m_per_s": meta.speed,
+        "duration_s": meta.duration,
+        "dt_s": meta.dt,
+        "method": meta.method,
+        "model": meta.model,
+        "contact": meta.vehicle.nonlinear.contact.name(),
+        "elements": describe_nonlinear(&meta.vehicle.nonlinear),
+        "parameters": parameters,
+        "vehicle_toml": fullcar::config::vehicle_to_toml(&meta.vehicle),
+    })
+}
+
+/// The metadata as a JSON document.
+pub fn metadata_json(meta: &RunMetadata) -> String {
+    let mut text = serde_json::to_string_pretty(&metadata_value(meta)).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+/// The command line as typed, the program named `fullcar`.
+pub fn command_line() -> String {
+    std::iter::once("fullcar".to_string())
+        .chain(std::env::args().skip(1))
+        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+pub fn metrics_json(m: &RunSummary, nonlinear: &Nonlinear, meta: &RunMetadata) -> String {
     let mut document = serde_json::Map::new();
+    document.insert("run".into(), metadata_value(meta));
     document.insert(
         "model".into(),
         json!({

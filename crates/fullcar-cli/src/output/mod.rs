@@ -27,8 +27,13 @@ pub use figure::{
 pub use files::{OutputError, OutputFiles, SameFile, Slot, interrupts};
 pub use findings::{claim_text, computed_text, margin_text, paper_text, tolerance_text};
 pub use frf_out::{frf_figure, speed_response_figure};
-pub use metrics_out::{describe_nonlinear, metrics_json, metrics_text, nonlinear_parts};
-pub use modes_out::{ModeRow, mode_rows, modes_csv, modes_json, modes_table};
+pub use metrics_out::{
+    RunMetadata, command_line, describe_nonlinear, metadata_json, metrics_json, metrics_text,
+    nonlinear_parts,
+};
+pub use modes_out::{
+    ModeRow, matrices_csv, matrices_json, mode_rows, modes_csv, modes_json, modes_table,
+};
 pub use numbers::clean;
 pub use paper_figures::{comfort_figure, contact_figure, paper_figures};
 pub use report::{Provenance, ResultFile, summary_markdown};

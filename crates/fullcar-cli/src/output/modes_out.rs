@@ -223,3 +223,39 @@ fn shown_shares(shares: &[f64]) -> Vec<f64> {
         })
         .collect()
 }
+
+/// The model's matrices as long CSV: `matrix,row,column,value`, every entry, shortest
+/// round-trip floats.
+pub fn matrices_csv(matrices: &[fullcar::analysis::NamedMatrix]) -> String {
+    let mut writer = csv::Writer::from_writer(Vec::new());
+    let _ = writer.write_record(["matrix", "row", "column", "value"]);
+    for m in matrices {
+        for (row, values) in m.rows.iter().zip(&m.values) {
+            for (column, value) in m.columns.iter().zip(values) {
+                let _ = writer.write_record([m.name, row, column, &value.to_string()]);
+            }
+        }
+    }
+    String::from_utf8(writer.into_inner().unwrap_or_default()).unwrap_or_default()
+}
+
+/// The model's matrices as JSON: one object per matrix.
+pub fn matrices_json(matrices: &[fullcar::analysis::NamedMatrix]) -> String {
+    let document: serde_json::Map<String, serde_json::Value> = matrices
+        .iter()
+        .map(|m| {
+            (
+                m.name.to_string(),
+                serde_json::json!({
+                    "description": m.description,
+                    "rows": m.rows,
+                    "columns": m.columns,
+                    "values": m.values,
+                }),
+            )
+        })
+        .collect();
+    let mut text = serde_json::to_string_pretty(&document).unwrap_or_default();
+    text.push('\n');
+    text
+}

@@ -3,6 +3,7 @@
 mod comfort;
 mod frf;
 mod history;
+mod matrices;
 mod modes;
 mod outputs;
 mod peaks;
@@ -19,6 +20,7 @@ pub use frf::{
     log_frequencies, steady_state_against_speed, unwrapped_phase_deg,
 };
 pub use history::TimeHistory;
+pub use matrices::{NamedMatrix, model_matrices};
 pub use modes::{
     DampedKind, DampedMode, Shares, UndampedMode, damped_modes, mode_label, mode_label_with_wheels,
     resonant_speed, undamped_modes, wheel_pattern,
