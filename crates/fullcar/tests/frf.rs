@@ -9,7 +9,7 @@ use fullcar::analysis::{
     Response, RoadInput, frequency_response, log_frequencies, steady_state_against_speed,
     unwrapped_phase_deg,
 };
-use fullcar::model::{FullCar, N_DOF, Params};
+use fullcar::model::{Coordinate, FullCar, N_DOF, Params};
 use fullcar::numerics::{Method, RunSettings, Trajectory, simulate};
 use fullcar::road::{PaperSine, Road};
 use nalgebra::Complex;
@@ -38,12 +38,34 @@ impl Road for EndlessSine {
 
 /// Amplitude of a response over the last `periods` whole periods of frequency `f`, by
 /// projection on sine and cosine (trapezoidal sums over whole periods are exact for them).
-fn amplitude(run: &Trajectory, response: Response, f: f64, periods: f64) -> f64 {
-    let i = response.coordinate.index();
-    let value = |k: usize| match response.name().as_str() {
-        n if n.ends_with("_ddot") => run.accelerations[k][i],
-        n if n.ends_with("_dot") => run.states[k][N_DOF + i],
-        _ => run.states[k][i],
+fn amplitude(car: &FullCar, run: &Trajectory, response: Response, f: f64, periods: f64) -> f64 {
+    // Each output read off the run as the simulate CSV defines it, independently of the
+    // frequency response's formulas: the tyre load from the road heights and the wheel, the
+    // deflection from the element's direction, the weighted acceleration from the filter run
+    // alongside.
+    let value = |k: usize| match response {
+        Response::Coordinate { coordinate, .. } => {
+            let i = coordinate.index();
+            match response.name().as_str() {
+                n if n.ends_with("_ddot") => run.accelerations[k][i],
+                n if n.ends_with("_dot") => run.states[k][N_DOF + i],
+                _ => run.states[k][i],
+            }
+        }
+        Response::TyreLoad(w) => {
+            car.params().k_r()[w]
+                * (run.inputs[k][w] - run.states[k][Coordinate::r_w1z.index() + w])
+        }
+        Response::Deflection(w) => {
+            let name = format!("k_w{}z", w + 1);
+            let element = car
+                .elements()
+                .iter()
+                .find(|e| e.stiffness_name() == name)
+                .unwrap();
+            (0..N_DOF).map(|i| element.g()[i] * run.states[k][i]).sum()
+        }
+        Response::Weighted(q) => run.weighted[k][usize::from(q == Coordinate::r_dy)],
     };
     let samples = (periods / f / run.dt).round() as usize;
     let start = run.len() - 1 - samples;
@@ -61,7 +83,9 @@ fn amplitude(run: &Trajectory, response: Response, f: f64, periods: f64) -> f64 
 fn the_frequency_response_is_the_steady_state_of_a_long_run() {
     // 60 s at v = 1 m/s: the slowest mode (decay 0.49 1/s) has fallen by e^-29 by the last 10 s.
     // The exact method's only approximation is the road held linear between 1 ms samples:
-    // about (2π f dt)²/12 of the amplitude, 1.3e-5 at 2 Hz (measured: 1.3e-5), so 1e-4.
+    // about (2π f dt)²/12 of the amplitude, 1.3e-5 at 2 Hz (measured: 1.3e-5), so 1e-4. A tyre
+    // load is the difference of the road and the wheel, which are close near the hop: it
+    // measures 4.4e-5 at 2.5 Hz, still inside.
     let car = FullCar::new(&common::lopsided_params()).unwrap();
     let settings = RunSettings {
         speed: 1.0,
@@ -74,6 +98,23 @@ fn the_frequency_response_is_the_steady_state_of_a_long_run() {
         ("theta_cx", 0.8, [0.0, 1.0, 0.0, 0.0], RoadInput::Wheel(1)),
         ("r_dy_dot", 2.0, [1.0; 4], RoadInput::InPhase),
         ("r_w3z", 1.5, [0.0, 0.0, 1.0, 0.0], RoadInput::Wheel(2)),
+        // The outputs built from the coordinates: a tyre's dynamic load, a corner's
+        // deflection, the seat's weighted accelerations (the Wk and Wd filters discretised
+        // with the car, exact in the same sense).
+        (
+            "tyre_load_1",
+            2.5,
+            [1.0, 0.0, 0.0, 0.0],
+            RoadInput::Wheel(0),
+        ),
+        (
+            "deflection_w4",
+            1.1,
+            [0.0, 0.0, 0.0, 1.0],
+            RoadInput::Wheel(3),
+        ),
+        ("a_wz", 1.7, [1.0; 4], RoadInput::InPhase),
+        ("a_wy", 0.9, [0.0, 1.0, 0.0, 0.0], RoadInput::Wheel(1)),
     ];
     for (name, f, weights, input) in cases {
         let response = Response::parse(name).unwrap();
@@ -84,7 +125,7 @@ fn the_frequency_response_is_the_steady_state_of_a_long_run() {
             weights,
         };
         let run = simulate(&car, &road, &settings).unwrap();
-        let measured = amplitude(&run, response, f, 10.0 * f);
+        let measured = amplitude(&car, &run, response, f, 10.0 * f);
         let predicted = 0.01 * frequency_response(&car, response, &input, f).norm();
         let error = (measured - predicted).abs() / predicted;
         eprintln!("{name} at {f} Hz: relative difference {error:e}");
@@ -117,7 +158,7 @@ fn the_steady_state_against_speed_is_the_long_run_on_an_endless_paper_road() {
     };
     let run = simulate(&car, &road, &settings).unwrap();
     let f = speed / (2.0 * paper.lambda());
-    let measured = amplitude(&run, response, f, 10.0);
+    let measured = amplitude(&car, &run, response, f, 10.0);
     let predicted = steady_state_against_speed(&car, &paper, response, &[speed]).unwrap()[0];
     let error = (measured - predicted).abs() / predicted;
     eprintln!("paper road at {speed} m/s: relative difference {error:e}");
@@ -134,7 +175,7 @@ fn responses_are_named_as_in_the_simulate_csv() {
         "theta_cx_ddot"
     );
     assert_eq!(Response::parse("r_w2y_dot").unwrap().unit(), "m/s");
-    assert_eq!(Response::names().len(), 42);
+    assert_eq!(Response::names().len(), 52);
     let err = Response::parse("r_dz_acc").unwrap_err().to_string();
     assert!(err.contains("unknown response `r_dz_acc`"), "{err}");
     assert!(

@@ -153,18 +153,41 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             outputs: Outputs {
                 peaks: true,
                 velocity_peaks: true,
+                road_holding: true,
+                working_space: true,
                 ..Outputs::none()
             },
         };
+        if let Response::Weighted(_) = response {
+            return Err(super::Usage(format!(
+                "--against-speed compares peaks, and a weighted acceleration's is not one the sweep reports: use {} without --against-speed, or its r.m.s. in `fullcar sweep`",
+                response.name()
+            ))
+            .into());
+        }
         let summaries = sweep(&base, "speed", &speeds, &|_| {}).map_err(fullcar::Error::from)?;
-        let i = response.coordinate.index();
         let transient: Vec<f64> = summaries
             .iter()
-            .map(|s| match (response.derivative, s.peaks, s.velocity_peaks) {
-                (Derivative::Displacement, Some(p), _) => p.displacement[i],
-                (Derivative::Velocity, _, Some(v)) => v[i],
-                (Derivative::Acceleration, Some(p), _) => p.acceleration[i],
-                _ => f64::NAN,
+            .map(|s| match response {
+                Response::Coordinate {
+                    coordinate,
+                    derivative,
+                } => {
+                    let i = coordinate.index();
+                    match (derivative, s.peaks, s.velocity_peaks) {
+                        (Derivative::Displacement, Some(p), _) => p.displacement[i],
+                        (Derivative::Velocity, _, Some(v)) => v[i],
+                        (Derivative::Acceleration, Some(p), _) => p.acceleration[i],
+                        _ => f64::NAN,
+                    }
+                }
+                Response::TyreLoad(w) => {
+                    s.road_holding.map_or(f64::NAN, |r| r.peak_dynamic_load[w])
+                }
+                Response::Deflection(w) => {
+                    s.working_space.map_or(f64::NAN, |ws| ws.deflections[w].0)
+                }
+                Response::Weighted(_) => f64::NAN,
             })
             .collect();
         let largest = |values: &[f64]| {

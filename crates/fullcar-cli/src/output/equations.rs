@@ -123,17 +123,29 @@ pub fn equation_line(
     elements: &[ForceElement],
     format: EquationFormat,
 ) -> String {
-    let mut line = format!(
+    let head = format!(
         "{} {}",
         symbol(equation.inertia, format),
         coordinate(equation.coordinate, Dots::Two, format)
     );
-    for t in &equation.terms {
-        line.push_str(&term(t, elements, format));
-    }
+    let terms: Vec<String> = equation
+        .terms
+        .iter()
+        .map(|t| term(t, elements, format))
+        .collect();
     match format {
-        EquationFormat::Markdown => line + " = 0",
-        EquationFormat::Latex => line + " &= 0",
+        EquationFormat::Markdown => head + &terms.concat() + " = 0",
+        // Two terms a line, continued under the first, so that an equation of ten terms fits a
+        // page: `m_c r̈_cz & − k_dz […] + … \\ &\quad + … = 0`.
+        EquationFormat::Latex => {
+            let lines: Vec<String> = terms.chunks(2).map(|c| c.concat()).collect();
+            let mut text = format!("{head} &{}", lines.first().cloned().unwrap_or_default());
+            for line in lines.iter().skip(1) {
+                text.push_str(" \\\\\n  &\\quad");
+                text.push_str(line);
+            }
+            text + " = 0"
+        }
     }
 }
 

@@ -1,6 +1,8 @@
 //! Steady-state frequency responses from the road to any response:
 //! `H(ω) = (iω)ⁿ e_qᵀ (K − ω² M + iω C)⁻¹ F u(ω)`, `n` = 0, 1, 2 for displacement, velocity,
-//! acceleration.
+//! acceleration; and to the outputs built from those: a tyre's dynamic load
+//! `k_ri (u_i − H_r_wiz)`, a suspension corner's deflection `gᵀH_q`, and the seat's ISO 2631-1
+//! weighted accelerations `W(iω) H_q̈`.
 
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -19,13 +21,23 @@ pub enum Derivative {
     Acceleration,
 }
 
-/// A response, named as in the `simulate` CSV: `r_dz`, `r_dz_dot`, `r_dz_ddot`.
+/// A response, named as in the `simulate` CSV (`r_dz`, `r_dz_dot`, `r_dz_ddot`, `a_wz`,
+/// `tyre_load_1`) or the sweep's deflection columns (`deflection_w1`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Response {
-    /// The coordinate.
-    pub coordinate: Coordinate,
-    /// The derivative.
-    pub derivative: Derivative,
+pub enum Response {
+    /// A coordinate or one of its derivatives.
+    Coordinate {
+        /// The coordinate.
+        coordinate: Coordinate,
+        /// The derivative.
+        derivative: Derivative,
+    },
+    /// The dynamic load of a tyre (0-based wheel), `k_ri (r_i − r_wiz)`, N.
+    TyreLoad(usize),
+    /// The deflection of a suspension corner (0-based), `δ` of its vertical element, m.
+    Deflection(usize),
+    /// The seat's weighted acceleration: `a_wz` (Wk of `r̈_dz`) or `a_wy` (Wd of `r̈_dy`), m/s².
+    Weighted(Coordinate),
 }
 
 /// Why a frequency response cannot be computed.
@@ -90,7 +102,8 @@ impl FrfError {
 crate::error::display_with_plain_names!(FrfError);
 
 impl Response {
-    /// Every response name, in the order of the simulate CSV.
+    /// Every response name: the coordinates and their derivatives in the order of the simulate
+    /// CSV, then `a_wz`, `a_wy`, `tyre_load_1..4`, `deflection_w1..4`.
     pub fn names() -> Vec<String> {
         Coordinate::ALL
             .iter()
@@ -101,11 +114,39 @@ impl Response {
                     format!("{}_ddot", q.name()),
                 ]
             })
+            .chain(["a_wz".to_string(), "a_wy".to_string()])
+            .chain((1..=N_WHEELS).map(|w| format!("tyre_load_{w}")))
+            .chain((1..=N_WHEELS).map(|w| format!("deflection_w{w}")))
             .collect()
     }
 
-    /// Parses a simulate-CSV column name.
+    /// A coordinate's response, `q`, `q̇` or `q̈`.
+    pub fn coordinate(coordinate: Coordinate, derivative: Derivative) -> Self {
+        Response::Coordinate {
+            coordinate,
+            derivative,
+        }
+    }
+
+    /// Parses a response name (see [`Response::names`]).
     pub fn parse(name: &str) -> Result<Self, FrfError> {
+        let wheel = |prefix: &str| {
+            name.strip_prefix(prefix)
+                .and_then(|n| n.parse::<usize>().ok())
+                .filter(|n| (1..=N_WHEELS).contains(n))
+                .map(|n| n - 1)
+        };
+        if let Some(w) = wheel("tyre_load_") {
+            return Ok(Response::TyreLoad(w));
+        }
+        if let Some(w) = wheel("deflection_w") {
+            return Ok(Response::Deflection(w));
+        }
+        match name {
+            "a_wz" => return Ok(Response::Weighted(Coordinate::r_dz)),
+            "a_wy" => return Ok(Response::Weighted(Coordinate::r_dy)),
+            _ => {}
+        }
         let (base, derivative) = if let Some(base) = name.strip_suffix("_ddot") {
             (base, Derivative::Acceleration)
         } else if let Some(base) = name.strip_suffix("_dot") {
@@ -114,10 +155,7 @@ impl Response {
             (name, Derivative::Displacement)
         };
         match Coordinate::ALL.iter().find(|q| q.name() == base) {
-            Some(&coordinate) => Ok(Self {
-                coordinate,
-                derivative,
-            }),
+            Some(&coordinate) => Ok(Response::coordinate(coordinate, derivative)),
             None => {
                 let names = Self::names();
                 let suggestion =
@@ -132,20 +170,39 @@ impl Response {
 
     /// The name, as in the simulate CSV.
     pub fn name(&self) -> String {
-        match self.derivative {
-            Derivative::Displacement => self.coordinate.name().to_string(),
-            Derivative::Velocity => format!("{}_dot", self.coordinate.name()),
-            Derivative::Acceleration => format!("{}_ddot", self.coordinate.name()),
+        match *self {
+            Response::Coordinate {
+                coordinate,
+                derivative,
+            } => match derivative {
+                Derivative::Displacement => coordinate.name().to_string(),
+                Derivative::Velocity => format!("{}_dot", coordinate.name()),
+                Derivative::Acceleration => format!("{}_ddot", coordinate.name()),
+            },
+            Response::TyreLoad(w) => format!("tyre_load_{}", w + 1),
+            Response::Deflection(w) => format!("deflection_w{}", w + 1),
+            Response::Weighted(q) if q == Coordinate::r_dy => "a_wy".into(),
+            Response::Weighted(_) => "a_wz".into(),
         }
     }
 
     /// The response's SI unit.
     pub fn unit(&self) -> String {
-        let unit = self.coordinate.unit();
-        match self.derivative {
-            Derivative::Displacement => unit.to_string(),
-            Derivative::Velocity => format!("{unit}/s"),
-            Derivative::Acceleration => format!("{unit}/s²"),
+        match *self {
+            Response::Coordinate {
+                coordinate,
+                derivative,
+            } => {
+                let unit = coordinate.unit();
+                match derivative {
+                    Derivative::Displacement => unit.to_string(),
+                    Derivative::Velocity => format!("{unit}/s"),
+                    Derivative::Acceleration => format!("{unit}/s²"),
+                }
+            }
+            Response::TyreLoad(_) => "N".into(),
+            Response::Deflection(_) => "m".into(),
+            Response::Weighted(_) => "m/s²".into(),
         }
     }
 }
@@ -216,12 +273,41 @@ pub fn frequency_response(
         return Complex::new(f64::NAN, f64::NAN);
     };
     let iw = Complex::new(0.0, omega);
-    let factor = match response.derivative {
-        Derivative::Displacement => Complex::new(1.0, 0.0),
-        Derivative::Velocity => iw,
-        Derivative::Acceleration => iw * iw,
-    };
-    q[response.coordinate.index()] * factor
+    match response {
+        Response::Coordinate {
+            coordinate,
+            derivative,
+        } => {
+            let factor = match derivative {
+                Derivative::Displacement => Complex::new(1.0, 0.0),
+                Derivative::Velocity => iw,
+                Derivative::Acceleration => iw * iw,
+            };
+            q[coordinate.index()] * factor
+        }
+        Response::TyreLoad(w) => {
+            let k = car.params().k_r()[w];
+            let wheel = Coordinate::ALL[Coordinate::r_w1z.index() + w];
+            (input.heights(omega)[w] - q[wheel.index()]) * k
+        }
+        Response::Deflection(w) => {
+            let name = format!("k_w{}z", w + 1);
+            car.elements()
+                .iter()
+                .find(|e| e.stiffness_name() == name)
+                .map_or(Complex::new(f64::NAN, f64::NAN), |e| {
+                    e.g().iter().zip(q.iter()).map(|(g, q)| q * *g).sum()
+                })
+        }
+        Response::Weighted(seat) => {
+            let weighting = crate::numerics::SEAT_WEIGHTINGS
+                .iter()
+                .find(|(q, _)| *q == seat)
+                .map(|(_, w)| *w)
+                .unwrap_or(crate::numerics::Weighting::Wk);
+            q[seat.index()] * iw * iw * weighting.response(f)
+        }
+    }
 }
 
 /// The most frequencies a frequency response may have.

@@ -92,8 +92,8 @@ impl Weighting {
             .unwrap_or_else(|| Siso::realise(&[1.0], &[1.0]))
     }
 
-    /// `|W(f)|`, from the factors.
-    pub fn magnitude(self, f: f64) -> f64 {
+    /// `W(i 2π f)`, from the factors.
+    pub fn response(self, f: f64) -> Complex<f64> {
         let s = Complex::new(0.0, TAU * f);
         let eval = |coefficients: &[f64]| {
             coefficients
@@ -104,7 +104,11 @@ impl Weighting {
             .iter()
             .map(|(num, den)| eval(num) / eval(den))
             .product::<Complex<f64>>()
-            .norm()
+    }
+
+    /// `|W(f)|`, from the factors.
+    pub fn magnitude(self, f: f64) -> f64 {
+        self.response(f).norm()
     }
 }
 
