@@ -181,7 +181,7 @@ impl Response {
             },
             Response::TyreLoad(w) => format!("tyre_load_{}", w + 1),
             Response::Deflection(w) => format!("deflection_w{}", w + 1),
-            Response::Weighted(q) if q == Coordinate::r_dy => "a_wy".into(),
+            Response::Weighted(Coordinate::r_dy) => "a_wy".into(),
             Response::Weighted(_) => "a_wz".into(),
         }
     }
