@@ -186,6 +186,14 @@ impl ModelArgs {
 }
 
 impl RoadArgs {
+    /// The measured profile's path as a road file should name it: absolute, since the road
+    /// file may be saved anywhere and its paths are read relative to where it is.
+    fn profile_path(&self) -> Option<PathBuf> {
+        self.road_csv
+            .as_ref()
+            .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()))
+    }
+
     /// Records the road file and the measured profile as inputs.
     fn declare_inputs(&self, outputs: &mut crate::output::OutputFiles) {
         if let Some(path) = &self.road_file {

@@ -76,7 +76,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     let road = spec
         .build(params.a + params.b, args.length)
         .map_err(fullcar::Error::from)?;
-    let mut text = fullcar::config::road_to_toml(&spec, args.road.road_csv.as_deref());
+    let mut text = fullcar::config::road_to_toml(&spec, args.road.profile_path().as_deref());
     if let RoadSpec::PaperSine(settings) = &spec {
         let lags = settings.lags(params.a + params.b);
         let _ = writeln!(

@@ -136,7 +136,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let meta = RunMetadata {
         command: command_line(),
         road: spec.name().to_string(),
-        road_file: fullcar::config::road_to_toml(&spec, args.road.road_csv.as_deref()),
+        road_file: fullcar::config::road_to_toml(&spec, args.road.profile_path().as_deref()),
         speed: settings.speed,
         duration: Some(settings.duration),
         dt: settings.dt,

@@ -221,7 +221,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         let meta = RunMetadata {
             command: command_line(),
             road: base.road.name().to_string(),
-            road_file: fullcar::config::road_to_toml(&base.road, args.road.road_csv.as_deref()),
+            road_file: fullcar::config::road_to_toml(
+                &base.road,
+                args.road.profile_path().as_deref(),
+            ),
             speed: base.speed,
             duration: match base.length {
                 RunLength::Duration(d) => Some(d),

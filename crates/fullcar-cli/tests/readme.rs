@@ -1,0 +1,83 @@
+//! Every command of the README runs as written, in order, in a fresh directory holding what
+//! the README's commands read (`examples/`, `docs/roads/measured_example.csv`): each line of
+//! its `sh` blocks that starts with `fullcar` (or is the first screen's `cargo run --release --
+//! reproduce`) is run by the shell with the built binary first on `PATH`, and must succeed.
+//! Files a command writes stay for the ones after it (`fullcar params > car.toml`, then
+//! `--config car.toml`).
+
+use std::path::Path;
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}
+
+/// The README's command lines, comments cut, in order.
+fn commands(readme: &str) -> Vec<String> {
+    let mut inside = false;
+    let mut out = Vec::new();
+    for line in readme.lines() {
+        if line.starts_with("```") {
+            inside = !inside && line.trim() == "```sh";
+            continue;
+        }
+        if !inside {
+            continue;
+        }
+        let command = match line.find("  #") {
+            Some(i) => &line[..i],
+            None => line,
+        }
+        .trim();
+        if let Some(rest) = command.strip_prefix("cargo run --release -- ") {
+            out.push(format!("fullcar {rest}"));
+        } else if command.starts_with("fullcar ") {
+            out.push(command.to_string());
+        }
+    }
+    out
+}
+
+#[test]
+fn every_readme_command_runs_as_written_in_order() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let commands = commands(&readme);
+    assert!(commands.len() >= 30, "{} commands found", commands.len());
+    let dir = tempfile::tempdir().unwrap();
+    copy_dir(&root.join("examples"), &dir.path().join("examples"));
+    std::fs::create_dir_all(dir.path().join("docs/roads")).unwrap();
+    std::fs::copy(
+        root.join("docs/roads/measured_example.csv"),
+        dir.path().join("docs/roads/measured_example.csv"),
+    )
+    .unwrap();
+    let binary = assert_cmd::cargo::cargo_bin("fullcar");
+    let path = format!(
+        "{}:{}",
+        binary.parent().unwrap().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    for command in &commands {
+        let output = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(command)
+            .current_dir(dir.path())
+            .env("PATH", &path)
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "`{command}` failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+}
