@@ -3,7 +3,31 @@
 use nalgebra::Complex;
 
 use super::figure::{Figure, Panel, Series};
-use fullcar::analysis::{Response, unwrapped_phase_deg};
+use fullcar::analysis::{Derivative, Response, unwrapped_phase_deg};
+
+/// A response in words, with its name: `seat vertical acceleration r_dz_ddot`.
+fn words(response: Response) -> String {
+    let what = match response {
+        Response::Coordinate {
+            coordinate,
+            derivative,
+        } => {
+            let kind = match derivative {
+                Derivative::Displacement => "",
+                Derivative::Velocity => " velocity",
+                Derivative::Acceleration => " acceleration",
+            };
+            format!("{}{kind}", coordinate.motion())
+        }
+        Response::TyreLoad(w) => format!("dynamic load of tyre {}", w + 1),
+        Response::Deflection(w) => format!("deflection of suspension corner {}", w + 1),
+        Response::Weighted(fullcar::model::Coordinate::r_dy) => {
+            "seat lateral acceleration weighted by Wd".into()
+        }
+        Response::Weighted(_) => "seat vertical acceleration weighted by Wk".into(),
+    };
+    format!("{what} {}", response.name())
+}
 
 /// Magnitude (log-log) and phase of a frequency response per metre of road.
 pub fn frf_figure(
@@ -22,7 +46,7 @@ pub fn frf_figure(
         x: frequencies.to_vec(),
         panels: vec![
             Panel {
-                title: format!("|H|, {name} per metre of road"),
+                title: format!("|H|, {} per metre of road", words(response)),
                 y_label: format!("|H| {unit}"),
                 series: vec![Series {
                     label: format!("|H| {name}"),
@@ -70,7 +94,7 @@ pub fn speed_response_figure(
         x: speeds.to_vec(),
         panels: vec![Panel {
             title: format!("steady-state amplitude and transient peak of {name}"),
-            y_label: format!("{name} ({})", response.unit()),
+            y_label: format!("{} ({})", words(response), response.unit()),
             series: vec![
                 Series {
                     label: "steady-state amplitude, endless sine".into(),
