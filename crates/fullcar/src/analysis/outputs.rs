@@ -409,12 +409,26 @@ impl Plan {
     /// accelerations read from the trajectory (which records them).
     pub fn summarise(&self, trajectory: &Trajectory) -> RunSummary {
         let mut accumulator = Accumulator::new(&self.probes);
-        let seat_axis = |signal: &Signal| {
-            SEAT_WEIGHTINGS
+        // What the trajectory already holds is read from it, not evaluated again from its row:
+        // the states, the accelerations (with the nonlinear corrections in them) and the
+        // weighted seat accelerations.
+        enum Source {
+            Weighted(usize),
+            State(usize),
+            Acceleration(usize),
+            Row,
+        }
+        let source = |signal: &Signal| match *signal {
+            Signal::Displacement(q) => Source::State(q.index()),
+            Signal::Velocity(q) => Source::State(N_DOF + q.index()),
+            Signal::Acceleration(q) => Source::Acceleration(q.index()),
+            Signal::Weighted(q, w) => SEAT_WEIGHTINGS
                 .iter()
-                .position(|&(q, w)| *signal == Signal::Weighted(q, w))
+                .position(|&pair| pair == (q, w))
+                .map_or(Source::Row, Source::Weighted),
+            _ => Source::Row,
         };
-        let axes: Vec<Option<usize>> = self.signals.iter().map(seat_axis).collect();
+        let sources: Vec<Source> = self.signals.iter().map(source).collect();
         let mut values = vec![0.0; self.probes.len()];
         for k in 0..trajectory.len() {
             let (u, x) = (&trajectory.inputs[k], &trajectory.states[k]);
@@ -425,10 +439,12 @@ impl Plan {
                 psi,
                 ..Sample::default()
             };
-            for ((value, probe), axis) in values.iter_mut().zip(&self.probes).zip(&axes) {
-                *value = match axis {
-                    Some(axis) => trajectory.weighted[k][*axis],
-                    None => probe.row.eval(&sample),
+            for ((value, probe), source) in values.iter_mut().zip(&self.probes).zip(&sources) {
+                *value = match *source {
+                    Source::Weighted(axis) => trajectory.weighted[k][axis],
+                    Source::State(i) => x[i],
+                    Source::Acceleration(i) => trajectory.accelerations[k][i],
+                    Source::Row => probe.row.eval(&sample),
                 };
             }
             accumulator.observe_values(k, &values);

@@ -1,0 +1,277 @@
+"""fullcar: ride dynamics of a 14-degree-of-freedom full car with a passenger seat.
+
+The model of Eroğlu's paper (a full car with a seat moving vertically and laterally), built
+from the paper's energy functions and simulated exactly (the first-order-hold exponential, or
+stepped exactly between events for tyres that leave the road). SI units, the paper's symbols.
+
+>>> import fullcar
+>>> car = fullcar.Car(m_c=500)
+>>> run = fullcar.simulate(car, speed=20.0)
+>>> round(float(abs(run.q_ddot["r_dz"]).max()), 2)
+17.92
+>>> df = fullcar.sweep(car, "speed", [10.0, 20.0])
+>>> list(df.columns[:3])
+['speed', 'max_abs_r_dz', 'max_abs_r_dz_ddot']
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict, Iterable, List, Optional, Sequence
+
+import numpy as np
+
+from . import _fullcar, roads
+from ._fullcar import Car, __version__
+
+__all__ = [
+    "Car",
+    "COORDINATES",
+    "SimulationResult",
+    "StateSpace",
+    "frf",
+    "modes",
+    "parameters",
+    "roads",
+    "simulate",
+    "state_space",
+    "sweep",
+]
+
+#: The coordinates of eq. 5, in order: seat, body, wheels.
+COORDINATES: List[str] = _fullcar.coordinates()
+
+
+def _number(name: str, value) -> float:
+    """``value`` as a float, or a TypeError that names the argument."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a number (SI units), not {type(value).__name__}")
+    return float(value)
+
+
+def parameters():
+    """Every parameter as a pandas DataFrame: name, unit, description."""
+    import pandas as pd
+
+    return pd.DataFrame(_fullcar.parameters(), columns=["name", "unit", "description"])
+
+
+@dataclass
+class SimulationResult:
+    """One run's time history and what it reports.
+
+    Attributes:
+        t: time, s (samples every ``dt``).
+        x: distance travelled, m.
+        r: road heights under wheels 1-4 (right front, left front, right rear, left rear),
+            an array of shape (samples, 4), m.
+        q, q_dot, q_ddot: each coordinate's displacement (m, rad), velocity and acceleration,
+            keyed by name (``"r_dz"``, ``"theta_cx"``, …).
+        a_w: the ISO 2631-1 weighted seat accelerations ``a_wz``, ``a_wy``, m/s².
+        tyre_load: dynamic tyre loads, shape (samples, 4), N.
+        tyre_force: total tyre forces (static load included), shape (samples, 4), N.
+        metrics: the run's comfort, road-holding and working-space figures, named as the
+            columns of a sweep (``a_wz_rms``, ``vdv_z``, ``tyre_load_peak_w1``, …).
+        events: mode switches of the nonlinear car (0 for the linear one).
+    """
+
+    columns: List[str]
+    data: np.ndarray
+    metrics: Dict[str, float]
+    events: int = 0
+    modes: int = 1
+    t: np.ndarray = field(init=False)
+    x: np.ndarray = field(init=False)
+    r: np.ndarray = field(init=False)
+    q: Dict[str, np.ndarray] = field(init=False)
+    q_dot: Dict[str, np.ndarray] = field(init=False)
+    q_ddot: Dict[str, np.ndarray] = field(init=False)
+    a_w: Dict[str, np.ndarray] = field(init=False)
+    tyre_load: np.ndarray = field(init=False)
+    tyre_force: np.ndarray = field(init=False)
+
+    def __post_init__(self):
+        index = {name: i for i, name in enumerate(self.columns)}
+        column = lambda name: self.data[:, index[name]]  # noqa: E731
+        self.t = column("t")
+        self.x = column("x")
+        self.r = self.data[:, [index[f"r_{i}"] for i in range(1, 5)]]
+        self.q = {q: column(q) for q in COORDINATES}
+        self.q_dot = {q: column(f"{q}_dot") for q in COORDINATES}
+        self.q_ddot = {q: column(f"{q}_ddot") for q in COORDINATES}
+        self.a_w = {"a_wz": column("a_wz"), "a_wy": column("a_wy")}
+        self.tyre_load = self.data[:, [index[f"tyre_load_{i}"] for i in range(1, 5)]]
+        self.tyre_force = self.data[:, [index[f"tyre_force_{i}"] for i in range(1, 5)]]
+
+    def to_pandas(self):
+        """The time history as a DataFrame with the command line's CSV columns."""
+        import pandas as pd
+
+        return pd.DataFrame(self.data, columns=self.columns)
+
+    def __len__(self) -> int:
+        return self.data.shape[0]
+
+
+def simulate(
+    car: Car,
+    speed: float = 20.0,
+    duration: float = 6.25,
+    dt: float = 1e-3,
+    method: str = "exact",
+    road: Optional[roads.Road] = None,
+    contact: Optional[str] = None,
+    model: str = "energy",
+    k_z: float = 1.0,
+    k_y: float = 1.0,
+    window: Optional[float] = None,
+) -> SimulationResult:
+    """One run at constant ``speed`` (m/s) for ``duration`` s, sampled every ``dt`` s.
+
+    ``method`` is ``"exact"`` (default), ``"euler"`` or ``"rk4"``; ``road`` one of
+    :mod:`fullcar.roads` (default: the paper's sine); ``contact`` ``"linear"`` or
+    ``"unilateral"`` overrides the car's. The GIL is released while the run is computed.
+
+    >>> run = simulate(Car(), speed=10.0, duration=1.0)
+    >>> len(run), float(run.t[-1])
+    (1001, 1.0)
+    """
+    columns, data, metrics, events, mode_count = _fullcar.simulate(
+        car,
+        _number("speed", speed),
+        _number("duration", duration),
+        _number("dt", dt),
+        method,
+        road,
+        contact,
+        model,
+        _number("k_z", k_z),
+        _number("k_y", k_y),
+        None if window is None else _number("window", window),
+    )
+    return SimulationResult(columns, data, dict(metrics), events, mode_count)
+
+
+def sweep(
+    car: Car,
+    name: str,
+    values: Iterable[float],
+    *,
+    speed: float = 20.0,
+    duration: float = 6.25,
+    distance: Optional[float] = None,
+    dt: float = 1e-3,
+    method: str = "exact",
+    road: Optional[roads.Road] = None,
+    contact: Optional[str] = None,
+    model: str = "energy",
+    outputs: Optional[Sequence[str]] = None,
+    k_z: float = 1.0,
+    k_y: float = 1.0,
+    window: Optional[float] = None,
+):
+    """Runs at each of ``values`` of ``name`` (``"speed"``, a parameter or a group such as
+    ``"k_wz"``) and returns a DataFrame with the command line's sweep columns: the swept name,
+    then the peaks, comfort, road holding and working space (``outputs`` chooses the groups:
+    ``"peaks"``, ``"comfort"``, ``"road-holding"``, ``"working-space"``). A speed sweep uses the
+    batched kernel; every sweep uses all cores, with the GIL released.
+
+    >>> df = sweep(Car(), "k_wz", [20000.0, 30000.0], outputs=["peaks"])
+    >>> df.shape
+    (2, 29)
+    """
+    import pandas as pd
+
+    values = [_number("values", v) for v in values]
+    columns, data = _fullcar.sweep(
+        car,
+        name,
+        values,
+        _number("speed", speed),
+        _number("duration", duration),
+        None if distance is None else _number("distance", distance),
+        _number("dt", dt),
+        method,
+        road,
+        contact,
+        model,
+        None if outputs is None else list(outputs),
+        _number("k_z", k_z),
+        _number("k_y", k_y),
+        None if window is None else _number("window", window),
+    )
+    frame = pd.DataFrame(data, columns=columns)
+    frame.insert(0, name, values)
+    return frame
+
+
+def modes(car: Car, lam: float = 5.0):
+    """The undamped and damped modes as a DataFrame: frequencies (Hz), damping ratios, what
+    moves (``label``) and the speed at which the sine road of half-wavelength ``lam`` (m)
+    meets each, ``v = 2 λ f``."""
+    import pandas as pd
+
+    return pd.DataFrame(_fullcar.modes(car, lam))
+
+
+def frf(
+    car: Car,
+    output: str = "r_dz_ddot",
+    input: str = "wheel1",
+    freqs: Optional[Sequence[float]] = None,
+    speed: float = 20.0,
+) -> np.ndarray:
+    """The steady-state frequency response per metre of road, a complex array over ``freqs``
+    (Hz; default 400 log-spaced points from 0.1 to 30 Hz). ``output`` is a coordinate with an
+    optional ``_dot``/``_ddot``, ``tyre_load_1..4``, ``deflection_w1..4``, ``a_wz`` or
+    ``a_wy``; ``input`` is ``"wheel1"``..``"wheel4"``, ``"in-phase"`` or ``"paper-road"`` (the
+    paper's wheel delays at ``speed``)."""
+    if freqs is None:
+        freqs = np.geomspace(0.1, 30.0, 400)
+    re, im = _fullcar.frf(car, [_number("freqs", f) for f in freqs], output, input, _number("speed", speed))
+    return np.asarray(re) + 1j * np.asarray(im)
+
+
+class StateSpace(tuple):
+    """``(A, B, C, D)`` of ``ẋ = A x + B r``, ``y = C x + D r`` with ``x = [q; q̇]``,
+    ``y = [q; q̇; q̈]`` and ``r`` the four road heights, with the names of the states, inputs
+    and outputs: hand it to ``scipy.signal.StateSpace(*ss)`` or python-control. ``M``, ``C_q``
+    (damping), ``K`` and ``F`` of the equations of motion are attributes too."""
+
+    states: List[str]
+    inputs: List[str]
+    outputs: List[str]
+
+    def __new__(cls, matrices):
+        by_name = {name: (rows, columns, values) for name, rows, columns, values in matrices}
+        self = super().__new__(
+            cls, (by_name["A"][2], by_name["B"][2], by_name["C_y"][2], by_name["D_y"][2])
+        )
+        self.states = list(by_name["A"][0])
+        self.inputs = list(by_name["B"][1])
+        self.outputs = list(by_name["C_y"][0])
+        self.M, self.C_q, self.K, self.F = (by_name[n][2] for n in ("M", "C", "K", "F"))
+        self.coordinates = list(by_name["M"][0])
+        return self
+
+    @property
+    def A(self):
+        return self[0]
+
+    @property
+    def B(self):
+        return self[1]
+
+    @property
+    def C(self):
+        return self[2]
+
+    @property
+    def D(self):
+        return self[3]
+
+
+def state_space(car: Car) -> StateSpace:
+    """The car's state space with named rows: see :class:`StateSpace`."""
+    return StateSpace(car.matrices())
+

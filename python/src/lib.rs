@@ -1,0 +1,546 @@
+//! The Python face of fullcar: the core library's runs, sweeps, modes, frequency responses and
+//! roads, returning numpy arrays. The Python package `fullcar` (in `python/fullcar/`) wraps this
+//! module, `fullcar._fullcar`, in the API users call; errors are the library's, worded with
+//! Python's keyword names (`dt=-1`), and every computation runs with the GIL released.
+
+use std::str::FromStr;
+use std::sync::Arc;
+
+use fullcar::analysis::{
+    ComfortSettings, Outputs, Response, RoadInput, RunLength, SweepBase, TimeHistory, damped_modes,
+    frequency_response, mode_label_with_wheels, model_matrices, simulate_and_summarise,
+    sweep as core_sweep, undamped_modes,
+};
+use fullcar::config::{RoadRequest, vehicle_from_toml, vehicle_to_toml};
+use fullcar::model::{Contact, Coordinate, DamperLaw, FullCar, ModelVariant, PARAMETERS, Vehicle};
+use fullcar::numerics::{Method, RunSettings};
+use fullcar::road::{PaperSine, Profile, RoadSpec};
+use fullcar::{Error, ErrorKind, Setting, Vocabulary};
+use numpy::{IntoPyArray, PyArray2, PyArrayMethods};
+use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+
+/// Settings named as the keyword arguments of the Python functions: `dt=-1`.
+struct Keywords;
+
+impl Vocabulary for Keywords {
+    fn name(&self, setting: Setting) -> String {
+        match setting {
+            Setting::Param => "name".into(),
+            Setting::Values => "values".into(),
+            other => other.name().into(),
+        }
+    }
+
+    fn assignment(&self, setting: Setting, value: &dyn std::fmt::Display) -> String {
+        format!("{}={value}", self.name(setting))
+    }
+}
+
+/// A library error as a Python exception: bad input is a `ValueError`, a file that cannot be
+/// read an `OSError`; the message names the value in Python's words.
+fn python_error(error: impl Into<Error>) -> PyErr {
+    let error = error.into();
+    let message = error.describe(&Keywords);
+    match error.kind() {
+        ErrorKind::BadInput => PyValueError::new_err(message),
+        ErrorKind::Io => PyOSError::new_err(message),
+    }
+}
+
+/// The corners a damper table's key names: `damper_w2z` → corner 2, `damper_wz` → all four.
+fn damper_corners(key: &str) -> Option<Vec<usize>> {
+    let rest = key.strip_prefix("damper_w")?.strip_suffix('z')?;
+    match rest {
+        "" => Some((0..4).collect()),
+        n => n
+            .parse::<usize>()
+            .ok()
+            .filter(|n| (1..=4).contains(n))
+            .map(|n| vec![n - 1]),
+    }
+}
+
+/// A car: the paper's parameters and the elements beyond its linear model.
+#[pyclass(module = "fullcar._fullcar", name = "Car", from_py_object)]
+#[derive(Clone)]
+struct Car {
+    vehicle: Vehicle,
+}
+
+impl Car {
+    /// Applies keyword settings over this car: parameters and groups (`m_c`, `k_wz`), the
+    /// nonlinear settings (`k_wz_stop`, `c_w1z_rebound`, …), `contact` and damper tables.
+    fn apply(&mut self, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+        let Some(settings) = settings else {
+            return Ok(());
+        };
+        // Groups first, then single values, whatever the order given: as parameter files do.
+        let mut items: Vec<(String, Bound<'_, PyAny>)> = settings
+            .iter()
+            .map(|(k, v)| Ok((k.extract::<String>()?, v)))
+            .collect::<PyResult<_>>()?;
+        let is_group = |key: &str| {
+            fullcar::model::GROUPS.contains(&key) || key.contains("_wz_") || key == "damper_wz"
+        };
+        items.sort_by_key(|(k, _)| !is_group(k));
+        for (key, value) in items {
+            if key == "contact" {
+                let word: String = value.extract().map_err(|_| {
+                    PyTypeError::new_err("contact must be a string: 'linear' or 'unilateral'")
+                })?;
+                self.vehicle.nonlinear.contact = Contact::from_str(&word).map_err(python_error)?;
+            } else if let Some(corners) = damper_corners(&key) {
+                let points: Vec<(f64, f64)> = value.extract().map_err(|_| {
+                    PyTypeError::new_err(format!(
+                        "{key} must be a list of (velocity, force) pairs, m/s and N"
+                    ))
+                })?;
+                for corner in corners {
+                    self.vehicle.nonlinear.dampers[corner] = DamperLaw::Table(points.clone());
+                }
+            } else {
+                let number: f64 = value.extract().map_err(|_| {
+                    PyTypeError::new_err(format!("{key} must be a number (SI units)"))
+                })?;
+                self.vehicle.set(&key, number).map_err(python_error)?;
+            }
+        }
+        self.vehicle.validate().map_err(python_error)?;
+        Ok(())
+    }
+
+    fn car(&self) -> PyResult<FullCar> {
+        FullCar::new(&self.vehicle.params).map_err(python_error)
+    }
+}
+
+#[pymethods]
+impl Car {
+    /// `Car(**params)`: Table 1's car with the given parameters changed.
+    #[new]
+    #[pyo3(signature = (**params))]
+    fn new(params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut car = Car {
+            vehicle: Vehicle::default(),
+        };
+        car.apply(params)?;
+        Ok(car)
+    }
+
+    /// A car from a TOML parameter file, as `fullcar params` writes.
+    #[staticmethod]
+    fn from_toml(path: std::path::PathBuf) -> PyResult<Self> {
+        let vehicle = fullcar::config::read_vehicle_file(&path).map_err(python_error)?;
+        vehicle.validate().map_err(python_error)?;
+        Ok(Car { vehicle })
+    }
+
+    /// A car from the text of a TOML parameter file.
+    #[staticmethod]
+    fn from_toml_string(text: &str) -> PyResult<Self> {
+        let mut vehicle = Vehicle::default();
+        vehicle_from_toml(text, "toml", &mut vehicle).map_err(python_error)?;
+        vehicle.validate().map_err(python_error)?;
+        Ok(Car { vehicle })
+    }
+
+    /// The car as the text of a TOML parameter file.
+    fn to_toml(&self) -> String {
+        vehicle_to_toml(&self.vehicle)
+    }
+
+    /// A copy with the given parameters changed.
+    #[pyo3(signature = (**params))]
+    fn with_(&self, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut car = self.clone();
+        car.apply(params)?;
+        Ok(car)
+    }
+
+    /// Every parameter of the paper's model, by name, SI units.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let dict = PyDict::new(py);
+        for p in PARAMETERS {
+            dict.set_item(p.name, self.vehicle.params.get(p.name).unwrap_or(f64::NAN))?;
+        }
+        Ok(dict)
+    }
+
+    /// How the tyres meet the road: `linear` or `unilateral`.
+    #[getter]
+    fn contact(&self) -> &'static str {
+        self.vehicle.nonlinear.contact.name()
+    }
+
+    /// The static loads of the four tyres, N.
+    fn static_tyre_loads(&self) -> PyResult<Vec<f64>> {
+        Ok(self.car()?.static_tyre_loads().to_vec())
+    }
+
+    /// The model's matrices: `[(name, rows, columns, values), …]` for M, C, K, F, A, B, C_y,
+    /// D_y.
+    fn matrices<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyTuple>>> {
+        let car = self.car()?;
+        model_matrices(&car)
+            .into_iter()
+            .map(|m| {
+                let (n, k) = (m.rows.len(), m.columns.len());
+                let flat: Vec<f64> = m.values.into_iter().flatten().collect();
+                let array = flat.into_pyarray(py).reshape([n, k])?;
+                (m.name, m.rows, m.columns, array).into_pyobject(py)
+            })
+            .collect()
+    }
+
+    /// `(A, B, C, D)` with named rows: a `fullcar.StateSpace` (x = [q; q̇], y = [q; q̇; q̈], the
+    /// four road heights in).
+    fn state_space<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let matrices = self.matrices(py)?;
+        py.import("fullcar")?
+            .getattr("StateSpace")?
+            .call1((matrices,))
+    }
+
+    /// Pickles as its parameter file, so that a Dask worker gets the same car.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let constructor = py.get_type::<Car>().getattr("from_toml_string")?;
+        Ok((constructor, (self.to_toml(),)))
+    }
+
+    fn __eq__(&self, other: &Car) -> bool {
+        self.vehicle == other.vehicle
+    }
+
+    fn __repr__(&self) -> String {
+        let defaults = Vehicle::default();
+        let changed: Vec<String> = PARAMETERS
+            .iter()
+            .filter(|p| self.vehicle.params.get(p.name) != defaults.params.get(p.name))
+            .map(|p| {
+                format!(
+                    "{}={}",
+                    p.name,
+                    self.vehicle.params.get(p.name).unwrap_or(f64::NAN)
+                )
+            })
+            .collect();
+        let mut text = format!("Car({}", changed.join(", "));
+        if self.vehicle.nonlinear != defaults.nonlinear {
+            if !changed.is_empty() {
+                text.push_str(", ");
+            }
+            text.push_str(&format!("contact='{}', …", self.contact()));
+        }
+        text + ")"
+    }
+}
+
+/// The road a Python `Road` object describes (its `kind`, `settings` and, for a measured road,
+/// `profile`), or the paper's sine.
+fn road_spec(road: Option<&Bound<'_, PyAny>>) -> PyResult<RoadSpec> {
+    let Some(road) = road else {
+        return Ok(RoadSpec::PaperSine(Default::default()));
+    };
+    let kind: String = road.getattr("kind")?.extract()?;
+    if kind == "measured" {
+        let (distance, right, left): (Vec<f64>, Vec<f64>, Vec<f64>) =
+            road.getattr("profile")?.extract()?;
+        let profile = Profile::new(distance, right, left).map_err(python_error)?;
+        return Ok(RoadSpec::Measured(Arc::new(profile)));
+    }
+    let settings: Bound<'_, PyDict> = road.getattr("settings")?.cast_into()?;
+    let mut pairs = Vec::new();
+    for (key, value) in settings.iter() {
+        let text = match value.extract::<bool>() {
+            Ok(b) => b.to_string(),
+            Err(_) => value.str()?.to_string(),
+        };
+        pairs.push((key.extract::<String>()?, text));
+    }
+    let request = RoadRequest {
+        kind: Some(kind),
+        settings: pairs,
+        settings_origin: "road".into(),
+        ..RoadRequest::default()
+    };
+    fullcar::config::road(&request).map_err(python_error)
+}
+
+fn method(name: &str) -> PyResult<Method> {
+    Method::from_str(name).map_err(PyValueError::new_err)
+}
+
+fn variant(name: &str) -> PyResult<ModelVariant> {
+    match name {
+        "energy" => Ok(ModelVariant::Energy),
+        "paper-printed" => Ok(ModelVariant::PaperPrinted),
+        other => Err(PyValueError::new_err(format!(
+            "model='{}' is not allowed: use 'energy' or 'paper-printed'",
+            other.chars().take(40).collect::<String>()
+        ))),
+    }
+}
+
+/// The car with a `contact` given to a run.
+fn vehicle_with(car: &Car, contact: Option<&str>) -> PyResult<Vehicle> {
+    let mut vehicle = car.vehicle.clone();
+    if let Some(contact) = contact {
+        vehicle.nonlinear.contact = Contact::from_str(contact).map_err(python_error)?;
+    }
+    vehicle.validate().map_err(python_error)?;
+    Ok(vehicle)
+}
+
+/// One run: `(columns, data, metrics, events, modes)`, `data` a (samples × columns) array with
+/// the columns of the command line's CSV, `metrics` the sweep's columns for this run.
+#[pyfunction]
+#[pyo3(signature = (car, speed=20.0, duration=6.25, dt=0.001, method="exact", road=None, contact=None, model="energy", k_z=1.0, k_y=1.0, window=None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    car: &Car,
+    speed: f64,
+    duration: f64,
+    dt: f64,
+    method: &str,
+    road: Option<&Bound<'py, PyAny>>,
+    contact: Option<&str>,
+    model: &str,
+    k_z: f64,
+    k_y: f64,
+    window: Option<f64>,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let vehicle = vehicle_with(car, contact)?;
+    let settings = RunSettings {
+        speed,
+        duration,
+        dt,
+        method: self::method(method)?,
+    };
+    settings.steps().map_err(python_error)?;
+    let model = FullCar::with_variant(&vehicle.params, variant(model)?).map_err(python_error)?;
+    let spec = road_spec(road)?;
+    let comfort = ComfortSettings { k_z, k_y, window };
+    let (columns, data, metrics, events, modes) = py
+        .detach(|| -> Result<_, Error> {
+            let road = spec.build(model.wheelbase(), speed.max(0.0) * duration)?;
+            let (trajectory, summary) = simulate_and_summarise(
+                &model,
+                &vehicle.nonlinear,
+                road.as_ref(),
+                &settings,
+                &comfort,
+            )?;
+            let history = TimeHistory::new(&model, &trajectory);
+            let columns = TimeHistory::header();
+            let mut data = Vec::with_capacity(history.len() * columns.len());
+            let mut row = Vec::new();
+            for k in 0..history.len() {
+                history.row(k, &mut row);
+                data.extend_from_slice(&row);
+            }
+            Ok((
+                columns,
+                data,
+                summary.columns(),
+                trajectory.events,
+                trajectory.modes,
+            ))
+        })
+        .map_err(python_error)?;
+    let rows = data.len() / columns.len().max(1);
+    let width = columns.len();
+    let array: Bound<'py, PyArray2<f64>> = data.into_pyarray(py).reshape([rows, width])?;
+    let metrics_dict = PyDict::new(py);
+    for (name, value) in metrics {
+        metrics_dict.set_item(name, value)?;
+    }
+    (columns, array, metrics_dict, events, modes).into_pyobject(py)
+}
+
+/// A sweep: `(columns, data)`, the columns of the command line's sweep CSV after the swept
+/// name, one row per value.
+#[pyfunction]
+#[pyo3(signature = (car, name, values, speed=20.0, duration=6.25, distance=None, dt=0.001, method="exact", road=None, contact=None, model="energy", outputs=None, k_z=1.0, k_y=1.0, window=None))]
+#[allow(clippy::too_many_arguments)]
+fn sweep<'py>(
+    py: Python<'py>,
+    car: &Car,
+    name: &str,
+    values: Vec<f64>,
+    speed: f64,
+    duration: f64,
+    distance: Option<f64>,
+    dt: f64,
+    method: &str,
+    road: Option<&Bound<'py, PyAny>>,
+    contact: Option<&str>,
+    model: &str,
+    outputs: Option<Vec<String>>,
+    k_z: f64,
+    k_y: f64,
+    window: Option<f64>,
+) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+    let vehicle = vehicle_with(car, contact)?;
+    let outputs = match outputs {
+        Some(names) => {
+            Outputs::from_names(names.iter().map(String::as_str)).map_err(python_error)?
+        }
+        None => Outputs::default(),
+    };
+    let base = SweepBase {
+        params: vehicle.params.clone(),
+        nonlinear: vehicle.nonlinear.clone(),
+        road: road_spec(road)?,
+        speed,
+        length: match distance {
+            Some(d) => RunLength::Distance(d),
+            None => RunLength::Duration(duration),
+        },
+        dt,
+        method: self::method(method)?,
+        variant: variant(model)?,
+        comfort: ComfortSettings { k_z, k_y, window },
+        outputs,
+    };
+    let columns = base.outputs.column_names();
+    let summaries = py
+        .detach(|| core_sweep(&base, name, &values, &|_| {}))
+        .map_err(python_error)?;
+    let width = columns.len();
+    let data: Vec<f64> = summaries
+        .iter()
+        .flat_map(|s| s.columns().into_iter().map(|(_, v)| v))
+        .collect();
+    let array = data.into_pyarray(py).reshape([summaries.len(), width])?;
+    Ok((columns, array))
+}
+
+/// The undamped and damped modes, as rows of dictionaries.
+#[pyfunction]
+#[pyo3(signature = (car, lam=5.0))]
+fn modes<'py>(py: Python<'py>, car: &Car, lam: f64) -> PyResult<Bound<'py, PyList>> {
+    let model = car.car()?;
+    let rows = PyList::empty(py);
+    for (k, m) in undamped_modes(&model).iter().enumerate() {
+        let row = PyDict::new(py);
+        row.set_item("kind", "undamped")?;
+        row.set_item("number", k + 1)?;
+        row.set_item("character", if m.rigid { "rigid" } else { "elastic" })?;
+        row.set_item("frequency_hz", m.frequency_hz)?;
+        row.set_item("natural_frequency_hz", m.frequency_hz)?;
+        row.set_item("damping_ratio", 0.0)?;
+        let wheels = std::array::from_fn(|w| m.shape[Coordinate::r_w1z.index() + w]);
+        row.set_item("label", mode_label_with_wheels(&m.shares, wheels))?;
+        row.set_item(
+            "resonant_speed_m_per_s",
+            (!m.rigid).then_some(2.0 * lam * m.frequency_hz),
+        )?;
+        rows.append(row)?;
+    }
+    let damped = damped_modes(&model).ok_or_else(|| {
+        PyValueError::new_err("the eigenvalues of the state matrix did not converge")
+    })?;
+    for (k, m) in damped.iter().enumerate() {
+        let row = PyDict::new(py);
+        row.set_item("kind", "damped")?;
+        row.set_item("number", k + 1)?;
+        row.set_item("character", format!("{:?}", m.kind).to_lowercase())?;
+        row.set_item("frequency_hz", m.frequency_hz)?;
+        row.set_item("natural_frequency_hz", m.natural_frequency_hz)?;
+        row.set_item("damping_ratio", m.damping_ratio)?;
+        row.set_item("eigenvalue", (m.eigenvalue.re, m.eigenvalue.im))?;
+        row.set_item("multiplicity", m.multiplicity)?;
+        row.set_item("label", mode_label_with_wheels(&m.shares, m.wheels))?;
+        let oscillatory = m.kind == fullcar::analysis::DampedKind::Oscillatory;
+        row.set_item(
+            "resonant_speed_m_per_s",
+            oscillatory.then_some(2.0 * lam * m.frequency_hz),
+        )?;
+        rows.append(row)?;
+    }
+    Ok(rows)
+}
+
+/// The frequency response `H(f)` of `response` to the road at `input`, per metre of road, at
+/// each frequency (Hz): `(real, imaginary)` arrays.
+#[pyfunction]
+#[pyo3(signature = (car, freqs, response="r_dz_ddot", input="wheel1", speed=20.0))]
+fn frf(
+    py: Python<'_>,
+    car: &Car,
+    freqs: Vec<f64>,
+    response: &str,
+    input: &str,
+    speed: f64,
+) -> PyResult<(Vec<f64>, Vec<f64>)> {
+    let model = car.car()?;
+    let response = Response::parse(response).map_err(python_error)?;
+    let input = match input {
+        "wheel1" => RoadInput::Wheel(0),
+        "wheel2" => RoadInput::Wheel(1),
+        "wheel3" => RoadInput::Wheel(2),
+        "wheel4" => RoadInput::Wheel(3),
+        "in-phase" => RoadInput::InPhase,
+        "paper-road" => {
+            let road = PaperSine::paper(model.wheelbase()).map_err(python_error)?;
+            RoadInput::paper_road(&road, speed).map_err(python_error)?
+        }
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "input='{}' is not allowed: use wheel1..wheel4, in-phase or paper-road",
+                other.chars().take(40).collect::<String>()
+            )));
+        }
+    };
+    if let Some(f) = freqs
+        .iter()
+        .find(|f| !(f.is_finite() && **f > 0.0 && **f <= 1e6))
+    {
+        return Err(PyValueError::new_err(format!(
+            "freqs holds {}: every frequency must be above 0 and at most 1e6 Hz",
+            fullcar::Num(*f)
+        )));
+    }
+    let values: Vec<(f64, f64)> = py.detach(|| {
+        freqs
+            .iter()
+            .map(|&f| {
+                let h = frequency_response(&model, response, &input, f);
+                (h.re, h.im)
+            })
+            .collect()
+    });
+    Ok(values.into_iter().unzip())
+}
+
+/// The coordinates of eq. 5, in order.
+#[pyfunction]
+fn coordinates() -> Vec<&'static str> {
+    Coordinate::ALL.iter().map(|q| q.name()).collect()
+}
+
+/// The parameters: `(name, unit, description)` for each.
+#[pyfunction]
+fn parameters() -> Vec<(&'static str, &'static str, &'static str)> {
+    PARAMETERS
+        .iter()
+        .map(|p| (p.name, p.kind.unit(), p.description))
+        .collect()
+}
+
+#[pymodule]
+fn _fullcar(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Car>()?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add_function(wrap_pyfunction!(frf, m)?)?;
+    m.add_function(wrap_pyfunction!(coordinates, m)?)?;
+    m.add_function(wrap_pyfunction!(parameters, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

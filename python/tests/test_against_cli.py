@@ -1,0 +1,76 @@
+"""Python results against the command line's files for the same runs, to the last printed
+digit (both print shortest round-trip floats, so equal doubles print equal text)."""
+
+import subprocess
+
+import numpy as np
+import pandas as pd
+
+import fullcar
+
+
+def read_csv(path):
+    # Python's own float() parses shortest round-trip text exactly; pandas' parsers need not.
+    # The matrices file has text columns too; those stay text.
+    frame = pd.read_csv(path, dtype=str)
+    for column in frame.columns:
+        try:
+            frame[column] = [float(v) for v in frame[column]]
+        except ValueError:
+            pass
+    return frame
+
+
+def test_a_run_equals_the_cli_csv(tmp_path, fullcar_bin):
+    out = tmp_path / "run.csv"
+    subprocess.run([fullcar_bin, "simulate", "--set", "m_c=500", "--speed", "15", "--out", out], check=True, capture_output=True)
+    cli = read_csv(out)
+    py = fullcar.simulate(fullcar.Car(m_c=500), speed=15.0).to_pandas()
+    assert list(py.columns) == list(cli.columns)
+    assert py.shape == cli.shape
+    np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
+
+
+def test_a_unilateral_run_on_a_bump_equals_the_cli_csv(tmp_path, fullcar_bin):
+    out = tmp_path / "run.csv"
+    subprocess.run(
+        [fullcar_bin, "simulate", "--contact", "unilateral", "--road", "bump", "--road-set", "height=0.15",
+         "--road-set", "side=left", "--speed", "10", "--duration", "3", "--out", out],
+        check=True, capture_output=True,
+    )
+    cli = read_csv(out)
+    run = fullcar.simulate(fullcar.Car(), speed=10.0, duration=3.0, contact="unilateral",
+                           road=fullcar.roads.bump(height=0.15, side="left"))
+    np.testing.assert_array_equal(run.to_pandas().to_numpy(), cli.to_numpy())
+    assert run.events > 0
+
+
+def test_a_speed_sweep_equals_the_cli_sweep_csv(tmp_path, fullcar_bin):
+    out = tmp_path / "sweep.csv"
+    subprocess.run([fullcar_bin, "sweep", "--param", "speed", "--from", "3", "--to", "50", "--step", "0.5", "--out", out],
+                   check=True, capture_output=True)
+    cli = read_csv(out)
+    speeds = cli["speed"].tolist()
+    py = fullcar.sweep(fullcar.Car(), "speed", speeds)
+    assert list(py.columns) == list(cli.columns)
+    np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
+
+
+def test_a_parameter_sweep_over_a_random_road_equals_the_cli(tmp_path, fullcar_bin):
+    out = tmp_path / "sweep.csv"
+    subprocess.run([fullcar_bin, "sweep", "--param", "k_wz", "--values", "20000,30000", "--road", "iso8608",
+                    "--road-set", "class=D", "--seed", "3", "--duration", "4", "--out", out],
+                   check=True, capture_output=True)
+    cli = read_csv(out)
+    py = fullcar.sweep(fullcar.Car(), "k_wz", [20000, 30000], duration=4.0, road=fullcar.roads.iso8608(cls="D", seed=3))
+    np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
+
+
+def test_the_matrices_equal_the_cli_export(tmp_path, fullcar_bin):
+    out = tmp_path / "m.csv"
+    subprocess.run([fullcar_bin, "matrices", "--set", "c_wz=1500", "--out", out], check=True, capture_output=True)
+    cli = read_csv(out)
+    ss = fullcar.Car(c_wz=1500).state_space()
+    a = cli[cli.matrix == "A"]
+    for row, column, value in zip(a.row, a.column, a.value):
+        assert ss.A[ss.states.index(row), ss.states.index(column)] == value

@@ -1,0 +1,118 @@
+"""The Python API: cars, results, roads, modes, pickling, the GIL, and errors that name the
+bad value without crashing the interpreter."""
+
+import math
+import pickle
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import fullcar
+from fullcar import roads
+
+
+def test_a_car_has_the_papers_parameters_and_changes_them():
+    car = fullcar.Car()
+    assert car.params["m_c"] == 2000.0 and car.params["h"] == 0.5
+    light = car.with_(m_c=500, k_wz=30000)
+    assert light.params["m_c"] == 500.0
+    assert all(light.params[f"k_w{i}z"] == 30000.0 for i in range(1, 5))
+    assert car.params["m_c"] == 2000.0, "with_ leaves the original alone"
+    # A group first, then a single corner, whatever the order given.
+    mixed = fullcar.Car(k_w1z=2000, k_wz=1000)
+    assert mixed.params["k_w1z"] == 2000.0 and mixed.params["k_w2z"] == 1000.0
+    # The loads carry the body, the seat and the four wheels: 2000 + 100 + 4 × 45 kg.
+    assert sum(car.static_tyre_loads()) == pytest.approx(2280 * 9.80665, rel=1e-9)
+
+
+def test_a_car_round_trips_through_toml_and_pickle(tmp_path):
+    car = fullcar.Car(m_c=750, contact="unilateral", k_wz_stop=2e5, damper_w1z=[(-1, -800), (0, 0), (1, 2000)])
+    path = tmp_path / "car.toml"
+    path.write_text(car.to_toml())
+    assert fullcar.Car.from_toml(str(path)) == car
+    again = pickle.loads(pickle.dumps(car))
+    assert again == car and again.contact == "unilateral"
+
+
+def test_a_result_holds_arrays_by_name_and_the_metrics():
+    run = fullcar.simulate(fullcar.Car(), speed=20.0, duration=2.0)
+    assert len(run) == 2001 and run.t[-1] == 2.0
+    assert set(run.q) == set(fullcar.COORDINATES) == set(run.q_ddot)
+    assert run.r.shape == (2001, 4) and run.tyre_force.shape == (2001, 4)
+    np.testing.assert_array_equal(run.x, 20.0 * run.t)
+    frame = run.to_pandas()
+    assert list(frame.columns[:6]) == ["t", "x", "r_1", "r_2", "r_3", "r_4"]
+    assert run.metrics["max_abs_r_dz_ddot"] == np.abs(run.q_ddot["r_dz"]).max()
+    assert 0 < run.metrics["a_wz_rms"] < 10
+
+
+def test_every_road_runs():
+    profile = roads.measured([0.0, 10.0, 20.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.0])
+    for road in [roads.paper_sine(amplitude=0.05, lambda_=2.5), roads.bump(height=0.08, side="left"),
+                 roads.step(height=-0.03), roads.pothole(depth=0.04), roads.iso8608(cls="C", seed=7), profile]:
+        run = fullcar.simulate(fullcar.Car(), speed=10.0, duration=1.0, road=road)
+        assert np.isfinite(run.data).all(), road.kind
+    # The sine's lags follow λ: wheel 2 meets the road λ/2 after wheel 1.
+    run = fullcar.simulate(fullcar.Car(), speed=10.0, duration=1.0, road=roads.paper_sine(lambda_=2.5))
+    first = lambda w: run.t[np.argmax(run.r[:, w] != 0)]  # noqa: E731
+    assert first(1) - first(0) == pytest.approx(1.25 / 10.0, abs=2e-3)
+
+
+def test_modes_and_frf():
+    frame = fullcar.modes(fullcar.Car())
+    hop = frame[frame.label.str.startswith("wheel hop") & (frame.kind == "undamped")]
+    assert sorted(p.split()[2] for p in hop.label) == ["bounce", "pitch", "roll", "warp"]
+    h = fullcar.frf(fullcar.Car(), "tyre_load_1", "wheel1", [1.0, 10.0])
+    assert h.dtype == complex and np.all(np.abs(h) > 0)
+
+
+def test_a_sweep_releases_the_gil():
+    # While a sweep computes, another Python thread keeps running.
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(1)
+            time.sleep(0.001)
+
+    thread = threading.Thread(target=count)
+    thread.start()
+    try:
+        before = len(ticks)
+        fullcar.sweep(fullcar.Car(), "speed", np.arange(3.0, 50.0, 0.5), duration=20.0)
+        during = len(ticks) - before
+    finally:
+        stop.set()
+        thread.join()
+    assert during > 20, f"the other thread ran {during} times during the sweep"
+
+
+@pytest.mark.parametrize(
+    "call, error, words",
+    [
+        (lambda: fullcar.Car(m_c=-1), ValueError, "m_c = -1"),
+        (lambda: fullcar.Car(m_c="heavy"), TypeError, "m_c"),
+        (lambda: fullcar.Car(k_wz_typo=1), ValueError, "k_wz_typo"),
+        (lambda: fullcar.Car(contact="sticky"), ValueError, "sticky"),
+        (lambda: fullcar.Car(m_c=math.nan), ValueError, "m_c"),
+        (lambda: fullcar.Car.from_toml("/nonexistent/car.toml"), OSError, "car.toml"),
+        (lambda: fullcar.simulate(fullcar.Car(), dt=-1), ValueError, "dt=-1"),
+        (lambda: fullcar.simulate(fullcar.Car(), speed=1e300), ValueError, "speed=1e300"),
+        (lambda: fullcar.simulate(fullcar.Car(), method="leapfrog"), ValueError, "leapfrog"),
+        (lambda: fullcar.simulate(fullcar.Car(), road=roads.bump(height=50)), ValueError, "height"),
+        (lambda: fullcar.simulate(fullcar.Car(), speed="fast"), TypeError, "speed"),
+        (lambda: fullcar.sweep(fullcar.Car(), "m_q", [1.0]), ValueError, "m_q"),
+        (lambda: fullcar.sweep(fullcar.Car(), "speed", []), ValueError, "no values"),
+        (lambda: fullcar.frf(fullcar.Car(), "r_dz_acc"), ValueError, "r_dz_acc"),
+        (lambda: fullcar.frf(fullcar.Car(), input="wheel9"), ValueError, "wheel9"),
+        (lambda: fullcar.frf(fullcar.Car(), freqs=[-1.0]), ValueError, "-1"),
+        (lambda: roads.measured([0, 1], [0], [0, 0]) and fullcar.simulate(fullcar.Car(), road=roads.measured([0, 1], [0], [0, 0])), ValueError, "heights"),
+    ],
+)
+def test_bad_arguments_raise_with_the_name(call, error, words):
+    with pytest.raises(error) as raised:
+        call()
+    assert words in str(raised.value)
