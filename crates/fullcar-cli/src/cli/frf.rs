@@ -93,21 +93,8 @@ fn frf_points(text: &str) -> Result<usize, String> {
 pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
-    let csv = args
-        .out
-        .as_ref()
-        .map(|p| outputs.add("--out", p))
-        .transpose()?;
-    let plots = match &args.plot {
-        Some(stem) => ["png", "svg"]
-            .iter()
-            .map(|extension| {
-                let path = stem.with_extension(extension);
-                outputs.add("--plot", &path).map(|slot| (slot, path))
-            })
-            .collect::<anyhow::Result<Vec<_>>>()?,
-        None => Vec::new(),
-    };
+    let csv = outputs.add_optional("--out", args.out.as_ref())?;
+    let plots = outputs.add_plots("--plot", args.plot.as_ref())?;
     let response = Response::parse(&args.response).map_err(fullcar::Error::from)?;
     // The frequency response is exact and takes no step: --dt and --method set the transient
     // sweep of --against-speed only, --speed the paper's road input only.

@@ -50,18 +50,8 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
     args.road.declare_inputs(&mut outputs);
-    let csv = args
-        .out
-        .as_ref()
-        .map(|p| outputs.add("--out", p))
-        .transpose()?;
-    let plots = match &args.plot {
-        Some(stem) => ["png", "svg"]
-            .iter()
-            .map(|extension| outputs.add("--plot", &stem.with_extension(extension)))
-            .collect::<anyhow::Result<Vec<_>>>()?,
-        None => Vec::new(),
-    };
+    let csv = outputs.add_optional("--out", args.out.as_ref())?;
+    let plots = outputs.add_plots("--plot", args.plot.as_ref())?;
     let params = args.model.vehicle()?.params;
     params.validate().map_err(fullcar::Error::from)?;
     let spec = args.road.spec(&args.road_set)?;
@@ -131,7 +121,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     if let Some(slot) = csv {
         outputs.write(slot, |w| write_figure_csv(w, &figure))?;
     }
-    for slot in plots {
+    for (slot, _) in plots {
         save_figure(&figure, &mut outputs, slot)?;
     }
     let mut out = super::report(&outputs);

@@ -68,21 +68,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
     args.road.declare_inputs(&mut outputs);
-    let csv = args
-        .out
-        .as_ref()
-        .map(|p| outputs.add("--out", p))
-        .transpose()?;
-    let json = args
-        .metrics
-        .as_ref()
-        .map(|p| outputs.add("--metrics", p))
-        .transpose()?;
-    let meta_file = args
-        .meta
-        .as_ref()
-        .map(|p| outputs.add("--meta", p))
-        .transpose()?;
+    let csv = outputs.add_optional("--out", args.out.as_ref())?;
+    let json = outputs.add_optional("--metrics", args.metrics.as_ref())?;
+    let meta_file = outputs.add_optional("--meta", args.meta.as_ref())?;
     let vehicle = args.model.vehicle()?;
     let params = vehicle.params.clone();
     let variant = args.run.model.into();

@@ -140,16 +140,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
     args.road.declare_inputs(&mut outputs);
-    let csv = args
-        .out
-        .as_ref()
-        .map(|p| outputs.add("--out", p))
-        .transpose()?;
-    let meta_file = args
-        .meta
-        .as_ref()
-        .map(|p| outputs.add("--meta", p))
-        .transpose()?;
+    let csv = outputs.add_optional("--out", args.out.as_ref())?;
+    let meta_file = outputs.add_optional("--meta", args.meta.as_ref())?;
     let values = match (args.from, args.to, args.step) {
         (Some(from), Some(to), Some(step)) => {
             range(from, to, step).map_err(fullcar::Error::from)?

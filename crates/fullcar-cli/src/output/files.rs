@@ -183,6 +183,34 @@ impl OutputFiles {
         self.declare(label, path, false)
     }
 
+    /// Declares the output of an optional flag: none when the flag was not given.
+    pub fn add_optional(
+        &mut self,
+        label: &str,
+        path: Option<&PathBuf>,
+    ) -> anyhow::Result<Option<Slot>> {
+        path.map(|p| self.add(label, p)).transpose()
+    }
+
+    /// Declares the two files of a figure drawn to `STEM.png` and `STEM.svg` (`--plot STEM`),
+    /// with their paths.
+    pub fn add_plots(
+        &mut self,
+        label: &str,
+        stem: Option<&PathBuf>,
+    ) -> anyhow::Result<Vec<(Slot, PathBuf)>> {
+        let Some(stem) = stem else {
+            return Ok(Vec::new());
+        };
+        ["png", "svg"]
+            .iter()
+            .map(|extension| {
+                let path = stem.with_extension(extension);
+                self.add(label, &path).map(|slot| (slot, path))
+            })
+            .collect()
+    }
+
     /// Declares a file of a results directory that may not exist yet: it is created at commit.
     pub fn add_in_directory(&mut self, label: &str, path: &Path) -> anyhow::Result<Slot> {
         self.declare(label, path, true)

@@ -13,9 +13,8 @@ use crate::model::{
     Contact, Coordinate, ElementKind, FullCar, N_DOF, N_WHEELS, Nonlinear, ParamError,
 };
 use crate::numerics::{
-    Accumulator, Discrete, DiscretiseError, Excursions, LinearStepper, Method, N_STATE, Probe,
-    PwlModel, PwlStepper, Reduced, Reducer, RunError, RunSettings, SEAT_WEIGHTINGS, Sample, Signal,
-    System, Trajectory, run_from_rest,
+    Accumulator, Excursions, N_STATE, Probe, Reduced, Reducer, RunError, RunSettings,
+    SEAT_WEIGHTINGS, Sample, Signal, System, Trajectory, run_system,
 };
 use crate::road::Road;
 
@@ -370,33 +369,7 @@ impl Plan {
             };
             accumulator.observe(k, &sample);
         };
-        let events = if system.nonlinear().is_empty() {
-            let discrete = Discrete::new(system, settings.dt, settings.method)?;
-            let mut stepper = LinearStepper::new(&discrete);
-            run_from_rest(
-                &mut stepper,
-                road,
-                settings.speed,
-                settings.dt,
-                steps,
-                &mut observe,
-            );
-            0
-        } else {
-            if settings.method != Method::Exact {
-                return Err(DiscretiseError::NonlinearNeedsExact(settings.method).into());
-            }
-            let mut stepper = PwlStepper::new(PwlModel::new(system, settings.dt)?);
-            run_from_rest(
-                &mut stepper,
-                road,
-                settings.speed,
-                settings.dt,
-                steps,
-                &mut observe,
-            );
-            stepper.events()
-        };
+        let (events, _) = run_system(system, road, settings, steps, &mut observe)?;
         if !finite {
             return Err(RunError::NotFinite);
         }

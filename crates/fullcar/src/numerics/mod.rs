@@ -29,7 +29,7 @@ pub use pwl::{Mode, ModeCache, ModeMap, PwlModel, PwlStepper};
 pub use reduce::{Accumulator, Excursions, Probe, Reduced, Reducer};
 pub use simulate::{
     LinearStepper, MAX_SAMPLES, MAX_SPEED, RunError, RunSettings, Stepper, Trajectory,
-    run_from_rest, sample_road, simulate, simulate_nonlinear, step, trajectory_bytes,
+    run_from_rest, run_system, sample_road, simulate, simulate_nonlinear, step, trajectory_bytes,
 };
 pub use state_space::{Input, N_STATE, State, StateSpace};
 pub use system::{ElementRows, Row, Sample, Signal, System, Var};

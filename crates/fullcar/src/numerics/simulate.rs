@@ -329,6 +329,44 @@ impl Stepper for LinearStepper<'_> {
     }
 }
 
+/// Runs `system` from rest over `road` for `steps` steps: the linear car on its one exact map
+/// (or the chosen method), the piecewise-linear car stepped exactly between events (the exact
+/// method only). `observe` sees every sample; returns the events and the distinct modes met.
+pub fn run_system(
+    system: &System,
+    road: &dyn Road,
+    settings: &RunSettings,
+    steps: usize,
+    observe: &mut dyn FnMut(usize, &Input, &[f64]),
+) -> Result<(usize, usize), RunError> {
+    if system.nonlinear().is_empty() {
+        let discrete = Discrete::new(system, settings.dt, settings.method)?;
+        let mut stepper = LinearStepper::new(&discrete);
+        run_from_rest(
+            &mut stepper,
+            road,
+            settings.speed,
+            settings.dt,
+            steps,
+            observe,
+        );
+        return Ok((0, 1));
+    }
+    if settings.method != Method::Exact {
+        return Err(DiscretiseError::NonlinearNeedsExact(settings.method).into());
+    }
+    let mut stepper = PwlStepper::new(PwlModel::new(system, settings.dt)?);
+    run_from_rest(
+        &mut stepper,
+        road,
+        settings.speed,
+        settings.dt,
+        steps,
+        observe,
+    );
+    Ok((stepper.events(), stepper.modes().len()))
+}
+
 /// Runs from rest (every state zero: static equilibrium) over `steps` steps of `dt` at `speed`,
 /// handing each sample `k` to `observe` with its road heights and state.
 pub fn run_from_rest(
@@ -420,34 +458,9 @@ pub fn simulate_nonlinear(
         trajectory.inputs.push(*u);
         trajectory.states.push(state);
     };
-    if nonlinear.is_empty() {
-        let discrete = Discrete::new(&system, settings.dt, settings.method)?;
-        let mut stepper = LinearStepper::new(&discrete);
-        run_from_rest(
-            &mut stepper,
-            road,
-            settings.speed,
-            settings.dt,
-            steps,
-            &mut |_, u, x| record(u, x),
-        );
-    } else {
-        if settings.method != Method::Exact {
-            return Err(DiscretiseError::NonlinearNeedsExact(settings.method).into());
-        }
-        let model = PwlModel::new(&system, settings.dt)?;
-        let mut stepper = PwlStepper::new(model);
-        run_from_rest(
-            &mut stepper,
-            road,
-            settings.speed,
-            settings.dt,
-            steps,
-            &mut |_, u, x| record(u, x),
-        );
-        trajectory.events = stepper.events();
-        trajectory.modes = stepper.modes().len();
-    }
+    let (events, modes) = run_system(&system, road, settings, steps, &mut |_, u, x| record(u, x))?;
+    trajectory.events = events;
+    trajectory.modes = modes;
     // A non-finite state stays non-finite under the linear maps: the last sample tells.
     if !trajectory
         .states
