@@ -4,6 +4,7 @@ mod equations;
 mod frf;
 mod matrices;
 mod modes;
+mod optimise;
 mod params;
 mod reproduce;
 mod road;
@@ -46,6 +47,10 @@ enum Command {
     /// Steady-state frequency response from the road to any response, or against speed.
     #[command(after_help = frf::EXAMPLES)]
     Frf(frf::FrfArgs),
+    /// Design parameters chosen to minimise a comfort or road-holding column over operating
+    /// speeds, subject to constraints (particle swarm).
+    #[command(after_help = optimise::EXAMPLES)]
+    Optimise(optimise::OptimiseArgs),
     /// The model's matrices M, C, K, F and A, B, C_y, D_y with named rows and columns.
     #[command(after_help = matrices::EXAMPLES)]
     Matrices(matrices::MatricesArgs),
@@ -326,6 +331,13 @@ pub(crate) fn whole_u64(text: &str) -> Result<u64, String> {
         .map_err(|_| format!("it must be a whole number from 0 to {}", u64::MAX))
 }
 
+/// A whole number held in memory (a count of particles).
+pub(crate) fn whole_usize_parser(text: &str) -> Result<usize, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("it must be a whole number from 0 to {}", usize::MAX))
+}
+
 /// The `--road-set KEY=VALUE` texts as `(key, value)`, values kept as text: each road parses
 /// its own (`side=left`, `height=0.1`).
 fn road_assignments(road_set: &[String]) -> Result<Vec<(String, String)>, fullcar::Error> {
@@ -447,6 +459,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reproduce(args) => reproduce::run(&args),
         Command::Equations(args) => equations::run(&args),
         Command::Matrices(args) => matrices::run(&args),
+        Command::Optimise(args) => optimise::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::Frf(args) => frf::run(&args),
         Command::Road(args) => road::run(&args),

@@ -5,6 +5,7 @@ mod frf;
 mod history;
 mod matrices;
 mod modes;
+mod optimise;
 mod outputs;
 mod peaks;
 mod studies;
@@ -24,6 +25,10 @@ pub use matrices::{NamedMatrix, model_matrices};
 pub use modes::{
     DampedKind, DampedMode, Shares, UndampedMode, damped_modes, mode_label, mode_label_with_wheels,
     resonant_speed, undamped_modes, wheel_pattern,
+};
+pub use optimise::{
+    Constraint, Evaluation, OptimiseError, OptimiseSettings, Optimum, Relation, Variable,
+    minimise_bounded, optimise,
 };
 pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,

@@ -333,6 +333,19 @@ pub fn sweep(
     values: &[f64],
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<RunSummary>, SweepError> {
+    sweep_on(base, name, values, progress, None)
+}
+
+/// [`sweep`], a speed sweep on a road already built from `base.road` for the car's wheelbase
+/// and at least the sweep's extent (an optimisation runs many sweeps on one random road; its
+/// synthesis can cost more than the runs).
+pub fn sweep_on(
+    base: &SweepBase,
+    name: &str,
+    values: &[f64],
+    progress: &(dyn Fn(usize) + Sync),
+    built: Option<&dyn Road>,
+) -> Result<Vec<RunSummary>, SweepError> {
     if values.is_empty() {
         return Err(SweepError::Empty);
     }
@@ -377,7 +390,14 @@ pub fn sweep(
         .fold(0.0, f64::max);
     if name == "speed" {
         let car = FullCar::with_variant(&base.params, base.variant)?;
-        let road = base.road.build(car.wheelbase(), extent)?;
+        let owned;
+        let road: &dyn Road = match built {
+            Some(road) => road,
+            None => {
+                owned = base.road.build(car.wheelbase(), extent)?;
+                owned.as_ref()
+            }
+        };
         let shortest = cars.iter().map(|c| c.2).min().unwrap_or(0) as f64 * base.dt;
         let plan = Plan::new(
             &car,
@@ -396,7 +416,7 @@ pub fn sweep(
                 .map_err(|e| run_error(values[0], e.into()))?;
             batch_reduce(
                 Stepping::Linear(&discrete),
-                road.as_ref(),
+                road,
                 &runs,
                 plan.probes(),
                 progress,
@@ -410,7 +430,7 @@ pub fn sweep(
                 .map_err(|e| run_error(values[0], e.into()))?;
             batch_reduce(
                 Stepping::Piecewise(&model),
-                road.as_ref(),
+                road,
                 &runs,
                 plan.probes(),
                 progress,

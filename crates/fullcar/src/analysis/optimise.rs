@@ -1,0 +1,444 @@
+//! Choosing design parameters: the ride–road-holding compromise as a bounded minimisation over
+//! a set of operating points, by particle swarm (argmin's, derivative-free, bounded, tolerant of
+//! the noise a random road or a switching tyre puts in the objective).
+//!
+//! Each evaluation is one speed sweep of the car with the candidate parameters over the
+//! operating speeds (the batched kernel); the objective is a sweep column averaged over them,
+//! and each constraint holds a column at its worst operating point below or above a limit.
+//! Constraints are met by a penalty that grows with the violation.
+
+use argmin::core::{CostFunction, Executor, State};
+use argmin::solver::particleswarm::ParticleSwarm;
+use rand::SeedableRng;
+
+use super::sweep::{SweepBase, SweepError, sweep_on};
+use crate::model::ParamError;
+use crate::road::Road;
+
+/// A parameter (or group) varied between bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    /// The parameter or group name (`k_wz`).
+    pub name: String,
+    /// Lower bound, SI units.
+    pub lo: f64,
+    /// Upper bound, SI units.
+    pub hi: f64,
+}
+
+/// Which side of its limit a constrained column must stay.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Relation {
+    /// `column < limit` at every operating point.
+    Below,
+    /// `column > limit` at every operating point.
+    Above,
+}
+
+/// A constraint on a sweep column.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Constraint {
+    /// The column (`unloading_ratio_w3`).
+    pub column: String,
+    /// Below or above.
+    pub relation: Relation,
+    /// The limit, in the column's unit.
+    pub limit: f64,
+}
+
+/// What to optimise.
+#[derive(Clone, Debug)]
+pub struct OptimiseSettings {
+    /// The car and the runs (road, length, step, method, outputs): the varied parameters are
+    /// set on it.
+    pub base: SweepBase,
+    /// The operating speeds, m/s.
+    pub speeds: Vec<f64>,
+    /// The parameters varied.
+    pub variables: Vec<Variable>,
+    /// The column minimised, averaged over the operating speeds.
+    pub objective: String,
+    /// The constraints.
+    pub constraints: Vec<Constraint>,
+    /// Particles of the swarm.
+    pub particles: usize,
+    /// Iterations of the swarm.
+    pub iterations: u64,
+    /// Seed of the swarm's random numbers: the same seed gives the same search.
+    pub seed: u64,
+}
+
+/// Why an optimisation cannot be set up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OptimiseError {
+    /// No parameter to vary.
+    #[error("nothing to vary: give at least one parameter with its bounds")]
+    NoVariables,
+    /// Bounds that are not a range.
+    #[error("{name} = {}:{} is not a range: the lower bound must be below the upper one", crate::Num(*.lo), crate::Num(*.hi))]
+    BadBounds {
+        /// The parameter.
+        name: String,
+        /// Lower bound.
+        lo: f64,
+        /// Upper bound.
+        hi: f64,
+    },
+    /// A bound outside the parameter's valid range (or an unknown name).
+    #[error("{name} bound {}: {source}", crate::Num(*.value))]
+    BoundNotAllowed {
+        /// The parameter.
+        name: String,
+        /// The bound.
+        value: f64,
+        /// Why it is not allowed.
+        source: ParamError,
+    },
+    /// An objective or constraint that is not a column of the sweep.
+    #[error("`{}` is not a column of the sweep: use one of {}", crate::names::excerpt(.0), .1)]
+    UnknownColumn(String, String),
+    /// No operating point.
+    #[error("no operating speed: give at least one")]
+    NoSpeeds,
+    /// Too small a swarm or no iteration.
+    #[error("a swarm needs at least 4 particles and 1 iteration (asked {0} and {1})")]
+    BadSwarm(usize, u64),
+    /// The sweep at the base car failed.
+    #[error("{0}")]
+    Sweep(SweepError),
+    /// The search itself failed.
+    #[error("the search failed: {0}")]
+    Search(String),
+}
+
+/// One evaluated design.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    /// The variables' values, in order.
+    pub x: Vec<f64>,
+    /// The objective, averaged over the operating speeds.
+    pub objective: f64,
+    /// Each constraint's column at its worst operating point.
+    pub constrained: Vec<f64>,
+    /// Each constraint's margin in the column's unit (positive: met).
+    pub margins: Vec<f64>,
+}
+
+impl Evaluation {
+    /// Whether every constraint is met.
+    pub fn feasible(&self) -> bool {
+        self.margins.iter().all(|m| *m > 0.0)
+    }
+}
+
+/// The outcome of an optimisation.
+#[derive(Clone, Debug)]
+pub struct Optimum {
+    /// The best design found.
+    pub best: Evaluation,
+    /// The base car (its parameters as given), for the improvement.
+    pub base: Evaluation,
+    /// The best penalised cost after the first evaluation of the swarm and after each
+    /// iteration.
+    pub history: Vec<f64>,
+    /// How many designs were evaluated.
+    pub evaluations: usize,
+    /// The base car's parameters with the best values set.
+    pub params: crate::model::Params,
+}
+
+/// The penalised cost the swarm minimises: the objective, plus, for each constraint violated,
+/// its violation relative to its limit times 100 times the base objective's size.
+fn penalised(evaluation: &Evaluation, constraints: &[Constraint], scale: f64) -> f64 {
+    let violation: f64 = evaluation
+        .margins
+        .iter()
+        .zip(constraints)
+        .map(|(m, c)| (-m).max(0.0) / c.limit.abs().max(1e-12))
+        .sum();
+    evaluation.objective + 100.0 * scale * violation
+}
+
+/// The evaluations counted, the best cost so far, and the best after each generation.
+type Log = std::sync::Mutex<(usize, f64, Vec<f64>)>;
+
+struct Problem<'a> {
+    settings: &'a OptimiseSettings,
+    scale: f64,
+    log: &'a Log,
+    road: Option<&'a dyn Road>,
+}
+
+/// Evaluates one design: a sweep over the operating speeds, on `road` when the road was built
+/// once for all designs (it is, unless the design varies the wheelbase).
+fn evaluate(
+    settings: &OptimiseSettings,
+    x: &[f64],
+    road: Option<&dyn Road>,
+) -> Result<Evaluation, SweepError> {
+    let mut base = settings.base.clone();
+    for (variable, value) in settings.variables.iter().zip(x) {
+        base.params.set(&variable.name, *value)?;
+    }
+    let road = road.filter(|_| {
+        let wheelbase = |p: &crate::model::Params| p.a + p.b;
+        wheelbase(&base.params) == wheelbase(&settings.base.params)
+    });
+    let runs = sweep_on(&base, "speed", &settings.speeds, &|_| {}, road)?;
+    let column = |summary: &super::RunSummary, name: &str| {
+        summary
+            .columns()
+            .into_iter()
+            .find(|(n, _)| n == name)
+            .map_or(f64::NAN, |(_, v)| v)
+    };
+    let objective = runs
+        .iter()
+        .map(|s| column(s, &settings.objective))
+        .sum::<f64>()
+        / runs.len() as f64;
+    let constrained: Vec<f64> = settings
+        .constraints
+        .iter()
+        .map(|c| {
+            let values = runs.iter().map(|s| column(s, &c.column));
+            match c.relation {
+                Relation::Below => values.fold(f64::NEG_INFINITY, f64::max),
+                Relation::Above => values.fold(f64::INFINITY, f64::min),
+            }
+        })
+        .collect();
+    let margins = settings
+        .constraints
+        .iter()
+        .zip(&constrained)
+        .map(|(c, v)| match c.relation {
+            Relation::Below => c.limit - v,
+            Relation::Above => v - c.limit,
+        })
+        .collect();
+    Ok(Evaluation {
+        x: x.to_vec(),
+        objective,
+        constrained,
+        margins,
+    })
+}
+
+impl CostFunction for Problem<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        // The swarm keeps to the bounds, which were checked valid at both ends; a design whose
+        // run cannot be made (a step too long for it, say) costs infinity.
+        let cost = match evaluate(self.settings, x, self.road) {
+            Ok(e) => penalised(&e, &self.settings.constraints, self.scale),
+            Err(_) => f64::INFINITY,
+        };
+        let cost = if cost.is_nan() { f64::INFINITY } else { cost };
+        let mut log = self.log.lock().unwrap_or_else(|p| p.into_inner());
+        log.0 += 1;
+        log.1 = log.1.min(cost);
+        if log.0.is_multiple_of(self.settings.particles) {
+            let best = log.1;
+            log.2.push(best);
+        }
+        Ok(cost)
+    }
+}
+
+/// Checks the settings: bounds, names, the swarm.
+fn check(settings: &OptimiseSettings) -> Result<(), OptimiseError> {
+    if settings.variables.is_empty() {
+        return Err(OptimiseError::NoVariables);
+    }
+    if settings.speeds.is_empty() {
+        return Err(OptimiseError::NoSpeeds);
+    }
+    if settings.particles < 4 || settings.iterations < 1 {
+        return Err(OptimiseError::BadSwarm(
+            settings.particles,
+            settings.iterations,
+        ));
+    }
+    for v in &settings.variables {
+        if !(v.lo.is_finite() && v.hi.is_finite() && v.lo < v.hi) {
+            return Err(OptimiseError::BadBounds {
+                name: v.name.clone(),
+                lo: v.lo,
+                hi: v.hi,
+            });
+        }
+        for value in [v.lo, v.hi] {
+            let mut params = settings.base.params.clone();
+            params
+                .set(&v.name, value)
+                .and_then(|()| params.validate())
+                .map_err(|source| OptimiseError::BoundNotAllowed {
+                    name: v.name.clone(),
+                    value,
+                    source,
+                })?;
+        }
+    }
+    let columns = settings.base.outputs.column_names();
+    for name in
+        std::iter::once(&settings.objective).chain(settings.constraints.iter().map(|c| &c.column))
+    {
+        if !columns.contains(name) {
+            let shown: Vec<&str> = columns
+                .iter()
+                .map(String::as_str)
+                .filter(|c| !c.starts_with("max_abs_r_w"))
+                .collect();
+            return Err(OptimiseError::UnknownColumn(
+                name.clone(),
+                format!("{} and the max_abs_ columns", shown.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Minimises the objective over the variables' bounds, subject to the constraints.
+pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
+    check(settings)?;
+    // A group's value is its first corner's (`k_wz` → `k_w1z`, `k_r` → `k_r1`).
+    let value = |name: &str| {
+        let p = &settings.base.params;
+        p.get(name)
+            .or_else(|| p.get(&name.replacen("_w", "_w1", 1)))
+            .or_else(|| p.get(&format!("{name}1")))
+            .unwrap_or(f64::NAN)
+    };
+    let base_x: Vec<f64> = settings.variables.iter().map(|v| value(&v.name)).collect();
+    // The base car as given: its own values (for a group, the first corner's).
+    let mut base_settings = settings.clone();
+    base_settings.variables.clear();
+    // The road, built once for the base car's wheelbase and the longest run.
+    let extent = match settings.base.length {
+        super::RunLength::Duration(d) => {
+            settings.speeds.iter().fold(0.0, |m: f64, v| m.max(*v)) * d
+        }
+        super::RunLength::Distance(d) => d,
+    };
+    let wheelbase = settings.base.params.a + settings.base.params.b;
+    let road = settings
+        .base
+        .road
+        .build(wheelbase, extent)
+        .map_err(|e| OptimiseError::Sweep(e.into()))?;
+    let road: Option<&dyn Road> = Some(road.as_ref());
+    let base = evaluate(&base_settings, &[], road).map_err(OptimiseError::Sweep)?;
+    let base = Evaluation { x: base_x, ..base };
+    let scale = base.objective.abs().max(1e-12);
+    let log: Log = std::sync::Mutex::new((0, f64::INFINITY, Vec::new()));
+    let problem = Problem {
+        settings,
+        scale,
+        log: &log,
+        road,
+    };
+    let lower: Vec<f64> = settings.variables.iter().map(|v| v.lo).collect();
+    let upper: Vec<f64> = settings.variables.iter().map(|v| v.hi).collect();
+    let solver = ParticleSwarm::new((lower, upper), settings.particles)
+        .with_rng_generator(rand::rngs::StdRng::seed_from_u64(settings.seed));
+    let result = Executor::new(problem, solver)
+        .configure(|state| state.max_iters(settings.iterations))
+        .run()
+        .map_err(|e| OptimiseError::Search(e.to_string()))?;
+    let position = result
+        .state
+        .get_best_param()
+        .map(|p| p.position.clone())
+        .ok_or_else(|| OptimiseError::Search("no design was evaluated".into()))?;
+    let best = evaluate(settings, &position, road).map_err(OptimiseError::Sweep)?;
+    let (evaluations, _, history) = log.into_inner().unwrap_or_else(|p| p.into_inner());
+    let mut params = settings.base.params.clone();
+    for (v, x) in settings.variables.iter().zip(&best.x) {
+        params
+            .set(&v.name, *x)
+            .map_err(|e| OptimiseError::Sweep(e.into()))?;
+    }
+    Ok(Optimum {
+        best,
+        base,
+        history,
+        evaluations,
+        params,
+    })
+}
+
+/// The swarm on any function of bounded variables: the minimiser, its value and the best value
+/// after each generation. For the tests of the method on functions with known minima.
+pub fn minimise_bounded(
+    f: &(dyn Fn(&[f64]) -> f64 + Sync),
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    particles: usize,
+    iterations: u64,
+    seed: u64,
+) -> Result<(Vec<f64>, f64), OptimiseError> {
+    struct Plain<'a>(&'a (dyn Fn(&[f64]) -> f64 + Sync));
+    impl CostFunction for Plain<'_> {
+        type Param = Vec<f64>;
+        type Output = f64;
+        fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+            Ok((self.0)(x))
+        }
+    }
+    let solver = ParticleSwarm::new((lower, upper), particles)
+        .with_rng_generator(rand::rngs::StdRng::seed_from_u64(seed));
+    let result = Executor::new(Plain(f), solver)
+        .configure(|state| state.max_iters(iterations))
+        .run()
+        .map_err(|e| OptimiseError::Search(e.to_string()))?;
+    let best = result
+        .state
+        .get_best_param()
+        .map(|p| p.position.clone())
+        .ok_or_else(|| OptimiseError::Search("no point was evaluated".into()))?;
+    let value = f(&best);
+    Ok((best, value))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(x: &[f64], expected: &[f64], tolerance: f64) -> bool {
+        x.iter()
+            .zip(expected)
+            .all(|(a, b)| (a - b).abs() <= tolerance)
+    }
+
+    #[test]
+    fn the_swarm_finds_known_minima_within_bounds_on_them_and_through_noise() {
+        // A shifted sphere: minimum 0 at (1.5, −2).
+        let sphere = |x: &[f64]| (x[0] - 1.5).powi(2) + (x[1] + 2.0).powi(2);
+        let (x, f) = minimise_bounded(&sphere, vec![-5.0; 2], vec![5.0; 2], 30, 80, 1).unwrap();
+        assert!(close(&x, &[1.5, -2.0], 1e-3) && f < 1e-6, "{x:?} {f}");
+        // Rosenbrock's valley: minimum 0 at (1, 1).
+        let rosenbrock = |x: &[f64]| 100.0 * (x[1] - x[0] * x[0]).powi(2) + (1.0 - x[0]).powi(2);
+        let (x, _) =
+            minimise_bounded(&rosenbrock, vec![-2.0; 2], vec![2.0; 2], 40, 300, 2).unwrap();
+        assert!(close(&x, &[1.0, 1.0], 2e-2), "{x:?}");
+        // A minimum beyond the bounds: the answer is the bound.
+        let outside = |x: &[f64]| (x[0] - 7.0).powi(2);
+        let (x, _) = minimise_bounded(&outside, vec![0.0], vec![5.0], 10, 60, 3).unwrap();
+        assert!(close(&x, &[5.0], 1e-6), "{x:?}");
+        // Noise of 1e-4 on the sphere: the minimiser within the noise's reach, 1e-2.
+        let noisy = |x: &[f64]| sphere(x) + 1e-4 * (1e3 * (x[0] + 3.0 * x[1])).sin();
+        let (x, _) = minimise_bounded(&noisy, vec![-5.0; 2], vec![5.0; 2], 30, 80, 4).unwrap();
+        assert!(close(&x, &[1.5, -2.0], 1e-2), "{x:?}");
+    }
+
+    #[test]
+    fn the_same_seed_gives_the_same_search() {
+        let f = |x: &[f64]| (x[0] - 0.3).powi(2) + x[1].abs();
+        let a = minimise_bounded(&f, vec![-1.0; 2], vec![1.0; 2], 8, 10, 9).unwrap();
+        let b = minimise_bounded(&f, vec![-1.0; 2], vec![1.0; 2], 8, 10, 9).unwrap();
+        assert_eq!(a, b);
+    }
+}
