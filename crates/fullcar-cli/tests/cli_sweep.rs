@@ -21,11 +21,12 @@ fn the_paper_s_speed_sweep_has_471_rows_and_the_documented_columns() {
     );
     assert!(output.stderr.is_empty(), "no progress noise off a terminal");
     let (header, rows) = read_csv(&dir.path().join("speed.csv"));
-    // The swept name, 28 peaks, then 46 metrics: 9 of comfort, 4 × 4 + 1 of road holding, 12
+    // The swept name, 28 peaks, then 50 metrics: 9 of comfort, 5 × 4 + 1 of road holding, 12
     // of the working space, 4 × 2 of the stops.
-    assert_eq!(header.len(), 1 + 28 + 9 + 17 + 12 + 8);
+    assert_eq!(header.len(), 1 + 28 + 9 + 21 + 12 + 8);
     for name in [
         "a_wz_rms",
+        "tyre_load_rms_w3",
         "leaves_road",
         "airborne_w1",
         "lift_offs_w4",

@@ -159,6 +159,7 @@ pub fn metrics_json(m: &RunSummary, nonlinear: &Nonlinear, meta: &RunMetadata) -
             json!({
                 "static_load_n": r.static_loads,
                 "peak_dynamic_load_n": r.peak_dynamic_load,
+                "rms_dynamic_load_n": r.rms_dynamic_load,
                 "unloading_ratio": r.unloading_ratio,
                 "leaves_road": r.leaves_road.map(|(w, t)| json!({"wheel": w + 1, "time_s": t})),
                 "airborne_s": r.airborne,

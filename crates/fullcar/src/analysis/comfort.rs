@@ -150,6 +150,9 @@ pub struct RoadHolding {
     pub static_loads: [f64; N_WHEELS],
     /// Largest `|dynamic load|` per wheel, N.
     pub peak_dynamic_load: [f64; N_WHEELS],
+    /// R.m.s. of each wheel's dynamic tyre load over the run, N: road holding as ride studies
+    /// judge it (a tyre's grip varies with its load).
+    pub rms_dynamic_load: [f64; N_WHEELS],
     /// Largest unloading per wheel as a share of its static load (1 = the wheel leaves).
     pub unloading_ratio: [f64; N_WHEELS],
     /// The first wheel (0-based) to leave the road and when, s (the first sample at which its

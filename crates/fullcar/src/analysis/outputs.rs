@@ -167,6 +167,9 @@ impl RunSummary {
                 columns.push((format!("tyre_load_peak_{corner}"), r.peak_dynamic_load[w]));
             }
             for (w, corner) in CORNERS.iter().enumerate() {
+                columns.push((format!("tyre_load_rms_{corner}"), r.rms_dynamic_load[w]));
+            }
+            for (w, corner) in CORNERS.iter().enumerate() {
                 columns.push((format!("unloading_ratio_{corner}"), r.unloading_ratio[w]));
             }
             let leaves = f64::from(u8::from(r.leaves_road.is_some()));
@@ -278,7 +281,7 @@ impl Plan {
                 // falls below zero. With linear tyres that is the dynamic load falling below −W,
                 // read on the load's own row; a unilateral tyre's load stops at −W, so there the
                 // would-be force has a row of its own.
-                let mut reducers = vec![Reducer::Max, Reducer::Min];
+                let mut reducers = vec![Reducer::Max, Reducer::Min, Reducer::SumSquares];
                 if nonlinear.contact == Contact::Unilateral {
                     asked.push((Signal::TyreLoad(w), reducers));
                     asked.push((Signal::TyreContact(w), vec![Reducer::Below { level: 0.0 }]));
@@ -474,8 +477,10 @@ impl Plan {
                 ..RoadHolding::default()
             };
             for w in 0..N_WHEELS {
-                let (max, min, air) = (read.value(), read.value(), read.excursions());
+                let (max, min, squares, air) =
+                    (read.value(), read.value(), read.value(), read.excursions());
                 road.peak_dynamic_load[w] = max.max(-min);
+                road.rms_dynamic_load[w] = (squares / n).sqrt();
                 road.unloading_ratio[w] = (-min).max(0.0) / self.static_loads[w];
                 road.airborne[w] = air.time * dt;
                 road.lift_offs[w] = air.count as f64;

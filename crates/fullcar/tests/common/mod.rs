@@ -199,6 +199,8 @@ pub fn reference_summary_with(
             .iter()
             .fold((f64::MIN, f64::MAX), |(hi, lo), l| (hi.max(*l), lo.min(*l)));
         road.peak_dynamic_load[w] = max.max(-min);
+        road.rms_dynamic_load[w] =
+            (loads.iter().map(|l| l * l).sum::<f64>() / loads.len() as f64).sqrt();
         road.unloading_ratio[w] = (-min).max(0.0) / static_loads[w];
         if let Some(k) = needed.iter().position(|n| *n < 0.0) {
             let t = k as f64 * run.dt;
@@ -313,6 +315,12 @@ pub fn assert_same_summary(
                 y.peak_dynamic_load[w],
                 scale,
                 &format!("tyre {w}"),
+            );
+            near(
+                x.rms_dynamic_load[w],
+                y.rms_dynamic_load[w],
+                scale,
+                &format!("tyre r.m.s. {w}"),
             );
             near(
                 x.unloading_ratio[w],
