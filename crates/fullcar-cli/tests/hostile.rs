@@ -368,6 +368,12 @@ fn messages_name_the_value_and_what_is_allowed() {
         case("simulate --config hugekey.toml", 2, "characters)"),
         case("simulate --window 0.0001", 2, "--window 0.0001"),
         case("modes --set m_c=-1", 2, "m_c = -1"),
+        // Found by the fuzz: the linear-only commands' note came before the error, two lines.
+        case(
+            "frf --response r_dz --set k_wz_stop=0.5 --from 25000",
+            2,
+            "frequency range",
+        ),
     ];
     #[cfg(unix)]
     {

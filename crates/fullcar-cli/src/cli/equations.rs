@@ -41,7 +41,7 @@ pub struct EquationsArgs {
 }
 
 pub fn run(args: &EquationsArgs) -> anyhow::Result<()> {
-    let params = args.model.linear_params("equations")?;
+    let (params, note) = args.model.linear_params("equations")?;
     let car = FullCar::new(&params).map_err(fullcar::Error::from)?;
     let format = match args.format {
         FormatArg::Markdown => EquationFormat::Markdown,
@@ -63,5 +63,6 @@ pub fn run(args: &EquationsArgs) -> anyhow::Result<()> {
         }
         None => std::io::stdout().lock().write_all(text.as_bytes())?,
     }
+    note.print();
     Ok(())
 }

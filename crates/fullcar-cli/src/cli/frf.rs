@@ -114,7 +114,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             .into());
         }
     }
-    let params = args.model.linear_params("frf")?;
+    let (params, note) = args.model.linear_params("frf")?;
     let car =
         FullCar::with_variant(&params, args.run.model.into()).map_err(fullcar::Error::from)?;
     let road = args.run.road(&params)?;
@@ -267,5 +267,6 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
     let mut report = super::report(&outputs);
     outputs.commit()?;
     report.write_all(&out)?;
+    note.print();
     Ok(())
 }

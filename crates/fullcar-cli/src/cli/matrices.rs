@@ -46,7 +46,7 @@ pub fn run(args: &MatricesArgs) -> anyhow::Result<()> {
         .as_ref()
         .map(|p| outputs.add("--out", p))
         .transpose()?;
-    let params = args.model.linear_params("matrices")?;
+    let (params, note) = args.model.linear_params("matrices")?;
     let car = FullCar::with_variant(&params, args.variant.into()).map_err(fullcar::Error::from)?;
     let matrices = model_matrices(&car);
     let text = match args.format {
@@ -60,5 +60,6 @@ pub fn run(args: &MatricesArgs) -> anyhow::Result<()> {
         }
         None => std::io::stdout().lock().write_all(text.as_bytes())?,
     }
+    note.print();
     Ok(())
 }

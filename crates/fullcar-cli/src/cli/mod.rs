@@ -108,18 +108,31 @@ impl ModelArgs {
         Ok(vehicle)
     }
 
-    /// The paper's parameters of the car, for the commands that describe the linear model; a
-    /// note on standard error if the car has nonlinear elements, which do not act there.
-    fn linear_params(&self, command: &str) -> Result<Params, fullcar::Error> {
+    /// The paper's parameters of the car, for the commands that describe the linear model, and
+    /// the note to print (on standard error, once the command has succeeded) if the car has
+    /// nonlinear elements, which do not act there.
+    fn linear_params(&self, command: &str) -> Result<(Params, LinearNote), fullcar::Error> {
         let vehicle = self.vehicle()?;
         let parts = crate::output::nonlinear_parts(&vehicle.nonlinear);
-        if !parts.is_empty() {
-            eprintln!(
+        let note = (!parts.is_empty()).then(|| {
+            format!(
                 "fullcar {command}: note: describes the linear model, tyres in contact; the {} given do not act in it",
                 parts.join(", ")
-            );
+            )
+        });
+        Ok((vehicle.params, LinearNote(note)))
+    }
+}
+
+/// A note that a linear-only command leaves out the car's nonlinear elements: printed when the
+/// command has done its work, so that a refusal stays one line.
+struct LinearNote(Option<String>);
+
+impl LinearNote {
+    fn print(&self) {
+        if let Some(note) = &self.0 {
+            eprintln!("{note}");
         }
-        Ok(vehicle.params)
     }
 }
 

@@ -45,7 +45,7 @@ pub struct ModesArgs {
 }
 
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
-    let params = args.model.linear_params("modes")?;
+    let (params, note) = args.model.linear_params("modes")?;
     let car = FullCar::new(&params).map_err(fullcar::Error::from)?;
     if !(args.lambda.is_finite() && args.lambda > 0.0) {
         return Err(fullcar::Error::from(fullcar::road::RoadError::Invalid {
@@ -74,5 +74,6 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
         }
         None => std::io::stdout().lock().write_all(text.as_bytes())?,
     }
+    note.print();
     Ok(())
 }
