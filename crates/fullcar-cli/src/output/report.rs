@@ -445,19 +445,10 @@ fn unilateral_section(
         );
     }
     // Where the two sweeps part: the largest relative difference of each figure's peaks.
-    let airborne_speeds = contrast
-        .speed
-        .summaries
-        .iter()
-        .filter(|s| {
-            s.road_holding
-                .is_some_and(|r| r.lift_offs.iter().any(|&n| n > 0.0))
-        })
-        .count();
     let events: usize = contrast.speed.summaries.iter().map(|s| s.events).sum();
     let _ = writeln!(
         md,
-        "\nIn the speed sweep ({} kg), a wheel leaves the road at {airborne_speeds} of {} speeds \
+        "\nIn the speed sweep ({} kg), a wheel leaves the road at {lifting_speeds} of {} speeds \
          ({events} events in all). Where the peaks part most:\n",
         contrast.settings.params.m_c,
         contrast.speed.speeds.len()

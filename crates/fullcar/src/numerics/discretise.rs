@@ -390,6 +390,19 @@ fn runge_kutta_4(ss: &StateSpace, dt: f64) -> Blocks {
     split(&x1)
 }
 
+/// The eigenvalues of `A` away from zero, and `A`'s scale `max |A_ij|`: the double zero of the
+/// lateral drift is marginal for every method at any step, so the stability limits leave it
+/// out. `None` when the eigenvalues cannot be computed.
+fn moving_eigenvalues(ss: &StateSpace) -> Option<(Vec<nalgebra::Complex<f64>>, f64)> {
+    let scale = ss.a().abs().max();
+    let eigenvalues = ss
+        .eigenvalues()?
+        .into_iter()
+        .filter(|l| l.norm() > 1e-7 * scale)
+        .collect();
+    Some((eigenvalues, scale))
+}
+
 /// The growth factor of one RK4 step on `ẋ = λ x`: `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`.
 fn rk4_growth(z: nalgebra::Complex<f64>) -> f64 {
     let one = nalgebra::Complex::new(1.0, 0.0);
@@ -404,14 +417,10 @@ fn rk4_growth(z: nalgebra::Complex<f64>) -> f64 {
 /// that radius is found by a scan of 0.001 and bisection to 1e-12 relative. Eigenvalues at
 /// zero (the drift) are left out, as for Euler. `None` when the eigenvalues cannot be computed.
 pub fn rk4_stability_limit(ss: &StateSpace) -> Option<f64> {
-    let eigenvalues = ss.eigenvalues()?;
-    let scale = ss.a().abs().max();
+    let (eigenvalues, _) = moving_eigenvalues(ss)?;
     let mut limit = f64::INFINITY;
     for lambda in eigenvalues {
         let size = lambda.norm();
-        if size <= 1e-7 * scale {
-            continue;
-        }
         let direction = lambda / size;
         // Rounding in R near the imaginary axis: |R| may exceed 1 by a few ulps.
         let grows = |r: f64| rk4_growth(direction * r) > 1.0 + 1e-12;
@@ -445,14 +454,10 @@ pub fn rk4_stability_limit(ss: &StateSpace) -> Option<f64> {
 /// 0 when an eigenvalue away from zero has no negative real part (an undamped mode), `None`
 /// when the eigenvalues cannot be computed.
 pub fn euler_stability_limit(ss: &StateSpace) -> Option<f64> {
-    let eigenvalues = ss.eigenvalues()?;
-    let scale = ss.a().abs().max();
+    let (eigenvalues, scale) = moving_eigenvalues(ss)?;
     let mut limit = f64::INFINITY;
     for lambda in eigenvalues {
         let size = lambda.norm();
-        if size <= 1e-7 * scale {
-            continue;
-        }
         if lambda.re >= -1e-12 * scale {
             return Some(0.0);
         }
