@@ -144,4 +144,136 @@ fn bad_optimisations_are_refused() {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         assert_refused_in(dir.path(), &args, needle);
     }
+    // The front's refusals (the helper above adds --out, which --pareto does not take).
+    for (args, needle) in [
+        (
+            optimise(&[
+                "--vary",
+                "c_wz=500:4000",
+                "--minimise",
+                "a_v",
+                "--pareto",
+                "--grid",
+                "1",
+            ]),
+            "2 or more points",
+        ),
+        (
+            optimise(&[
+                "--vary",
+                "c_wz=500:4000",
+                "--minimise",
+                "a_v",
+                "--grid",
+                "5",
+            ]),
+            "--pareto",
+        ),
+        (
+            optimise(&[
+                "--vary",
+                "c_wz=500:4000",
+                "--minimise",
+                "a_v",
+                "--pareto",
+                "--out",
+                "best.toml",
+            ]),
+            "cannot be used with",
+        ),
+    ] {
+        let mut args = args.clone();
+        args.extend(["--csv".to_string(), "front.csv".to_string()]);
+        let output = fullcar(dir.path()).args(&args).output().unwrap();
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+        assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
+        assert!(
+            message.contains(needle),
+            "{args:?}: `{needle}` not in {message}"
+        );
+        assert!(
+            !dir.path().join("front.csv").exists(),
+            "{args:?} wrote output"
+        );
+    }
+}
+
+#[test]
+fn the_front_file_marks_the_designs_no_feasible_design_betters() {
+    // Two parameters on a 5 × 5 grid with a working-space constraint: the CSV holds the base
+    // car and the 25 designs; its on_front flags are recomputed here from its own numbers by
+    // the definition, and the figure is drawn both ways.
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args([
+            "optimise",
+            "--pareto",
+            "--vary",
+            "c_wz=500:4000",
+            "--vary",
+            "k_wz=15000:40000",
+            "--grid",
+            "5",
+            "--minimise",
+            "a_wz_rms",
+            "--constraint",
+            "deflection_peak_w1<0.03",
+            "--road",
+            "iso8608",
+            "--duration",
+            "2",
+            "--csv",
+            "front.csv",
+            "--plot",
+            "front_2.5",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = std::fs::read_to_string(dir.path().join("front.csv")).unwrap();
+    let rows: Vec<Vec<String>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "design,c_wz,k_wz,a_wz_rms,tyre_load_rms,feasible,on_front"
+    );
+    assert_eq!(rows.len(), 1 + 25);
+    assert_eq!(rows[0][0], "base");
+    let grid = &rows[1..];
+    let value = |r: &Vec<String>, k: usize| r[k].parse::<f64>().unwrap();
+    let feasible = |r: &Vec<String>| r[5] == "1";
+    let mut fronts = 0;
+    for r in grid {
+        let dominated = grid.iter().any(|o| {
+            feasible(o)
+                && value(o, 3) <= value(r, 3)
+                && value(o, 4) <= value(r, 4)
+                && (value(o, 3) < value(r, 3) || value(o, 4) < value(r, 4))
+        });
+        let on = feasible(r) && !dominated;
+        assert_eq!(r[6] == "1", on, "{r:?}");
+        fronts += usize::from(on);
+    }
+    assert!(fronts >= 1);
+    assert!(
+        grid.iter().any(|r| !feasible(r)),
+        "the constraint binds somewhere"
+    );
+    for name in ["front_2.5.png", "front_2.5.svg"] {
+        let size = std::fs::metadata(dir.path().join(name)).unwrap().len();
+        assert!(size > 10_000, "{name}: {size} bytes");
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains(&format!("{fronts} on the front")),
+        "{stdout}"
+    );
 }

@@ -147,3 +147,125 @@ fn constraints_hold_at_the_optimum_when_run_again() {
     assert!(worst < 0.03, "deflection {worst}");
     assert!((worst - optimum.best.constrained[0]).abs() <= 1e-12 * worst);
 }
+
+/// The definition of the front, O(n²): a feasible point no other feasible point dominates.
+fn brute_force_front(points: &[(f64, f64)], alive: &[bool]) -> Vec<bool> {
+    (0..points.len())
+        .map(|i| {
+            alive[i]
+                && !(0..points.len()).any(|j| {
+                    alive[j]
+                        && points[j].0 <= points[i].0
+                        && points[j].1 <= points[i].1
+                        && points[j] != points[i]
+                })
+        })
+        .collect()
+}
+
+#[test]
+fn the_fast_front_is_the_definition_of_non_domination() {
+    // Random clouds with ties in each coordinate and exact duplicates (values on a coarse
+    // grid), some points infeasible: the sort-and-sweep front equals the O(n²) definition.
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = |m: u64| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state % m
+    };
+    for n in [1, 2, 5, 40, 300] {
+        let points: Vec<(f64, f64)> = (0..n)
+            .map(|_| (next(12) as f64, next(12) as f64 * 0.5))
+            .collect();
+        let alive: Vec<bool> = (0..n).map(|_| next(5) != 0).collect();
+        assert_eq!(
+            fullcar::analysis::non_dominated(&points, &alive),
+            brute_force_front(&points, &alive),
+            "{points:?} {alive:?}"
+        );
+    }
+}
+
+#[test]
+fn the_front_over_the_damping_is_the_trade_off_between_its_two_minima() {
+    // One variable: the front is the designs between the damping best for comfort and the
+    // damping best for road holding (each metric falls towards its minimum and rises past it
+    // on this range, so the designs between the two minima trade one for the other and the
+    // rest are dominated). The grid's 8 points include the Table 1 value, 1000 N·s/m, so the
+    // base car equals its grid design exactly.
+    let settings = OptimiseSettings {
+        base: base(),
+        speeds: vec![20.0],
+        variables: vec![Variable {
+            name: "c_wz".into(),
+            lo: 500.0,
+            hi: 4000.0,
+        }],
+        objective: "a_wz_rms".into(),
+        constraints: vec![],
+        particles: 4,
+        iterations: 1,
+        seed: 1,
+    };
+    let front = fullcar::analysis::pareto_front(&settings, 8).unwrap();
+    assert_eq!(front.designs.len(), 8);
+    let pairs: Vec<(f64, f64)> = front
+        .designs
+        .iter()
+        .map(|d| (d.comfort, d.road_holding))
+        .collect();
+    let on: Vec<bool> = front.designs.iter().map(|d| d.on_front).collect();
+    assert_eq!(on, brute_force_front(&pairs, &[true; 8]));
+    let argmin = |f: &dyn Fn(&fullcar::analysis::Design) -> f64| {
+        (0..8)
+            .min_by(|&i, &j| f(&front.designs[i]).total_cmp(&f(&front.designs[j])))
+            .unwrap()
+    };
+    let (comfort_best, holding_best) = (argmin(&|d| d.comfort), argmin(&|d| d.road_holding));
+    let (lo, hi) = (
+        comfort_best.min(holding_best),
+        comfort_best.max(holding_best),
+    );
+    for (i, d) in front.designs.iter().enumerate() {
+        assert_eq!(d.on_front, (lo..=hi).contains(&i), "design {i}: {d:?}");
+    }
+    assert!(hi > lo, "comfort and road holding want different dampers");
+    // The base car is the grid's 1000 N·s/m design.
+    let same = front
+        .designs
+        .iter()
+        .find(|d| d.x[0] == 1000.0)
+        .expect("1000 is on the grid");
+    assert_eq!(
+        (same.comfort, same.road_holding),
+        (front.base.comfort, front.base.road_holding)
+    );
+    assert_eq!(front.base.on_front, same.on_front);
+    // The road-holding axis is the four wheels' r.m.s. dynamic load, checked against one run.
+    let mut params = Params::default();
+    params.set("c_wz", 4000.0).unwrap();
+    let car = FullCar::new(&params).unwrap();
+    let road = base().road.build(car.wheelbase(), 40.0).unwrap();
+    let run = RunSettings {
+        speed: 20.0,
+        duration: 2.0,
+        ..RunSettings::default()
+    };
+    let (_, summary) = simulate_and_summarise(
+        &car,
+        &Default::default(),
+        road.as_ref(),
+        &run,
+        &ComfortSettings::default(),
+    )
+    .unwrap();
+    let holding = summary.road_holding.as_ref().unwrap();
+    let mean = holding.rms_dynamic_load.iter().sum::<f64>() / 4.0;
+    let last = front.designs.last().unwrap();
+    assert!(
+        (last.road_holding - mean).abs() <= 1e-9 * mean,
+        "{} against {mean}",
+        last.road_holding
+    );
+}

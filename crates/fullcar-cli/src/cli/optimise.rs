@@ -20,7 +20,9 @@ pub const EXAMPLES: &str = "Examples:
       --minimise a_v --speeds 10,20,30 --constraint 'unloading_ratio_w3<0.8' --out best.toml
   fullcar optimise --vary c_wz=500:4000 --minimise vdv_z --contact unilateral \\
       --constraint 'airborne_w1<0.001' --constraint 'airborne_w3<0.001'
-  fullcar simulate --config best.toml        # the optimum, run again";
+  fullcar simulate --config best.toml        # the optimum, run again
+  fullcar optimise --pareto --vary c_wz=500:4000 --vary k_wz=15000:40000 --minimise a_wz_rms \\
+      --road iso8608 --csv front.csv --plot front";
 
 #[derive(Debug, Args)]
 pub struct OptimiseArgs {
@@ -67,11 +69,26 @@ pub struct OptimiseArgs {
     #[arg(long = "search-seed", default_value_t = 1, value_parser = super::whole_u64)]
     search_seed: u64,
     /// Write the optimised car here as a parameter file that `simulate --config` takes.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "pareto")]
     out: Option<PathBuf>,
     /// Write the convergence history here as CSV (iteration, best penalised cost).
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "pareto")]
     history: Option<PathBuf>,
+    /// Instead of searching, trace the compromise: an even grid over the --vary ranges, comfort
+    /// (--minimise) against road holding (the four tyres' dynamic load r.m.s., averaged), and
+    /// the designs no other feasible design betters in both.
+    #[arg(long)]
+    pareto: bool,
+    /// With --pareto: points per varied parameter [default: 41 for one, 20 for two, 7 for
+    /// three, 4 beyond].
+    #[arg(long, value_name = "N", requires = "pareto", value_parser = super::whole_usize_parser)]
+    grid: Option<usize>,
+    /// With --pareto: write every design of the grid here as CSV, the base car first.
+    #[arg(long, value_name = "FILE", requires = "pareto")]
+    csv: Option<PathBuf>,
+    /// With --pareto: draw the front to STEM.png and STEM.svg.
+    #[arg(long, value_name = "STEM", requires = "pareto")]
+    plot: Option<PathBuf>,
 }
 
 /// `NAME=LO:HI`.
@@ -123,6 +140,8 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     args.road.declare_inputs(&mut outputs);
     let toml = outputs.add_optional("--out", args.out.as_ref())?;
     let history_file = outputs.add_optional("--history", args.history.as_ref())?;
+    let csv_file = outputs.add_optional("--csv", args.csv.as_ref())?;
+    let plots = outputs.add_plots("--plot", args.plot.as_ref())?;
     let variables = args
         .vary
         .iter()
@@ -160,11 +179,25 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         iterations: args.iterations,
         seed: args.search_seed,
     };
+    if args.pareto {
+        let dimensions = settings.variables.len();
+        let points = args.grid.unwrap_or(match dimensions {
+            1 => 41,
+            2 => 20,
+            3 => 7,
+            _ => 4,
+        });
+        return pareto(
+            &settings,
+            points,
+            outputs,
+            csv_file,
+            args.csv.as_ref(),
+            &plots,
+        );
+    }
     let start = Instant::now();
-    let optimum = optimise(&settings).map_err(|e| match e {
-        fullcar::analysis::OptimiseError::Sweep(s) => anyhow::Error::from(fullcar::Error::from(s)),
-        other => anyhow::Error::from(Usage(other.to_string())),
-    })?;
+    let optimum = optimise(&settings).map_err(worded)?;
     let elapsed = start.elapsed().as_secs_f64();
 
     let best_vehicle = Vehicle {
@@ -272,6 +305,199 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     )?;
     if let Some(path) = &args.out {
         writeln!(out, "optimised car written to {}", super::shown(path))?;
+    }
+    Ok(())
+}
+
+/// An optimisation's error as the CLI words it: a failed run is the library's error, the rest
+/// are bad settings (exit 2).
+fn worded(e: fullcar::analysis::OptimiseError) -> anyhow::Error {
+    match e {
+        fullcar::analysis::OptimiseError::Sweep(s) => anyhow::Error::from(fullcar::Error::from(s)),
+        other => anyhow::Error::from(Usage(other.to_string())),
+    }
+}
+
+/// The unit of a sweep column, for axis labels and tables.
+fn column_unit(column: &str) -> &'static str {
+    if column.starts_with("tyre_load") || column.starts_with("stop_force") {
+        "N"
+    } else if column.starts_with("vdv") {
+        "m/s^1.75"
+    } else if column.starts_with("a_w") || column.starts_with("mtvv") || column == "a_v" {
+        "m/s²"
+    } else if column.starts_with("deflection") {
+        "m"
+    } else if let Some(rest) = column.strip_prefix("max_abs_") {
+        let angle = rest.starts_with("theta");
+        match (angle, rest.ends_with("_ddot")) {
+            (false, false) => "m",
+            (false, true) => "m/s²",
+            (true, false) => "rad",
+            (true, true) => "rad/s²",
+        }
+    } else {
+        "–"
+    }
+}
+
+/// `optimise --pareto`: the grid's designs, the front, the base car on it.
+fn pareto(
+    settings: &OptimiseSettings,
+    points: usize,
+    mut outputs: OutputFiles,
+    csv_file: Option<crate::output::Slot>,
+    csv_path: Option<&PathBuf>,
+    plots: &[(crate::output::Slot, PathBuf)],
+) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let front = fullcar::analysis::pareto_front(settings, points).map_err(worded)?;
+    let elapsed = start.elapsed().as_secs_f64();
+    let comfort = &settings.objective;
+    let unit = column_unit(comfort);
+    let mut on_front: Vec<&fullcar::analysis::Design> =
+        front.designs.iter().filter(|d| d.on_front).collect();
+    on_front.sort_by(|a, b| a.comfort.total_cmp(&b.comfort));
+    if let Some(slot) = csv_file {
+        outputs.write(slot, |w| {
+            let mut writer = csv::Writer::from_writer(w);
+            let mut header = vec!["design".to_string()];
+            header.extend(settings.variables.iter().map(|v| v.name.clone()));
+            header.extend([
+                comfort.clone(),
+                "tyre_load_rms".into(),
+                "feasible".into(),
+                "on_front".into(),
+            ]);
+            writer.write_record(&header)?;
+            for (name, d) in std::iter::once(("base", &front.base))
+                .chain(front.designs.iter().map(|d| ("grid", d)))
+            {
+                let mut row = vec![name.to_string()];
+                row.extend(d.x.iter().map(|x| x.to_string()));
+                row.extend([
+                    d.comfort.to_string(),
+                    d.road_holding.to_string(),
+                    u8::from(d.feasible).to_string(),
+                    u8::from(d.on_front).to_string(),
+                ]);
+                writer.write_record(&row)?;
+            }
+            writer.flush()
+        })?;
+    }
+    if !plots.is_empty() {
+        use crate::output::{Group, Marker, Scatter};
+        let pair = |d: &fullcar::analysis::Design| (d.road_holding, d.comfort);
+        let mut groups = vec![Group {
+            label: "designs of the grid".into(),
+            points: front
+                .designs
+                .iter()
+                .filter(|d| d.feasible && !d.on_front)
+                .map(pair)
+                .collect(),
+            marker: Marker::Dot,
+        }];
+        let infeasible: Vec<(f64, f64)> = front
+            .designs
+            .iter()
+            .filter(|d| !d.feasible)
+            .map(pair)
+            .collect();
+        if !infeasible.is_empty() {
+            groups.push(Group {
+                label: "breaks a constraint".into(),
+                points: infeasible,
+                marker: Marker::Cross,
+            });
+        }
+        groups.push(Group {
+            label: "the front".into(),
+            points: on_front.iter().map(|d| pair(d)).collect(),
+            marker: Marker::Line,
+        });
+        groups.push(Group {
+            label: "the base car (Table 1 unless --config/--set)".into(),
+            points: vec![pair(&front.base)],
+            marker: Marker::Triangle,
+        });
+        let names: Vec<&str> = settings.variables.iter().map(|v| v.name.as_str()).collect();
+        let speeds: Vec<String> = settings.speeds.iter().map(|v| v.to_string()).collect();
+        let scatter = Scatter {
+            title: format!(
+                "Comfort against road holding over {} ({} m/s)",
+                names.join(", "),
+                speeds.join(", ")
+            ),
+            x_label: "road holding: dynamic tyre load r.m.s., mean of the four wheels (N)".into(),
+            y_label: format!("comfort: {comfort} ({unit})"),
+            groups,
+        };
+        for (slot, _) in plots {
+            crate::output::save_drawing(&mut outputs, *slot, |png, path| {
+                crate::output::render_scatter(&scatter, png, path)
+            })?;
+        }
+    }
+    let mut out = super::report(&outputs);
+    outputs.commit()?;
+    writeln!(
+        out,
+        "fullcar optimise --pareto: {comfort} against the tyres' dynamic load r.m.s. over {} designs ({} per parameter) in {elapsed:.1} s; {} on the front, {} breaking a constraint",
+        front.designs.len(),
+        points,
+        on_front.len(),
+        front.designs.iter().filter(|d| !d.feasible).count()
+    )?;
+    let mut header = String::new();
+    for v in &settings.variables {
+        header.push_str(&format!("{:>12} ", v.name));
+    }
+    writeln!(
+        out,
+        "{header}{:>14} {:>14}",
+        format!("{comfort} ({unit})"),
+        "tyre load (N)"
+    )?;
+    for d in &on_front {
+        let mut line = String::new();
+        for x in &d.x {
+            line.push_str(&format!(
+                "{:>12} ",
+                fullcar::Num(fullcar::significant(*x, 6)).to_string()
+            ));
+        }
+        writeln!(out, "{line}{:>14.6} {:>14.3}", d.comfort, d.road_holding)?;
+    }
+    let dominated_by = front
+        .designs
+        .iter()
+        .filter(|d| {
+            d.feasible
+                && d.comfort <= front.base.comfort
+                && d.road_holding <= front.base.road_holding
+                && (d.comfort < front.base.comfort || d.road_holding < front.base.road_holding)
+        })
+        .count();
+    writeln!(
+        out,
+        "base car: {comfort} {:.6}, tyre load r.m.s. {:.3} N: {}",
+        front.base.comfort,
+        front.base.road_holding,
+        if !front.base.feasible {
+            "breaks a constraint".to_string()
+        } else if dominated_by == 0 {
+            "no design of the grid betters it in both".to_string()
+        } else {
+            format!("{dominated_by} designs of the grid better it in both")
+        }
+    )?;
+    if let Some(path) = csv_path {
+        writeln!(out, "designs written to {}", super::shown(path))?;
+    }
+    for (_, path) in plots {
+        writeln!(out, "figure written to {}", super::shown(path))?;
     }
     Ok(())
 }

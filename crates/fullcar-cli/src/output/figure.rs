@@ -648,6 +648,22 @@ pub fn save_figure(
     outputs: &mut super::OutputFiles,
     slot: super::Slot,
 ) -> Result<(), super::OutputError> {
+    save_drawing(outputs, slot, |png, path| {
+        if png {
+            render_png(figure, path)
+        } else {
+            render_svg(figure, path)
+        }
+    })
+}
+
+/// Renders a drawing into an output, `render(png, temporary path)` drawing PNG or SVG by the
+/// extension the output was asked with.
+pub fn save_drawing(
+    outputs: &mut super::OutputFiles,
+    slot: super::Slot,
+    render: impl Fn(bool, &Path) -> Result<(), String>,
+) -> Result<(), super::OutputError> {
     let path = outputs.shown(slot).to_path_buf();
     let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     if extension != "png" && extension != "svg" {
@@ -658,12 +674,7 @@ pub fn save_figure(
     }
     let png = extension == "png";
     outputs.write_path(slot, &format!(".{extension}"), |temporary| {
-        let drawn = if png {
-            render_png(figure, temporary)
-        } else {
-            render_svg(figure, temporary)
-        };
-        drawn.map_err(std::io::Error::other)
+        render(png, temporary).map_err(std::io::Error::other)
     })
 }
 

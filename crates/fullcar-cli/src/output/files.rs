@@ -193,7 +193,8 @@ impl OutputFiles {
     }
 
     /// Declares the two files of a figure drawn to `STEM.png` and `STEM.svg` (`--plot STEM`),
-    /// with their paths.
+    /// with their paths. The extensions are added to the stem (`front_0.5` → `front_0.5.png`);
+    /// a stem given with `.png` or `.svg` has it taken off first.
     pub fn add_plots(
         &mut self,
         label: &str,
@@ -202,10 +203,16 @@ impl OutputFiles {
         let Some(stem) = stem else {
             return Ok(Vec::new());
         };
+        let stem = match stem.extension().and_then(|e| e.to_str()) {
+            Some("png" | "svg") => stem.with_extension(""),
+            _ => stem.clone(),
+        };
         ["png", "svg"]
             .iter()
             .map(|extension| {
-                let path = stem.with_extension(extension);
+                let mut name = stem.clone().into_os_string();
+                name.push(format!(".{extension}"));
+                let path = PathBuf::from(name);
                 self.add(label, &path).map(|slot| (slot, path))
             })
             .collect()

@@ -13,6 +13,7 @@ mod modes_out;
 mod numbers;
 mod paper_figures;
 mod report;
+mod scatter;
 mod table;
 
 pub use csv_out::{
@@ -21,8 +22,8 @@ pub use csv_out::{
 pub use equations::{EquationFormat, equation_line, equations_document};
 pub use figure::{
     Corner, FIGURE_SIZE, Figure, Panel, PanelLayout, SecondaryX, Series, Threshold, draw_figure,
-    figure_layouts, log_tick_label, register_embedded_font, render_png, render_svg, save_figure,
-    tick_label, write_figure_csv,
+    figure_layouts, log_tick_label, register_embedded_font, render_png, render_svg, save_drawing,
+    save_figure, tick_label, write_figure_csv,
 };
 pub use files::{OutputError, OutputFiles, SameFile, Slot, interrupts};
 pub use findings::{claim_text, computed_text, margin_text, paper_text, tolerance_text};
@@ -37,4 +38,5 @@ pub use modes_out::{
 pub use numbers::clean;
 pub use paper_figures::{comfort_figure, contact_figure, paper_figures};
 pub use report::{Provenance, ResultFile, summary_markdown};
+pub use scatter::{Group, Marker, Scatter, draw_scatter, render_scatter};
 pub use table::peaks_table;

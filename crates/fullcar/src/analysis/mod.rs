@@ -27,8 +27,9 @@ pub use modes::{
     resonant_speed, undamped_modes, wheel_pattern,
 };
 pub use optimise::{
-    Constraint, Evaluation, OptimiseError, OptimiseSettings, Optimum, Relation, Variable,
-    minimise_bounded, optimise,
+    Constraint, Design, Evaluation, Front, MAX_FRONT_DESIGNS, OptimiseError, OptimiseSettings,
+    Optimum, ROAD_HOLDING, Relation, Variable, minimise_bounded, non_dominated, optimise,
+    pareto_front,
 };
 pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,

@@ -106,6 +106,16 @@ pub enum OptimiseError {
     /// The sweep at the base car failed.
     #[error("{0}")]
     Sweep(SweepError),
+    /// A grid too coarse or too large.
+    #[error(
+        "a front's grid needs 2 or more points per variable and at most 100000 designs (asked {points} per variable over {variables})"
+    )]
+    BadGrid {
+        /// Points per variable.
+        points: usize,
+        /// Variables.
+        variables: usize,
+    },
     /// The search itself failed.
     #[error("the search failed: {0}")]
     Search(String),
@@ -169,13 +179,13 @@ struct Problem<'a> {
     road: Option<&'a dyn Road>,
 }
 
-/// Evaluates one design: a sweep over the operating speeds, on `road` when the road was built
-/// once for all designs (it is, unless the design varies the wheelbase).
-fn evaluate(
+/// The runs of one design: a sweep over the operating speeds, on `road` when the road was
+/// built once for all designs (it is, unless the design varies the wheelbase).
+fn runs_of(
     settings: &OptimiseSettings,
     x: &[f64],
     road: Option<&dyn Road>,
-) -> Result<Evaluation, SweepError> {
+) -> Result<Vec<super::RunSummary>, SweepError> {
     let mut base = settings.base.clone();
     for (variable, value) in settings.variables.iter().zip(x) {
         base.params.set(&variable.name, *value)?;
@@ -184,19 +194,26 @@ fn evaluate(
         let wheelbase = |p: &crate::model::Params| p.a + p.b;
         wheelbase(&base.params) == wheelbase(&settings.base.params)
     });
-    let runs = sweep_on(&base, "speed", &settings.speeds, &|_| {}, road)?;
-    let column = |summary: &super::RunSummary, name: &str| {
-        summary
-            .columns()
-            .into_iter()
-            .find(|(n, _)| n == name)
-            .map_or(f64::NAN, |(_, v)| v)
-    };
-    let objective = runs
-        .iter()
-        .map(|s| column(s, &settings.objective))
-        .sum::<f64>()
-        / runs.len() as f64;
+    sweep_on(&base, "speed", &settings.speeds, &|_| {}, road)
+}
+
+/// A sweep column of one run (NaN if the run has no such column).
+fn column(summary: &super::RunSummary, name: &str) -> f64 {
+    summary
+        .columns()
+        .into_iter()
+        .find(|(n, _)| n == name)
+        .map_or(f64::NAN, |(_, v)| v)
+}
+
+/// A column averaged over the operating speeds' runs.
+fn averaged(runs: &[super::RunSummary], name: &str) -> f64 {
+    runs.iter().map(|s| column(s, name)).sum::<f64>() / runs.len() as f64
+}
+
+/// Evaluates one design: its objective averaged over the runs, each constraint at its worst.
+fn evaluate_runs(settings: &OptimiseSettings, x: &[f64], runs: &[super::RunSummary]) -> Evaluation {
+    let objective = averaged(runs, &settings.objective);
     let constrained: Vec<f64> = settings
         .constraints
         .iter()
@@ -217,12 +234,22 @@ fn evaluate(
             Relation::Above => v - c.limit,
         })
         .collect();
-    Ok(Evaluation {
+    Evaluation {
         x: x.to_vec(),
         objective,
         constrained,
         margins,
-    })
+    }
+}
+
+/// Evaluates one design (see [`runs_of`]).
+fn evaluate(
+    settings: &OptimiseSettings,
+    x: &[f64],
+    road: Option<&dyn Road>,
+) -> Result<Evaluation, SweepError> {
+    let runs = runs_of(settings, x, road)?;
+    Ok(evaluate_runs(settings, x, &runs))
 }
 
 impl CostFunction for Problem<'_> {
@@ -301,22 +328,21 @@ fn check(settings: &OptimiseSettings) -> Result<(), OptimiseError> {
     Ok(())
 }
 
-/// Minimises the objective over the variables' bounds, subject to the constraints.
-pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
-    check(settings)?;
-    // A group's value is its first corner's (`k_wz` → `k_w1z`, `k_r` → `k_r1`).
+/// The base car's values of the variables (for a group, its first corner's: `k_wz` →
+/// `k_w1z`, `k_r` → `k_r1`).
+fn base_values(settings: &OptimiseSettings) -> Vec<f64> {
+    let p = &settings.base.params;
     let value = |name: &str| {
-        let p = &settings.base.params;
         p.get(name)
             .or_else(|| p.get(&name.replacen("_w", "_w1", 1)))
             .or_else(|| p.get(&format!("{name}1")))
             .unwrap_or(f64::NAN)
     };
-    let base_x: Vec<f64> = settings.variables.iter().map(|v| value(&v.name)).collect();
-    // The base car as given: its own values (for a group, the first corner's).
-    let mut base_settings = settings.clone();
-    base_settings.variables.clear();
-    // The road, built once for the base car's wheelbase and the longest run.
+    settings.variables.iter().map(|v| value(&v.name)).collect()
+}
+
+/// The road, built once for the base car's wheelbase and the longest run.
+fn build_road(settings: &OptimiseSettings) -> Result<Box<dyn Road>, OptimiseError> {
     let extent = match settings.base.length {
         super::RunLength::Duration(d) => {
             settings.speeds.iter().fold(0.0, |m: f64, v| m.max(*v)) * d
@@ -324,11 +350,26 @@ pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
         super::RunLength::Distance(d) => d,
     };
     let wheelbase = settings.base.params.a + settings.base.params.b;
-    let road = settings
+    settings
         .base
         .road
         .build(wheelbase, extent)
-        .map_err(|e| OptimiseError::Sweep(e.into()))?;
+        .map_err(|e| OptimiseError::Sweep(e.into()))
+}
+
+/// The base car as given, with no variable set.
+fn base_settings(settings: &OptimiseSettings) -> OptimiseSettings {
+    let mut base = settings.clone();
+    base.variables.clear();
+    base
+}
+
+/// Minimises the objective over the variables' bounds, subject to the constraints.
+pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
+    check(settings)?;
+    let base_x = base_values(settings);
+    let base_settings = base_settings(settings);
+    let road = build_road(settings)?;
     let road: Option<&dyn Road> = Some(road.as_ref());
     let base = evaluate(&base_settings, &[], road).map_err(OptimiseError::Sweep)?;
     let base = Evaluation { x: base_x, ..base };
@@ -368,6 +409,136 @@ pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
         evaluations,
         params,
     })
+}
+
+/// Road holding as the front measures it: the dynamic tyre load's r.m.s. averaged over the
+/// four wheels (and then over the operating speeds), N.
+pub const ROAD_HOLDING: [&str; 4] = [
+    "tyre_load_rms_w1",
+    "tyre_load_rms_w2",
+    "tyre_load_rms_w3",
+    "tyre_load_rms_w4",
+];
+
+/// The most designs a front's grid may hold.
+pub const MAX_FRONT_DESIGNS: usize = 100_000;
+
+/// One design of a front's grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Design {
+    /// The variables' values, in order.
+    pub x: Vec<f64>,
+    /// The comfort column (the settings' objective), averaged over the operating speeds.
+    pub comfort: f64,
+    /// The dynamic tyre load r.m.s. of the four wheels averaged, then averaged over the
+    /// operating speeds, N.
+    pub road_holding: f64,
+    /// Each constraint met.
+    pub feasible: bool,
+    /// On the front: feasible, and no feasible design is at least as good in both and better in
+    /// one.
+    pub on_front: bool,
+}
+
+/// The compromise of comfort against road holding over a grid of designs.
+#[derive(Clone, Debug)]
+pub struct Front {
+    /// Every design of the grid, the first variable varying slowest.
+    pub designs: Vec<Design>,
+    /// The base car as given (`on_front` tells whether no grid design dominates it).
+    pub base: Design,
+}
+
+/// Which of the points `(a, b)`, both to be minimised, are non-dominated among those `alive`:
+/// no other alive point is at least as low in both and lower in one. Sorted by `a` then `b`,
+/// a point is on the front when its `b` is below every earlier point's: O(n log n).
+pub fn non_dominated(points: &[(f64, f64)], alive: &[bool]) -> Vec<bool> {
+    let mut order: Vec<usize> = (0..points.len())
+        .filter(|&i| alive[i] && points[i].0.is_finite() && points[i].1.is_finite())
+        .collect();
+    order.sort_by(|&i, &j| {
+        points[i]
+            .0
+            .total_cmp(&points[j].0)
+            .then(points[i].1.total_cmp(&points[j].1))
+    });
+    let mut front = vec![false; points.len()];
+    // The last point put on the front: an exact duplicate of it is on the front too.
+    let mut last: Option<(f64, f64)> = None;
+    for i in order {
+        let p = points[i];
+        if last.is_none_or(|l| p.1 < l.1 || p == l) {
+            front[i] = true;
+            last = Some(p);
+        }
+    }
+    front
+}
+
+/// The designs of an even grid over the variables' bounds, `points` values per variable, each
+/// run over the operating speeds: comfort (the objective) against road holding
+/// ([`ROAD_HOLDING`]), the constraints checked, the non-dominated feasible designs marked.
+pub fn pareto_front(settings: &OptimiseSettings, points: usize) -> Result<Front, OptimiseError> {
+    use rayon::prelude::*;
+    check(settings)?;
+    let dimensions = settings.variables.len() as u32;
+    let total = (points as f64).powi(dimensions as i32);
+    if points < 2 || total > MAX_FRONT_DESIGNS as f64 {
+        return Err(OptimiseError::BadGrid {
+            points,
+            variables: settings.variables.len(),
+        });
+    }
+    let grid: Vec<Vec<f64>> = (0..points.pow(dimensions))
+        .map(|index| {
+            let mut rest = index;
+            let mut x = vec![0.0; settings.variables.len()];
+            for (k, v) in settings.variables.iter().enumerate().rev() {
+                let i = rest % points;
+                rest /= points;
+                x[k] = v.lo + (v.hi - v.lo) * i as f64 / (points - 1) as f64;
+            }
+            x
+        })
+        .collect();
+    let road = build_road(settings)?;
+    let road: Option<&dyn Road> = Some(road.as_ref());
+    let design = |settings: &OptimiseSettings, x: &[f64]| -> Result<Design, SweepError> {
+        let runs = runs_of(settings, x, road)?;
+        let evaluation = evaluate_runs(settings, x, &runs);
+        let road_holding = ROAD_HOLDING.iter().map(|c| averaged(&runs, c)).sum::<f64>()
+            / ROAD_HOLDING.len() as f64;
+        Ok(Design {
+            x: x.to_vec(),
+            comfort: evaluation.objective,
+            road_holding,
+            feasible: evaluation.feasible(),
+            on_front: false,
+        })
+    };
+    let mut designs = grid
+        .par_iter()
+        .map(|x| design(settings, x))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(OptimiseError::Sweep)?;
+    let mut base = design(&base_settings(settings), &[]).map_err(OptimiseError::Sweep)?;
+    base.x = base_values(settings);
+    let pairs: Vec<(f64, f64)> = designs
+        .iter()
+        .map(|d| (d.comfort, d.road_holding))
+        .collect();
+    let alive: Vec<bool> = designs.iter().map(|d| d.feasible).collect();
+    for (d, on) in designs.iter_mut().zip(non_dominated(&pairs, &alive)) {
+        d.on_front = on;
+    }
+    base.on_front = base.feasible
+        && !designs.iter().any(|d| {
+            d.feasible
+                && d.comfort <= base.comfort
+                && d.road_holding <= base.road_holding
+                && (d.comfort < base.comfort || d.road_holding < base.road_holding)
+        });
+    Ok(Front { designs, base })
 }
 
 /// The swarm on any function of bounded variables: the minimiser, its value and the best value
