@@ -72,8 +72,9 @@ pub struct ModelArgs {
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
     /// Override one parameter, or a group of four wheels (k_wz, k_wy, c_wz, c_wy, k_r), or a
-    /// setting of the stops and dampers (k_wz_stop, gap_wz_jounce, gap_wz_rebound,
-    /// c_wz_rebound, or one corner's: k_w1z_stop, …); repeatable, applied after --config. SI units.
+    /// setting of the stops, dampers and controls (k_wz_stop, gap_wz_jounce, gap_wz_rebound,
+    /// c_wz_rebound, c_wz_min, c_wz_max, c_wz_hook, alpha_wz, lqr_travel, …, or one corner's:
+    /// k_w1z_stop, …); repeatable, applied after --config. SI units.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
     /// How the tyres meet the road: linear (the paper's model, a tyre can pull) or unilateral
@@ -81,6 +82,40 @@ pub struct ModelArgs {
     /// config's, else linear].
     #[arg(long, value_enum)]
     contact: Option<ContactArg>,
+    /// The suspension's control at all four corners, over the config's: passive (the paper's
+    /// dampers), skyhook, groundhook or hybrid semi-active dampers (c_wz_min, c_wz_max,
+    /// c_wz_hook, alpha_wz), or lqr, an active suspension (weights lqr_acceleration,
+    /// lqr_travel, lqr_tyre, lqr_force) [default: the config's, else passive].
+    #[arg(long, value_enum)]
+    control: Option<ControlArg>,
+}
+
+/// The suspension's control, as the command line names it.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ControlArg {
+    /// The paper's passive dampers.
+    Passive,
+    /// Semi-active dampers on the body's absolute velocity (alpha_wz = 1).
+    Skyhook,
+    /// Semi-active dampers on the wheel's absolute velocity (alpha_wz = 0).
+    Groundhook,
+    /// Semi-active dampers on both, weighed by alpha_wz (0.5 unless set).
+    Hybrid,
+    /// A full-state linear-quadratic regulator through actuators at the four corners.
+    Lqr,
+}
+
+impl From<ControlArg> for fullcar::model::Control {
+    fn from(control: ControlArg) -> Self {
+        use fullcar::model::Control;
+        match control {
+            ControlArg::Passive => Control::Passive,
+            ControlArg::Skyhook => Control::Skyhook,
+            ControlArg::Groundhook => Control::Groundhook,
+            ControlArg::Hybrid => Control::Hybrid,
+            ControlArg::Lqr => Control::Lqr,
+        }
+    }
 }
 
 impl ModelArgs {
@@ -104,6 +139,9 @@ impl ModelArgs {
         if let Some(contact) = self.contact {
             vehicle.nonlinear.contact = contact.into();
         }
+        if let Some(control) = self.control {
+            fullcar::model::Control::from(control).apply(&mut vehicle.nonlinear);
+        }
         vehicle.nonlinear.validate()?;
         Ok(vehicle)
     }
@@ -116,7 +154,7 @@ impl ModelArgs {
         let parts = crate::output::nonlinear_parts(&vehicle.nonlinear);
         let note = (!parts.is_empty()).then(|| {
             format!(
-                "fullcar {command}: note: describes the linear model, tyres in contact; the {} given do not act in it",
+                "fullcar {command}: note: describes the paper's linear, passive model, tyres in contact; the {} given do not act in it",
                 parts.join(", ")
             )
         });

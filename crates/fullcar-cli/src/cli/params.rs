@@ -43,9 +43,12 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<()> {
         for (name, unit, meaning) in Nonlinear::SETTINGS {
             writeln!(out, "{name:<16} {unit:<6} {meaning}")?;
         }
+        for (name, unit, meaning) in Nonlinear::LQR_SETTINGS {
+            writeln!(out, "{name:<16} {unit:<6} {meaning}")?;
+        }
         writeln!(
             out,
-            "contact = \"linear\" | \"unilateral\" and damper_wnz = [[v, f], ...] (m/s, N) in a --config file; --contact on the command line"
+            "contact = \"linear\" | \"unilateral\" and damper_wnz = [[v, f], ...] (m/s, N) in a --config file; --contact and --control on the command line"
         )?;
         return Ok(());
     }

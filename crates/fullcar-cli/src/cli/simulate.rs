@@ -103,6 +103,18 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         &settings,
         &args.comfort.settings(),
     )?;
+    // What the actuators or the semi-active valves did, from the closed-loop car's run.
+    let closed =
+        fullcar::analysis::closed_loop(&car, &vehicle.nonlinear).map_err(fullcar::Error::from)?;
+    let nonlinear_elements = vehicle
+        .nonlinear
+        .elements(&closed, &closed.static_tyre_loads());
+    let actuators = fullcar::analysis::actuator_metrics(
+        &closed,
+        &vehicle.nonlinear,
+        &nonlinear_elements,
+        &trajectory,
+    );
     // After the run: a refused setting is the one line said.
     if let fullcar::road::RoadSpec::Measured(profile) = &spec {
         // The front wheels pass the profile's end first; from there they see its last
@@ -134,7 +146,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     };
     if let Some(slot) = json {
         outputs.write(slot, |out| {
-            out.write_all(metrics_json(&metrics, &vehicle.nonlinear, &meta).as_bytes())
+            out.write_all(
+                metrics_json(&metrics, &vehicle.nonlinear, actuators.as_ref(), &meta).as_bytes(),
+            )
         })?;
     }
     if let Some(slot) = meta_file {
@@ -161,6 +175,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     )?;
     out.write_all(peaks_table(&peaks(&trajectory)).as_bytes())?;
     out.write_all(metrics_text(&metrics, &vehicle.nonlinear).as_bytes())?;
+    if let Some(actuators) = &actuators {
+        out.write_all(crate::output::actuators_text(actuators, &vehicle.nonlinear).as_bytes())?;
+    }
     if !trajectory.elements.is_empty() {
         writeln!(
             out,

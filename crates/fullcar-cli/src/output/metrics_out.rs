@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
-use fullcar::analysis::{AxisComfort, CREST_LIMIT, RunSummary, comfort_band};
+use fullcar::analysis::{ActuatorMetrics, AxisComfort, CREST_LIMIT, RunSummary, comfort_band};
 use fullcar::model::{Contact, DamperLaw, Nonlinear};
 
 const DEFLECTIONS: [&str; 6] = ["w1", "w2", "w3", "w4", "seat_z", "seat_y"];
@@ -53,6 +53,28 @@ pub fn nonlinear_parts(nonlinear: &Nonlinear) -> Vec<String> {
         (true, false) => parts.push("asymmetric dampers".into()),
         (false, true) => parts.push("tabulated dampers".into()),
         (false, false) => {}
+    }
+    let semi: Vec<&fullcar::model::SemiActive> = nonlinear
+        .dampers
+        .iter()
+        .filter_map(|d| match d {
+            DamperLaw::SemiActive(law) => Some(law),
+            _ => None,
+        })
+        .collect();
+    if !semi.is_empty() {
+        let kind = |law: &fullcar::model::SemiActive| match law.alpha {
+            1.0 => "skyhook",
+            0.0 => "groundhook",
+            _ => "hybrid",
+        };
+        let mut kinds: Vec<&str> = semi.iter().map(|l| kind(l)).collect();
+        kinds.sort_unstable();
+        kinds.dedup();
+        parts.push(format!("{} semi-active dampers", kinds.join(" and ")));
+    }
+    if nonlinear.active.is_some() {
+        parts.push("an active suspension (LQR)".into());
     }
     parts
 }
@@ -130,7 +152,12 @@ pub fn command_line() -> String {
         .join(" ")
 }
 
-pub fn metrics_json(m: &RunSummary, nonlinear: &Nonlinear, meta: &RunMetadata) -> String {
+pub fn metrics_json(
+    m: &RunSummary,
+    nonlinear: &Nonlinear,
+    actuators: Option<&[ActuatorMetrics; 4]>,
+    meta: &RunMetadata,
+) -> String {
     let mut document = serde_json::Map::new();
     document.insert("run".into(), metadata_value(meta));
     document.insert(
@@ -185,7 +212,50 @@ pub fn metrics_json(m: &RunSummary, nonlinear: &Nonlinear, meta: &RunMetadata) -
         }
         document.insert("working_space".into(), Value::Object(space));
     }
+    if let Some(actuators) = actuators {
+        let per = |f: fn(&ActuatorMetrics) -> f64| actuators.iter().map(f).collect::<Vec<f64>>();
+        document.insert(
+            "actuators".into(),
+            json!({
+                "kind": actuator_kind(nonlinear),
+                "force_peak_n": per(|a| a.force_peak),
+                "force_rms_n": per(|a| a.force_rms),
+                "power_peak_w": per(|a| a.power_peak),
+                "power_rms_w": per(|a| a.power_rms),
+                "power_mean_w": per(|a| a.power_mean),
+            }),
+        );
+    }
     serde_json::to_string_pretty(&Value::Object(document)).unwrap_or_default() + "\n"
+}
+
+/// What the actuators of a controlled car are, in words.
+fn actuator_kind(nonlinear: &Nonlinear) -> &'static str {
+    if nonlinear.active.is_some() {
+        "active suspension (LQR): the actuators' forces, positive pushing body and wheel apart; power given to the car"
+    } else {
+        "semi-active dampers: each damper's whole force; power given to the car (negative: dissipated)"
+    }
+}
+
+/// The actuators' metrics as a table for standard output.
+pub fn actuators_text(actuators: &[ActuatorMetrics; 4], nonlinear: &Nonlinear) -> String {
+    let mut text = format!("actuators, {}:\n", actuator_kind(nonlinear));
+    text.push_str(
+        "corner   force peak (N)  force rms (N)  power peak (W)  power rms (W)  power mean (W)\n",
+    );
+    for (corner, a) in actuators.iter().enumerate() {
+        text.push_str(&format!(
+            "w{}       {:>14.1} {:>14.1} {:>15.1} {:>14.1} {:>15.1}\n",
+            corner + 1,
+            a.force_peak,
+            a.force_rms,
+            a.power_peak,
+            a.power_rms,
+            a.power_mean
+        ));
+    }
+    text
 }
 
 /// The metrics as a few lines of text for standard output; the groups the summary holds,

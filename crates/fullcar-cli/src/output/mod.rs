@@ -29,8 +29,8 @@ pub use files::{OutputError, OutputFiles, SameFile, Slot, interrupts};
 pub use findings::{claim_text, computed_text, margin_text, paper_text, tolerance_text};
 pub use frf_out::{frf_figure, speed_response_figure};
 pub use metrics_out::{
-    RunMetadata, command_line, describe_nonlinear, metadata_json, metrics_json, metrics_text,
-    nonlinear_parts,
+    RunMetadata, actuators_text, command_line, describe_nonlinear, metadata_json, metrics_json,
+    metrics_text, nonlinear_parts,
 };
 pub use modes_out::{
     ModeRow, matrices_csv, matrices_json, mode_rows, modes_csv, modes_json, modes_table,

@@ -1,6 +1,7 @@
 //! Analysis: what is read off runs — peaks, and sweeps of peaks over a parameter.
 
 mod comfort;
+mod control;
 mod frf;
 mod history;
 mod matrices;
@@ -16,6 +17,7 @@ pub use comfort::{
     DEFLECTION_ELEMENTS, GRAVITY, ISO_WINDOW, N_DEFLECTIONS, RoadHolding, WorkingSpace,
     comfort_band, static_tyre_loads,
 };
+pub use control::{ActuatorMetrics, LqrDesign, actuator_metrics, closed_loop, lqr_design};
 pub use frf::{
     Derivative, FrfError, MAX_FREQUENCIES, Response, RoadInput, frequency_response,
     log_frequencies, steady_state_against_speed, unwrapped_phase_deg,

@@ -247,6 +247,8 @@ impl Plan {
     ) -> Result<Self, PlanError> {
         let window = comfort.window_samples(duration, dt)?;
         nonlinear.check(car)?;
+        // An active suspension runs as the closed-loop car (designed once per plan).
+        let car = &super::control::closed_loop(car, nonlinear)?;
         let static_loads = car.static_tyre_loads();
         let elements = nonlinear.elements(car, &static_loads);
         let mut stops = [None; N_WHEELS];
@@ -528,8 +530,9 @@ impl Reader<'_> {
     }
 }
 
-/// Runs the car (with its nonlinear elements) over the road and records every sample, with the
-/// summary of everything ([`Outputs::default`]): what `fullcar simulate` reports.
+/// Runs the car (with its nonlinear elements, and its active suspension's loop closed) over
+/// the road and records every sample, with the summary of everything ([`Outputs::default`]):
+/// what `fullcar simulate` reports.
 pub fn simulate_and_summarise(
     car: &FullCar,
     nonlinear: &Nonlinear,
@@ -537,6 +540,7 @@ pub fn simulate_and_summarise(
     settings: &RunSettings,
     comfort: &ComfortSettings,
 ) -> Result<(Trajectory, RunSummary), crate::Error> {
+    let car = &super::control::closed_loop(car, nonlinear).map_err(crate::Error::Param)?;
     let plan = Plan::new(
         car,
         nonlinear,

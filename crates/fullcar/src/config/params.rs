@@ -19,7 +19,9 @@ pub fn vehicle_from_toml(
     vehicle: &mut Vehicle,
 ) -> Result<(), ConfigError> {
     let table = parse_toml(text, origin)?;
-    let is_group = |key: &str| GROUPS.contains(&key) || key.contains("_wz_") || key == "damper_wz";
+    let is_group = |key: &str| {
+        GROUPS.contains(&key) || key.contains("_wz_") || key.ends_with("_wz") || key == "damper_wz"
+    };
     let (groups, singles): (Vec<_>, Vec<_>) = table.iter().partition(|(key, _)| is_group(key));
     let param_error = |source: ParamError| ConfigError::Param {
         origin: origin.to_string(),
@@ -151,6 +153,20 @@ pub fn vehicle_to_toml(vehicle: &Vehicle) -> String {
             stop.rebound
         );
     }
+    if let Some(lqr) = &n.active {
+        let _ = writeln!(
+            text,
+            "# An active suspension: a full-state LQR through actuators at the four corners."
+        );
+        for (name, value) in [
+            ("lqr_acceleration", lqr.acceleration),
+            ("lqr_travel", lqr.travel),
+            ("lqr_tyre", lqr.tyre),
+            ("lqr_force", lqr.force),
+        ] {
+            let _ = writeln!(text, "{name} = {value:?}");
+        }
+    }
     for (corner, damper) in n.dampers.iter().enumerate() {
         let c = corner + 1;
         match damper {
@@ -170,6 +186,24 @@ pub fn vehicle_to_toml(vehicle: &Vehicle) -> String {
                     text,
                     "damper_w{c}z = [{}]  # damper force against velocity, corner {c}, (m/s, N)",
                     pairs.join(", ")
+                );
+            }
+            DamperLaw::SemiActive(law) => {
+                let name = match law.alpha {
+                    1.0 => "skyhook",
+                    0.0 => "groundhook",
+                    _ => "hybrid",
+                };
+                let _ = writeln!(
+                    text,
+                    "c_w{c}z_min = {:?}  # semi-active damper ({name}), corner {c}: least damping, N·s/m",
+                    law.c_min
+                );
+                let _ = writeln!(text, "c_w{c}z_max = {:?}  # most damping, N·s/m", law.c_max);
+                let _ = writeln!(
+                    text,
+                    "alpha_w{c}z = {:?}  # skyhook weight: 1 skyhook, 0 groundhook",
+                    law.alpha
                 );
             }
         }

@@ -37,6 +37,22 @@ pub struct FullCar {
     road_input: SMatrix<f64, N_DOF, N_WHEELS>,
     elements: Vec<ForceElement>,
     variant: ModelVariant,
+    feedback: Option<Feedback>,
+}
+
+/// A state feedback through four actuators, one beside each corner's suspension spring:
+/// `u = −K_q q − K_v q̇ − K_r r`, N, positive when it pushes the body and the wheel apart (the
+/// road heights under the wheels are part of the state it reads: with them it knows the tyres'
+/// deflections). Its generalised force is `G u`, `G`'s column `i` the `g` of corner `i`'s
+/// suspension, so the closed loop is `M q̈ + (C + G K_v) q̇ + (K + G K_q) q = (F − G K_r) r`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Feedback {
+    /// `K_q`, N/m (N/rad on the angles).
+    pub k_q: SMatrix<f64, N_WHEELS, N_DOF>,
+    /// `K_v`, N·s/m (N·s/rad).
+    pub k_v: SMatrix<f64, N_WHEELS, N_DOF>,
+    /// `K_r`, on the road heights, N/m.
+    pub k_r: SMatrix<f64, N_WHEELS, N_WHEELS>,
 }
 
 /// The highest natural frequency one element may make on its own, `sqrt(k gᵀM⁻¹g) / 2π`, Hz.
@@ -159,7 +175,38 @@ impl FullCar {
             road_input,
             elements,
             variant,
+            feedback: None,
         })
+    }
+
+    /// `G`: column `i` is the `g` of corner `i`'s vertical suspension, the direction of an
+    /// actuator's force there over the coordinates.
+    pub fn actuator_directions(&self) -> SMatrix<f64, N_DOF, N_WHEELS> {
+        let mut g = SMatrix::<f64, N_DOF, N_WHEELS>::zeros();
+        for corner in 0..N_WHEELS {
+            let name = format!("k_w{}z", corner + 1);
+            if let Some(e) = self.elements.iter().find(|e| e.stiffness_name() == name) {
+                g.set_column(corner, e.g());
+            }
+        }
+        g
+    }
+
+    /// The car with a state feedback through its actuators (see [`Feedback`]): its `K`, `C`
+    /// and `F` take the loop in; the elements and `M` stay.
+    pub fn with_feedback(&self, feedback: Feedback) -> FullCar {
+        let g = self.actuator_directions();
+        let mut car = self.clone();
+        car.stiffness += g * feedback.k_q;
+        car.damping += g * feedback.k_v;
+        car.road_input -= g * feedback.k_r;
+        car.feedback = Some(feedback);
+        car
+    }
+
+    /// The state feedback, for a car built with one.
+    pub fn feedback(&self) -> Option<&Feedback> {
+        self.feedback.as_ref()
     }
 
     /// The parameters the model was built from.

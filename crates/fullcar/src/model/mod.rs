@@ -12,10 +12,10 @@ pub use elements::{ForceElement, Lever, Term, paper_elements};
 pub use equations::{
     Equation, EquationTerm, ModelVariant, equations, inertia_symbol, missing_terms,
 };
-pub use full_car::{FullCar, GRAVITY};
+pub use full_car::{Feedback, FullCar, GRAVITY};
 pub use nonlinear::{
-    BumpStop, Contact, DamperLaw, ElementKind, Nonlinear, NonlinearElement, PiecewiseLinear,
-    Variable,
+    BumpStop, Contact, Control, DamperLaw, ElementKind, Gate, Lqr, Nonlinear, NonlinearElement,
+    PiecewiseLinear, SemiActive, Variable,
 };
 pub use params::{
     GROUPS, PARAMETERS, ParamError, ParamInfo, ParamKind, Params, Vehicle, param_info,

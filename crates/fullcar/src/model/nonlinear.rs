@@ -86,6 +86,111 @@ pub enum DamperLaw {
     /// Linear between the points `(v, f)` (m/s, N), sorted by velocity, through `(0, 0)`, and
     /// extended beyond the first and the last with their end slopes: a digressive damper.
     Table(Vec<(f64, f64)>),
+    /// A semi-active damper that switches between two coefficients by a control law.
+    SemiActive(SemiActive),
+}
+
+/// A semi-active damper: a valve that sets the damping between `c_min` and `c_max`, driven by
+/// the hybrid of skyhook and groundhook. The force it asks for is `F* = G (α v_b − (1 − α) v_w)`
+/// in the damper's sense, `v_b` and `v_w` the body's and the wheel's vertical velocities at the
+/// corner (a damper against the sky on the body, and against the ground on the wheel), and the
+/// valve gives the force nearest to it that a damper of `c_min` to `c_max` can: `F =
+/// median(c_min v, c_max v, F*)`, `v` the deflection rate (clipped skyhook: when `F*` opposes
+/// the motion the damper gives its least, `c_min v`). `α = 1` is skyhook, `α = 0` groundhook.
+/// The law is continuous and piecewise linear in the state, on regions bounded by the planes
+/// `v = 0`, `F* = c_min v` and `F* = c_max v`: the event-driven solver steps it exactly, and
+/// with `c_min = c_max` it is that passive damper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SemiActive {
+    /// The least damping the valve gives, N·s/m.
+    pub c_min: f64,
+    /// The most, N·s/m.
+    pub c_max: f64,
+    /// The gain `G` of the force asked for, N·s/m.
+    pub gain: f64,
+    /// The skyhook weight `α`, 0 (groundhook) to 1 (skyhook).
+    pub alpha: f64,
+}
+
+impl SemiActive {
+    /// The settings a corner gets when a law is chosen without them: 300 to 3000 N·s/m, gain
+    /// 3000 N·s/m, skyhook.
+    pub const DEFAULT: SemiActive = SemiActive {
+        c_min: 300.0,
+        c_max: 3000.0,
+        gain: 3000.0,
+        alpha: 1.0,
+    };
+}
+
+/// The weights of an active suspension's linear-quadratic regulator: it minimises
+/// `∫ q_a (r̈_cz² + θ̈_cy² + θ̈_cx²) + q_s Σ δ_i² + q_t Σ r_wiz² + ρ Σ u_i² dt` (body heave,
+/// pitch and roll accelerations, suspension travels, the wheels' displacements over the road,
+/// which are the tyres' deflections, and the actuator forces). Zero weights on everything but
+/// the forces give the passive car.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lqr {
+    /// `q_a`, on the body's accelerations, (s²/m)².
+    pub acceleration: f64,
+    /// `q_s`, on the suspension travels, 1/m².
+    pub travel: f64,
+    /// `q_t`, on the tyre deflections, 1/m².
+    pub tyre: f64,
+    /// `ρ`, on the actuator forces, 1/N²; must be positive.
+    pub force: f64,
+}
+
+impl Lqr {
+    /// Bryson's rule on what a road car tolerates: 1 m/s² of body acceleration, 5 cm of travel,
+    /// 5 mm of tyre deflection and 2 kN of force each cost 1.
+    pub const DEFAULT: Lqr = Lqr {
+        acceleration: 1.0,
+        travel: 400.0,
+        tyre: 4e4,
+        force: 2.5e-7,
+    };
+}
+
+/// The control of the suspension, as `--control` chooses it for all four corners.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// The paper's passive dampers.
+    Passive,
+    /// Skyhook: `α = 1`.
+    Skyhook,
+    /// Groundhook: `α = 0`.
+    Groundhook,
+    /// The hybrid, `α` as set (0.5 unless set).
+    Hybrid,
+    /// An active suspension: a full-state LQR through actuators at the four corners, the
+    /// dampers passive.
+    Lqr,
+}
+
+impl Control {
+    /// Applies the control to every corner, keeping coefficients and weights already set.
+    pub fn apply(self, nonlinear: &mut Nonlinear) {
+        nonlinear.active = match self {
+            Control::Lqr => Some(nonlinear.active.unwrap_or(Lqr::DEFAULT)),
+            _ => None,
+        };
+        for damper in &mut nonlinear.dampers {
+            let current = match damper {
+                DamperLaw::SemiActive(law) => Some(*law),
+                _ => None,
+            };
+            let law = current.unwrap_or(SemiActive::DEFAULT);
+            *damper = match self {
+                Control::Passive | Control::Lqr => DamperLaw::Linear,
+                Control::Skyhook => DamperLaw::SemiActive(SemiActive { alpha: 1.0, ..law }),
+                Control::Groundhook => DamperLaw::SemiActive(SemiActive { alpha: 0.0, ..law }),
+                Control::Hybrid => DamperLaw::SemiActive(SemiActive {
+                    alpha: current.map_or(0.5, |l| l.alpha),
+                    ..law
+                }),
+            };
+        }
+    }
 }
 
 /// Everything beyond the linear model: the contact, the stops and the dampers of the four
@@ -98,6 +203,9 @@ pub struct Nonlinear {
     pub stops: [BumpStop; N_WHEELS],
     /// The dampers of corners 1 to 4.
     pub dampers: [DamperLaw; N_WHEELS],
+    /// An active suspension's regulator, if the car has one (it is linear: the exact linear
+    /// path runs it).
+    pub active: Option<Lqr>,
 }
 
 /// What a nonlinear element is, for its outputs and its events.
@@ -109,6 +217,10 @@ pub enum ElementKind {
     Stop(usize),
     /// The damper of a corner, by its velocity segments.
     Damper(usize),
+    /// A switching plane of a corner's semi-active damper (the deflection rate, or the force
+    /// asked for against the least or the most the valve gives): it exerts no force, its
+    /// segment chooses the damper's law.
+    Switch(usize),
 }
 
 /// Whether a law reads its element's deflection or the deflection's rate.
@@ -214,6 +326,33 @@ pub struct NonlinearElement {
     pub g: SVector<f64, N_DOF>,
     /// The wheel whose road height enters the deflection, for tyres.
     pub road: Option<usize>,
+    /// The direction of the velocities its variable reads, when not `g` (a semi-active
+    /// damper's force asked for, read from the body's or the wheel's velocity).
+    pub reads: Option<SVector<f64, N_DOF>>,
+    /// For a semi-active damper: the switches whose segments choose its law.
+    pub gate: Option<Gate>,
+}
+
+/// What makes a law switch with other elements' segments: a semi-active damper's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gate {
+    /// The switching elements, indices into the car's nonlinear elements; each has two
+    /// segments.
+    pub switches: Vec<usize>,
+    /// The law for each combination of the switches' segments, `Σ segment_j 2^j`; they share
+    /// their breakpoints.
+    pub laws: Vec<PiecewiseLinear>,
+}
+
+impl Gate {
+    /// The law when the switches are on `segments` (one per switch, in order).
+    pub fn law(&self, segments: impl Iterator<Item = usize>) -> Option<&PiecewiseLinear> {
+        let code = segments
+            .enumerate()
+            .map(|(j, k)| k.min(1) << j)
+            .sum::<usize>();
+        self.laws.get(code)
+    }
 }
 
 impl Nonlinear {
@@ -228,6 +367,18 @@ impl Nonlinear {
     /// `gap_w1z_jounce` and `gap_w1z_rebound` (m), or a group of four (`c_wz_rebound`, …).
     /// Returns `Ok(false)` when the name is none of them.
     pub fn set(&mut self, name: &str, value: f64) -> Result<bool, ParamError> {
+        if let Some(weight) = name.strip_prefix("lqr_") {
+            let mut lqr = self.active.unwrap_or(Lqr::DEFAULT);
+            match weight {
+                "acceleration" => lqr.acceleration = value,
+                "travel" => lqr.travel = value,
+                "tyre" => lqr.tyre = value,
+                "force" => lqr.force = value,
+                _ => return Ok(false),
+            }
+            self.active = Some(lqr);
+            return Ok(true);
+        }
         let Some((corners, setting)) = corners_of(name) else {
             return Ok(false);
         };
@@ -237,6 +388,19 @@ impl Nonlinear {
                 "stop" => self.stops[corner].stiffness = value,
                 "jounce" => self.stops[corner].jounce = value,
                 "gap_rebound" => self.stops[corner].rebound = value,
+                "min" | "max" | "gain" | "alpha" => {
+                    let mut law = match self.dampers[corner] {
+                        DamperLaw::SemiActive(law) => law,
+                        _ => SemiActive::DEFAULT,
+                    };
+                    match setting {
+                        "min" => law.c_min = value,
+                        "max" => law.c_max = value,
+                        "gain" => law.gain = value,
+                        _ => law.alpha = value,
+                    }
+                    self.dampers[corner] = DamperLaw::SemiActive(law);
+                }
                 _ => return Ok(false),
             }
         }
@@ -245,7 +409,7 @@ impl Nonlinear {
 
     /// The scalar settings per corner, `n` standing for the corner's digit: `(name, unit,
     /// meaning)`.
-    pub const SETTINGS: [(&'static str, &'static str, &'static str); 4] = [
+    pub const SETTINGS: [(&'static str, &'static str, &'static str); 8] = [
         (
             "c_wnz_rebound",
             "N·s/m",
@@ -266,10 +430,34 @@ impl Nonlinear {
             "m",
             "clearance to the rebound stop in extension, from static equilibrium (0.1)",
         ),
+        (
+            "c_wnz_min",
+            "N·s/m",
+            "semi-active damper: least damping (300 unless set); setting it makes the corner semi-active",
+        ),
+        (
+            "c_wnz_max",
+            "N·s/m",
+            "semi-active damper: most damping (3000 unless set)",
+        ),
+        (
+            "c_wnz_hook",
+            "N·s/m",
+            "semi-active damper: gain G of the skyhook/groundhook force asked for (3000 unless set)",
+        ),
+        (
+            "alpha_wnz",
+            "–",
+            "semi-active damper: skyhook weight, 1 skyhook (default), 0 groundhook, between: hybrid",
+        ),
     ];
 
     /// Every name [`Nonlinear::set`] takes: per corner, and the groups of four.
-    pub const NAMES: [&'static str; 20] = [
+    pub const NAMES: [&'static str; 44] = [
+        "lqr_acceleration",
+        "lqr_travel",
+        "lqr_tyre",
+        "lqr_force",
         "c_wz_rebound",
         "c_w1z_rebound",
         "c_w2z_rebound",
@@ -290,6 +478,26 @@ impl Nonlinear {
         "gap_w2z_rebound",
         "gap_w3z_rebound",
         "gap_w4z_rebound",
+        "c_wz_min",
+        "c_w1z_min",
+        "c_w2z_min",
+        "c_w3z_min",
+        "c_w4z_min",
+        "c_wz_max",
+        "c_w1z_max",
+        "c_w2z_max",
+        "c_w3z_max",
+        "c_w4z_max",
+        "c_wz_hook",
+        "c_w1z_hook",
+        "c_w2z_hook",
+        "c_w3z_hook",
+        "c_w4z_hook",
+        "alpha_wz",
+        "alpha_w1z",
+        "alpha_w2z",
+        "alpha_w3z",
+        "alpha_w4z",
     ];
 
     /// Checks the settings and that they fit `car`: with unilateral contact, every wheel must
@@ -309,6 +517,30 @@ impl Nonlinear {
         Ok(())
     }
 
+    /// The weights of the active suspension's regulator: `(name, unit, meaning)`.
+    pub const LQR_SETTINGS: [(&'static str, &'static str, &'static str); 4] = [
+        (
+            "lqr_acceleration",
+            "s⁴/m²",
+            "active suspension (LQR): weight on the body's heave, pitch and roll accelerations (1)",
+        ),
+        (
+            "lqr_travel",
+            "1/m²",
+            "active suspension (LQR): weight on the suspension travels (400)",
+        ),
+        (
+            "lqr_tyre",
+            "1/m²",
+            "active suspension (LQR): weight on the tyre deflections (4e4)",
+        ),
+        (
+            "lqr_force",
+            "1/N²",
+            "active suspension (LQR): weight on the actuator forces, positive (2.5e-7)",
+        ),
+    ];
+
     /// Checks every setting: clearances and stiffnesses from 0 (stiffness to 1e10 N/m), rebound
     /// coefficients from 0 to 1e9 N·s/m, damper tables of two or more points sorted by
     /// velocity, through zero force at zero velocity and dissipative (force and velocity of the
@@ -322,6 +554,22 @@ impl Nonlinear {
                 unit,
             })
         };
+        if let Some(lqr) = &self.active {
+            for (name, value) in [
+                ("lqr_acceleration", lqr.acceleration),
+                ("lqr_travel", lqr.travel),
+                ("lqr_tyre", lqr.tyre),
+            ] {
+                if !(0.0..=1e12).contains(&value) {
+                    let rule = "a weight must be from 0 to 1e12";
+                    return invalid(name.to_string(), value, rule, "");
+                }
+            }
+            if !(lqr.force > 0.0 && lqr.force <= 1e12) {
+                let rule = "the weight on the forces must be above 0 and at most 1e12";
+                return invalid("lqr_force".to_string(), lqr.force, rule, "1/N²");
+            }
+        }
         for (corner, stop) in self.stops.iter().enumerate() {
             let n = corner + 1;
             for (name, value) in [
@@ -354,6 +602,26 @@ impl Nonlinear {
                     }
                 }
                 DamperLaw::Table(points) => check_table(&format!("damper_w{n}z"), points)?,
+                DamperLaw::SemiActive(law) => {
+                    let rule = "a damping coefficient must be from 0 to 1e9";
+                    for (name, value) in [
+                        (format!("c_w{n}z_min"), law.c_min),
+                        (format!("c_w{n}z_max"), law.c_max),
+                        (format!("c_w{n}z_hook"), law.gain),
+                    ] {
+                        if !(0.0..=1e9).contains(&value) {
+                            return invalid(name, value, rule, "N·s/m");
+                        }
+                    }
+                    if law.c_min > law.c_max {
+                        let rule = "the least damping must not exceed the most (c_wnz_max)";
+                        return invalid(format!("c_w{n}z_min"), law.c_min, rule, "N·s/m");
+                    }
+                    if !(0.0..=1.0).contains(&law.alpha) {
+                        let rule = "the skyhook weight must be from 0 (groundhook) to 1 (skyhook)";
+                        return invalid(format!("alpha_w{n}z"), law.alpha, rule, "");
+                    }
+                }
             }
         }
         Ok(())
@@ -415,8 +683,12 @@ impl Nonlinear {
                 }
             }
             let c = car.elements()[suspension].damping();
+            if let DamperLaw::SemiActive(law) = self.dampers[corner] {
+                self.semi_active(car, corner, suspension, c, law, &mut out);
+                continue;
+            }
             let law = match &self.dampers[corner] {
-                DamperLaw::Linear => None,
+                DamperLaw::Linear | DamperLaw::SemiActive(_) => None,
                 DamperLaw::Asymmetric { rebound } => {
                     PiecewiseLinear::new(vec![0.0], vec![0.0, rebound - c], 0.0).map(|l| (l, 0))
                 }
@@ -454,6 +726,106 @@ impl Nonlinear {
             linear_segment,
             g: *paper.g(),
             road: paper.road(),
+            reads: None,
+            gate: None,
+        }
+    }
+
+    /// A corner's semi-active damper (see [`SemiActive`]): three switches — the deflection
+    /// rate `v`, `F* − c_min v` and `F* − c_max v` — and two force elements along the
+    /// suspension's `g`, one reading `v` and one reading `F*`, whose laws the switches choose:
+    /// `ψ = (c_min − c) v` or `(c_max − c) v` where the valve is at an end, `F* − c v` between
+    /// (`c` the paper's `c_wiz`, which the linear model already applies).
+    fn semi_active(
+        &self,
+        car: &FullCar,
+        corner: usize,
+        suspension: usize,
+        c: f64,
+        law: SemiActive,
+        out: &mut Vec<NonlinearElement>,
+    ) {
+        let wheel = super::Coordinate::WHEEL_Z[corner].index();
+        let g = *car.elements()[suspension].g();
+        // The deflection is ±(z_b − z_w): its body part read on the velocities is ±v_b, its
+        // wheel part ∓v_w, so the force asked for, G (α v_b − (1 − α) v_w) in the damper's
+        // sense, reads G (α body part + (1 − α) wheel part).
+        let asked = SVector::<f64, N_DOF>::from_fn(|i, _| {
+            law.gain
+                * g[i]
+                * if i == wheel {
+                    1.0 - law.alpha
+                } else {
+                    law.alpha
+                }
+        });
+        let constant = |slope: f64| PiecewiseLinear::new(vec![0.0], vec![slope, slope], 0.0);
+        let (Some(none), Some(unit)) = (constant(0.0), constant(1.0)) else {
+            return;
+        };
+        let mut switches = Vec::new();
+        for reads in [g, asked - g * law.c_min, asked - g * law.c_max] {
+            let mut switch = self.element(
+                car,
+                ElementKind::Switch(corner),
+                suspension,
+                Variable::Rate,
+                none.clone(),
+                0,
+            );
+            switch.reads = Some(reads);
+            switches.push(out.len());
+            out.push(switch);
+        }
+        // Which region each combination of the switches' segments is: segment 1 is `≥ 0`.
+        // Moving up (v > 0) the valve gives c_min v below F* = c_min v, c_max v above F* =
+        // c_max v, F* between; moving down the order of the two ends turns over.
+        enum Region {
+            Least,
+            Most,
+            Asked,
+        }
+        let region = |code: usize| {
+            let (up, above_least, above_most) = (code & 1 == 1, code & 2 == 2, code & 4 == 4);
+            match (up, above_least, above_most) {
+                (true, false, _) | (false, true, _) => Region::Least,
+                (true, true, true) | (false, false, false) => Region::Most,
+                _ => Region::Asked,
+            }
+        };
+        let rate_law = |code: usize| match region(code) {
+            Region::Least => constant(law.c_min - c),
+            Region::Most => constant(law.c_max - c),
+            Region::Asked => constant(-c),
+        };
+        let asked_law = |code: usize| match region(code) {
+            Region::Asked => Some(unit.clone()),
+            _ => Some(none.clone()),
+        };
+        for (reads, laws) in [
+            (None, (0..8).map(rate_law).collect::<Option<Vec<_>>>()),
+            (
+                Some(asked),
+                (0..8).map(asked_law).collect::<Option<Vec<_>>>(),
+            ),
+        ] {
+            let Some(laws) = laws else {
+                return;
+            };
+            let mut damper = self.element(
+                car,
+                ElementKind::Damper(corner),
+                suspension,
+                Variable::Rate,
+                laws[0].clone(),
+                0,
+            );
+            damper.reads = reads;
+            damper.gate = Some(Gate {
+                switches: switches.clone(),
+                laws,
+            });
+            out.push(damper);
         }
     }
 }
@@ -469,6 +841,14 @@ fn corners_of(name: &str) -> Option<(Vec<usize>, &'static str)> {
         "jounce"
     } else if name.starts_with("gap_w") && name.ends_with("z_rebound") {
         "gap_rebound"
+    } else if name.starts_with("c_w") && name.ends_with("z_min") {
+        "min"
+    } else if name.starts_with("c_w") && name.ends_with("z_max") {
+        "max"
+    } else if name.starts_with("c_w") && name.ends_with("z_hook") {
+        "gain"
+    } else if name.starts_with("alpha_w") && name.ends_with('z') {
+        "alpha"
     } else {
         return None;
     };

@@ -151,6 +151,9 @@ pub enum ParamError {
         /// The most allowed, in the same unit.
         limit: f64,
     },
+    /// The active suspension's regulator could not be designed for this car and these weights.
+    #[error("the LQR design failed: {0}")]
+    NoRegulator(String),
     /// The value breaks the rule of the parameter's kind.
     #[error("{name} = {} is not allowed: {rule} ({unit})", crate::Num(*.value))]
     Invalid {

@@ -672,10 +672,24 @@ impl PiecewiseState {
 
     /// The corrections `ψ` at the current sample into their columns.
     fn write_corrections(&self, p: &Piecewise, z: &mut [f64], n: usize, layout: Layout) {
-        for (e, element) in p.model.system().nonlinear().iter().enumerate() {
+        let elements = p.model.system().nonlinear();
+        for (e, element) in elements.iter().enumerate() {
             let column = &mut z[(layout.psi + e) * n..(layout.psi + e + 1) * n];
-            for (c, s) in column.iter_mut().zip(&self.values[e]) {
-                *c = element.law.value(*s);
+            match &element.gate {
+                None => {
+                    for (c, s) in column.iter_mut().zip(&self.values[e]) {
+                        *c = element.law.value(*s);
+                    }
+                }
+                Some(_) => {
+                    let mut values = vec![0.0; elements.len()];
+                    for (r, c) in column.iter_mut().enumerate() {
+                        for (v, all) in values.iter_mut().zip(&self.values) {
+                            *v = all[r];
+                        }
+                        *c = element.value(elements, &values, e);
+                    }
+                }
             }
         }
     }
@@ -698,8 +712,10 @@ impl PiecewiseState {
     ) {
         Self::values_at(p, z_next.as_slice(), n, &mut self.ends);
         let mut restep = vec![false; n];
+        // With a semi-active damper no mode is the linear one: every run is stepped on its own.
+        let gated = p.model.system().has_gates();
         for (r, mode) in self.modes.iter().enumerate() {
-            restep[r] = *mode != self.linear;
+            restep[r] = gated || *mode != self.linear;
         }
         for (e, (_, rate, road)) in p.variables.iter().enumerate() {
             let (lo, hi) = self.bounds[e];

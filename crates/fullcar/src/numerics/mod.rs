@@ -14,6 +14,7 @@ mod discretise;
 mod lti;
 mod pwl;
 mod reduce;
+mod riccati;
 mod simulate;
 mod state_space;
 mod system;
@@ -27,6 +28,7 @@ pub use discretise::{
 pub use lti::{Siso, TransferError};
 pub use pwl::{Mode, ModeCache, ModeMap, PwlModel, PwlStepper};
 pub use reduce::{Accumulator, Excursions, Probe, Reduced, Reducer};
+pub use riccati::{RiccatiError, RiccatiSolution, care, lyapunov, riccati_residual};
 pub use simulate::{
     LinearStepper, MAX_SAMPLES, MAX_SPEED, RunError, RunSettings, Stepper, Trajectory,
     run_from_rest, run_system, sample_road, simulate, simulate_nonlinear, step, trajectory_bytes,

@@ -106,8 +106,10 @@ impl<'a> PwlModel<'a> {
             .nonlinear()
             .iter()
             .map(|e| {
+                let steepness =
+                    |k: usize| e.laws().map(|l| l.affine(k).0.abs()).fold(0.0, f64::max);
                 (0..e.law.segments())
-                    .max_by(|&a, &b| e.law.affine(a).0.abs().total_cmp(&e.law.affine(b).0.abs()))
+                    .max_by(|&a, &b| steepness(a).total_cmp(&steepness(b)))
                     .unwrap_or(0) as u16
             })
             .collect();
@@ -133,14 +135,31 @@ impl<'a> PwlModel<'a> {
                     })
                     .collect()
             };
-            let rate = [
+            let mut modes = vec![
                 model.linear_mode(),
                 extreme(|a, b| a > b),
                 extreme(|a, b| a < b),
-            ]
-            .iter()
-            .map(|mode| spectral_bound(&model.continuous(mode).0))
-            .fold(0.0, f64::max);
+            ];
+            if system.has_gates() {
+                // A semi-active damper's slopes are chosen by its switches: every combination
+                // of the switches' segments, taken by all corners at once, covers its least and
+                // its most damping and the force asked for.
+                for code in 0..8usize {
+                    let mut mode = model.linear_mode();
+                    for e in system.nonlinear() {
+                        if let Some(gate) = &e.gate {
+                            for (j, &switch) in gate.switches.iter().enumerate() {
+                                mode[switch] = ((code >> j) & 1) as u16;
+                            }
+                        }
+                    }
+                    modes.push(mode);
+                }
+            }
+            let rate = modes
+                .iter()
+                .map(|mode| spectral_bound(&model.continuous(mode).0))
+                .fold(0.0, f64::max);
             if !(0.0..=MAX_EVENT_RATE).contains(&(rate * dt)) {
                 return Err(DiscretiseError::TooStiff { dt, rate });
             }
@@ -193,7 +212,7 @@ impl<'a> PwlModel<'a> {
         let mut e = SVector::<f64, N_STATE>::zeros();
         for (element, &segment) in self.system.nonlinear().iter().zip(mode) {
             // q̈ += −M⁻¹ g ψ with ψ = slope·s + intercept on this segment.
-            let (slope, intercept) = element.law.affine(usize::from(segment));
+            let (slope, intercept) = element.law_in(mode).affine(usize::from(segment));
             for &(var, c) in element.variable.terms() {
                 for i in 0..N_DOF {
                     let coefficient = element.acceleration[i] * slope * c;

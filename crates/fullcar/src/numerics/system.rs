@@ -11,7 +11,8 @@ use super::lti::Siso;
 use super::state_space::{N_STATE, StateSpace};
 use super::weighting::Weighting;
 use crate::model::{
-    Coordinate, ElementKind, FullCar, N_DOF, N_WHEELS, NonlinearElement, PiecewiseLinear, Variable,
+    Coordinate, ElementKind, FullCar, Gate, N_DOF, N_WHEELS, NonlinearElement, PiecewiseLinear,
+    Variable,
 };
 
 /// A variable a linear output reads at a sample.
@@ -129,14 +130,53 @@ pub struct ElementRows {
     /// `ṡ` over the car's state and the road's rate of change, for a deflection (its rate);
     /// `None` for a rate.
     pub rate: Option<Row>,
-    /// `ψ(s)`.
+    /// `ψ(s)` (for a semi-active damper, on its switch's first segment).
     pub law: PiecewiseLinear,
+    /// For a semi-active damper: its switch and its law on each of the switch's segments.
+    pub gate: Option<Gate>,
     /// The segment where the element behaves as in the paper.
     pub linear_segment: usize,
     /// `−g_i / m_i`: the acceleration of each coordinate per newton of `ψ`.
     pub acceleration: SVector<f64, N_DOF>,
     /// `g` of the element's force over the coordinates.
     pub g: SVector<f64, N_DOF>,
+}
+
+impl ElementRows {
+    /// The law in force when the elements are on the segments `mode`.
+    pub fn law_in(&self, mode: &[u16]) -> &PiecewiseLinear {
+        match &self.gate {
+            Some(gate) => gate
+                .law(
+                    gate.switches
+                        .iter()
+                        .map(|&j| mode.get(j).map_or(0, |k| usize::from(*k))),
+                )
+                .unwrap_or(&self.law),
+            None => &self.law,
+        }
+    }
+
+    /// Every law the element may follow.
+    pub fn laws(&self) -> impl Iterator<Item = &PiecewiseLinear> {
+        std::iter::once(&self.law).chain(self.gate.iter().flat_map(|g| g.laws.iter()))
+    }
+
+    /// `ψ` of element `e` of `elements` when the elements' variables are `values`: its law at
+    /// its value, the law chosen by its switches' segments there.
+    pub fn value(&self, elements: &[ElementRows], values: &[f64], e: usize) -> f64 {
+        let law = match &self.gate {
+            Some(gate) => gate
+                .law(
+                    gate.switches
+                        .iter()
+                        .map(|&j| elements[j].law.segment(values[j])),
+                )
+                .unwrap_or(&self.law),
+            None => &self.law,
+        };
+        law.value(values[e])
+    }
 }
 
 /// The car's state space with the weighting filters of the weighted signals asked for
@@ -202,8 +242,9 @@ impl System {
         let nonlinear = nonlinear
             .iter()
             .map(|e| {
+                let reads = e.reads.unwrap_or(e.g);
                 let q_terms =
-                    |offset: usize| (0..N_DOF).map(move |j| (Var::State(offset + j), e.g[j]));
+                    |offset: usize| (0..N_DOF).map(move |j| (Var::State(offset + j), reads[j]));
                 let (variable, rate) = match e.variable {
                     Variable::Deflection => (
                         Row::new(q_terms(0).chain(e.road.map(|w| (Var::Road(w), -1.0)))),
@@ -216,6 +257,7 @@ impl System {
                     variable,
                     rate,
                     law: e.law.clone(),
+                    gate: e.gate.clone(),
                     linear_segment: e.linear_segment,
                     acceleration: SVector::from_fn(|i, _| -e.g[i] / mass[i]),
                     g: e.g,
@@ -262,9 +304,20 @@ impl System {
             x,
             ..Sample::default()
         };
-        for (p, e) in psi.iter_mut().zip(&self.nonlinear) {
-            *p = e.law.value(e.variable.eval(&sample));
+        let values: Vec<f64> = self
+            .nonlinear
+            .iter()
+            .map(|e| e.variable.eval(&sample))
+            .collect();
+        for (e, (p, rows)) in psi.iter_mut().zip(&self.nonlinear).enumerate() {
+            *p = rows.value(&self.nonlinear, &values, e);
         }
+    }
+
+    /// Whether a law switches with another element's segment (a semi-active damper): then no
+    /// run stays on one linear mode, and the batched kernel steps each on its own.
+    pub fn has_gates(&self) -> bool {
+        self.nonlinear.iter().any(|e| e.gate.is_some())
     }
 
     /// The row that gives `signal` at a sample, or `None` for a weighted signal whose filter
