@@ -277,3 +277,90 @@ fn the_front_file_marks_the_designs_no_feasible_design_betters() {
         "{stdout}"
     );
 }
+
+#[test]
+fn the_design_report_compares_the_four_cars_as_separate_runs_do() {
+    // optimise --report: five files; the CSV's base-car row on the class C road equals a
+    // separate `simulate` of the same road (the same run, so to the digit), the LQR's actuators
+    // work and the passive cars have none, and the optimised car's file loads.
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args([
+            "optimise",
+            "--vary",
+            "c_wz=500:4000",
+            "--minimise",
+            "a_wz_rms",
+            "--duration",
+            "2",
+            "--particles",
+            "4",
+            "--iterations",
+            "2",
+            "--report",
+            "design",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    for name in [
+        "report.md",
+        "report.csv",
+        "report.png",
+        "report.svg",
+        "best.toml",
+    ] {
+        assert!(dir.path().join("design").join(name).exists(), "{name}");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("design/report.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 8, "{csv}");
+    let base = rows
+        .iter()
+        .find(|r| r[0] == "ISO 8608 class C" && r[1] == "passive; base car")
+        .expect("the base car on the ISO road");
+    let lqr = rows
+        .iter()
+        .find(|r| r[0] == "ISO 8608 class C" && r[1] == "LQR")
+        .unwrap();
+    assert_eq!(base[8], "NaN", "a passive car has no actuator");
+    assert!(lqr[8].parse::<f64>().unwrap() > 0.0);
+    let run = fullcar(dir.path())
+        .args([
+            "simulate",
+            "--road",
+            "iso8608",
+            "--duration",
+            "2",
+            "--metrics",
+            "m.json",
+        ])
+        .output()
+        .unwrap();
+    assert!(run.status.success());
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("m.json")).unwrap()).unwrap();
+    let expected = metrics["comfort"]["seat_z"]["a_w_rms"].as_f64().unwrap();
+    assert_eq!(base[2].parse::<f64>().unwrap(), expected);
+    let again = fullcar(dir.path())
+        .args([
+            "simulate",
+            "--config",
+            "design/best.toml",
+            "--duration",
+            "1",
+        ])
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    let md = std::fs::read_to_string(dir.path().join("design/report.md")).unwrap();
+    assert!(md.contains("## On ISO 8608 class C, 20 m/s") && md.contains("| LQR |"));
+}

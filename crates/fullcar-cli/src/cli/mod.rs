@@ -358,7 +358,7 @@ pub struct RoadArgs {
     road_csv: Option<PathBuf>,
     /// Seed of the random phases of --road iso8608.
     #[arg(long, allow_hyphen_values = true, value_parser = whole_u64)]
-    seed: Option<u64>,
+    pub(crate) seed: Option<u64>,
 }
 
 /// Bad input that only the command line can see (two outputs on one file, an output that is an

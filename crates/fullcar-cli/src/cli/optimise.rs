@@ -79,6 +79,12 @@ pub struct OptimiseArgs {
     /// the designs no other feasible design betters in both.
     #[arg(long)]
     pareto: bool,
+    /// Also write a design report into this directory: the base car, the optimised one, and the
+    /// base car with skyhook dampers and with an active LQR suspension, on the paper's road
+    /// and on ISO 8608 class C at 20 m/s (report.md, report.csv, report.png, report.svg,
+    /// best.toml).
+    #[arg(long, value_name = "DIR", conflicts_with = "pareto")]
+    report: Option<PathBuf>,
     /// With --pareto: points per varied parameter [default: 41 for one, 20 for two, 7 for
     /// three, 4 beyond].
     #[arg(long, value_name = "N", requires = "pareto", value_parser = super::whole_usize_parser)]
@@ -142,6 +148,25 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     let history_file = outputs.add_optional("--history", args.history.as_ref())?;
     let csv_file = outputs.add_optional("--csv", args.csv.as_ref())?;
     let plots = outputs.add_plots("--plot", args.plot.as_ref())?;
+    let report_files = match &args.report {
+        Some(dir) => {
+            if dir.as_os_str() == "-" || (dir.exists() && !dir.is_dir()) {
+                return Err(crate::output::OutputError {
+                    path: dir.clone(),
+                    source: std::io::Error::other(
+                        "it is not a directory, and --report writes a directory of files",
+                    ),
+                }
+                .into());
+            }
+            let mut slots = Vec::new();
+            for name in REPORT_FILES {
+                slots.push(outputs.add_in_directory("--report", &dir.join(name))?);
+            }
+            Some(slots)
+        }
+        None => None,
+    };
     let variables = args
         .vary
         .iter()
@@ -229,6 +254,18 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
             Ok(())
         })?;
     }
+    if let (Some(slots), Some(dir)) = (&report_files, &args.report) {
+        let rows = design_rows(args, &vehicle, &best_vehicle)?;
+        write_report(
+            &mut outputs,
+            slots,
+            &rows,
+            &settings,
+            &optimum,
+            &best_vehicle,
+            dir,
+        )?;
+    }
     let mut out = super::report(&outputs);
     outputs.commit()?;
     writeln!(
@@ -306,6 +343,308 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.out {
         writeln!(out, "optimised car written to {}", super::shown(path))?;
     }
+    if let Some(dir) = &args.report {
+        writeln!(
+            out,
+            "design report written to {}",
+            super::shown(&dir.join("report.md"))
+        )?;
+    }
+    Ok(())
+}
+
+/// The files of a design report, in its directory.
+const REPORT_FILES: [&str; 5] = [
+    "report.md",
+    "report.csv",
+    "report.png",
+    "report.svg",
+    "best.toml",
+];
+
+/// One car on one road, for the design report.
+struct DesignRow {
+    design: &'static str,
+    road: &'static str,
+    summary: fullcar::analysis::RunSummary,
+    actuators: Option<[fullcar::analysis::ActuatorMetrics; 4]>,
+}
+
+impl DesignRow {
+    fn comfort(&self) -> f64 {
+        self.summary.comfort.map_or(f64::NAN, |c| c.seat_z.rms)
+    }
+    fn a_v(&self) -> f64 {
+        self.summary.comfort.map_or(f64::NAN, |c| c.a_v)
+    }
+    fn vdv(&self) -> f64 {
+        self.summary.comfort.map_or(f64::NAN, |c| c.seat_z.vdv)
+    }
+    fn road_holding(&self) -> f64 {
+        self.summary
+            .road_holding
+            .map_or(f64::NAN, |r| r.rms_dynamic_load.iter().sum::<f64>() / 4.0)
+    }
+    fn unloading(&self) -> f64 {
+        self.summary.road_holding.map_or(f64::NAN, |r| {
+            r.unloading_ratio.iter().copied().fold(0.0, f64::max)
+        })
+    }
+    fn travel(&self) -> f64 {
+        self.summary.working_space.map_or(f64::NAN, |w| {
+            w.deflections[..4].iter().map(|d| d.0).fold(0.0, f64::max)
+        })
+    }
+    fn force_rms(&self) -> f64 {
+        self.actuators.map_or(f64::NAN, |a| {
+            a.iter().map(|m| m.force_rms).fold(0.0, f64::max)
+        })
+    }
+    fn power_mean(&self) -> f64 {
+        self.actuators
+            .map_or(f64::NAN, |a| a.iter().map(|m| m.power_mean).sum())
+    }
+}
+
+/// The four cars of the report on its two roads at 20 m/s, each run once and recorded.
+fn design_rows(
+    args: &OptimiseArgs,
+    base: &Vehicle,
+    best: &Vehicle,
+) -> anyhow::Result<Vec<DesignRow>> {
+    use fullcar::model::Control;
+    let with = |control: Control| {
+        let mut v = base.clone();
+        control.apply(&mut v.nonlinear);
+        v
+    };
+    let designs = [
+        ("passive, base car", base.clone()),
+        ("passive, optimised", best.clone()),
+        ("skyhook", with(Control::Skyhook)),
+        ("LQR", with(Control::Lqr)),
+    ];
+    let seed = args.road.seed.unwrap_or(0);
+    let roads = [
+        ("the paper's sine", fullcar::road::RoadSpec::default()),
+        (
+            "ISO 8608 class C",
+            fullcar::road::RoadSpec::Iso8608(fullcar::road::Iso8608Settings {
+                seed,
+                ..Default::default()
+            }),
+        ),
+    ];
+    let run = fullcar::numerics::RunSettings {
+        speed: 20.0,
+        duration: args.duration,
+        dt: args.run.dt,
+        method: fullcar::numerics::Method::Exact,
+    };
+    let mut rows = Vec::new();
+    for (road_name, spec) in &roads {
+        for (design, vehicle) in &designs {
+            let car = fullcar::model::FullCar::with_variant(&vehicle.params, args.run.model.into())
+                .map_err(fullcar::Error::from)?;
+            let road = spec
+                .build(car.wheelbase(), run.speed * run.duration)
+                .map_err(fullcar::Error::from)?;
+            let (trajectory, summary) = fullcar::analysis::simulate_and_summarise(
+                &car,
+                &vehicle.nonlinear,
+                road.as_ref(),
+                &run,
+                &args.comfort.settings(),
+            )?;
+            let closed = fullcar::analysis::closed_loop(&car, &vehicle.nonlinear)
+                .map_err(fullcar::Error::from)?;
+            let elements = vehicle
+                .nonlinear
+                .elements(&closed, &closed.static_tyre_loads());
+            let actuators = fullcar::analysis::actuator_metrics(
+                &closed,
+                &vehicle.nonlinear,
+                &elements,
+                &trajectory,
+            );
+            rows.push(DesignRow {
+                design,
+                road: road_name,
+                summary,
+                actuators,
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// A number for the report's table: six significant digits, `–` for none.
+fn cell(value: f64, scale: f64) -> String {
+    if value.is_nan() {
+        "–".into()
+    } else {
+        fullcar::Num(fullcar::significant(value * scale, 4)).to_string()
+    }
+}
+
+/// The report's files: the Markdown tables, their CSV, the figure and the optimised car.
+fn write_report(
+    outputs: &mut OutputFiles,
+    slots: &[crate::output::Slot],
+    rows: &[DesignRow],
+    settings: &OptimiseSettings,
+    optimum: &fullcar::analysis::Optimum,
+    best: &Vehicle,
+    dir: &std::path::Path,
+) -> anyhow::Result<()> {
+    let roads: Vec<&str> = {
+        let mut r: Vec<&str> = rows.iter().map(|r| r.road).collect();
+        r.dedup();
+        r
+    };
+    let base_of = |road: &str| rows.iter().find(|r| r.road == road);
+    let change = |value: f64, base: f64| {
+        if base > 0.0 && value.is_finite() {
+            format!(" ({:+.0} %)", 100.0 * (value / base - 1.0))
+        } else {
+            String::new()
+        }
+    };
+    let mut md = String::new();
+    md.push_str("# fullcar design report\n\n");
+    md.push_str(&format!("Made by `{}`.\n\n", crate::output::command_line()));
+    md.push_str(&format!(
+        "The optimised car minimises `{}` averaged over {} m/s by varying {}; {} evaluations. \
+         Its file is `best.toml` (`fullcar simulate --config best.toml`). Skyhook is the base car \
+         with clipped skyhook dampers (300 to 3000 N·s/m, gain 3000 N·s/m), LQR the base car with \
+         an active suspension at the default weights (`fullcar params --list`). Every car runs \
+         6.25 s or `--duration` at 20 m/s with the exact method; the base car is Table 1 and any \
+         `--config`/`--set` given.\n\n",
+        settings.objective,
+        settings
+            .speeds
+            .iter()
+            .map(|v| v.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        settings
+            .variables
+            .iter()
+            .map(|v| format!("`{}` in [{}, {}]", v.name, v.lo, v.hi))
+            .collect::<Vec<_>>()
+            .join(", "),
+        optimum.evaluations
+    ));
+    for v in settings.variables.iter().zip(&optimum.best.x) {
+        md.push_str(&format!("- `{}` = {}\n", v.0.name, cell(*v.1, 1.0)));
+    }
+    md.push('\n');
+    for road in &roads {
+        let Some(base) = base_of(road) else { continue };
+        let base_row = base;
+        md.push_str(&format!("## On {road}, 20 m/s\n\n"));
+        md.push_str("| design | seat a_w r.m.s. (m/s²) | a_v (m/s²) | VDV_z (m/s^1.75) | tyre load r.m.s. (N) | worst unloading | peak travel (mm) | actuator force r.m.s. (N) | actuator power (W) |\n");
+        md.push_str("|---|---|---|---|---|---|---|---|---|\n");
+        for r in rows.iter().filter(|r| r.road == *road) {
+            let change = |value: f64, base: f64| {
+                if std::ptr::eq(r, base_row) {
+                    String::new()
+                } else {
+                    change(value, base)
+                }
+            };
+            md.push_str(&format!(
+                "| {} | {}{} | {} | {} | {}{} | {} | {}{} | {} | {} |\n",
+                r.design,
+                cell(r.comfort(), 1.0),
+                change(r.comfort(), base.comfort()),
+                cell(r.a_v(), 1.0),
+                cell(r.vdv(), 1.0),
+                cell(r.road_holding(), 1.0),
+                change(r.road_holding(), base.road_holding()),
+                cell(r.unloading(), 1.0),
+                cell(r.travel(), 1000.0),
+                change(r.travel(), base.travel()),
+                cell(r.force_rms(), 1.0),
+                cell(r.power_mean(), 1.0),
+            ));
+        }
+        md.push('\n');
+    }
+    md.push_str("Worst unloading: the largest fall of a tyre's load below its static load, as a share of it (1: the wheel leaves the road). Peak travel: the largest suspension deflection of the four corners. Actuator force: the largest corner's r.m.s. (a semi-active damper's whole force); power: the four corners' mean power given to the car (negative: taken out).\n\n");
+    md.push_str("![the designs against the base car](report.png)\n\n");
+    md.push_str("`report.csv` holds these numbers in SI units.\n");
+    outputs.write(slots[0], |w| w.write_all(md.as_bytes()))?;
+    outputs.write(slots[1], |w| {
+        writeln!(
+            w,
+            "road,design,a_wz_rms,a_v,vdv_z,tyre_load_rms,worst_unloading,peak_travel,actuator_force_rms,actuator_power_mean"
+        )?;
+        for r in rows {
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{}",
+                r.road.replace(',', " "),
+                r.design.replace(',', ";"),
+                r.comfort(),
+                r.a_v(),
+                r.vdv(),
+                r.road_holding(),
+                r.unloading(),
+                r.travel(),
+                r.force_rms(),
+                r.power_mean()
+            )?;
+        }
+        Ok(())
+    })?;
+    let panels = roads
+        .iter()
+        .filter_map(|road| {
+            let base = base_of(road)?;
+            let series = rows
+                .iter()
+                .filter(|r| r.road == *road)
+                .map(|r| {
+                    (
+                        r.design.to_string(),
+                        vec![
+                            r.comfort() / base.comfort(),
+                            r.road_holding() / base.road_holding(),
+                            r.travel() / base.travel(),
+                        ],
+                    )
+                })
+                .collect();
+            Some(crate::output::BarPanel {
+                title: format!("{road}, 20 m/s"),
+                groups: vec![
+                    "comfort: seat a_w r.m.s.".into(),
+                    "road holding: tyre load r.m.s.".into(),
+                    "working space: peak travel".into(),
+                ],
+                series,
+            })
+        })
+        .collect();
+    let chart = crate::output::BarChart {
+        title: "Four suspensions against the base car".into(),
+        y_label: "relative to the base car (lower is better)".into(),
+        reference: Some((1.0, "the base car".into())),
+        panels,
+    };
+    for (slot, png) in [(slots[2], true), (slots[3], false)] {
+        crate::output::save_drawing(outputs, slot, |_, path| {
+            crate::output::render_bars(&chart, png, path)
+        })?;
+    }
+    let toml = format!(
+        "# Optimised by {} (design report in {})\n{}",
+        crate::output::command_line(),
+        dir.display(),
+        fullcar::config::vehicle_to_toml(best)
+    );
+    outputs.write(slots[4], |w| w.write_all(toml.as_bytes()))?;
     Ok(())
 }
 

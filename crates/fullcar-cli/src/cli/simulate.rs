@@ -181,7 +181,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     if !trajectory.elements.is_empty() {
         writeln!(
             out,
-            "{} (tyres leaving or meeting the road, stops engaging, dampers turning), {}",
+            "{} (tyres leaving or meeting the road, stops engaging, dampers turning, valves switching), {}",
             match trajectory.events {
                 1 => "1 event".to_string(),
                 n => format!("{n} events"),

@@ -2,6 +2,7 @@
 //!
 //! Nothing here computes a response; it reads settings in and writes results out.
 
+mod bars;
 mod csv_out;
 mod equations;
 mod figure;
@@ -16,6 +17,7 @@ mod report;
 mod scatter;
 mod table;
 
+pub use bars::{BarChart, BarPanel, draw_bars, render_bars};
 pub use csv_out::{
     sweep_header, sweep_row, write_sweep_csv, write_sweep_spread_csv, write_trajectory_csv,
 };

@@ -1,0 +1,157 @@
+//! Controlled suspensions on the command line: `--control` and its settings in `simulate`,
+//! `params` and the linear-only commands, the actuators' report, and the refusals.
+
+mod common;
+
+use common::{assert_refused_without_output, fullcar};
+
+fn json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn simulate_json(dir: &std::path::Path, extra: &[&str]) -> serde_json::Value {
+    let output = fullcar(dir)
+        .args(["simulate", "--road", "iso8608", "--metrics", "m.json"])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{extra:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    json(&dir.join("m.json"))
+}
+
+#[test]
+fn controlled_cars_report_their_actuators() {
+    // Semi-active dampers only take energy out: every corner's mean power is negative. The
+    // active suspension's regulator weighs the body's accelerations, so on the class C road it
+    // rides better than the passive car; the passive car has no actuators to report.
+    let dir = tempfile::tempdir().unwrap();
+    let passive = simulate_json(dir.path(), &[]);
+    assert!(passive.get("actuators").is_none());
+    let skyhook = simulate_json(dir.path(), &["--control", "skyhook"]);
+    let powers = skyhook["actuators"]["power_mean_w"].as_array().unwrap();
+    assert_eq!(powers.len(), 4);
+    assert!(
+        powers.iter().all(|p| p.as_f64().unwrap() < 0.0),
+        "{powers:?}"
+    );
+    assert!(
+        skyhook["model"]["elements"]
+            .as_str()
+            .unwrap()
+            .contains("skyhook semi-active dampers")
+    );
+    let active = simulate_json(dir.path(), &["--control", "lqr"]);
+    assert!(
+        active["actuators"]["kind"]
+            .as_str()
+            .unwrap()
+            .starts_with("active suspension")
+    );
+    let rms = |v: &serde_json::Value| v["comfort"]["seat_z"]["a_w_rms"].as_f64().unwrap();
+    assert!(
+        rms(&active) < rms(&passive),
+        "{} against {}",
+        rms(&active),
+        rms(&passive)
+    );
+    let forces = active["actuators"]["force_peak_n"].as_array().unwrap();
+    assert!(forces.iter().all(|f| f.as_f64().unwrap() > 0.0));
+}
+
+#[test]
+fn a_controlled_car_written_by_params_runs_as_its_flags_do() {
+    // The settings of each control, printed as a parameter file and loaded back, give the same
+    // run, byte for byte, as the flags that made them.
+    let dir = tempfile::tempdir().unwrap();
+    for flags in [
+        vec!["--control", "lqr", "--set", "lqr_travel=1000"],
+        vec![
+            "--control",
+            "hybrid",
+            "--set",
+            "alpha_w1z=0.3",
+            "--set",
+            "c_wz_max=2500",
+        ],
+        vec!["--set", "c_w2z_min=500"],
+    ] {
+        let printed = fullcar(dir.path())
+            .arg("params")
+            .args(&flags)
+            .output()
+            .unwrap();
+        assert!(printed.status.success());
+        std::fs::write(dir.path().join("car.toml"), &printed.stdout).unwrap();
+        let again = fullcar(dir.path())
+            .args(["params", "--config", "car.toml"])
+            .output()
+            .unwrap();
+        assert_eq!(again.stdout, printed.stdout, "{flags:?}");
+        let run = |extra: &[&str], out: &str| {
+            let output = fullcar(dir.path())
+                .args(["simulate", "--duration", "2", "--out", out])
+                .args(extra)
+                .output()
+                .unwrap();
+            assert!(
+                output.status.success(),
+                "{}",
+                String::from_utf8_lossy(&output.stderr)
+            );
+            std::fs::read(dir.path().join(out)).unwrap()
+        };
+        assert_eq!(
+            run(&flags, "flags.csv"),
+            run(&["--config", "car.toml"], "file.csv"),
+            "{flags:?}"
+        );
+    }
+}
+
+#[test]
+fn the_linear_only_commands_note_the_controls_they_leave_out() {
+    let dir = tempfile::tempdir().unwrap();
+    for (control, needle) in [
+        ("lqr", "an active suspension (LQR)"),
+        ("groundhook", "groundhook semi-active dampers"),
+    ] {
+        let output = fullcar(dir.path())
+            .args(["modes", "--control", control])
+            .output()
+            .unwrap();
+        let note = String::from_utf8(output.stderr).unwrap();
+        assert!(
+            output.status.success() && note.contains(needle),
+            "{control}: {note}"
+        );
+    }
+}
+
+#[test]
+fn bad_controls_are_refused() {
+    let simulate = |args: &[&'static str]| [&["simulate"][..], args].concat();
+    for (args, needle) in [
+        (simulate(&["--control", "magic"]), "'magic'"),
+        (
+            simulate(&["--control", "lqr", "--set", "lqr_force=0"]),
+            "lqr_force = 0",
+        ),
+        (simulate(&["--set", "lqr_travel=-1"]), "lqr_travel = -1"),
+        (
+            simulate(&["--control", "hybrid", "--set", "alpha_wz=2"]),
+            "alpha_w1z = 2",
+        ),
+        (simulate(&["--set", "c_w3z_min=5000"]), "c_w3z_min = 5000"),
+        (simulate(&["--set", "c_wz_hook=-1"]), "c_w1z_hook = -1"),
+        (
+            simulate(&["--control", "skyhook", "--method", "rk4"]),
+            "exact",
+        ),
+    ] {
+        assert_refused_without_output(&args, needle);
+    }
+}
