@@ -291,9 +291,19 @@ proptest::proptest! {
         proptest::prop_assert!(eigenvalues.is_some(), "no convergence for {p:?}");
         let eigenvalues = eigenvalues.unwrap();
         proptest::prop_assert_eq!(eigenvalues.len(), N_STATE);
-        let scale = ss.a().abs().max();
-        let drift = eigenvalues.iter().filter(|l| l.norm() < 1e-7 * scale).count();
-        proptest::prop_assert_eq!(drift, 2);
+        // The drift's double zero is a Jordan block: an eigensolver splits it into two values
+        // of order sqrt(rounding) times the matrix's scale, which for some cars passes 1e-7 of
+        // the largest entry. Judged instead by the gap: the two smallest moduli lie far below
+        // the next, the car's slowest real mode.
+        let mut moduli: Vec<f64> = eigenvalues.iter().map(|l| l.norm()).collect();
+        moduli.sort_by(f64::total_cmp);
+        proptest::prop_assert!(
+            moduli[1] < 1e-4 * moduli[2],
+            "drift {:e} {:e} against the next {:e}",
+            moduli[0],
+            moduli[1],
+            moduli[2]
+        );
         proptest::prop_assert!(euler_stability_limit(&ss).unwrap() > 0.0);
     }
 }

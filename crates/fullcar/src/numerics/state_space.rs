@@ -85,7 +85,40 @@ impl StateSpace {
         });
         [1e-14, 1e-13, 1e-12, 1e-11].iter().find_map(|&tolerance| {
             Schur::try_new(balanced.clone(), tolerance, 10_000)
-                .map(|schur| schur.complex_eigenvalues().iter().copied().collect())
+                .and_then(|schur| quasi_triangular_eigenvalues(&schur.unpack().1))
         })
     }
+}
+
+/// The eigenvalues of a real Schur form `T`: its 1 × 1 blocks, and each 2 × 2 block's pair
+/// from `tr/2 ± √((a − d)²/4 + bc)`, real or complex by the sign under the root. (nalgebra's own
+/// extraction returned NaN for a pair of the drift's nearly defective double zero.)
+fn quasi_triangular_eigenvalues(t: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let n = t.nrows();
+    let mut out = Vec::with_capacity(n);
+    let mut i = 0;
+    while i < n {
+        if i + 1 < n && t[(i + 1, i)] != 0.0 {
+            let (a, b, c, d) = (t[(i, i)], t[(i, i + 1)], t[(i + 1, i)], t[(i + 1, i + 1)]);
+            let mean = 0.5 * (a + d);
+            let half = 0.5 * (a - d);
+            let discriminant = half * half + b * c;
+            if discriminant >= 0.0 {
+                let root = discriminant.sqrt();
+                out.push(Complex::new(mean + root, 0.0));
+                out.push(Complex::new(mean - root, 0.0));
+            } else {
+                let root = (-discriminant).sqrt();
+                out.push(Complex::new(mean, root));
+                out.push(Complex::new(mean, -root));
+            }
+            i += 2;
+        } else {
+            out.push(Complex::new(t[(i, i)], 0.0));
+            i += 1;
+        }
+    }
+    out.iter()
+        .all(|l| l.re.is_finite() && l.im.is_finite())
+        .then_some(out)
 }
