@@ -1,6 +1,7 @@
 //! The command line: flags parsed by clap, validated into the library's settings, then run.
 
 mod equations;
+mod fmu;
 mod frf;
 mod matrices;
 mod modes;
@@ -51,6 +52,10 @@ enum Command {
     /// speeds, subject to constraints (particle swarm).
     #[command(after_help = optimise::EXAMPLES)]
     Optimise(optimise::OptimiseArgs),
+    /// The car as an FMI 2.0 co-simulation FMU that other simulators load (FMPy,
+    /// OpenModelica, Simulink).
+    #[command(after_help = fmu::EXAMPLES)]
+    Fmu(fmu::FmuArgs),
     /// The model's matrices M, C, K, F and A, B, C_y, D_y with named rows and columns.
     #[command(after_help = matrices::EXAMPLES)]
     Matrices(matrices::MatricesArgs),
@@ -510,6 +515,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reproduce(args) => reproduce::run(&args),
         Command::Equations(args) => equations::run(&args),
         Command::Matrices(args) => matrices::run(&args),
+        Command::Fmu(args) => fmu::run(&args),
         Command::Optimise(args) => optimise::run(&args),
         Command::Modes(args) => modes::run(&args),
         Command::Frf(args) => frf::run(&args),

@@ -1,0 +1,116 @@
+//! `fullcar fmu`: the car as a Functional Mock-up Unit for other simulators (FMI 2.0
+//! co-simulation).
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::ModelArgs;
+use crate::output::OutputFiles;
+
+pub const EXAMPLES: &str = "Examples:
+  fullcar fmu --out car.fmu                               # Table 1's car
+  fullcar fmu --contact unilateral --out unilateral.fmu   # wheels that leave the road
+  fullcar fmu --config examples/car.toml --control lqr --out active.fmu
+  python -c \"import fmpy; print(fmpy.validate_fmu('car.fmu'))\"";
+
+#[derive(Debug, Args)]
+pub struct FmuArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Write the FMU here (a zip archive: modelDescription.xml, the binary, the car).
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+}
+
+/// The FMI platform directory and the binary's file extension of this build.
+fn platform() -> Option<(&'static str, &'static str)> {
+    let bits64 = cfg!(target_pointer_width = "64");
+    if cfg!(target_os = "linux") {
+        Some((if bits64 { "linux64" } else { "linux32" }, "so"))
+    } else if cfg!(target_os = "macos") {
+        Some(("darwin64", "dylib"))
+    } else if cfg!(target_os = "windows") {
+        Some((if bits64 { "win64" } else { "win32" }, "dll"))
+    } else {
+        None
+    }
+}
+
+/// The FMU's binary: `FULLCAR_FMI_LIBRARY`, or the library cargo builds beside this executable.
+fn library(extension: &str) -> anyhow::Result<PathBuf> {
+    if let Some(path) = std::env::var_os("FULLCAR_FMI_LIBRARY") {
+        return Ok(PathBuf::from(path));
+    }
+    let name = if extension == "dll" {
+        format!("{}.dll", fullcar_fmi::MODEL_IDENTIFIER)
+    } else {
+        format!("lib{}.{extension}", fullcar_fmi::MODEL_IDENTIFIER)
+    };
+    let exe = std::env::current_exe()?;
+    let dir = exe.parent().map(PathBuf::from).unwrap_or_default();
+    for candidate in [dir.join(&name), dir.join("deps").join(&name)] {
+        if candidate.is_file() {
+            return Ok(candidate);
+        }
+    }
+    Err(crate::output::OutputError {
+        path: dir.join(&name),
+        source: std::io::Error::other(
+            "the FMU's binary is not built beside fullcar: build it with `cargo build --release -p fullcar-fmi` (or name it with FULLCAR_FMI_LIBRARY)",
+        ),
+    }
+    .into())
+}
+
+pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
+    let mut outputs = OutputFiles::new();
+    args.model.declare_inputs(&mut outputs);
+    let slot = outputs.add("--out", &args.out)?;
+    let vehicle = args.model.vehicle()?;
+    vehicle.validate().map_err(fullcar::Error::from)?;
+    // The car must build (and its regulator, if any, be designed) before it is shipped.
+    let car = fullcar::model::FullCar::new(&vehicle.params).map_err(fullcar::Error::from)?;
+    fullcar::analysis::closed_loop(&car, &vehicle.nonlinear).map_err(fullcar::Error::from)?;
+    let Some((platform, extension)) = platform() else {
+        anyhow::bail!("fullcar builds FMUs for Linux, macOS and Windows only");
+    };
+    let binary_path = library(extension)?;
+    let binary = std::fs::read(&binary_path).map_err(|source| crate::output::OutputError {
+        path: binary_path.clone(),
+        source,
+    })?;
+    let car_toml = fullcar::config::vehicle_to_toml(&vehicle);
+    let description = fullcar_fmi::model_description(&vehicle, &car_toml);
+    let mut archive = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let entries: [(String, &[u8]); 3] = [
+        ("modelDescription.xml".into(), description.as_bytes()),
+        (
+            format!(
+                "binaries/{platform}/{}.{extension}",
+                fullcar_fmi::MODEL_IDENTIFIER
+            ),
+            &binary,
+        ),
+        ("resources/car.toml".into(), car_toml.as_bytes()),
+    ];
+    for (name, bytes) in entries {
+        archive.start_file(name, options)?;
+        archive.write_all(bytes)?;
+    }
+    let bytes = archive.finish()?.into_inner();
+    outputs.write(slot, |w| w.write_all(&bytes))?;
+    let mut out = super::report(&outputs);
+    outputs.commit()?;
+    writeln!(
+        out,
+        "fullcar fmu: FMI 2.0 co-simulation FMU of the car ({}) for {platform}, {} variables: inputs r_1..r_4 (m), outputs the 14 coordinates, their rates and accelerations, a_wz, a_wy, tyre loads and forces; parameters as in `fullcar params`",
+        crate::output::describe_nonlinear(&vehicle.nonlinear),
+        fullcar_fmi::variables().len()
+    )?;
+    writeln!(out, "FMU written to {}", super::shown(&args.out))?;
+    Ok(())
+}

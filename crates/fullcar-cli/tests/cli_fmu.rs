@@ -1,0 +1,93 @@
+//! `fullcar fmu`: the archive's layout and its parts belonging together, and refusals. FMPy
+//! loads and runs the FMU in the Python tests.
+
+mod common;
+
+use std::io::Read;
+
+use common::{assert_refused_without_output, fullcar};
+
+#[test]
+fn the_fmu_holds_its_description_binary_and_car_which_belong_together() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args([
+            "fmu",
+            "--contact",
+            "unilateral",
+            "--set",
+            "m_c=1500",
+            "--out",
+            "car.fmu",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let file = std::fs::File::open(dir.path().join("car.fmu")).unwrap();
+    let mut archive = zip::ZipArchive::new(file).unwrap();
+    let mut names: Vec<String> = archive.file_names().map(String::from).collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "binaries/linux64/fullcar_fmi.so",
+            "modelDescription.xml",
+            "resources/car.toml"
+        ]
+    );
+    let mut read = |name: &str| {
+        let mut text = String::new();
+        archive
+            .by_name(name)
+            .unwrap()
+            .read_to_string(&mut text)
+            .unwrap();
+        text
+    };
+    let car = read("resources/car.toml");
+    let description = read("modelDescription.xml");
+    assert!(car.contains("m_c = 1500.0") && car.contains("contact = \"unilateral\""));
+    assert!(description.contains(&format!("guid=\"{}\"", fullcar_fmi::guid(&car))));
+    assert!(description.contains(r#"name="m_c" valueReference="#));
+    assert!(description.contains(r#"start="1500.0""#));
+    // The same car, the same FMU, byte for byte.
+    let again = fullcar(dir.path())
+        .args([
+            "fmu",
+            "--contact",
+            "unilateral",
+            "--set",
+            "m_c=1500",
+            "--out",
+            "again.fmu",
+        ])
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    assert_eq!(
+        std::fs::read(dir.path().join("car.fmu")).unwrap(),
+        std::fs::read(dir.path().join("again.fmu")).unwrap()
+    );
+}
+
+#[test]
+fn bad_cars_and_a_missing_binary_are_refused_without_writing() {
+    assert_refused_without_output(&["fmu", "--set", "m_c=-1"], "m_c = -1");
+    assert_refused_without_output(
+        &["fmu", "--control", "lqr", "--set", "lqr_force=0"],
+        "lqr_force",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .env("FULLCAR_FMI_LIBRARY", dir.path().join("missing.so"))
+        .args(["fmu", "--out", "car.fmu"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("missing.so"));
+    assert!(!dir.path().join("car.fmu").exists());
+}

@@ -1,0 +1,313 @@
+//! The FMU's variables, one table for the model description and for the binary's value
+//! references, and the model description written from it.
+
+use std::fmt::Write as _;
+
+use fullcar::model::{Coordinate, N_WHEELS, PARAMETERS, Vehicle};
+
+/// The model identifier: the binary's file name in the archive and the functions' prefix.
+pub const MODEL_IDENTIFIER: &str = "fullcar_fmi";
+
+/// What a variable is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Road height under wheel `i`, m: an input.
+    Road(usize),
+    /// A coordinate, m or rad.
+    Displacement(Coordinate),
+    /// Its rate.
+    Velocity(Coordinate),
+    /// Its second rate.
+    Acceleration(Coordinate),
+    /// The seat's ISO 2631-1 weighted acceleration, vertical (`W_k`, 0) or lateral (`W_d`, 1).
+    Weighted(usize),
+    /// A tyre's dynamic load, its change from the static load, N.
+    TyreLoad(usize),
+    /// A tyre's whole force on the road, N.
+    TyreForce(usize),
+    /// A parameter of the paper (index into [`PARAMETERS`]).
+    Parameter(usize),
+}
+
+/// One variable of the FMU.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Var {
+    /// Its name, as the command line's CSV columns and parameters are named.
+    pub name: String,
+    /// What it is.
+    pub kind: Kind,
+    /// Its SI unit.
+    pub unit: &'static str,
+    /// One line saying what it is.
+    pub description: String,
+}
+
+fn derivative_unit(unit: &'static str, order: usize) -> &'static str {
+    match (unit, order) {
+        ("m", 0) => "m",
+        ("m", 1) => "m/s",
+        ("m", _) => "m/s2",
+        (_, 0) => "rad",
+        (_, 1) => "rad/s",
+        _ => "rad/s2",
+    }
+}
+
+/// Every variable, in value-reference order: the four road heights, the 14 coordinates, their
+/// rates and second rates, the two weighted seat accelerations, the tyre loads and forces, and
+/// the paper's parameters.
+pub fn variables() -> Vec<Var> {
+    let mut out = Vec::new();
+    for w in 0..N_WHEELS {
+        out.push(Var {
+            name: format!("r_{}", w + 1),
+            kind: Kind::Road(w),
+            unit: "m",
+            description: format!("road height under wheel {}, upwards", w + 1),
+        });
+    }
+    type Group = (fn(Coordinate) -> Kind, &'static str, usize, &'static str);
+    let groups: [Group; 3] = [
+        (Kind::Displacement, "", 0, "from static equilibrium"),
+        (Kind::Velocity, "_dot", 1, "rate"),
+        (Kind::Acceleration, "_ddot", 2, "second rate"),
+    ];
+    for (kind, suffix, order, what) in groups {
+        for q in Coordinate::ALL {
+            let base = if q.name().starts_with("theta") {
+                "rad"
+            } else {
+                "m"
+            };
+            out.push(Var {
+                name: format!("{}{suffix}", q.name()),
+                kind: kind(q),
+                unit: derivative_unit(base, order),
+                description: format!("{} ({what})", q.name()),
+            });
+        }
+    }
+    for (axis, (name, weighting)) in [("a_wz", "W_k"), ("a_wy", "W_d")].iter().enumerate() {
+        out.push(Var {
+            name: name.to_string(),
+            kind: Kind::Weighted(axis),
+            unit: "m/s2",
+            description: format!("seat acceleration weighted by ISO 2631-1 {weighting}"),
+        });
+    }
+    for w in 0..N_WHEELS {
+        out.push(Var {
+            name: format!("tyre_load_{}", w + 1),
+            kind: Kind::TyreLoad(w),
+            unit: "N",
+            description: format!(
+                "dynamic load of tyre {}: its change from the static load",
+                w + 1
+            ),
+        });
+    }
+    for w in 0..N_WHEELS {
+        out.push(Var {
+            name: format!("tyre_force_{}", w + 1),
+            kind: Kind::TyreForce(w),
+            unit: "N",
+            description: format!("whole force of tyre {} on the road", w + 1),
+        });
+    }
+    for (i, info) in PARAMETERS.iter().enumerate() {
+        out.push(Var {
+            name: info.name.to_string(),
+            kind: Kind::Parameter(i),
+            unit: info.kind.unit(),
+            description: info.description.to_string(),
+        });
+    }
+    out
+}
+
+/// The FNV-1a hash of a text.
+fn fnv1a(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// The FMU's GUID, from the car it carries: the same car, the same GUID.
+pub fn guid(car_toml: &str) -> String {
+    let (a, b) = (fnv1a(car_toml), fnv1a(&format!("fullcar {car_toml}")));
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+/// XML's escapes for an attribute's value.
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+        .replace('\'', "&apos;")
+}
+
+/// The SI base-unit exponents of a unit name, for the unit definitions: (kg, m, s, rad).
+fn base_unit(unit: &str) -> (i32, i32, i32, i32) {
+    match unit {
+        "m" => (0, 1, 0, 0),
+        "m/s" => (0, 1, -1, 0),
+        "m/s2" => (0, 1, -2, 0),
+        "rad" => (0, 0, 0, 1),
+        "rad/s" => (0, 0, -1, 1),
+        "rad/s2" => (0, 0, -2, 1),
+        "N" => (1, 1, -2, 0),
+        "kg" => (1, 0, 0, 0),
+        "kg·m²" => (1, 2, 0, 0),
+        "N/m" => (1, 0, -2, 0),
+        "N·s/m" => (1, 0, -1, 0),
+        _ => (0, 0, 0, 0),
+    }
+}
+
+/// The model description of an FMU carrying `vehicle` (whose TOML is `car_toml`, in the
+/// archive's resources): FMI 2.0 co-simulation, the parameters' start values the car's.
+/// It holds no date: the same car gives the same file.
+pub fn model_description(vehicle: &Vehicle, car_toml: &str) -> String {
+    let variables = variables();
+    let mut units: Vec<&str> = variables.iter().map(|v| v.unit).collect();
+    units.sort_unstable();
+    units.dedup();
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="fullcar" guid="{}" description="{}" author="the fullcar developers" version="{}" generationTool="fullcar {}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        guid(car_toml),
+        escape(&format!(
+            "14-DOF full car with a passenger seat ({}): exact first-order-hold steps for a road linear over each communication step",
+            describe(vehicle)
+        )),
+        env!("CARGO_PKG_VERSION"),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>"#
+    );
+    let _ = writeln!(x, "  <UnitDefinitions>");
+    for unit in &units {
+        let (kg, m, s, rad) = base_unit(unit);
+        let mut base = String::new();
+        for (name, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
+            if e != 0 {
+                let _ = write!(base, r#" {name}="{e}""#);
+            }
+        }
+        let _ = writeln!(
+            x,
+            r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#,
+            escape(unit)
+        );
+    }
+    let _ = writeln!(x, "  </UnitDefinitions>");
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="0" stopTime="6.25" stepSize="0.001"/>"#
+    );
+    let _ = writeln!(x, "  <ModelVariables>");
+    for (k, v) in variables.iter().enumerate() {
+        let (causality, variability, initial, start) = match v.kind {
+            Kind::Road(_) => ("input", "continuous", None, Some(0.0)),
+            Kind::Parameter(i) => (
+                "parameter",
+                "fixed",
+                Some("exact"),
+                vehicle.params.get(PARAMETERS[i].name),
+            ),
+            _ => ("output", "continuous", Some("calculated"), None),
+        };
+        let _ = write!(
+            x,
+            r#"    <ScalarVariable name="{}" valueReference="{k}" description="{}" causality="{causality}" variability="{variability}""#,
+            escape(&v.name),
+            escape(&v.description)
+        );
+        if let Some(initial) = initial {
+            let _ = write!(x, r#" initial="{initial}""#);
+        }
+        let _ = write!(x, r#"><Real unit="{}""#, escape(v.unit));
+        if let Some(start) = start {
+            let _ = write!(x, r#" start="{start:?}""#);
+        }
+        let _ = writeln!(x, "/></ScalarVariable>");
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let outputs: Vec<usize> = variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| !matches!(v.kind, Kind::Road(_) | Kind::Parameter(_)))
+        .map(|(k, _)| k + 1)
+        .collect();
+    let _ = writeln!(x, "    <Outputs>");
+    for index in &outputs {
+        let _ = writeln!(x, r#"      <Unknown index="{index}"/>"#);
+    }
+    let _ = writeln!(x, "    </Outputs>");
+    let _ = writeln!(x, "    <InitialUnknowns>");
+    for index in &outputs {
+        let _ = writeln!(x, r#"      <Unknown index="{index}"/>"#);
+    }
+    let _ = writeln!(x, "    </InitialUnknowns>");
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+/// The car's model in a few words, for the description.
+fn describe(vehicle: &Vehicle) -> String {
+    let n = &vehicle.nonlinear;
+    let mut parts = vec![if n.contact == fullcar::model::Contact::Unilateral {
+        "unilateral tyres"
+    } else {
+        "linear tyres"
+    }];
+    if n.stops.iter().any(|s| s.stiffness > 0.0) {
+        parts.push("stops");
+    }
+    if n.dampers
+        .iter()
+        .any(|d| *d != fullcar::model::DamperLaw::Linear)
+    {
+        parts.push("nonlinear or semi-active dampers");
+    }
+    if n.active.is_some() {
+        parts.push("an active LQR suspension");
+    }
+    parts.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_has_every_variable_once() {
+        let v = variables();
+        assert_eq!(v.len(), 4 + 3 * 14 + 2 + 8 + PARAMETERS.len());
+        let mut names: Vec<&str> = v.iter().map(|v| v.name.as_str()).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), v.len());
+    }
+
+    #[test]
+    fn the_guid_follows_the_car() {
+        assert_eq!(guid("a = 1"), guid("a = 1"));
+        assert_ne!(guid("a = 1"), guid("a = 2"));
+        assert_eq!(guid("x").len(), 38);
+    }
+}

@@ -1,0 +1,351 @@
+//! One FMU instance as plain Rust: its phase, parameters, inputs and state, and its exact step.
+//! The C interface (`ffi`) only translates to and from it.
+
+use std::collections::HashMap;
+
+use fullcar::analysis::closed_loop;
+use fullcar::model::{FullCar, ModelVariant, N_WHEELS, PARAMETERS, Vehicle};
+use fullcar::numerics::{
+    Discrete, Input, LinearStepper, Method, Mode, ModeCache, N_STATE, PwlModel, Row,
+    SEAT_WEIGHTINGS, Sample, Signal, Stepper, System,
+};
+
+use crate::description::{Kind, Var, variables};
+
+/// Where an instance is in the FMI 2.0 co-simulation state machine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// After `fmi2Instantiate` (and `fmi2SetupExperiment`, `fmi2Reset`).
+    Instantiated,
+    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+    Initialisation,
+    /// Stepping.
+    Stepping,
+    /// After `fmi2Terminate`.
+    Terminated,
+}
+
+/// The built car of an instance: its system, state and output rows.
+struct Built {
+    system: System,
+    rows: Vec<Option<Row>>,
+    x: Vec<f64>,
+    psi: Vec<f64>,
+    linear: HashMap<u64, Discrete>,
+    piecewise: HashMap<u64, ModeCache>,
+    events: usize,
+}
+
+/// An FMU instance.
+pub struct Slave {
+    base: Vehicle,
+    vehicle: Vehicle,
+    variables: Vec<Var>,
+    phase: Phase,
+    time: f64,
+    u: [f64; N_WHEELS],
+    du: [f64; N_WHEELS],
+    built: Option<Built>,
+}
+
+impl Slave {
+    /// An instance of `vehicle`, as `fmi2Instantiate` leaves it.
+    pub fn new(vehicle: Vehicle) -> Self {
+        Self {
+            base: vehicle.clone(),
+            vehicle,
+            variables: variables(),
+            phase: Phase::Instantiated,
+            time: 0.0,
+            u: [0.0; N_WHEELS],
+            du: [0.0; N_WHEELS],
+            built: None,
+        }
+    }
+
+    /// The phase.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The time of the last communication point, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Mode switches so far (the nonlinear car's events).
+    pub fn events(&self) -> usize {
+        self.built.as_ref().map_or(0, |b| b.events)
+    }
+
+    /// `fmi2SetupExperiment`: the start time.
+    pub fn setup(&mut self, start: f64) -> Result<(), String> {
+        if self.phase != Phase::Instantiated {
+            return Err("fmi2SetupExperiment must come before fmi2EnterInitializationMode".into());
+        }
+        if !start.is_finite() {
+            return Err(format!("the start time {start} is not a finite number"));
+        }
+        self.time = start;
+        Ok(())
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialisation(&mut self) -> Result<(), String> {
+        if self.phase != Phase::Instantiated {
+            return Err("fmi2EnterInitializationMode is allowed once, after instantiation".into());
+        }
+        self.phase = Phase::Initialisation;
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`: the car is built from the parameters set, at rest in its
+    /// static equilibrium.
+    pub fn exit_initialisation(&mut self) -> Result<(), String> {
+        if self.phase != Phase::Initialisation {
+            return Err(
+                "fmi2ExitInitializationMode needs fmi2EnterInitializationMode first".into(),
+            );
+        }
+        self.build()?;
+        self.phase = Phase::Stepping;
+        Ok(())
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> Result<(), String> {
+        if self.phase != Phase::Stepping && self.phase != Phase::Initialisation {
+            return Err("fmi2Terminate needs an initialised instance".into());
+        }
+        self.phase = Phase::Terminated;
+        Ok(())
+    }
+
+    /// `fmi2Reset`: as instantiated, the parameters back to the FMU's.
+    pub fn reset(&mut self) {
+        *self = Slave::new(self.base.clone());
+    }
+
+    /// Builds the car of the parameters set, if not built since they last changed.
+    fn build(&mut self) -> Result<&mut Built, String> {
+        if self.built.is_none() {
+            let vehicle = &self.vehicle;
+            vehicle.validate().map_err(|e| e.to_string())?;
+            let car = FullCar::with_variant(&vehicle.params, ModelVariant::Energy)
+                .map_err(|e| e.to_string())?;
+            let car = closed_loop(&car, &vehicle.nonlinear).map_err(|e| e.to_string())?;
+            let loads = car.static_tyre_loads();
+            let elements = vehicle.nonlinear.elements(&car, &loads);
+            let weighted: Vec<Signal> = SEAT_WEIGHTINGS
+                .iter()
+                .map(|&(q, w)| Signal::Weighted(q, w))
+                .collect();
+            let system = System::with_nonlinear(&car, &elements, &loads, &weighted);
+            let rows = self
+                .variables
+                .iter()
+                .map(|v| {
+                    let signal = match v.kind {
+                        Kind::Displacement(q) => Signal::Displacement(q),
+                        Kind::Velocity(q) => Signal::Velocity(q),
+                        Kind::Acceleration(q) => Signal::Acceleration(q),
+                        Kind::Weighted(axis) => weighted[axis],
+                        Kind::TyreLoad(w) => Signal::TyreLoad(w),
+                        Kind::TyreForce(w) => Signal::TyreForce(w),
+                        Kind::Road(_) | Kind::Parameter(_) => return None,
+                    };
+                    system.row(&signal)
+                })
+                .collect();
+            let order = N_STATE + system.filter_order();
+            let psi = vec![0.0; system.nonlinear().len()];
+            self.built = Some(Built {
+                system,
+                rows,
+                x: vec![0.0; order],
+                psi,
+                linear: HashMap::new(),
+                piecewise: HashMap::new(),
+                events: 0,
+            });
+        }
+        self.built
+            .as_mut()
+            .ok_or_else(|| "the car could not be built".to_string())
+    }
+
+    /// `fmi2GetReal` of one variable.
+    pub fn get(&mut self, reference: usize) -> Result<f64, String> {
+        let kind = self
+            .variables
+            .get(reference)
+            .map(|v| v.kind)
+            .ok_or_else(|| unknown(reference, self.variables.len()))?;
+        match kind {
+            Kind::Road(w) => Ok(self.u[w]),
+            Kind::Parameter(i) => self
+                .vehicle
+                .params
+                .get(PARAMETERS[i].name)
+                .ok_or_else(|| unknown(reference, self.variables.len())),
+            _ => {
+                let u = self.u;
+                let built = self.build()?;
+                let (car, filters) = built.x.split_at(N_STATE);
+                built.system.corrections(&u, car, &mut built.psi);
+                let sample = Sample {
+                    u: &u,
+                    x: car,
+                    xf: filters,
+                    psi: &built.psi,
+                };
+                Ok(built.rows[reference]
+                    .as_ref()
+                    .map_or(0.0, |row| row.eval(&sample)))
+            }
+        }
+    }
+
+    /// `fmi2SetReal` of one variable: a road height at any time before termination, a
+    /// parameter before the end of initialisation.
+    pub fn set(&mut self, reference: usize, value: f64) -> Result<(), String> {
+        let var = self
+            .variables
+            .get(reference)
+            .ok_or_else(|| unknown(reference, self.variables.len()))?;
+        if !value.is_finite() {
+            return Err(format!("{} = {value} is not a finite number", var.name));
+        }
+        if self.phase == Phase::Terminated {
+            return Err(format!("{} cannot be set after fmi2Terminate", var.name));
+        }
+        match var.kind {
+            Kind::Road(w) => {
+                self.u[w] = value;
+                Ok(())
+            }
+            Kind::Parameter(i) => {
+                if self.phase == Phase::Stepping {
+                    return Err(format!(
+                        "{} is a parameter: it can be set before fmi2ExitInitializationMode only",
+                        var.name
+                    ));
+                }
+                self.vehicle
+                    .params
+                    .set(PARAMETERS[i].name, value)
+                    .map_err(|e| e.to_string())?;
+                self.built = None;
+                Ok(())
+            }
+            _ => Err(format!("{} is an output: it cannot be set", var.name)),
+        }
+    }
+
+    /// `fmi2SetRealInputDerivatives` of one road height, first order: the road's rate over the
+    /// next communication step, m/s.
+    pub fn set_derivative(
+        &mut self,
+        reference: usize,
+        order: i32,
+        value: f64,
+    ) -> Result<(), String> {
+        let var = self
+            .variables
+            .get(reference)
+            .ok_or_else(|| unknown(reference, self.variables.len()))?;
+        let Kind::Road(w) = var.kind else {
+            return Err(format!(
+                "{} is not an input: it has no input derivative",
+                var.name
+            ));
+        };
+        if order != 1 {
+            return Err(format!(
+                "the derivative of order {order} of {} is not taken: the road is linear over a step (order 1)",
+                var.name
+            ));
+        }
+        if !value.is_finite() {
+            return Err(format!(
+                "the rate of {} = {value} is not a finite number",
+                var.name
+            ));
+        }
+        self.du[w] = value;
+        Ok(())
+    }
+
+    /// `fmi2DoStep`: from `t` over `h`, the road going linearly from its heights at `t` at the
+    /// rates set by `fmi2SetRealInputDerivatives` (held if none were set), exactly.
+    pub fn step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        if self.phase != Phase::Stepping {
+            return Err(
+                "fmi2DoStep needs fmi2ExitInitializationMode first (and not fmi2Terminate)".into(),
+            );
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!(
+                "the communication step {h} is not allowed: it must be a positive number of seconds"
+            ));
+        }
+        if !t.is_finite() || (t - self.time).abs() > 1e-9 * self.time.abs().max(1.0) {
+            return Err(format!(
+                "the communication point {t} s is not the instance's time, {} s",
+                self.time
+            ));
+        }
+        let u0 = Input::from(self.u);
+        let u1 = Input::from(std::array::from_fn::<f64, N_WHEELS, _>(|w| {
+            self.u[w] + h * self.du[w]
+        }));
+        let built = self.build()?;
+        let key = h.to_bits();
+        let mut x = built.x.clone();
+        if built.system.nonlinear().is_empty() {
+            if !built.linear.contains_key(&key) {
+                let discrete = Discrete::new(&built.system, h, Method::Exact)
+                    .map_err(|e| format!("the step {h} s cannot be taken: {e}"))?;
+                built.linear.insert(key, discrete);
+            }
+            let discrete = &built.linear[&key];
+            LinearStepper::new(discrete).step(&mut x, &u0, &u1);
+        } else {
+            let model = PwlModel::new(&built.system, h)
+                .map_err(|e| format!("the step {h} s cannot be taken: {e}"))?;
+            // The segments at the step's start, from the state and the heights set now (which
+            // may have jumped since the last step's end).
+            let sample = Sample {
+                u: u0.as_slice(),
+                x: &x[..N_STATE],
+                ..Sample::default()
+            };
+            let mut mode: Mode = built
+                .system
+                .nonlinear()
+                .iter()
+                .map(|e| e.law.segment(e.variable.eval(&sample)) as u16)
+                .collect();
+            let cache = built.piecewise.entry(key).or_default();
+            model.step(cache, &mut mode, &mut x, &u0, &u1, &mut built.events);
+        }
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(format!(
+                "the state is no longer finite after the step to {} s",
+                t + h
+            ));
+        }
+        built.x = x;
+        self.u = u1.into();
+        self.du = [0.0; N_WHEELS];
+        self.time = t + h;
+        Ok(())
+    }
+}
+
+fn unknown(reference: usize, count: usize) -> String {
+    format!(
+        "value reference {reference} is not a variable of this FMU (0 to {})",
+        count - 1
+    )
+}
