@@ -58,6 +58,11 @@ fn any_word() -> impl Strategy<Value = String> {
             "table",
             "wheel1",
             "paper-road",
+            "skyhook",
+            "groundhook",
+            "hybrid",
+            "lqr",
+            "passive",
         ])
         .prop_map(String::from),
         "\\PC{0,12}",
@@ -88,6 +93,12 @@ fn any_assignment() -> impl Strategy<Value = String> {
             "seed",
             "s_2",
             "side",
+            "c_wz_min",
+            "c_w1z_max",
+            "c_wz_hook",
+            "alpha_wz",
+            "lqr_force",
+            "lqr_travel",
         ])
         .prop_map(String::from),
         "\\PC{0,6}",
@@ -169,7 +180,10 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
     .boxed();
     let road = any_flag(&["--length", "--seed"], &["--road"], ASSIGNMENTS).boxed();
     let modes = any_flag(&["--lambda"], &["--format", "--contact"], &["--set"]).boxed();
-    let params = any_flag(&["--set"], &["--contact"], &["--set"]).boxed();
+    let params = any_flag(&["--set"], &["--contact", "--control"], &["--set"]).boxed();
+    // The controls on short runs only (a semi-active car is stepped event by event).
+    let controlled = any_flag(&["--k-z"], &["--control", "--contact"], ASSIGNMENTS).boxed();
+    let fmu = any_flag(&["--set"], &["--contact", "--control"], &["--set"]).boxed();
     prop_oneof![
         with(&["simulate"], run.clone()),
         with(&["simulate", "--road", "bump"], run),
@@ -183,6 +197,8 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
         with(&["road", "--length", "5"], road),
         with(&["modes"], modes),
         with(&["params"], params),
+        with(&["simulate", "--duration", "0.5"], controlled),
+        with(&["fmu", "--out", "car.fmu"], fmu),
     ]
 }
 

@@ -264,6 +264,24 @@ fn outputs_never_harm_what_was_there() {
         case("simulate --out res", 1, "directory"),
         case("reproduce --out res", 1, "res/fig5.csv"),
         case("reproduce --out old.csv", 1, "not a directory"),
+        case("fmu --config car.toml --out car.toml", 2, "the input --config"),
+        case("fmu --out ro.csv", 1, "read-only"),
+        case("fmu --out nodir/car.fmu", 1, "nodir"),
+        case(
+            "optimise --vary c_wz=500:4000 --minimise a_v --report old.csv",
+            1,
+            "not a directory",
+        ),
+        case(
+            "optimise --vary c_wz=500:4000 --minimise a_v --report res --out res/best.toml",
+            2,
+            "same file",
+        ),
+        case(
+            "optimise --pareto --vary c_wz=500:4000 --minimise a_v --csv car.toml --config car.toml",
+            2,
+            "the input --config",
+        ),
         // Devices are written in place, links followed to their target.
         case("simulate --out /dev/null", 0, "written to /dev/null"),
         writing(
