@@ -264,7 +264,11 @@ fn outputs_never_harm_what_was_there() {
         case("simulate --out res", 1, "directory"),
         case("reproduce --out res", 1, "res/fig5.csv"),
         case("reproduce --out old.csv", 1, "not a directory"),
-        case("fmu --config car.toml --out car.toml", 2, "the input --config"),
+        case(
+            "fmu --config car.toml --out car.toml",
+            2,
+            "the input --config",
+        ),
         case("fmu --out ro.csv", 1, "read-only"),
         case("fmu --out nodir/car.fmu", 1, "nodir"),
         case(
