@@ -20,6 +20,7 @@ from fmpy import extract, read_model_description  # noqa: E402
 from fmpy.fmi1 import FMICallException  # noqa: E402
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE  # noqa: E402
 from fmpy.logging import addLoggerProxy  # noqa: E402
+from fmpy.fmi3 import FMU3Slave  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
 
 OUTPUTS = None  # filled from the model description
@@ -88,6 +89,47 @@ class Slave:
     def close(self):
         self.fmu.terminate()
         self.fmu.freeInstance()
+
+
+class Slave3:
+    """The same for FMI 3.0, where the road's rates are the inputs der(r_1)..der(r_4)."""
+
+    def __init__(self, fmu, directory):
+        self.description = read_model_description(str(fmu))
+        self.references = {v.name: v.valueReference for v in self.description.modelVariables}
+        self.outputs = [v.name for v in self.description.modelVariables if v.causality == "output"]
+        self.messages = []
+        unzipped = extract(str(fmu), unzipdir=str(directory / (fmu.stem + "_unzipped3")))
+
+        def log(environment, status, category, message):
+            self.messages.append((status, message.decode("utf-8")))
+
+        self.fmu = FMU3Slave(
+            guid=self.description.instantiationToken,
+            unzipDirectory=unzipped,
+            modelIdentifier=self.description.coSimulation.modelIdentifier,
+            instanceName="car",
+        )
+        self.fmu.instantiate(logMessage=log)
+
+    def vr(self, names):
+        return [self.references[n] for n in names]
+
+    def run(self, road, h):
+        self.fmu.enterInitializationMode(startTime=0.0)
+        self.fmu.exitInitializationMode()
+        heights = self.vr(["r_1", "r_2", "r_3", "r_4"])
+        rates = self.vr(["der(r_1)", "der(r_2)", "der(r_3)", "der(r_4)"])
+        outputs = self.vr(self.outputs)
+        rows = [self.fmu.getFloat64(outputs)]
+        for k in range(len(road) - 1):
+            self.fmu.setFloat64(heights + rates, list(road[k]) + list((road[k + 1] - road[k]) / h))
+            self.fmu.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+            self.fmu.setFloat64(heights, list(road[k + 1]))
+            rows.append(self.fmu.getFloat64(outputs))
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        return pd.DataFrame(rows, columns=self.outputs)
 
 
 def assert_same(fmu_run, csv, tolerance=1e-9):
@@ -182,3 +224,30 @@ def test_errors_come_back_as_fmi2_error_with_a_message(table1, tmp_path):
     # After the refusals the instance still steps.
     slave.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
     slave.close()
+
+
+def test_the_fmi_3_fmu_validates_and_runs_as_simulate_at_1_and_10_ms(fullcar_bin, tmp_path):
+    fmu = build_fmu(fullcar_bin, tmp_path, "car3", "--fmi-version", "3")
+    assert validate_fmu(str(fmu)) == []
+    assert read_model_description(str(fmu)).fmiVersion == "3.0"
+    for h, flags in [(1e-3, []), (1e-2, ["--dt", "0.01"])]:
+        csv = simulate_csv(fullcar_bin, tmp_path, f"fmi3_{h}", *flags)
+        road = csv[["r_1", "r_2", "r_3", "r_4"]].to_numpy()
+        run = Slave3(fmu, tmp_path).run(road, h)
+        assert_same(run, csv[run.columns])
+
+
+def test_fmi_3_errors_come_back_as_errors_with_a_message(fullcar_bin, tmp_path):
+    fmu = build_fmu(fullcar_bin, tmp_path, "car3e", "--fmi-version", "3")
+    slave = Slave3(fmu, tmp_path)
+    slave.fmu.enterInitializationMode(startTime=0.0)
+    slave.fmu.exitInitializationMode()
+    with pytest.raises(FMICallException):
+        slave.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=-1.0)
+    assert "communication step" in slave.messages[-1][1]
+    with pytest.raises(FMICallException):
+        slave.fmu.setFloat64(slave.vr(["m_c"]), [1000.0])
+    assert "parameter" in slave.messages[-1][1]
+    slave.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
+    slave.fmu.terminate()
+    slave.fmu.freeInstance()

@@ -75,6 +75,33 @@ fn the_fmu_holds_its_description_binary_and_car_which_belong_together() {
 }
 
 #[test]
+fn the_fmi_3_fmu_has_its_platform_tuple_and_its_rates_as_inputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args(["fmu", "--fmi-version", "3", "--out", "car3.fmu"])
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    let file = std::fs::File::open(dir.path().join("car3.fmu")).unwrap();
+    let mut archive = zip::ZipArchive::new(file).unwrap();
+    assert!(
+        archive
+            .by_name("binaries/x86_64-linux/fullcar_fmi.so")
+            .is_ok()
+    );
+    let mut description = String::new();
+    archive
+        .by_name("modelDescription.xml")
+        .unwrap()
+        .read_to_string(&mut description)
+        .unwrap();
+    assert!(description.contains(r#"fmiVersion="3.0""#));
+    assert!(description.contains(r#"name="der(r_1)" valueReference="1000""#));
+    assert!(description.contains(r#"derivative="1""#));
+    assert!(description.contains(r#"causality="independent""#));
+}
+
+#[test]
 fn bad_cars_and_a_missing_binary_are_refused_without_writing() {
     assert_refused_without_output(&["fmu", "--set", "m_c=-1"], "m_c = -1");
     assert_refused_without_output(

@@ -125,6 +125,12 @@ pub fn variables() -> Vec<Var> {
     out
 }
 
+/// How many variables [`variables`] has (counted once).
+pub fn variable_count() -> usize {
+    static COUNT: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *COUNT.get_or_init(|| variables().len())
+}
+
 /// The FNV-1a hash of a text.
 fn fnv1a(text: &str) -> u64 {
     text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
@@ -168,6 +174,7 @@ fn base_unit(unit: &str) -> (i32, i32, i32, i32) {
         "kg·m²" => (1, 2, 0, 0),
         "N/m" => (1, 0, -2, 0),
         "N·s/m" => (1, 0, -1, 0),
+        "s" => (0, 0, 1, 0),
         _ => (0, 0, 0, 0),
     }
 }
@@ -262,6 +269,123 @@ pub fn model_description(vehicle: &Vehicle, car_toml: &str) -> String {
         let _ = writeln!(x, r#"      <Unknown index="{index}"/>"#);
     }
     let _ = writeln!(x, "    </InitialUnknowns>");
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+/// FMI 3.0's value reference of the independent variable, time.
+pub const TIME_REFERENCE: u32 = 0;
+
+/// FMI 3.0's value reference of the rate of road height `w` (an input whose `derivative` is
+/// `r_w`).
+pub fn rate_reference(wheel: usize) -> u32 {
+    1000 + wheel as u32
+}
+
+/// FMI 3.0's value reference of the variable at `index` of [`variables`].
+pub fn reference3(index: usize) -> u32 {
+    index as u32 + 1
+}
+
+/// The model description for FMI 3.0 co-simulation: the same variables (value references
+/// shifted by one, time at 0), and the road's rates as inputs whose `derivative` is their
+/// height, held until set again.
+pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
+    let variables = variables();
+    let mut units: Vec<&str> = variables.iter().map(|v| v.unit).collect();
+    units.push("s");
+    units.sort_unstable();
+    units.dedup();
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="fullcar" instantiationToken="{}" description="{}" author="the fullcar developers" version="{}" generationTool="fullcar {}" variableNamingConvention="structured">"#,
+        guid(car_toml),
+        escape(&format!(
+            "14-DOF full car with a passenger seat ({}): exact first-order-hold steps for a road linear over each communication step",
+            describe(vehicle)
+        )),
+        env!("CARGO_PKG_VERSION"),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="false" canSerializeFMUState="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="false" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false"/>"#
+    );
+    let _ = writeln!(x, "  <UnitDefinitions>");
+    for unit in &units {
+        let (kg, m, s, rad) = base_unit(unit);
+        let mut base = String::new();
+        for (name, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
+            if e != 0 {
+                let _ = write!(base, r#" {name}="{e}""#);
+            }
+        }
+        let _ = writeln!(
+            x,
+            r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#,
+            escape(unit)
+        );
+    }
+    let _ = writeln!(x, "  </UnitDefinitions>");
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="0" stopTime="6.25" stepSize="0.001"/>"#
+    );
+    let _ = writeln!(x, "  <ModelVariables>");
+    let _ = writeln!(
+        x,
+        r#"    <Float64 name="time" valueReference="{TIME_REFERENCE}" causality="independent" variability="continuous" description="time" unit="s"/>"#
+    );
+    for (k, v) in variables.iter().enumerate() {
+        let vr = reference3(k);
+        let name = escape(&v.name);
+        let description = escape(&v.description);
+        let unit = escape(v.unit);
+        match v.kind {
+            Kind::Road(w) => {
+                let _ = writeln!(
+                    x,
+                    r#"    <Float64 name="{name}" valueReference="{vr}" description="{description}" causality="input" variability="continuous" unit="{unit}" start="0"/>"#
+                );
+                let _ = writeln!(
+                    x,
+                    r#"    <Float64 name="der({name})" valueReference="{}" description="rate of the road height under wheel {}: the road is linear over each step at this rate" causality="input" variability="continuous" unit="m/s" derivative="{vr}" start="0"/>"#,
+                    rate_reference(w),
+                    w + 1
+                );
+            }
+            Kind::Parameter(i) => {
+                let start = vehicle.params.get(PARAMETERS[i].name).unwrap_or(f64::NAN);
+                let _ = writeln!(
+                    x,
+                    r#"    <Float64 name="{name}" valueReference="{vr}" description="{description}" causality="parameter" variability="fixed" unit="{unit}" start="{start:?}"/>"#
+                );
+            }
+            _ => {
+                let _ = writeln!(
+                    x,
+                    r#"    <Float64 name="{name}" valueReference="{vr}" description="{description}" causality="output" variability="continuous" unit="{unit}"/>"#
+                );
+            }
+        }
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let outputs: Vec<u32> = variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| !matches!(v.kind, Kind::Road(_) | Kind::Parameter(_)))
+        .map(|(k, _)| reference3(k))
+        .collect();
+    for vr in &outputs {
+        let _ = writeln!(x, r#"    <Output valueReference="{vr}"/>"#);
+    }
+    for vr in &outputs {
+        let _ = writeln!(x, r#"    <InitialUnknown valueReference="{vr}"/>"#);
+    }
     let _ = writeln!(x, "  </ModelStructure>");
     let _ = writeln!(x, "</fmiModelDescription>");
     x

@@ -1,4 +1,4 @@
-//! fullcar as a Functional Mock-up Unit (FMI 2.0 for co-simulation).
+//! fullcar as a Functional Mock-up Unit (FMI 2.0 and 3.0 for co-simulation).
 //!
 //! The cdylib this crate builds is the FMU's binary: it exports the standard's `fmi2…`
 //! functions ([`ffi`]) over an instance ([`Slave`]) of the core library's car, read from the
@@ -10,7 +10,10 @@
 
 pub mod description;
 pub mod ffi;
+pub mod ffi3;
 mod slave;
 
-pub use description::{Kind, MODEL_IDENTIFIER, Var, guid, model_description, variables};
+pub use description::{
+    Kind, MODEL_IDENTIFIER, Var, guid, model_description, model_description_3, variables,
+};
 pub use slave::{Phase, Slave};

@@ -12,6 +12,8 @@ use fullcar::numerics::{
 
 use crate::description::{Kind, Var, variables};
 
+// `variables()` allocates its table: an instance keeps its own copy (`Slave::variables`).
+
 /// Where an instance is in the FMI 2.0 co-simulation state machine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
@@ -45,6 +47,7 @@ pub struct Slave {
     time: f64,
     u: [f64; N_WHEELS],
     du: [f64; N_WHEELS],
+    hold_rates: bool,
     built: Option<Built>,
 }
 
@@ -59,8 +62,20 @@ impl Slave {
             time: 0.0,
             u: [0.0; N_WHEELS],
             du: [0.0; N_WHEELS],
+            hold_rates: false,
             built: None,
         }
+    }
+
+    /// Whether the road's rates hold over later steps until set again (FMI 3.0, where they are
+    /// input variables), rather than for the next step only (FMI 2.0's input derivatives).
+    pub fn hold_rates(&mut self, hold: bool) {
+        self.hold_rates = hold;
+    }
+
+    /// The rate set for a road height, m/s.
+    pub fn rate(&self, wheel: usize) -> Option<f64> {
+        self.du.get(wheel).copied()
     }
 
     /// The phase.
@@ -123,7 +138,9 @@ impl Slave {
 
     /// `fmi2Reset`: as instantiated, the parameters back to the FMU's.
     pub fn reset(&mut self) {
+        let hold = self.hold_rates;
         *self = Slave::new(self.base.clone());
+        self.hold_rates = hold;
     }
 
     /// Builds the car of the parameters set, if not built since they last changed.
@@ -337,7 +354,9 @@ impl Slave {
         }
         built.x = x;
         self.u = u1.into();
-        self.du = [0.0; N_WHEELS];
+        if !self.hold_rates {
+            self.du = [0.0; N_WHEELS];
+        }
         self.time = t + h;
         Ok(())
     }

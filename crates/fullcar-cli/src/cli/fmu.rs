@@ -13,6 +13,7 @@ pub const EXAMPLES: &str = "Examples:
   fullcar fmu --out car.fmu                               # Table 1's car
   fullcar fmu --contact unilateral --out unilateral.fmu   # wheels that leave the road
   fullcar fmu --config examples/car.toml --control lqr --out active.fmu
+  fullcar fmu --fmi-version 3 --out car3.fmu              # FMI 3.0
   python -c \"import fmpy; print(fmpy.validate_fmu('car.fmu'))\"";
 
 #[derive(Debug, Args)]
@@ -22,9 +23,40 @@ pub struct FmuArgs {
     /// Write the FMU here (a zip archive: modelDescription.xml, the binary, the car).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
+    /// The FMI version: 2 (2.0, which every importer reads) or 3 (3.0).
+    #[arg(long, default_value = "2", value_parser = ["2", "3"])]
+    fmi_version: String,
 }
 
-/// The FMI platform directory and the binary's file extension of this build.
+/// FMI 3.0's platform tuple of this build.
+fn platform_tuple() -> Option<&'static str> {
+    let arch = if cfg!(target_arch = "x86_64") {
+        "x86_64"
+    } else if cfg!(target_arch = "aarch64") {
+        "aarch64"
+    } else {
+        return None;
+    };
+    let os = if cfg!(target_os = "linux") {
+        "linux"
+    } else if cfg!(target_os = "macos") {
+        "darwin"
+    } else if cfg!(target_os = "windows") {
+        "windows"
+    } else {
+        return None;
+    };
+    Some(match (arch, os) {
+        ("x86_64", "linux") => "x86_64-linux",
+        ("aarch64", "linux") => "aarch64-linux",
+        ("x86_64", "darwin") => "x86_64-darwin",
+        ("aarch64", "darwin") => "aarch64-darwin",
+        ("x86_64", "windows") => "x86_64-windows",
+        _ => return None,
+    })
+}
+
+/// The FMI 2.0 platform directory and the binary's file extension of this build.
 fn platform() -> Option<(&'static str, &'static str)> {
     let bits64 = cfg!(target_pointer_width = "64");
     if cfg!(target_os = "linux") {
@@ -73,16 +105,24 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
     // The car must build (and its regulator, if any, be designed) before it is shipped.
     let car = fullcar::model::FullCar::new(&vehicle.params).map_err(fullcar::Error::from)?;
     fullcar::analysis::closed_loop(&car, &vehicle.nonlinear).map_err(fullcar::Error::from)?;
-    let Some((platform, extension)) = platform() else {
-        anyhow::bail!("fullcar builds FMUs for Linux, macOS and Windows only");
+    let version3 = args.fmi_version == "3";
+    let (Some((platform2, extension)), Some(tuple)) = (platform(), platform_tuple()) else {
+        anyhow::bail!(
+            "fullcar builds FMUs for Linux, macOS and Windows on x86-64 (and ARM64) only"
+        );
     };
+    let platform = if version3 { tuple } else { platform2 };
     let binary_path = library(extension)?;
     let binary = std::fs::read(&binary_path).map_err(|source| crate::output::OutputError {
         path: binary_path.clone(),
         source,
     })?;
     let car_toml = fullcar::config::vehicle_to_toml(&vehicle);
-    let description = fullcar_fmi::model_description(&vehicle, &car_toml);
+    let description = if version3 {
+        fullcar_fmi::model_description_3(&vehicle, &car_toml)
+    } else {
+        fullcar_fmi::model_description(&vehicle, &car_toml)
+    };
     let mut archive = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
@@ -107,9 +147,15 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
     outputs.commit()?;
     writeln!(
         out,
-        "fullcar fmu: FMI 2.0 co-simulation FMU of the car ({}) for {platform}, {} variables: inputs r_1..r_4 (m), outputs the 14 coordinates, their rates and accelerations, a_wz, a_wy, tyre loads and forces; parameters as in `fullcar params`",
+        "fullcar fmu: FMI {}.0 co-simulation FMU of the car ({}) for {platform}, {} variables: inputs r_1..r_4 (m){}, outputs the 14 coordinates, their rates and accelerations, a_wz, a_wy, tyre loads and forces; parameters as in `fullcar params`",
+        args.fmi_version,
         crate::output::describe_nonlinear(&vehicle.nonlinear),
-        fullcar_fmi::variables().len()
+        fullcar_fmi::variables().len() + if version3 { 5 } else { 0 },
+        if version3 {
+            " and their rates der(r_1)..der(r_4) (m/s)"
+        } else {
+            ""
+        }
     )?;
     writeln!(out, "FMU written to {}", super::shown(&args.out))?;
     Ok(())
