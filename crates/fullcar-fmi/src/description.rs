@@ -179,6 +179,35 @@ fn base_unit(unit: &str) -> (i32, i32, i32, i32) {
     }
 }
 
+/// The `<UnitDefinitions>` of `units`, each with its SI base-unit exponents.
+fn unit_definitions(x: &mut String, units: &[&str]) {
+    let _ = writeln!(x, "  <UnitDefinitions>");
+    for unit in units {
+        let (kg, m, s, rad) = base_unit(unit);
+        let mut base = String::new();
+        for (name, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
+            if e != 0 {
+                let _ = write!(base, r#" {name}="{e}""#);
+            }
+        }
+        let _ = writeln!(
+            x,
+            r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#,
+            escape(unit)
+        );
+    }
+    let _ = writeln!(x, "  </UnitDefinitions>");
+}
+
+/// The indices of the outputs among `variables`.
+fn output_indices(variables: &[Var]) -> impl Iterator<Item = usize> + '_ {
+    variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| !matches!(v.kind, Kind::Road(_) | Kind::Parameter(_)))
+        .map(|(k, _)| k)
+}
+
 /// The model description of an FMU carrying `vehicle` (whose TOML is `car_toml`, in the
 /// archive's resources): FMI 2.0 co-simulation, the parameters' start values the car's.
 /// It holds no date: the same car gives the same file.
@@ -204,22 +233,7 @@ pub fn model_description(vehicle: &Vehicle, car_toml: &str) -> String {
         x,
         r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>"#
     );
-    let _ = writeln!(x, "  <UnitDefinitions>");
-    for unit in &units {
-        let (kg, m, s, rad) = base_unit(unit);
-        let mut base = String::new();
-        for (name, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
-            if e != 0 {
-                let _ = write!(base, r#" {name}="{e}""#);
-            }
-        }
-        let _ = writeln!(
-            x,
-            r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#,
-            escape(unit)
-        );
-    }
-    let _ = writeln!(x, "  </UnitDefinitions>");
+    unit_definitions(&mut x, &units);
     let _ = writeln!(
         x,
         r#"  <DefaultExperiment startTime="0" stopTime="6.25" stepSize="0.001"/>"#
@@ -253,12 +267,7 @@ pub fn model_description(vehicle: &Vehicle, car_toml: &str) -> String {
     }
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
-    let outputs: Vec<usize> = variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| !matches!(v.kind, Kind::Road(_) | Kind::Parameter(_)))
-        .map(|(k, _)| k + 1)
-        .collect();
+    let outputs: Vec<usize> = output_indices(&variables).map(|k| k + 1).collect();
     let _ = writeln!(x, "    <Outputs>");
     for index in &outputs {
         let _ = writeln!(x, r#"      <Unknown index="{index}"/>"#);
@@ -314,22 +323,7 @@ pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
         x,
         r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="false" canSerializeFMUState="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="false" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false"/>"#
     );
-    let _ = writeln!(x, "  <UnitDefinitions>");
-    for unit in &units {
-        let (kg, m, s, rad) = base_unit(unit);
-        let mut base = String::new();
-        for (name, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
-            if e != 0 {
-                let _ = write!(base, r#" {name}="{e}""#);
-            }
-        }
-        let _ = writeln!(
-            x,
-            r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#,
-            escape(unit)
-        );
-    }
-    let _ = writeln!(x, "  </UnitDefinitions>");
+    unit_definitions(&mut x, &units);
     let _ = writeln!(
         x,
         r#"  <DefaultExperiment startTime="0" stopTime="6.25" stepSize="0.001"/>"#
@@ -374,12 +368,7 @@ pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
     }
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
-    let outputs: Vec<u32> = variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| !matches!(v.kind, Kind::Road(_) | Kind::Parameter(_)))
-        .map(|(k, _)| reference3(k))
-        .collect();
+    let outputs: Vec<u32> = output_indices(&variables).map(reference3).collect();
     for vr in &outputs {
         let _ = writeln!(x, r#"    <Output valueReference="{vr}"/>"#);
     }

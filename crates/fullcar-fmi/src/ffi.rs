@@ -63,16 +63,36 @@ impl Instance {
     }
 }
 
-/// Runs `f` on the instance behind `c`: its error, or a panic, is logged and returned as
-/// `fmi2Error`.
-fn with(c: *mut c_void, f: impl FnOnce(&mut Slave) -> Result<(), String>) -> Fmi2Status {
+/// An instance of either FMI version: its Rust instance and its logger.
+pub(crate) trait Logged {
+    /// The instance.
+    fn slave(&mut self) -> &mut Slave;
+    /// Sends a message through the importer's logger.
+    fn log(&self, status: c_int, message: &str);
+}
+
+impl Logged for Instance {
+    fn slave(&mut self) -> &mut Slave {
+        &mut self.slave
+    }
+    fn log(&self, status: c_int, message: &str) {
+        Instance::log(self, status, message);
+    }
+}
+
+/// Runs `f` on the instance behind `c`: its error, or a panic, is logged and returned as the
+/// error status (FMI 2.0 and 3.0 number their statuses alike: 3 error, 4 fatal).
+pub(crate) fn with_instance<I: Logged>(
+    c: *mut c_void,
+    f: impl FnOnce(&mut Slave) -> Result<(), String>,
+) -> c_int {
     if c.is_null() {
         return ERROR;
     }
-    // SAFETY: a non-null component is one fmi2Instantiate returned and fmi2FreeInstance has not
-    // freed; the importer calls an instance from one thread at a time.
-    let instance = unsafe { &mut *c.cast::<Instance>() };
-    match catch_unwind(AssertUnwindSafe(|| f(&mut instance.slave))) {
+    // SAFETY: a non-null component is one the instantiate function returned and the free
+    // function has not freed; the importer calls an instance from one thread at a time.
+    let instance = unsafe { &mut *c.cast::<I>() };
+    match catch_unwind(AssertUnwindSafe(|| f(instance.slave()))) {
         Ok(Ok(())) => OK,
         Ok(Err(message)) => {
             instance.log(ERROR, &message);
@@ -88,8 +108,12 @@ fn with(c: *mut c_void, f: impl FnOnce(&mut Slave) -> Result<(), String>) -> Fmi
     }
 }
 
+fn with(c: *mut c_void, f: impl FnOnce(&mut Slave) -> Result<(), String>) -> Fmi2Status {
+    with_instance::<Instance>(c, f)
+}
+
 /// The `n` values at `p`, or none for a null pointer with `n > 0`.
-fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if p.is_null() {
@@ -100,7 +124,7 @@ fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     }
 }
 
-fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if p.is_null() {
@@ -111,7 +135,7 @@ fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-fn text(p: *const c_char) -> Option<String> {
+pub(crate) fn text(p: *const c_char) -> Option<String> {
     if p.is_null() {
         return None;
     }

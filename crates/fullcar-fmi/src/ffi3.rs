@@ -13,16 +13,15 @@
 //! arguments are simply not read.
 #![allow(non_snake_case)]
 
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
-use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ffi::{CString, c_char, c_int, c_void};
+use std::panic::catch_unwind;
 
 use crate::description::{TIME_REFERENCE, guid, variable_count};
+use crate::ffi::{slice, slice_mut, text};
 use crate::slave::Slave;
 
 type Status = c_int;
-const OK: Status = 0;
 const ERROR: Status = 3;
-const FATAL: Status = 4;
 
 type Logger = Option<unsafe extern "C" fn(*mut c_void, Status, *const c_char, *const c_char)>;
 
@@ -49,56 +48,17 @@ impl Instance {
     }
 }
 
+impl crate::ffi::Logged for Instance {
+    fn slave(&mut self) -> &mut Slave {
+        &mut self.slave
+    }
+    fn log(&self, status: c_int, message: &str) {
+        Instance::log(self, status, message);
+    }
+}
+
 fn with(c: *mut c_void, f: impl FnOnce(&mut Slave) -> Result<(), String>) -> Status {
-    if c.is_null() {
-        return ERROR;
-    }
-    // SAFETY: per the module's contract.
-    let instance = unsafe { &mut *c.cast::<Instance>() };
-    match catch_unwind(AssertUnwindSafe(|| f(&mut instance.slave))) {
-        Ok(Ok(())) => OK,
-        Ok(Err(message)) => {
-            instance.log(ERROR, &message);
-            ERROR
-        }
-        Err(_) => {
-            instance.log(
-                FATAL,
-                "internal error in fullcar (a panic); the instance is lost",
-            );
-            FATAL
-        }
-    }
-}
-
-fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
-    if n == 0 {
-        Some(&[])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: the importer passes arrays of `n` elements.
-        Some(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
-    if n == 0 {
-        Some(&mut [])
-    } else if p.is_null() {
-        None
-    } else {
-        // SAFETY: as `slice`.
-        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-fn text(p: *const c_char) -> Option<String> {
-    if p.is_null() {
-        return None;
-    }
-    // SAFETY: NUL-terminated, per the standard.
-    Some(unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+    crate::ffi::with_instance::<Instance>(c, f)
 }
 
 /// What an FMI 3.0 value reference names.
