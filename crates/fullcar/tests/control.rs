@@ -154,6 +154,26 @@ fn reference(
     out
 }
 
+/// The largest difference of the first `states` states between a run and a reference, each
+/// over its peak in the reference (states that stay below 1e-9 left out).
+fn against_reference(run: &Trajectory, reference: &[SVector<f64, 28>], states: usize) -> f64 {
+    assert_eq!(run.states.len(), reference.len());
+    (0..states)
+        .filter_map(|i| {
+            let peak = common::max_abs(reference.iter().map(|x| &x[i]));
+            (peak >= 1e-9).then(|| {
+                let error = run
+                    .states
+                    .iter()
+                    .zip(reference)
+                    .map(|(a, b)| (a[i] - b[i]).abs())
+                    .fold(0.0, f64::max);
+                error / peak
+            })
+        })
+        .fold(0.0, f64::max)
+}
+
 /// The semi-active dampers' reference: at corner i, with the deflection rate `v = g·q̇`, the
 /// deflection `s (z_b − z_w)` (so `s = −g_w`) and the body's velocity above the corner
 /// `v_b = v_w + s v`, the force asked for in the damper's sense is
@@ -244,20 +264,7 @@ fn the_active_car_agrees_with_the_passive_car_and_its_actuators_integrated_here(
                 .fold(SVector::<f64, N_DOF>::zeros(), |sum, (g, u)| sum + g * *u)
         };
     let expected = reference(&car, &road, &settings, &actuators);
-    let mut worst: f64 = 0.0;
-    for i in 0..2 * N_DOF {
-        let peak = common::max_abs(expected.iter().map(|x| &x[i]));
-        if peak < 1e-9 {
-            continue;
-        }
-        let error = exact
-            .states
-            .iter()
-            .zip(&expected)
-            .map(|(a, b)| (a[i] - b[i]).abs())
-            .fold(0.0, f64::max);
-        worst = worst.max(error / peak);
-    }
+    let worst = against_reference(&exact, &expected, 2 * N_DOF);
     assert!(worst <= 1e-9, "{worst:e}");
 }
 
@@ -289,20 +296,7 @@ fn skyhook_agrees_with_an_independent_integrator() {
     );
     let reference = skyhook_reference(&car, law, &road, &settings);
     assert_eq!(exact.states.len(), reference.len());
-    let mut worst: f64 = 0.0;
-    for i in 0..N_DOF {
-        let peak = common::max_abs(reference.iter().map(|x| &x[i]));
-        if peak < 1e-9 {
-            continue;
-        }
-        let error = exact
-            .states
-            .iter()
-            .zip(&reference)
-            .map(|(a, b)| (a[i] - b[i]).abs())
-            .fold(0.0, f64::max);
-        worst = worst.max(error / peak);
-    }
+    let worst = against_reference(&exact, &reference, N_DOF);
     assert!(worst <= 1e-7, "{worst:e}");
     assert!(exact.events > 50, "the dampers switch: {}", exact.events);
     // The valve only dissipates, within its range: at every sample the damper's force F, the
@@ -333,18 +327,7 @@ fn skyhook_agrees_with_an_independent_integrator() {
     }
     // Groundhook is a different law: its run is far from the skyhook reference.
     let groundhook = run(&car, &semi_active(300.0, 3000.0, 0.0), &road, &settings);
-    let apart = (0..N_DOF)
-        .map(|i| {
-            let peak = common::max_abs(reference.iter().map(|x| &x[i]));
-            groundhook
-                .states
-                .iter()
-                .zip(&reference)
-                .map(|(a, b)| (a[i] - b[i]).abs())
-                .fold(0.0, f64::max)
-                / peak.max(1e-30)
-        })
-        .fold(0.0, f64::max);
+    let apart = against_reference(&groundhook, &reference, N_DOF);
     assert!(apart > 1e-2, "groundhook differs from skyhook: {apart:e}");
 }
 
