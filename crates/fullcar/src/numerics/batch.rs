@@ -673,6 +673,15 @@ impl PiecewiseState {
     /// The corrections `ψ` at the current sample into their columns.
     fn write_corrections(&self, p: &Piecewise, z: &mut [f64], n: usize, layout: Layout) {
         let elements = p.model.system().nonlinear();
+        // One run's variables, for the laws that switches choose (allocated once a sample).
+        let mut values = vec![
+            0.0;
+            if p.model.system().has_gates() {
+                elements.len()
+            } else {
+                0
+            }
+        ];
         for (e, element) in elements.iter().enumerate() {
             let column = &mut z[(layout.psi + e) * n..(layout.psi + e + 1) * n];
             match &element.gate {
@@ -682,7 +691,6 @@ impl PiecewiseState {
                     }
                 }
                 Some(_) => {
-                    let mut values = vec![0.0; elements.len()];
                     for (r, c) in column.iter_mut().enumerate() {
                         for (v, all) in values.iter_mut().zip(&self.values) {
                             *v = all[r];

@@ -304,6 +304,13 @@ impl System {
             x,
             ..Sample::default()
         };
+        if !self.has_gates() {
+            for (p, e) in psi.iter_mut().zip(&self.nonlinear) {
+                *p = e.law.value(e.variable.eval(&sample));
+            }
+            return;
+        }
+        // A semi-active damper's law is chosen by its switches' variables: all are read first.
         let values: Vec<f64> = self
             .nonlinear
             .iter()
