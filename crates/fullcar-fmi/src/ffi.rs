@@ -43,23 +43,28 @@ struct Instance {
     environment: *mut c_void,
 }
 
+/// Sends `message` through the importer's logger, if it gave one.
+fn send(logger: Logger, environment: *mut c_void, name: &CStr, status: Fmi2Status, message: &str) {
+    if let Some(logger) = logger {
+        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        // SAFETY: the importer gave this logger for this instance; the format is a fixed "%s"
+        // and its argument a valid C string that lives through the call.
+        unsafe {
+            logger(
+                environment,
+                name.as_ptr(),
+                status,
+                c"logStatusError".as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+}
+
 impl Instance {
     fn log(&self, status: Fmi2Status, message: &str) {
-        if let Some(logger) = self.logger {
-            let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
-            // SAFETY: the importer gave this logger for this instance; the format is a fixed
-            // "%s" and its argument a valid C string that lives through the call.
-            unsafe {
-                logger(
-                    self.environment,
-                    self.name.as_ptr(),
-                    status,
-                    c"logStatusError".as_ptr(),
-                    c"%s".as_ptr(),
-                    text.as_ptr(),
-                );
-            }
-        }
+        send(self.logger, self.environment, &self.name, status, message);
     }
 }
 
@@ -196,13 +201,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let logger = callbacks.and_then(|f| f.logger);
         let environment = callbacks.map_or(std::ptr::null_mut(), |f| f.component_environment);
         let refuse = |message: String| {
-            let instance = Instance {
-                slave: Slave::new(Default::default()),
-                name: CString::new(name.clone()).unwrap_or_default(),
-                logger,
-                environment,
-            };
-            instance.log(ERROR, &message);
+            let shown = CString::new(name.clone()).unwrap_or_default();
+            send(logger, environment, &shown, ERROR, &message);
             std::ptr::null_mut::<c_void>()
         };
         if fmu_type != CO_SIMULATION {

@@ -31,20 +31,25 @@ struct Instance {
     environment: *mut c_void,
 }
 
+/// Sends `message` through the importer's logger, if it gave one.
+fn send(logger: Logger, environment: *mut c_void, status: Status, message: &str) {
+    if let Some(logger) = logger {
+        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        // SAFETY: the importer's callback, with valid C strings that outlive the call.
+        unsafe {
+            logger(
+                environment,
+                status,
+                c"logStatusError".as_ptr(),
+                text.as_ptr(),
+            )
+        };
+    }
+}
+
 impl Instance {
     fn log(&self, status: Status, message: &str) {
-        if let Some(logger) = self.logger {
-            let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
-            // SAFETY: the importer's callback, with valid C strings that outlive the call.
-            unsafe {
-                logger(
-                    self.environment,
-                    status,
-                    c"logStatusError".as_ptr(),
-                    text.as_ptr(),
-                )
-            };
-        }
+        send(self.logger, self.environment, status, message);
     }
 }
 
@@ -110,12 +115,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 ) -> *mut c_void {
     catch_unwind(|| {
         let refuse = |message: String| {
-            let instance = Instance {
-                slave: Slave::new(Default::default()),
-                logger,
-                environment,
-            };
-            instance.log(ERROR, &message);
+            send(logger, environment, ERROR, &message);
             std::ptr::null_mut::<c_void>()
         };
         if event_mode_used {

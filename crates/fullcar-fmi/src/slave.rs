@@ -33,6 +33,8 @@ struct Built {
     rows: Vec<Option<Row>>,
     x: Vec<f64>,
     psi: Vec<f64>,
+    /// Whether `psi` is of the current state and road heights.
+    psi_current: bool,
     linear: HashMap<u64, Discrete>,
     piecewise: HashMap<u64, ModeCache>,
     events: usize,
@@ -181,6 +183,7 @@ impl Slave {
                 rows,
                 x: vec![0.0; order],
                 psi,
+                psi_current: false,
                 linear: HashMap::new(),
                 piecewise: HashMap::new(),
                 events: 0,
@@ -209,7 +212,10 @@ impl Slave {
                 let u = self.u;
                 let built = self.build()?;
                 let (car, filters) = built.x.split_at(N_STATE);
-                built.system.corrections(&u, car, &mut built.psi);
+                if !built.psi_current {
+                    built.system.corrections(&u, car, &mut built.psi);
+                    built.psi_current = true;
+                }
                 let sample = Sample {
                     u: &u,
                     x: car,
@@ -239,6 +245,9 @@ impl Slave {
         match var.kind {
             Kind::Road(w) => {
                 self.u[w] = value;
+                if let Some(built) = &mut self.built {
+                    built.psi_current = false;
+                }
                 Ok(())
             }
             Kind::Parameter(i) => {
@@ -353,6 +362,7 @@ impl Slave {
             ));
         }
         built.x = x;
+        built.psi_current = false;
         self.u = u1.into();
         if !self.hold_rates {
             self.du = [0.0; N_WHEELS];

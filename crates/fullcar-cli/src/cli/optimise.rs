@@ -446,6 +446,9 @@ fn design_rows(
         for (design, vehicle) in &designs {
             let car = fullcar::model::FullCar::with_variant(&vehicle.params, args.run.model.into())
                 .map_err(fullcar::Error::from)?;
+            // Closed once, for the run and for the actuators' report.
+            let car = fullcar::analysis::closed_loop(&car, &vehicle.nonlinear)
+                .map_err(fullcar::Error::from)?;
             let road = spec
                 .build(car.wheelbase(), run.speed * run.duration)
                 .map_err(fullcar::Error::from)?;
@@ -456,13 +459,9 @@ fn design_rows(
                 &run,
                 &args.comfort.settings(),
             )?;
-            let closed = fullcar::analysis::closed_loop(&car, &vehicle.nonlinear)
-                .map_err(fullcar::Error::from)?;
-            let elements = vehicle
-                .nonlinear
-                .elements(&closed, &closed.static_tyre_loads());
+            let elements = vehicle.nonlinear.elements(&car, &car.static_tyre_loads());
             let actuators = fullcar::analysis::actuator_metrics(
-                &closed,
+                &car,
                 &vehicle.nonlinear,
                 &elements,
                 &trajectory,

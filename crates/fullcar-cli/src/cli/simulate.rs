@@ -74,7 +74,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let vehicle = args.model.vehicle()?;
     let params = vehicle.params.clone();
     let variant = args.run.model.into();
+    // The car with its active suspension's loop closed, if it has one: designed once here, for
+    // the run and for the actuators' report.
     let car = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
+    let car =
+        fullcar::analysis::closed_loop(&car, &vehicle.nonlinear).map_err(fullcar::Error::from)?;
     let settings = RunSettings {
         speed: args.speed,
         duration: args.duration,
@@ -103,14 +107,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         &settings,
         &args.comfort.settings(),
     )?;
-    // What the actuators or the semi-active valves did, from the closed-loop car's run.
-    let closed =
-        fullcar::analysis::closed_loop(&car, &vehicle.nonlinear).map_err(fullcar::Error::from)?;
-    let nonlinear_elements = vehicle
-        .nonlinear
-        .elements(&closed, &closed.static_tyre_loads());
+    // What the actuators or the semi-active valves did.
+    let nonlinear_elements = vehicle.nonlinear.elements(&car, &car.static_tyre_loads());
     let actuators = fullcar::analysis::actuator_metrics(
-        &closed,
+        &car,
         &vehicle.nonlinear,
         &nonlinear_elements,
         &trajectory,

@@ -63,12 +63,7 @@ pub fn nonlinear_parts(nonlinear: &Nonlinear) -> Vec<String> {
         })
         .collect();
     if !semi.is_empty() {
-        let kind = |law: &fullcar::model::SemiActive| match law.alpha {
-            1.0 => "skyhook",
-            0.0 => "groundhook",
-            _ => "hybrid",
-        };
-        let mut kinds: Vec<&str> = semi.iter().map(|l| kind(l)).collect();
+        let mut kinds: Vec<&str> = semi.iter().map(|l| l.name()).collect();
         kinds.sort_unstable();
         kinds.dedup();
         parts.push(format!("{} semi-active dampers", kinds.join(" and ")));

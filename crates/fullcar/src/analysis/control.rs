@@ -143,7 +143,11 @@ pub fn lqr_design(car: &FullCar, weights: &Lqr) -> Result<LqrDesign, ParamError>
     // The weighed outputs on the realisation: body accelerations
     // q̈ = M⁻¹(−K T η − C T η̇ + F r + G u) on its rows; travels gᵢᵀ T η; tyre deflections,
     // the rows of T η at the wheels less the road heights.
-    let m_inv = m.clone().try_inverse().unwrap_or_else(|| m.clone());
+    // M is diagonal with positive masses (checked when the car was built).
+    let m_inv = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+        N_DOF,
+        car.mass().iter().map(|m| 1.0 / m),
+    ));
     let mut c_a = DMatrix::<f64>::zeros(BODY.len(), states);
     let mut d_a = DMatrix::<f64>::zeros(BODY.len(), N_WHEELS);
     let (kt, ct, mg) = (&m_inv * &k * &t, &m_inv * &c * &t, &m_inv * &g);

@@ -189,11 +189,7 @@ pub fn vehicle_to_toml(vehicle: &Vehicle) -> String {
                 );
             }
             DamperLaw::SemiActive(law) => {
-                let name = match law.alpha {
-                    1.0 => "skyhook",
-                    0.0 => "groundhook",
-                    _ => "hybrid",
-                };
+                let name = law.name();
                 let _ = writeln!(
                     text,
                     "c_w{c}z_min = {:?}  # semi-active damper ({name}), corner {c}: least damping, N·s/m",

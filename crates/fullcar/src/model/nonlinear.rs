@@ -113,6 +113,15 @@ pub struct SemiActive {
 }
 
 impl SemiActive {
+    /// The law's name by its skyhook weight: `skyhook` (α = 1), `groundhook` (α = 0), `hybrid`.
+    pub fn name(&self) -> &'static str {
+        match self.alpha {
+            1.0 => "skyhook",
+            0.0 => "groundhook",
+            _ => "hybrid",
+        }
+    }
+
     /// The settings a corner gets when a law is chosen without them: 300 to 3000 N·s/m, gain
     /// 3000 N·s/m, skyhook.
     pub const DEFAULT: SemiActive = SemiActive {

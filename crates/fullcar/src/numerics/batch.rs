@@ -673,31 +673,10 @@ impl PiecewiseState {
     /// The corrections `ψ` at the current sample into their columns.
     fn write_corrections(&self, p: &Piecewise, z: &mut [f64], n: usize, layout: Layout) {
         let elements = p.model.system().nonlinear();
-        // One run's variables, for the laws that switches choose (allocated once a sample).
-        let mut values = vec![
-            0.0;
-            if p.model.system().has_gates() {
-                elements.len()
-            } else {
-                0
-            }
-        ];
         for (e, element) in elements.iter().enumerate() {
             let column = &mut z[(layout.psi + e) * n..(layout.psi + e + 1) * n];
-            match &element.gate {
-                None => {
-                    for (c, s) in column.iter_mut().zip(&self.values[e]) {
-                        *c = element.law.value(*s);
-                    }
-                }
-                Some(_) => {
-                    for (r, c) in column.iter_mut().enumerate() {
-                        for (v, all) in values.iter_mut().zip(&self.values) {
-                            *v = all[r];
-                        }
-                        *c = element.value(elements, &values, e);
-                    }
-                }
+            for (r, c) in column.iter_mut().enumerate() {
+                *c = element.value(elements, |j| self.values[j][r], e);
             }
         }
     }

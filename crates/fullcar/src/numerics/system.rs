@@ -162,20 +162,26 @@ impl ElementRows {
         std::iter::once(&self.law).chain(self.gate.iter().flat_map(|g| g.laws.iter()))
     }
 
-    /// `ψ` of element `e` of `elements` when the elements' variables are `values`: its law at
-    /// its value, the law chosen by its switches' segments there.
-    pub fn value(&self, elements: &[ElementRows], values: &[f64], e: usize) -> f64 {
+    /// `ψ` of this element, element `e` of `elements`, when element `j`'s variable is
+    /// `variable(j)`: its law at its value, the law chosen by its switches' segments there. Only
+    /// its own variable and its switches' are read.
+    pub fn value(
+        &self,
+        elements: &[ElementRows],
+        variable: impl Fn(usize) -> f64,
+        e: usize,
+    ) -> f64 {
         let law = match &self.gate {
             Some(gate) => gate
                 .law(
                     gate.switches
                         .iter()
-                        .map(|&j| elements[j].law.segment(values[j])),
+                        .map(|&j| elements[j].law.segment(variable(j))),
                 )
                 .unwrap_or(&self.law),
             None => &self.law,
         };
-        law.value(values[e])
+        law.value(variable(e))
     }
 }
 
@@ -304,20 +310,24 @@ impl System {
             x,
             ..Sample::default()
         };
-        if !self.has_gates() {
-            for (p, e) in psi.iter_mut().zip(&self.nonlinear) {
-                *p = e.law.value(e.variable.eval(&sample));
-            }
-            return;
+        // Every variable first, in place; then each element's ψ from its own variable and its
+        // switches' (a semi-active damper's law is chosen by them), the switches' last, since
+        // the others read their variables. A switch exerts no force: its ψ is 0.
+        for (p, e) in psi.iter_mut().zip(&self.nonlinear) {
+            *p = e.variable.eval(&sample);
         }
-        // A semi-active damper's law is chosen by its switches' variables: all are read first.
-        let values: Vec<f64> = self
+        let switch = |e: &ElementRows| matches!(e.kind, ElementKind::Switch(_));
+        for (e, rows) in self
             .nonlinear
             .iter()
-            .map(|e| e.variable.eval(&sample))
-            .collect();
-        for (e, (p, rows)) in psi.iter_mut().zip(&self.nonlinear).enumerate() {
-            *p = rows.value(&self.nonlinear, &values, e);
+            .enumerate()
+            .filter(|(_, r)| !switch(r))
+        {
+            let value = rows.value(&self.nonlinear, |j| psi[j], e);
+            psi[e] = value;
+        }
+        for (e, rows) in self.nonlinear.iter().enumerate().filter(|(_, r)| switch(r)) {
+            psi[e] = rows.law.value(psi[e]);
         }
     }
 
