@@ -12,7 +12,9 @@ use fullcar::analysis::{
     sweep as core_sweep, undamped_modes,
 };
 use fullcar::config::{RoadRequest, vehicle_from_toml, vehicle_to_toml};
-use fullcar::model::{Contact, Coordinate, DamperLaw, FullCar, ModelVariant, PARAMETERS, Vehicle};
+use fullcar::model::{
+    Contact, Coordinate, FullCar, ModelVariant, PARAMETERS, ParamError, Value, Vehicle, settings,
+};
 use fullcar::numerics::{Method, RunSettings};
 use fullcar::road::{PaperSine, Profile, RoadSpec};
 use fullcar::{Error, ErrorKind, Setting, Vocabulary};
@@ -49,16 +51,36 @@ fn python_error(error: impl Into<Error>) -> PyErr {
     }
 }
 
-/// The corners a damper table's key names: `damper_w2z` → corner 2, `damper_wz` → all four.
-fn damper_corners(key: &str) -> Option<Vec<usize>> {
-    let rest = key.strip_prefix("damper_w")?.strip_suffix('z')?;
-    match rest {
-        "" => Some((0..4).collect()),
-        n => n
-            .parse::<usize>()
-            .ok()
-            .filter(|n| (1..=4).contains(n))
-            .map(|n| vec![n - 1]),
+/// A Python value as a setting's value: a bool is refused (it is not a number), a string is a
+/// word, a real number (Python's or numpy's) a number, a sequence of pairs a table.
+fn setting_value(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Value> {
+    if value.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(PyTypeError::new_err(format!(
+            "{key} must be a number (SI units) or a word, not a bool"
+        )));
+    }
+    if let Ok(word) = value.extract::<String>() {
+        return Ok(Value::Word(word));
+    }
+    if value.hasattr("__float__")? && !value.hasattr("__len__")? {
+        return Ok(Value::Number(value.extract::<f64>()?));
+    }
+    value
+        .extract::<Vec<(f64, f64)>>()
+        .map(Value::Table)
+        .map_err(|_| {
+            PyTypeError::new_err(format!(
+                "{key} must be a number (SI units), a word, or a list of (velocity, force) pairs"
+            ))
+        })
+}
+
+/// A settings error: a value of the wrong kind is a `TypeError`, anything else as
+/// [`python_error`].
+fn setting_error(error: ParamError) -> PyErr {
+    match error {
+        ParamError::WrongType { .. } => PyTypeError::new_err(error.to_string()),
+        other => python_error(other),
     }
 }
 
@@ -70,44 +92,21 @@ struct Car {
 }
 
 impl Car {
-    /// Applies keyword settings over this car: parameters and groups (`m_c`, `k_wz`), the
-    /// nonlinear settings (`k_wz_stop`, `c_w1z_rebound`, …), `contact` and damper tables.
+    /// Applies keyword settings over this car as one source, by the core's rule (groups before
+    /// single corners, whatever the order given): every name of the settings table, numbers
+    /// for numbers, strings for words (`contact="unilateral"`, `control="lqr"`), lists of
+    /// `(velocity, force)` pairs for damper tables.
     fn apply(&mut self, settings: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
         let Some(settings) = settings else {
             return Ok(());
         };
-        // Groups first, then single values, whatever the order given: as parameter files do.
-        let mut items: Vec<(String, Bound<'_, PyAny>)> = settings
-            .iter()
-            .map(|(k, v)| Ok((k.extract::<String>()?, v)))
-            .collect::<PyResult<_>>()?;
-        let is_group = |key: &str| {
-            fullcar::model::GROUPS.contains(&key) || key.contains("_wz_") || key == "damper_wz"
-        };
-        items.sort_by_key(|(k, _)| !is_group(k));
-        for (key, value) in items {
-            if key == "contact" {
-                let word: String = value.extract().map_err(|_| {
-                    PyTypeError::new_err("contact must be a string: 'linear' or 'unilateral'")
-                })?;
-                self.vehicle.nonlinear.contact = Contact::from_str(&word).map_err(python_error)?;
-            } else if let Some(corners) = damper_corners(&key) {
-                let points: Vec<(f64, f64)> = value.extract().map_err(|_| {
-                    PyTypeError::new_err(format!(
-                        "{key} must be a list of (velocity, force) pairs, m/s and N"
-                    ))
-                })?;
-                for corner in corners {
-                    self.vehicle.nonlinear.dampers[corner] = DamperLaw::Table(points.clone());
-                }
-            } else {
-                let number: f64 = value.extract().map_err(|_| {
-                    PyTypeError::new_err(format!("{key} must be a number (SI units)"))
-                })?;
-                self.vehicle.set(&key, number).map_err(python_error)?;
-            }
+        let mut items = Vec::with_capacity(settings.len());
+        for (key, value) in settings.iter() {
+            let key: String = key.extract()?;
+            items.push((key.clone(), setting_value(&key, &value)?));
         }
-        self.vehicle.validate().map_err(python_error)?;
+        self.vehicle.apply(items).map_err(setting_error)?;
+        self.vehicle.validate().map_err(setting_error)?;
         Ok(())
     }
 
@@ -175,6 +174,31 @@ impl Car {
         self.vehicle.nonlinear.contact.name()
     }
 
+    /// The suspension's control: `passive`, `skyhook`, `groundhook`, `hybrid` or `lqr`.
+    #[getter]
+    fn control(&self) -> &'static str {
+        self.vehicle.nonlinear.control.name()
+    }
+
+    /// Every setting given beyond the paper's Table 1 (contact, control, stops, damper laws,
+    /// semi-active and LQR settings), by name, as a parameter file holds them.
+    #[getter]
+    fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let dict = PyDict::new(py);
+        for entry in settings::entries() {
+            if entry.setting.section == settings::Section::Paper {
+                continue;
+            }
+            match entry.given(&self.vehicle) {
+                Some(Value::Number(x)) => dict.set_item(&entry.name, x)?,
+                Some(Value::Word(w)) => dict.set_item(&entry.name, w)?,
+                Some(Value::Table(points)) => dict.set_item(&entry.name, points)?,
+                None => {}
+            }
+        }
+        Ok(dict)
+    }
+
     /// The static loads of the four tyres, N.
     fn static_tyre_loads(&self) -> PyResult<Vec<f64>> {
         Ok(self.car()?.static_tyre_loads().to_vec())
@@ -214,27 +238,25 @@ impl Car {
         self.vehicle == other.vehicle
     }
 
+    /// `Car(m_c=500.0, contact='unilateral', control='skyhook', c_wz_hook=5000.0)`: every
+    /// setting that differs from the default car, as keywords that build it again.
     fn __repr__(&self) -> String {
         let defaults = Vehicle::default();
-        let changed: Vec<String> = PARAMETERS
+        let changed: Vec<String> = settings::entries()
             .iter()
-            .filter(|p| self.vehicle.params.get(p.name) != defaults.params.get(p.name))
-            .map(|p| {
-                format!(
-                    "{}={}",
-                    p.name,
-                    self.vehicle.params.get(p.name).unwrap_or(f64::NAN)
-                )
+            .filter_map(|entry| {
+                let value = entry.given(&self.vehicle)?;
+                (entry.given(&defaults).as_ref() != Some(&value)).then(|| {
+                    let text = match value {
+                        Value::Word(w) => format!("'{w}'"),
+                        Value::Number(x) => format!("{x:?}"),
+                        Value::Table(points) => format!("{points:?}"),
+                    };
+                    format!("{}={text}", entry.name)
+                })
             })
             .collect();
-        let mut text = format!("Car({}", changed.join(", "));
-        if self.vehicle.nonlinear != defaults.nonlinear {
-            if !changed.is_empty() {
-                text.push_str(", ");
-            }
-            text.push_str(&format!("contact='{}', …", self.contact()));
-        }
-        text + ")"
+        format!("Car({})", changed.join(", "))
     }
 }
 

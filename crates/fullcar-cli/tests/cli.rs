@@ -293,7 +293,10 @@ fn bad_parameters_are_refused() {
     assert_refused(&["--set", "k_w1=3"], "did you mean `k_w1z`");
     assert_refused(&["--set", "mass=3"], "unknown parameter `mass`");
     assert_refused(&["--set", "k_dz"], "NAME=VALUE");
-    assert_refused(&["--set", "k_dz=soft"], "k_dz=soft");
+    assert_refused(
+        &["--set", "k_dz=soft"],
+        "`k_dz` must be a number, found the word `soft`",
+    );
     assert_refused(
         &["--config", "bad.toml"],
         "bad.toml is not valid TOML (line 2)",

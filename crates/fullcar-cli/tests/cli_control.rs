@@ -77,7 +77,14 @@ fn a_controlled_car_written_by_params_runs_as_its_flags_do() {
             "--set",
             "c_wz_max=2500",
         ],
-        vec!["--set", "c_w2z_min=500"],
+        vec![
+            "--control",
+            "skyhook",
+            "--set",
+            "c_wz_hook=5000",
+            "--set",
+            "c_w2z_min=500",
+        ],
     ] {
         let printed = fullcar(dir.path())
             .arg("params")
@@ -145,7 +152,27 @@ fn bad_controls_are_refused() {
             simulate(&["--control", "hybrid", "--set", "alpha_wz=2"]),
             "alpha_w1z = 2",
         ),
-        (simulate(&["--set", "c_w3z_min=5000"]), "c_w3z_min = 5000"),
+        (
+            simulate(&["--control", "skyhook", "--set", "c_w3z_min=5000"]),
+            "c_w3z_min = 5000",
+        ),
+        // A gain does not choose a control, and what does not act is refused, not ignored.
+        (
+            simulate(&["--set", "c_wz_hook=5000"]),
+            "c_w1z_hook does not act on this car: it needs a semi-active control",
+        ),
+        (
+            simulate(&["--control", "skyhook", "--set", "alpha_wz=0.5"]),
+            "alpha_w1z does not act on this car: it needs control = hybrid",
+        ),
+        (
+            simulate(&["--control", "skyhook", "--set", "lqr_travel=1000"]),
+            "lqr_travel does not act on this car: it needs control = lqr",
+        ),
+        (
+            simulate(&["--control", "groundhook", "--set", "c_w2z_rebound=3000"]),
+            "c_w2z_rebound does not act on this car",
+        ),
         (simulate(&["--set", "c_wz_hook=-1"]), "c_w1z_hook = -1"),
         (
             simulate(&["--control", "skyhook", "--method", "rk4"]),

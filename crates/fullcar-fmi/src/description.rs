@@ -382,25 +382,7 @@ pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
 
 /// The car's model in a few words, for the description.
 fn describe(vehicle: &Vehicle) -> String {
-    let n = &vehicle.nonlinear;
-    let mut parts = vec![if n.contact == fullcar::model::Contact::Unilateral {
-        "unilateral tyres"
-    } else {
-        "linear tyres"
-    }];
-    if n.stops.iter().any(|s| s.stiffness > 0.0) {
-        parts.push("stops");
-    }
-    if n.dampers
-        .iter()
-        .any(|d| *d != fullcar::model::DamperLaw::Linear)
-    {
-        parts.push("nonlinear or semi-active dampers");
-    }
-    if n.active.is_some() {
-        parts.push("an active LQR suspension");
-    }
-    parts.join(", ")
+    vehicle.nonlinear.describe()
 }
 
 #[cfg(test)]

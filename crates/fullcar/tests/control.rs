@@ -7,23 +7,41 @@
 
 mod common;
 
-use fullcar::model::{Coordinate, DamperLaw, FullCar, N_DOF, Nonlinear, Params, SemiActive};
+use fullcar::model::{
+    Control, Coordinate, FullCar, LqrSettings, N_DOF, Nonlinear, Params, SemiActive,
+    SemiActiveSettings,
+};
 use fullcar::numerics::{RunSettings, Trajectory, simulate, simulate_nonlinear};
 use fullcar::road::{PaperSine, Road};
 use nalgebra::SVector;
 
-fn semi_active(c_min: f64, c_max: f64, alpha: f64) -> Nonlinear {
-    Nonlinear {
-        dampers: std::array::from_fn(|_| {
-            DamperLaw::SemiActive(SemiActive {
-                c_min,
-                c_max,
-                gain: 3000.0,
-                alpha,
-            })
-        }),
-        ..Nonlinear::default()
+/// The control whose skyhook weight is `alpha` (skyhook 1, groundhook 0, else the hybrid).
+fn control_of(alpha: f64) -> Control {
+    match alpha {
+        1.0 => Control::Skyhook,
+        0.0 => Control::Groundhook,
+        _ => Control::Hybrid,
     }
+}
+
+/// One corner's settings of a semi-active damper under `control_of(alpha)`.
+fn corner(c_min: f64, c_max: f64, alpha: f64) -> SemiActiveSettings {
+    SemiActiveSettings {
+        c_min: Some(c_min),
+        c_max: Some(c_max),
+        gain: Some(3000.0),
+        alpha: (control_of(alpha) == Control::Hybrid).then_some(alpha),
+    }
+}
+
+fn semi_active(c_min: f64, c_max: f64, alpha: f64) -> Nonlinear {
+    let nonlinear = Nonlinear {
+        control: control_of(alpha),
+        semi_active: std::array::from_fn(|_| corner(c_min, c_max, alpha)),
+        ..Nonlinear::default()
+    };
+    nonlinear.validate().unwrap();
+    nonlinear
 }
 
 fn run(
@@ -69,14 +87,9 @@ fn a_semi_active_damper_with_equal_coefficients_is_the_passive_damper() {
     for alpha in [1.0, 0.0, 0.5] {
         let mut nonlinear = semi_active(c, c, alpha);
         // Corner by corner, each on its own corner's coefficient (the lopsided car's differ).
-        for (corner, damper) in nonlinear.dampers.iter_mut().enumerate() {
-            let c = params.c_wz()[corner];
-            *damper = DamperLaw::SemiActive(SemiActive {
-                c_min: c,
-                c_max: c,
-                gain: 3000.0,
-                alpha,
-            });
+        for (k, settings) in nonlinear.semi_active.iter_mut().enumerate() {
+            let c = params.c_wz()[k];
+            *settings = corner(c, c, alpha);
         }
         let switched = run(&car, &nonlinear, &road, &settings);
         assert!(
@@ -231,7 +244,7 @@ fn the_active_car_agrees_with_the_passive_car_and_its_actuators_integrated_here(
         ..RunSettings::default()
     };
     let nonlinear = Nonlinear {
-        active: Some(fullcar::model::Lqr::DEFAULT),
+        control: Control::Lqr,
         ..Nonlinear::default()
     };
     let (exact, _) = fullcar::analysis::simulate_and_summarise(
@@ -497,7 +510,13 @@ fn lqr_with_no_weight_on_the_outputs_is_the_passive_car() {
     let settings = RunSettings::default();
     let passive = simulate(&car, &road, &settings).unwrap();
     let nonlinear = Nonlinear {
-        active: Some(weights),
+        control: Control::Lqr,
+        lqr: LqrSettings {
+            acceleration: Some(weights.acceleration),
+            travel: Some(weights.travel),
+            tyre: Some(weights.tyre),
+            force: Some(weights.force),
+        },
         ..Nonlinear::default()
     };
     let (active, _) = fullcar::analysis::simulate_and_summarise(
@@ -511,7 +530,7 @@ fn lqr_with_no_weight_on_the_outputs_is_the_passive_car() {
     assert_eq!(passive.states, active.states);
     // The default weights do change the car.
     let nonlinear = Nonlinear {
-        active: Some(fullcar::model::Lqr::DEFAULT),
+        control: Control::Lqr,
         ..Nonlinear::default()
     };
     let (active, _) = fullcar::analysis::simulate_and_summarise(

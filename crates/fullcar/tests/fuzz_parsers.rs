@@ -7,26 +7,17 @@
 //! The number of cases is proptest's (`PROPTEST_CASES`, 256 by default per property).
 
 use fullcar::config::{read_profile_csv, read_road_file, vehicle_from_toml};
-use fullcar::model::{FullCar, PARAMETERS, Vehicle};
+use fullcar::model::{FullCar, Vehicle};
 use fullcar::road::RoadSpec;
 use proptest::prelude::*;
 
 /// A key of a parameter or road file: a real one, a near miss or any text.
 fn any_key() -> impl Strategy<Value = String> {
-    let real: Vec<String> = PARAMETERS
-        .iter()
-        .map(|p| p.name.to_string())
+    // Every setting's name, from the settings table, and the road files' keys.
+    let real: Vec<String> = fullcar::model::settings::names()
+        .map(String::from)
         .chain(
             [
-                "k_wz",
-                "c_wz",
-                "k_r",
-                "contact",
-                "damper_wz",
-                "damper_w2z",
-                "k_wz_stop",
-                "gap_w1z_jounce",
-                "c_w3z_rebound",
                 "type",
                 "height",
                 "length",
@@ -72,6 +63,9 @@ fn any_value() -> impl Strategy<Value = String> {
     let word = prop_oneof![
         Just("\"unilateral\"".to_string()),
         Just("\"linear\"".to_string()),
+        Just("\"skyhook\"".to_string()),
+        Just("\"hybrid\"".to_string()),
+        Just("\"lqr\"".to_string()),
         Just("\"bump\"".to_string()),
         Just("\"iso8608\"".to_string()),
         Just("\"left\"".to_string()),

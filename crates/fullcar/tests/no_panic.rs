@@ -12,9 +12,7 @@ use fullcar::analysis::{
     frequency_response, log_frequencies, range, static_tyre_loads, sweep, undamped_modes,
 };
 use fullcar::config::{RoadRequest, params_from_toml, parse_assignment, road, setting_value};
-use fullcar::model::{
-    BumpStop, Contact, DamperLaw, FullCar, ModelVariant, Nonlinear, PARAMETERS, Params,
-};
+use fullcar::model::{BumpStop, Contact, FullCar, ModelVariant, Nonlinear, PARAMETERS, Params};
 use fullcar::numerics::{Discrete, Method, RunSettings, Siso, System, simulate};
 use fullcar::road::{
     BumpSettings, BumpShape, Iso8608, Iso8608Settings, PaperSine, PotholeSettings, Profile,
@@ -98,10 +96,10 @@ fn any_nonlinear() -> impl Strategy<Value = Nonlinear> {
                 };
             }
             if let Some(rebound) = rebound {
-                n.dampers[1] = DamperLaw::Asymmetric { rebound };
+                n.dampers[1].rebound = Some(rebound);
             }
             if let Some(points) = table {
-                n.dampers[2] = DamperLaw::Table(points);
+                n.dampers[2].table = Some(points);
             }
             n
         })

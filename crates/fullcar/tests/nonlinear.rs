@@ -393,7 +393,7 @@ fn energy_balance(params: &Params, nonlinear: &Nonlinear) -> (f64, f64, f64, usi
                 .strip_prefix("k_w")
                 .and_then(|s| s.strip_suffix('z'))
             {
-                Some(corner) => match nonlinear.dampers[corner.parse::<usize>().unwrap() - 1] {
+                Some(corner) => match nonlinear.damper_law(corner.parse::<usize>().unwrap() - 1) {
                     DamperLaw::Asymmetric { rebound } if rate > 0.0 => rebound,
                     _ => e.damping(),
                 },
@@ -583,7 +583,7 @@ fn bad_nonlinear_settings_are_refused() {
     .unwrap_err();
     assert!(format!("{error:?}").contains("k_w2z_stop"), "{error:?}");
     let mut table = Nonlinear::default();
-    table.dampers[3] = DamperLaw::Table(vec![(0.0, 0.0)]);
+    table.dampers[3].table = Some(vec![(0.0, 0.0)]);
     assert!(table.validate().is_err());
     let euler = RunSettings {
         method: Method::Euler,
@@ -609,13 +609,17 @@ fn a_damper_table_on_the_asymmetric_law_runs_as_the_asymmetric_law() {
     let mut asymmetric = unilateral();
     asymmetric.set("c_wz_rebound", 3.0 * c).unwrap();
     let mut table = unilateral();
-    table.dampers =
-        std::array::from_fn(|_| DamperLaw::Table(vec![(-1.0, -c), (0.0, 0.0), (1.0, 3.0 * c)]));
+    table.dampers = std::array::from_fn(|_| fullcar::model::PassiveDamper {
+        table: Some(vec![(-1.0, -c), (0.0, 0.0), (1.0, 3.0 * c)]),
+        rebound: None,
+    });
     let a = run_nonlinear(&car, &asymmetric, &road, &settings);
     let b = run_nonlinear(&car, &table, &road, &settings);
     let mut linear_table = unilateral();
-    linear_table.dampers =
-        std::array::from_fn(|_| DamperLaw::Table(vec![(-2.0, -2.0 * c), (0.5, 0.5 * c)]));
+    linear_table.dampers = std::array::from_fn(|_| fullcar::model::PassiveDamper {
+        table: Some(vec![(-2.0, -2.0 * c), (0.5, 0.5 * c)]),
+        rebound: None,
+    });
     let l = run_nonlinear(&car, &unilateral(), &road, &settings);
     let m = run_nonlinear(&car, &linear_table, &road, &settings);
     for (x, y) in [(&a, &b), (&l, &m)] {

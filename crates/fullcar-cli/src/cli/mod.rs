@@ -15,10 +15,11 @@ pub mod words;
 
 use std::path::PathBuf;
 
+use clap::builder::PossibleValuesParser;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use fullcar::config::RoadRequest;
 use fullcar::config::{parse_assignment, read_vehicle_file};
-use fullcar::model::{Contact, ModelVariant, Params, Vehicle};
+use fullcar::model::{Contact, Control, ModelVariant, Params, Value, Vehicle};
 use fullcar::numerics::Method;
 use fullcar::road::{PaperSine, RoadSpec, SineSettings};
 
@@ -73,79 +74,75 @@ enum Command {
 /// The options that choose the car: a parameter file and single overrides.
 #[derive(Debug, Args)]
 pub struct ModelArgs {
-    /// TOML file of parameters (names as in `fullcar params`); unlisted ones keep Table 1 values.
+    /// TOML file of settings (names as in `fullcar params`); unlisted ones keep their defaults
+    /// (Table 1, the paper's linear, passive car).
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
-    /// Override one parameter, or a group of four wheels (k_wz, k_wy, c_wz, c_wy, k_r), or a
-    /// setting of the stops, dampers and controls (k_wz_stop, gap_wz_jounce, gap_wz_rebound,
-    /// c_wz_rebound, c_wz_min, c_wz_max, c_wz_hook, alpha_wz, lqr_travel, …, or one corner's:
-    /// k_w1z_stop, …); repeatable, applied after --config. SI units.
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    #[arg(long = "set", value_name = "NAME=VALUE", help = set_help())]
     set: Vec<String>,
     /// How the tyres meet the road: linear (the paper's model, a tyre can pull) or unilateral
     /// (a tyre only pushes; wheels leave the road), over the config's `contact` [default: the
     /// config's, else linear].
-    #[arg(long, value_enum)]
-    contact: Option<ContactArg>,
+    #[arg(long, value_parser = PossibleValuesParser::new(Contact::NAMES))]
+    contact: Option<String>,
     /// The suspension's control at all four corners, over the config's: passive (the paper's
     /// dampers), skyhook, groundhook or hybrid semi-active dampers (c_wz_min, c_wz_max,
     /// c_wz_hook, alpha_wz), or lqr, an active suspension (weights lqr_acceleration,
-    /// lqr_travel, lqr_tyre, lqr_force) [default: the config's, else passive].
-    #[arg(long, value_enum)]
-    control: Option<ControlArg>,
+    /// lqr_travel, lqr_tyre, lqr_force); gains set are kept [default: the config's, else
+    /// passive].
+    #[arg(long, value_parser = PossibleValuesParser::new(Control::NAMES))]
+    control: Option<String>,
 }
 
-/// The suspension's control, as the command line names it.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum ControlArg {
-    /// The paper's passive dampers.
-    Passive,
-    /// Semi-active dampers on the body's absolute velocity (alpha_wz = 1).
-    Skyhook,
-    /// Semi-active dampers on the wheel's absolute velocity (alpha_wz = 0).
-    Groundhook,
-    /// Semi-active dampers on both, weighed by alpha_wz (0.5 unless set).
-    Hybrid,
-    /// A full-state linear-quadratic regulator through actuators at the four corners.
-    Lqr,
-}
-
-impl From<ControlArg> for fullcar::model::Control {
-    fn from(control: ControlArg) -> Self {
-        use fullcar::model::Control;
-        match control {
-            ControlArg::Passive => Control::Passive,
-            ControlArg::Skyhook => Control::Skyhook,
-            ControlArg::Groundhook => Control::Groundhook,
-            ControlArg::Hybrid => Control::Hybrid,
-            ControlArg::Lqr => Control::Lqr,
-        }
-    }
+/// The help of `--set`, from the settings table: every group and setting beyond the paper's.
+fn set_help() -> String {
+    use fullcar::model::settings::{SETTINGS, Section, groups};
+    let paper: Vec<&str> = groups()
+        .filter(|(_, members)| {
+            fullcar::model::settings::entry(members[0])
+                .is_some_and(|e| e.setting.section == Section::Paper)
+        })
+        .map(|(name, _)| name)
+        .collect();
+    let beyond: Vec<String> = SETTINGS
+        .iter()
+        .filter(|s| s.section != Section::Paper)
+        .map(|s| s.name.replacen("wn", "w", 1))
+        .collect();
+    format!(
+        "Override one setting, SI units: a Table 1 parameter, a group of four wheels ({}), or a setting beyond the paper ({}), each per corner too (k_w1z_stop, alpha_w3z, …); words as control=skyhook; repeatable, groups before single corners, applied after --config. Names, units and defaults: `fullcar params --list`",
+        paper.join(", "),
+        beyond.join(", ")
+    )
 }
 
 impl ModelArgs {
-    /// The car: Table 1 and the paper's linear elements, then the file, then each `--set` in
-    /// order, then `--contact`; the nonlinear settings checked, the parameters not yet (a
-    /// sweep may override a bad one).
+    /// The car: the defaults, then the file, then the `--set` flags (one source: groups before
+    /// single corners), then `--contact` and `--control`; the settings beyond the paper
+    /// checked, the parameters not yet (a sweep may override a bad one).
     fn vehicle(&self) -> Result<Vehicle, fullcar::Error> {
+        use fullcar::config::ConfigError;
         let mut vehicle = match &self.config {
             Some(path) => read_vehicle_file(path)?,
             None => Vehicle::default(),
         };
-        for text in &self.set {
-            let (name, value) = parse_assignment(text, "--set")?;
-            vehicle
-                .set(&name, value)
-                .map_err(|source| fullcar::config::ConfigError::Param {
-                    origin: "--set".to_string(),
-                    source,
-                })?;
-        }
-        if let Some(contact) = self.contact {
-            vehicle.nonlinear.contact = contact.into();
-        }
-        if let Some(control) = self.control {
-            fullcar::model::Control::from(control).apply(&mut vehicle.nonlinear);
+        let sets = self
+            .set
+            .iter()
+            .map(|text| parse_assignment(text, "--set"))
+            .collect::<Result<Vec<_>, _>>()?;
+        let in_origin = |origin: &str| {
+            let origin = origin.to_string();
+            move |source| ConfigError::Param { origin, source }
+        };
+        vehicle.apply(sets).map_err(in_origin("--set"))?;
+        let words = [("contact", &self.contact), ("control", &self.control)];
+        for (name, word) in words {
+            if let Some(word) = word {
+                vehicle
+                    .set_value(name, Value::Word(word.clone()))
+                    .map_err(in_origin(&format!("--{name}")))?;
+            }
         }
         vehicle.nonlinear.validate()?;
         Ok(vehicle)
@@ -175,24 +172,6 @@ impl LinearNote {
     fn print(&self) {
         if let Some(note) = &self.0 {
             eprintln!("{note}");
-        }
-    }
-}
-
-/// How the tyres meet the road, as the command line names it.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum ContactArg {
-    /// The paper's linear tyre, which can pull on the road.
-    Linear,
-    /// A tyre that only pushes: the wheel leaves the road when its load reaches zero.
-    Unilateral,
-}
-
-impl From<ContactArg> for Contact {
-    fn from(contact: ContactArg) -> Self {
-        match contact {
-            ContactArg::Linear => Contact::Linear,
-            ContactArg::Unilateral => Contact::Unilateral,
         }
     }
 }

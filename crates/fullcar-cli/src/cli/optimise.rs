@@ -415,7 +415,11 @@ fn design_rows(
     use fullcar::model::Control;
     let with = |control: Control| {
         let mut v = base.clone();
-        control.apply(&mut v.nonlinear);
+        v.nonlinear.control = control;
+        if control.is_semi_active() {
+            // The semi-active valve replaces whatever passive law the base car has.
+            v.nonlinear.dampers = Default::default();
+        }
         v
     };
     let designs = [

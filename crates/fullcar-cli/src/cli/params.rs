@@ -4,7 +4,7 @@ use std::io::Write;
 
 use clap::Args;
 use fullcar::config::vehicle_to_toml;
-use fullcar::model::{GROUPS, Nonlinear, PARAMETERS};
+use fullcar::model::settings::{Kind, SETTINGS, Section, groups};
 
 use super::ModelArgs;
 
@@ -26,30 +26,34 @@ pub struct ParamsArgs {
 pub fn run(args: &ParamsArgs) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     if args.list {
-        for info in PARAMETERS {
-            writeln!(
-                out,
-                "{:<6} {:<6} {}",
-                info.name,
-                info.kind.unit(),
-                info.description
-            )?;
+        let mut section = None;
+        for setting in SETTINGS.iter() {
+            if section != Some(setting.section) {
+                section = Some(setting.section);
+                if setting.section == Section::Paper {
+                    writeln!(out, "# {}", setting.section.title())?;
+                } else {
+                    writeln!(
+                        out,
+                        "# {} (per corner: n = 1..4, or all four without n)",
+                        setting.section.title()
+                    )?;
+                }
+            }
+            let unit = match setting.kind {
+                Kind::Word(_) => "word",
+                _ => setting.unit,
+            };
+            writeln!(out, "{:<18} {:<8} {}", setting.name, unit, setting.doc)?;
         }
-        writeln!(out, "groups (set all four wheels): {}", GROUPS.join(", "))?;
-        writeln!(
-            out,
-            "beyond the paper's linear car (per corner n = 1..4, or for all four without n):"
-        )?;
-        for (name, unit, meaning) in Nonlinear::SETTINGS {
-            writeln!(out, "{name:<16} {unit:<6} {meaning}")?;
-        }
-        for (name, unit, meaning) in Nonlinear::LQR_SETTINGS {
-            writeln!(out, "{name:<16} {unit:<6} {meaning}")?;
-        }
-        writeln!(
-            out,
-            "contact = \"linear\" | \"unilateral\" and damper_wnz = [[v, f], ...] (m/s, N) in a --config file; --contact and --control on the command line"
-        )?;
+        let paper: Vec<&str> = groups()
+            .filter(|(_, members)| {
+                fullcar::model::settings::entry(members[0])
+                    .is_some_and(|e| e.setting.section == Section::Paper)
+            })
+            .map(|(name, _)| name)
+            .collect();
+        writeln!(out, "# groups (set all four wheels): {}", paper.join(", "))?;
         return Ok(());
     }
     let vehicle = args.model.vehicle()?;

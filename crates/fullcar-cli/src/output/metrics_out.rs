@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use serde_json::{Value, json};
 
 use fullcar::analysis::{ActuatorMetrics, AxisComfort, CREST_LIMIT, RunSummary, comfort_band};
-use fullcar::model::{Contact, DamperLaw, Nonlinear};
+use fullcar::model::{Contact, Nonlinear};
 
 const DEFLECTIONS: [&str; 6] = ["w1", "w2", "w3", "w4", "seat_z", "seat_y"];
 
@@ -23,55 +23,12 @@ fn axis_json(a: &AxisComfort) -> Value {
 /// The car's elements beyond the paper's linear ones, in a few words: "linear tyres",
 /// "unilateral tyres, bump and rebound stops, asymmetric dampers".
 pub fn describe_nonlinear(nonlinear: &Nonlinear) -> String {
-    let mut parts = nonlinear_parts(nonlinear);
-    if nonlinear.contact == Contact::Linear {
-        parts.insert(0, "linear tyres".into());
-    }
-    parts.join(", ")
+    nonlinear.describe()
 }
 
-/// What differs from the paper's linear car: "unilateral tyres", "bump and rebound stops",
-/// "asymmetric dampers", "tabulated dampers" (empty for the paper's car).
+/// What differs from the paper's linear car (empty for the paper's car).
 pub fn nonlinear_parts(nonlinear: &Nonlinear) -> Vec<String> {
-    let mut parts = Vec::new();
-    if nonlinear.contact == Contact::Unilateral {
-        parts.push("unilateral tyres".to_string());
-    }
-    if has_stops(nonlinear) {
-        parts.push("bump and rebound stops".into());
-    }
-    let asymmetric = nonlinear
-        .dampers
-        .iter()
-        .any(|d| matches!(d, DamperLaw::Asymmetric { .. }));
-    let table = nonlinear
-        .dampers
-        .iter()
-        .any(|d| matches!(d, DamperLaw::Table(_)));
-    match (asymmetric, table) {
-        (true, true) => parts.push("asymmetric and tabulated dampers".into()),
-        (true, false) => parts.push("asymmetric dampers".into()),
-        (false, true) => parts.push("tabulated dampers".into()),
-        (false, false) => {}
-    }
-    let semi: Vec<&fullcar::model::SemiActive> = nonlinear
-        .dampers
-        .iter()
-        .filter_map(|d| match d {
-            DamperLaw::SemiActive(law) => Some(law),
-            _ => None,
-        })
-        .collect();
-    if !semi.is_empty() {
-        let mut kinds: Vec<&str> = semi.iter().map(|l| l.name()).collect();
-        kinds.sort_unstable();
-        kinds.dedup();
-        parts.push(format!("{} semi-active dampers", kinds.join(" and ")));
-    }
-    if nonlinear.active.is_some() {
-        parts.push("an active suspension (LQR)".into());
-    }
-    parts
+    nonlinear.parts()
 }
 
 fn has_stops(nonlinear: &Nonlinear) -> bool {
@@ -138,13 +95,44 @@ pub fn metadata_json(meta: &RunMetadata) -> String {
     text
 }
 
-/// The command line as typed, the program named `fullcar`.
+/// The command line as typed, the program named `fullcar`, each argument quoted as a POSIX
+/// shell reads it back: bare when it is plain, in single quotes when it has spaces or shell
+/// characters, as `$'…'` with `\xNN` escapes when it has control characters or bytes that are
+/// not UTF-8 (a file name may be any bytes).
 pub fn command_line() -> String {
-    std::iter::once("fullcar".to_string())
-        .chain(std::env::args().skip(1))
-        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+    std::iter::once(std::ffi::OsString::from("fullcar"))
+        .chain(std::env::args_os().skip(1))
+        .map(|a| shell_quote(a.as_encoded_bytes()))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// One argument as a POSIX shell would read it back.
+fn shell_quote(bytes: &[u8]) -> String {
+    let plain = |b: &u8| b.is_ascii_alphanumeric() || b"_-./=:,+@%".contains(b);
+    if !bytes.is_empty() && bytes.iter().all(plain) {
+        return String::from_utf8_lossy(bytes).into_owned();
+    }
+    match std::str::from_utf8(bytes) {
+        Ok(text) if !text.chars().any(char::is_control) => {
+            format!("'{}'", text.replace('\'', r"'\''"))
+        }
+        _ => {
+            let mut out = String::from("$'");
+            for &b in bytes {
+                match b {
+                    b'\'' | b'\\' => {
+                        out.push('\\');
+                        out.push(b as char);
+                    }
+                    0x20..=0x7e => out.push(b as char),
+                    _ => out.push_str(&format!("\\x{b:02x}")),
+                }
+            }
+            out.push('\'');
+            out
+        }
+    }
 }
 
 pub fn metrics_json(
@@ -226,7 +214,7 @@ pub fn metrics_json(
 
 /// What the actuators of a controlled car are, in words.
 fn actuator_kind(nonlinear: &Nonlinear) -> &'static str {
-    if nonlinear.active.is_some() {
+    if nonlinear.active().is_some() {
         "active suspension (LQR): the actuators' forces, positive pushing body and wheel apart; power given to the car"
     } else {
         "semi-active dampers: each damper's whole force; power given to the car (negative: dissipated)"
@@ -392,5 +380,22 @@ fn space_text(text: &mut String, m: &fullcar::analysis::WorkingSpace, stops: boo
             })
             .collect();
         let _ = writeln!(text, "  stops: {}", parts.join("; "));
+    }
+}
+
+#[cfg(test)]
+mod quoting_tests {
+    use super::shell_quote;
+
+    #[test]
+    fn arguments_are_quoted_as_a_shell_reads_them_back() {
+        assert_eq!(shell_quote(b"--set"), "--set");
+        assert_eq!(shell_quote(b"k_wz=3e4"), "k_wz=3e4");
+        assert_eq!(shell_quote(b"a b"), "'a b'");
+        assert_eq!(shell_quote(b"it's"), r"'it'\''s'");
+        assert_eq!(shell_quote(b""), "''");
+        assert_eq!(shell_quote(b"\xff.csv"), r"$'\xff.csv'");
+        assert_eq!(shell_quote(b"a\nb"), r"$'a\x0ab'");
+        assert_eq!(shell_quote("Eroğlu".as_bytes()), "'Eroğlu'");
     }
 }

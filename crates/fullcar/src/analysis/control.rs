@@ -250,8 +250,8 @@ fn slowest_decay(a: &DMatrix<f64>) -> Option<f64> {
 /// none yet; otherwise the car as it is.
 pub fn closed_loop(car: &FullCar, nonlinear: &Nonlinear) -> Result<FullCar, ParamError> {
     nonlinear.validate()?;
-    match (&nonlinear.active, car.feedback()) {
-        (Some(weights), None) => Ok(car.with_feedback(lqr_design(car, weights)?.feedback)),
+    match (nonlinear.active(), car.feedback()) {
+        (Some(weights), None) => Ok(car.with_feedback(lqr_design(car, &weights)?.feedback)),
         _ => Ok(car.clone()),
     }
 }
@@ -282,7 +282,7 @@ pub fn actuator_metrics(
     trajectory: &Trajectory,
 ) -> Option<[ActuatorMetrics; N_WHEELS]> {
     let semi: [bool; N_WHEELS] =
-        std::array::from_fn(|i| matches!(nonlinear.dampers[i], DamperLaw::SemiActive(_)));
+        std::array::from_fn(|i| matches!(nonlinear.damper_law(i), DamperLaw::SemiActive(_)));
     let feedback = car.feedback();
     if feedback.is_none() && !semi.iter().any(|s| *s) {
         return None;

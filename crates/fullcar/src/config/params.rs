@@ -5,61 +5,36 @@ use std::path::Path;
 
 use super::{ConfigError, parse_toml, read_text};
 
-use crate::model::{Contact, DamperLaw, GROUPS, N_WHEELS, PARAMETERS, ParamError, Params, Vehicle};
+use crate::model::settings::{self, Section};
+use crate::model::{PARAMETERS, ParamError, Params, Value, Vehicle};
 
-/// Applies the keys of a TOML text to `vehicle`. Every key is a parameter or a group name
-/// (`k_wz`), or a setting of the nonlinear elements: `contact = "unilateral"`, the stops and
-/// rebound dampers (`k_wz_stop`, `gap_w1z_jounce`, `c_w3z_rebound`, …) and damper tables
-/// (`damper_w1z = [[v, f], …]`, or `damper_wz` for all four); `origin` names the source in
-/// errors. Groups apply first, then single corners, so that `k_wz = 1000` and `k_w1z = 2000`
-/// leave `k_w1z = 2000` whatever their order in the file.
+/// Applies the keys of a TOML text to `vehicle`: every key a setting of
+/// [`crate::model::settings`] (a Table 1 parameter or group, `contact`, `control`, the stops,
+/// dampers, semi-active and LQR settings, damper tables as `[[v, f], …]`), applied as one
+/// source by [`Vehicle::apply`] (groups before single corners whatever their order); `origin`
+/// names the source in errors.
 pub fn vehicle_from_toml(
     text: &str,
     origin: &str,
     vehicle: &mut Vehicle,
 ) -> Result<(), ConfigError> {
     let table = parse_toml(text, origin)?;
-    let is_group = |key: &str| {
-        GROUPS.contains(&key) || key.contains("_wz_") || key.ends_with("_wz") || key == "damper_wz"
-    };
-    let (groups, singles): (Vec<_>, Vec<_>) = table.iter().partition(|(key, _)| is_group(key));
-    let param_error = |source: ParamError| ConfigError::Param {
-        origin: origin.to_string(),
-        source,
-    };
-    for (key, value) in groups.into_iter().chain(singles) {
-        if key == "contact" {
-            let Some(word) = value.as_str() else {
-                return Err(ConfigError::NotANumber {
+    let mut settings = Vec::with_capacity(table.len());
+    for (key, value) in &table {
+        let value = match value {
+            toml::Value::Float(x) => Value::Number(*x),
+            toml::Value::Integer(i) => Value::Number(*i as f64),
+            toml::Value::String(word) => Value::Word(word.clone()),
+            toml::Value::Array(_) => {
+                Value::Table(damper_table(value).ok_or_else(|| ConfigError::Param {
                     origin: origin.to_string(),
-                    key: key.clone(),
-                    found: format!(
-                        "{} {} (use \"linear\" or \"unilateral\")",
-                        value.type_str(),
-                        value
-                    ),
-                });
-            };
-            vehicle.nonlinear.contact = word.parse::<Contact>().map_err(param_error)?;
-            continue;
-        }
-        if let Some(corners) = damper_corners(key) {
-            let points = damper_table(value).ok_or_else(|| ConfigError::NotANumber {
-                origin: origin.to_string(),
-                key: key.clone(),
-                found: format!(
-                    "{} (a damper table is a list of [velocity, force] pairs: [[-1.0, -900.0], [0.0, 0.0], [1.0, 1500.0]])",
-                    value.type_str()
-                ),
-            })?;
-            for corner in corners {
-                vehicle.nonlinear.dampers[corner] = DamperLaw::Table(points.clone());
+                    source: ParamError::WrongType {
+                        name: key.clone(),
+                        expected: "a damper table, [[v, f], ...] (m/s, N)".into(),
+                        found: "a list that is not of number pairs".into(),
+                    },
+                })?)
             }
-            continue;
-        }
-        let number = match value {
-            toml::Value::Float(x) => *x,
-            toml::Value::Integer(i) => *i as f64,
             other => {
                 return Err(ConfigError::NotANumber {
                     origin: origin.to_string(),
@@ -68,19 +43,14 @@ pub fn vehicle_from_toml(
                 });
             }
         };
-        vehicle.set(key, number).map_err(param_error)?;
+        settings.push((key.as_str(), value));
     }
-    Ok(())
-}
-
-/// The corners a damper table's key names: `damper_w2z` → corner 1, `damper_wz` → all four.
-fn damper_corners(key: &str) -> Option<Vec<usize>> {
-    let rest = key.strip_prefix("damper_w")?.strip_suffix('z')?;
-    match rest {
-        "" => Some((0..N_WHEELS).collect()),
-        "1" | "2" | "3" | "4" => rest.parse::<usize>().ok().map(|n| vec![n - 1]),
-        _ => None,
-    }
+    vehicle
+        .apply(settings)
+        .map_err(|source| ConfigError::Param {
+            origin: origin.to_string(),
+            source,
+        })
 }
 
 /// A TOML list of `[velocity, force]` pairs.
@@ -120,87 +90,38 @@ pub fn read_params_file(path: &Path) -> Result<Params, ConfigError> {
     read_vehicle_file(path).map(|vehicle| vehicle.params)
 }
 
-/// The car as TOML that [`vehicle_from_toml`] reads back to the same values, bit for bit
-/// (floats are written in Rust's shortest round-trip form), each with its unit and meaning.
+/// The car as TOML that [`vehicle_from_toml`] reads back to the same car, bit for bit (floats
+/// are written in Rust's shortest round-trip form): every setting of
+/// [`crate::model::settings`] that is given, section by section, each with its meaning and
+/// unit; a setting left at its default that acts on this car is written as a comment with the
+/// default in force.
 pub fn vehicle_to_toml(vehicle: &Vehicle) -> String {
     let mut text = params_to_toml(&vehicle.params);
-    let n = &vehicle.nonlinear;
-    let _ = writeln!(
-        text,
-        "\n# Beyond the paper's linear model (docs/model.md): contact, stops per corner (k_w?z_stop\n\
-         # 0 = none), rebound damping (c_w?z_rebound) or a damper table (damper_w?z = [[v, f], ...])."
-    );
-    let _ = writeln!(
-        text,
-        "contact = \"{}\"  # linear (the paper's, tyres can pull) or unilateral (tyres only push)",
-        n.contact.name()
-    );
-    for (corner, stop) in n.stops.iter().enumerate() {
-        let c = corner + 1;
-        let _ = writeln!(
-            text,
-            "k_w{c}z_stop = {:?}  # bump and rebound stop stiffness, corner {c}, N/m",
-            stop.stiffness
-        );
-        let _ = writeln!(
-            text,
-            "gap_w{c}z_jounce = {:?}  # clearance to the bump stop, m from static equilibrium",
-            stop.jounce
-        );
-        let _ = writeln!(
-            text,
-            "gap_w{c}z_rebound = {:?}  # clearance to the rebound stop, m",
-            stop.rebound
-        );
-    }
-    if let Some(lqr) = &n.active {
-        let _ = writeln!(
-            text,
-            "# An active suspension: a full-state LQR through actuators at the four corners."
-        );
-        for (name, value) in [
-            ("lqr_acceleration", lqr.acceleration),
-            ("lqr_travel", lqr.travel),
-            ("lqr_tyre", lqr.tyre),
-            ("lqr_force", lqr.force),
-        ] {
-            let _ = writeln!(text, "{name} = {value:?}");
+    let mut section = Section::Paper;
+    for entry in settings::entries() {
+        let setting = entry.setting;
+        if setting.section == Section::Paper {
+            continue;
         }
-    }
-    for (corner, damper) in n.dampers.iter().enumerate() {
-        let c = corner + 1;
-        match damper {
-            DamperLaw::Linear => {}
-            DamperLaw::Asymmetric { rebound } => {
-                let _ = writeln!(
-                    text,
-                    "c_w{c}z_rebound = {rebound:?}  # rebound damping, corner {c}, N·s/m (c_w{c}z in compression)"
-                );
+        if setting.section != section {
+            section = setting.section;
+            let _ = writeln!(text, "\n# {} (docs/model.md)", section.title());
+        }
+        let unit = if setting.unit.is_empty() {
+            String::new()
+        } else {
+            format!(", {}", setting.unit)
+        };
+        match entry.given(vehicle) {
+            Some(value) => {
+                let _ = writeln!(text, "{} = {value}  # {}{unit}", entry.name, setting.doc);
             }
-            DamperLaw::Table(points) => {
-                let pairs: Vec<String> = points
-                    .iter()
-                    .map(|(v, f)| format!("[{v:?}, {f:?}]"))
-                    .collect();
-                let _ = writeln!(
-                    text,
-                    "damper_w{c}z = [{}]  # damper force against velocity, corner {c}, (m/s, N)",
-                    pairs.join(", ")
-                );
-            }
-            DamperLaw::SemiActive(law) => {
-                let name = law.name();
-                let _ = writeln!(
-                    text,
-                    "c_w{c}z_min = {:?}  # semi-active damper ({name}), corner {c}: least damping, N·s/m",
-                    law.c_min
-                );
-                let _ = writeln!(text, "c_w{c}z_max = {:?}  # most damping, N·s/m", law.c_max);
-                let _ = writeln!(
-                    text,
-                    "alpha_w{c}z = {:?}  # skyhook weight: 1 skyhook, 0 groundhook",
-                    law.alpha
-                );
+            None => {
+                if entry.needs(vehicle).is_none()
+                    && let Some(value) = entry.in_force(vehicle)
+                {
+                    let _ = writeln!(text, "# {} = {value}  # default{unit}", entry.name);
+                }
             }
         }
     }
@@ -220,18 +141,22 @@ pub fn params_to_toml(params: &Params) -> String {
     text
 }
 
-/// Splits `NAME=VALUE` into its name and number; `origin` says where it came from in errors.
-pub fn parse_assignment(text: &str, origin: &str) -> Result<(String, f64), ConfigError> {
+/// Splits `NAME=VALUE` into its name and value: a number when `VALUE` reads as one, else a
+/// word (`control=skyhook`); `origin` says where it came from in errors.
+pub fn parse_assignment(text: &str, origin: &str) -> Result<(String, Value), ConfigError> {
     let bad = || ConfigError::BadAssignment {
         origin: origin.to_string(),
         text: text.to_string(),
     };
     let (name, value) = text.split_once('=').ok_or_else(bad)?;
-    let value: f64 = value.trim().parse().map_err(|_| bad())?;
-    let name = name.trim();
-    if name.is_empty() {
+    let (name, value) = (name.trim(), value.trim());
+    if name.is_empty() || value.is_empty() {
         return Err(bad());
     }
+    let value = match value.parse::<f64>() {
+        Ok(x) => Value::Number(x),
+        Err(_) => Value::Word(value.to_string()),
+    };
     Ok((name.to_string(), value))
 }
 
@@ -271,11 +196,11 @@ mod tests {
     #[test]
     fn a_nonlinear_car_prints_as_a_file_that_loads_back_the_same() {
         let mut vehicle = Vehicle::default();
-        vehicle.nonlinear.contact = Contact::Unilateral;
+        vehicle.nonlinear.contact = crate::model::Contact::Unilateral;
         vehicle.set("k_wz_stop", 2e5).unwrap();
         vehicle.set("gap_w2z_jounce", 0.06).unwrap();
         vehicle.set("c_w3z_rebound", 2500.0).unwrap();
-        vehicle.nonlinear.dampers[0] = DamperLaw::Table(vec![
+        vehicle.nonlinear.dampers[0].table = Some(vec![
             (-1.0, -600.0),
             (0.0, 0.0),
             (0.3, 900.0),
@@ -287,7 +212,11 @@ mod tests {
         assert_eq!(loaded, vehicle, "{text}");
         for (bad, needle) in [
             ("contact = \"sticky\"\n", "contact = `sticky`"),
-            ("damper_w1z = 3\n", "damper table"),
+            (
+                "damper_w1z = 3\n",
+                "`damper_w1z` must be a list of [velocity, force] pairs",
+            ),
+            ("damper_w1z = [1, 2]\n", "damper table"),
             (
                 "damper_w1z = [[1.0, 100.0], [0.5, 50.0]]\n",
                 "sort the points",
@@ -317,9 +246,13 @@ mod tests {
     fn assignments_need_a_name_and_a_number() {
         assert_eq!(
             parse_assignment("k_wz=3e4", "--set").unwrap(),
-            ("k_wz".into(), 3e4)
+            ("k_wz".into(), Value::Number(3e4))
         );
-        for bad in ["k_wz", "=3", "k_wz=heavy", "k_wz="] {
+        assert_eq!(
+            parse_assignment("control = lqr", "--set").unwrap(),
+            ("control".into(), Value::Word("lqr".into()))
+        );
+        for bad in ["k_wz", "=3", "k_wz="] {
             assert!(parse_assignment(bad, "--set").is_err(), "{bad}");
         }
     }

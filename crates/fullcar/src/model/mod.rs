@@ -6,6 +6,7 @@ mod equations;
 mod full_car;
 mod nonlinear;
 mod params;
+pub mod settings;
 
 pub use coordinates::{Coordinate, N_DOF, N_WHEELS};
 pub use elements::{ForceElement, Lever, Term, paper_elements};
@@ -14,9 +15,10 @@ pub use equations::{
 };
 pub use full_car::{Feedback, FullCar, GRAVITY};
 pub use nonlinear::{
-    BumpStop, Contact, Control, DamperLaw, ElementKind, Gate, Lqr, Nonlinear, NonlinearElement,
-    PiecewiseLinear, SemiActive, Variable,
+    BumpStop, Contact, Control, DamperLaw, ElementKind, Gate, LawVariable, Lqr, LqrSettings,
+    Nonlinear, NonlinearElement, PassiveDamper, PiecewiseLinear, SemiActive, SemiActiveSettings,
 };
 pub use params::{
     GROUPS, PARAMETERS, ParamError, ParamInfo, ParamKind, Params, Vehicle, param_info,
 };
+pub use settings::Value;

@@ -106,9 +106,47 @@ pub enum ParamError {
         /// Its value.
         value: f64,
         /// The rule broken.
-        rule: &'static str,
+        rule: String,
         /// Its unit.
         unit: &'static str,
+    },
+    /// A value of the wrong kind: a word for a number, a number for a table.
+    #[error("`{}` must be {expected}, found {found}", crate::names::excerpt(.name))]
+    WrongType {
+        /// The setting.
+        name: String,
+        /// What it takes, in words.
+        expected: String,
+        /// What was given, in words.
+        found: String,
+    },
+    /// A word setting with a word it does not take.
+    #[error("{name} = `{}` is not allowed: use {allowed}", crate::names::excerpt(.value))]
+    BadWordSetting {
+        /// The setting.
+        name: String,
+        /// The word given.
+        value: String,
+        /// The words allowed.
+        allowed: String,
+    },
+    /// A setting given that does not act on this car (a control's gain under another control).
+    #[error("{name} does not act on this car: it needs {needs}")]
+    DoesNotAct {
+        /// The setting.
+        name: String,
+        /// What it needs to act.
+        needs: &'static str,
+    },
+    /// Two settings given that contradict each other.
+    #[error("{first} and {second} are both given: {why}")]
+    Contradiction {
+        /// One.
+        first: String,
+        /// The other.
+        second: String,
+        /// Why they cannot go together.
+        why: &'static str,
     },
     /// A damper table that cannot be a damper.
     #[error("{name}: {problem}")]
@@ -285,21 +323,6 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
-    /// Sets one number by name: a parameter or group of the paper, or a scalar setting of the
-    /// nonlinear elements (`k_w1z_stop`, `gap_wz_jounce`, `c_w3z_rebound`, …).
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-        match self.params.set(name, value) {
-            Ok(()) => Ok(()),
-            Err(unknown) => {
-                if self.nonlinear.set(name, value)? {
-                    Ok(())
-                } else {
-                    Err(unknown)
-                }
-            }
-        }
-    }
-
     /// Checks the parameters and the nonlinear settings; with unilateral contact, that every
     /// wheel carries a positive static load.
     pub fn validate(&self) -> Result<(), ParamError> {
@@ -385,25 +408,9 @@ impl fmt::Display for ParamKind {
     }
 }
 
-/// The known name (parameter or group) nearest to `name`, if it is close enough to be a
-/// likely typo.
+/// The known name nearest to `name`, if it is close enough to be a likely typo.
 fn nearest_name(name: &str) -> Option<&'static str> {
-    crate::names::nearest(
-        name,
-        PARAMETERS
-            .iter()
-            .map(|info| info.name)
-            .chain(GROUPS.iter().copied())
-            .chain(super::Nonlinear::NAMES)
-            .chain([
-                "contact",
-                "damper_wz",
-                "damper_w1z",
-                "damper_w2z",
-                "damper_w3z",
-                "damper_w4z",
-            ]),
-    )
+    super::settings::nearest_name(name)
 }
 
 #[cfg(test)]

@@ -11,8 +11,8 @@ use super::lti::Siso;
 use super::state_space::{N_STATE, StateSpace};
 use super::weighting::Weighting;
 use crate::model::{
-    Coordinate, ElementKind, FullCar, Gate, N_DOF, N_WHEELS, NonlinearElement, PiecewiseLinear,
-    Variable,
+    Coordinate, ElementKind, FullCar, Gate, LawVariable, N_DOF, N_WHEELS, NonlinearElement,
+    PiecewiseLinear,
 };
 
 /// A variable a linear output reads at a sample.
@@ -252,11 +252,11 @@ impl System {
                 let q_terms =
                     |offset: usize| (0..N_DOF).map(move |j| (Var::State(offset + j), reads[j]));
                 let (variable, rate) = match e.variable {
-                    Variable::Deflection => (
+                    LawVariable::Deflection => (
                         Row::new(q_terms(0).chain(e.road.map(|w| (Var::Road(w), -1.0)))),
                         Some(Row::new(q_terms(N_DOF))),
                     ),
-                    Variable::Rate => (Row::new(q_terms(N_DOF)), None),
+                    LawVariable::Rate => (Row::new(q_terms(N_DOF)), None),
                 };
                 ElementRows {
                     kind: e.kind,
