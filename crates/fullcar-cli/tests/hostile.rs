@@ -529,3 +529,112 @@ fn an_interrupted_run_leaves_nothing_behind() {
         );
     }
 }
+
+#[cfg(unix)]
+#[test]
+fn file_names_that_are_not_utf8_work_for_every_output_and_input_flag() {
+    // A file name is any bytes on Unix. Each output flag writes to such a name, and the run's
+    // recorded command line quotes it as a shell reads it back ($'\xff.csv'); a parameter file
+    // of such a name is read (a missing one is a failed read, exit 1).
+    use std::os::unix::ffi::OsStringExt;
+    let name = |suffix: &str| OsString::from_vec([b"\xff".as_slice(), suffix.as_bytes()].concat());
+    let cases: Vec<(Vec<OsString>, OsString)> = vec![
+        (
+            vec![
+                "simulate".into(),
+                "--duration".into(),
+                "0.5".into(),
+                "--out".into(),
+                name(".csv"),
+            ],
+            name(".csv"),
+        ),
+        (
+            vec![
+                "simulate".into(),
+                "--duration".into(),
+                "0.5".into(),
+                "--metrics".into(),
+                name(".json"),
+            ],
+            name(".json"),
+        ),
+        (
+            vec![
+                "sweep".into(),
+                "--param".into(),
+                "speed".into(),
+                "--values".into(),
+                "10,20".into(),
+                "--duration".into(),
+                "0.5".into(),
+                "--out".into(),
+                "s.csv".into(),
+                "--meta".into(),
+                name(".json"),
+            ],
+            name(".json"),
+        ),
+        (
+            vec![
+                "optimise".into(),
+                "--minimise".into(),
+                "a_wz_rms".into(),
+                "--vary".into(),
+                "c_wz=500:4000".into(),
+                "--iterations".into(),
+                "2".into(),
+                "--particles".into(),
+                "4".into(),
+                "--duration".into(),
+                "0.5".into(),
+                "--out".into(),
+                name(".toml"),
+            ],
+            name(".toml"),
+        ),
+        (
+            vec!["reproduce".into(), "--out".into(), name("dir")],
+            name("dir"),
+        ),
+        (
+            vec!["fmu".into(), "--out".into(), name(".fmu")],
+            name(".fmu"),
+        ),
+    ];
+    for (args, written) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let output = fullcar(dir.path())
+            .args(&args)
+            .timeout(HANG)
+            .output()
+            .unwrap();
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(0), "{args:?}: {message}");
+        assert!(dir.path().join(&written).exists(), "{args:?} wrote nothing");
+        if args[0] == "simulate" && written == name(".json") {
+            let text = std::fs::read_to_string(dir.path().join(&written)).unwrap();
+            assert!(
+                text.contains(r"$'\\xff.json'"),
+                "the command line as typed: {text}"
+            );
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join(name(".toml")), "m_c = 500\n").unwrap();
+    let read = fullcar(dir.path())
+        .args([OsString::from("params"), "--config".into(), name(".toml")])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&read.stdout).contains("m_c = 500.0"));
+    let missing = fullcar(dir.path())
+        .args([
+            OsString::from("simulate"),
+            "--config".into(),
+            name("missing.toml"),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("cannot read"));
+}
