@@ -16,6 +16,7 @@ stepped exactly between events for tyres that leave the road). SI units, the pap
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence
 
@@ -125,18 +126,23 @@ def simulate(
     k_z: float = 1.0,
     k_y: float = 1.0,
     window: Optional[float] = None,
+    control: Optional[str] = None,
 ) -> SimulationResult:
     """One run at constant ``speed`` (m/s) for ``duration`` s, sampled every ``dt`` s.
 
     ``method`` is ``"exact"`` (default), ``"euler"`` or ``"rk4"``; ``road`` one of
-    :mod:`fullcar.roads` (default: the paper's sine); ``contact`` ``"linear"`` or
-    ``"unilateral"`` overrides the car's. The GIL is released while the run is computed.
+    :mod:`fullcar.roads` (default: the paper's sine); ``contact`` (``"linear"``,
+    ``"unilateral"``) and ``control`` (``"passive"``, ``"skyhook"``, ``"groundhook"``,
+    ``"hybrid"``, ``"lqr"``) override the car's, keeping its gains. A controlled car's metrics
+    hold its actuators' figures (``actuator_force_peak_w1`` … ``actuator_power_mean_w4``, N
+    and W). What may mislead (an undersampled road or peak, a run past a measured profile's
+    end) is a ``UserWarning``. The GIL is released while the run is computed.
 
     >>> run = simulate(Car(), speed=10.0, duration=1.0)
     >>> len(run), float(run.t[-1])
     (1001, 1.0)
     """
-    columns, data, metrics, events, mode_count = _fullcar.simulate(
+    columns, data, metrics, events, mode_count, warned = _fullcar.simulate(
         car,
         _number("speed", speed),
         _number("duration", duration),
@@ -148,7 +154,10 @@ def simulate(
         _number("k_z", k_z),
         _number("k_y", k_y),
         None if window is None else _number("window", window),
+        control,
     )
+    for message in warned:
+        warnings.warn(message, UserWarning, stacklevel=2)
     return SimulationResult(columns, data, dict(metrics), events, mode_count)
 
 
@@ -169,6 +178,7 @@ def sweep(
     k_z: float = 1.0,
     k_y: float = 1.0,
     window: Optional[float] = None,
+    control: Optional[str] = None,
 ):
     """Runs at each of ``values`` of ``name`` (``"speed"``, a parameter or a group such as
     ``"k_wz"``) and returns a DataFrame with the command line's sweep columns: the swept name,
@@ -199,6 +209,7 @@ def sweep(
         _number("k_z", k_z),
         _number("k_y", k_y),
         None if window is None else _number("window", window),
+        control,
     )
     frame = pd.DataFrame(data, columns=columns)
     frame.insert(0, name, values)

@@ -7,9 +7,10 @@ import numpy as np
 __version__: str
 
 class Car:
-    """A car: Table 1's parameters with those given changed, and the elements beyond the
-    linear model (``contact``, stops, damper laws). Invalid values raise ``ValueError`` naming
-    the parameter."""
+    """A car: Table 1's parameters with those given changed, and the settings beyond the linear
+    model (``contact``, stops, damper laws, ``control`` and its gains), named as in parameter
+    files; groups apply before single corners. Invalid values raise ``ValueError`` naming the
+    setting, values of the wrong kind ``TypeError``."""
 
     def __init__(self, **params: Any) -> None: ...
     @staticmethod
@@ -22,6 +23,10 @@ class Car:
     def params(self) -> Dict[str, float]: ...
     @property
     def contact(self) -> str: ...
+    @property
+    def control(self) -> str: ...
+    @property
+    def settings(self) -> Dict[str, Any]: ...
     def static_tyre_loads(self) -> List[float]: ...
     def matrices(self) -> List[Tuple[str, List[str], List[str], np.ndarray]]: ...
     def state_space(self) -> Any: ...
@@ -29,13 +34,14 @@ class Car:
 def simulate(
     car: Car, speed: float = ..., duration: float = ..., dt: float = ..., method: str = ...,
     road: Optional[Any] = ..., contact: Optional[str] = ..., model: str = ..., k_z: float = ...,
-    k_y: float = ..., window: Optional[float] = ...,
-) -> Tuple[List[str], np.ndarray, Dict[str, float], int, int]: ...
+    k_y: float = ..., window: Optional[float] = ..., control: Optional[str] = ...,
+) -> Tuple[List[str], np.ndarray, Dict[str, float], int, int, List[str]]: ...
 def sweep(
     car: Car, name: str, values: Sequence[float], speed: float = ..., duration: float = ...,
     distance: Optional[float] = ..., dt: float = ..., method: str = ..., road: Optional[Any] = ...,
     contact: Optional[str] = ..., model: str = ..., outputs: Optional[Sequence[str]] = ...,
     k_z: float = ..., k_y: float = ..., window: Optional[float] = ...,
+    control: Optional[str] = ...,
 ) -> Tuple[List[str], np.ndarray]: ...
 def modes(car: Car, lam: float = ...) -> List[Dict[str, Any]]: ...
 def frf(

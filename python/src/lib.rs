@@ -7,13 +7,13 @@ use std::str::FromStr;
 use std::sync::Arc;
 
 use fullcar::analysis::{
-    ComfortSettings, Outputs, Response, RoadInput, RunLength, SweepBase, TimeHistory, damped_modes,
-    frequency_response, mode_label_with_wheels, model_matrices, simulate_and_summarise,
+    ActuatorMetrics, ComfortSettings, Outputs, Response, RoadInput, RunLength, SweepBase,
+    TimeHistory, damped_modes, frequency_response, mode_label_with_wheels, model_matrices,
     sweep as core_sweep, undamped_modes,
 };
 use fullcar::config::{RoadRequest, vehicle_from_toml, vehicle_to_toml};
 use fullcar::model::{
-    Contact, Coordinate, FullCar, ModelVariant, PARAMETERS, ParamError, Value, Vehicle, settings,
+    Coordinate, FullCar, ModelVariant, PARAMETERS, ParamError, Value, Vehicle, settings,
 };
 use fullcar::numerics::{Method, RunSettings};
 use fullcar::road::{PaperSine, Profile, RoadSpec};
@@ -113,6 +113,28 @@ impl Car {
     fn car(&self) -> PyResult<FullCar> {
         FullCar::new(&self.vehicle.params).map_err(python_error)
     }
+
+    /// The car's linear model: the closed loop of an active suspension; a `UserWarning` names
+    /// what the linear model leaves out (unilateral tyres, stops, damper laws, semi-active
+    /// dampers).
+    fn linear(&self, py: Python<'_>) -> PyResult<FullCar> {
+        let model = fullcar::analysis::linear_model(&self.vehicle, ModelVariant::Energy)
+            .map_err(python_error)?;
+        if !model.left_out.is_empty() {
+            let message = std::ffi::CString::new(format!(
+                "the linear model leaves out: {}",
+                model.left_out.join(", ")
+            ))
+            .unwrap_or_default();
+            PyErr::warn(
+                py,
+                &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+                &message,
+                1,
+            )?;
+        }
+        Ok(model.car)
+    }
 }
 
 #[pymethods]
@@ -207,7 +229,7 @@ impl Car {
     /// The model's matrices: `[(name, rows, columns, values), …]` for M, C, K, F, A, B, C_y,
     /// D_y.
     fn matrices<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyTuple>>> {
-        let car = self.car()?;
+        let car = self.linear(py)?;
         model_matrices(&car)
             .into_iter()
             .map(|m| {
@@ -306,20 +328,25 @@ fn variant(name: &str) -> PyResult<ModelVariant> {
     }
 }
 
-/// The car with a `contact` given to a run.
-fn vehicle_with(car: &Car, contact: Option<&str>) -> PyResult<Vehicle> {
+/// The car with a `contact` and a `control` given to a run, over the car's own.
+fn vehicle_with(car: &Car, contact: Option<&str>, control: Option<&str>) -> PyResult<Vehicle> {
     let mut vehicle = car.vehicle.clone();
-    if let Some(contact) = contact {
-        vehicle.nonlinear.contact = Contact::from_str(contact).map_err(python_error)?;
+    for (name, word) in [("contact", contact), ("control", control)] {
+        if let Some(word) = word {
+            vehicle
+                .set_value(name, Value::Word(word.to_string()))
+                .map_err(setting_error)?;
+        }
     }
     vehicle.validate().map_err(python_error)?;
     Ok(vehicle)
 }
 
-/// One run: `(columns, data, metrics, events, modes)`, `data` a (samples × columns) array with
-/// the columns of the command line's CSV, `metrics` the sweep's columns for this run.
+/// One run: `(columns, data, metrics, events, modes, warnings)`, `data` a (samples × columns)
+/// array with the columns of the command line's CSV, `metrics` the sweep's columns for this
+/// run and the actuators' figures, `warnings` what the user should know, in words.
 #[pyfunction]
-#[pyo3(signature = (car, speed=20.0, duration=6.25, dt=0.001, method="exact", road=None, contact=None, model="energy", k_z=1.0, k_y=1.0, window=None))]
+#[pyo3(signature = (car, speed=20.0, duration=6.25, dt=0.001, method="exact", road=None, contact=None, model="energy", k_z=1.0, k_y=1.0, window=None, control=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -334,8 +361,9 @@ fn simulate<'py>(
     k_z: f64,
     k_y: f64,
     window: Option<f64>,
+    control: Option<&str>,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let vehicle = vehicle_with(car, contact)?;
+    let vehicle = vehicle_with(car, contact, control)?;
     let settings = RunSettings {
         speed,
         duration,
@@ -343,20 +371,13 @@ fn simulate<'py>(
         method: self::method(method)?,
     };
     settings.steps().map_err(python_error)?;
-    let model = FullCar::with_variant(&vehicle.params, variant(model)?).map_err(python_error)?;
+    let variant = variant(model)?;
     let spec = road_spec(road)?;
     let comfort = ComfortSettings { k_z, k_y, window };
-    let (columns, data, metrics, events, modes) = py
+    let (columns, data, metrics, events, modes, warnings) = py
         .detach(|| -> Result<_, Error> {
-            let road = spec.build(model.wheelbase(), speed.max(0.0) * duration)?;
-            let (trajectory, summary) = simulate_and_summarise(
-                &model,
-                &vehicle.nonlinear,
-                road.as_ref(),
-                &settings,
-                &comfort,
-            )?;
-            let history = TimeHistory::new(&model, &trajectory);
+            let run = fullcar::analysis::run(&vehicle, variant, &spec, &settings, &comfort)?;
+            let history = TimeHistory::new(&run.car, &run.trajectory);
             let columns = TimeHistory::header();
             let mut data = Vec::with_capacity(history.len() * columns.len());
             let mut row = Vec::new();
@@ -364,12 +385,19 @@ fn simulate<'py>(
                 history.row(k, &mut row);
                 data.extend_from_slice(&row);
             }
+            let mut metrics = run.summary.columns();
+            if let Some(actuators) = &run.actuators {
+                metrics.extend(ActuatorMetrics::columns(actuators));
+            }
+            let warnings: Vec<String> =
+                run.warnings.iter().map(|w| w.describe(&Keywords)).collect();
             Ok((
                 columns,
                 data,
-                summary.columns(),
-                trajectory.events,
-                trajectory.modes,
+                metrics,
+                run.trajectory.events,
+                run.trajectory.modes,
+                warnings,
             ))
         })
         .map_err(python_error)?;
@@ -380,13 +408,13 @@ fn simulate<'py>(
     for (name, value) in metrics {
         metrics_dict.set_item(name, value)?;
     }
-    (columns, array, metrics_dict, events, modes).into_pyobject(py)
+    (columns, array, metrics_dict, events, modes, warnings).into_pyobject(py)
 }
 
 /// A sweep: `(columns, data)`, the columns of the command line's sweep CSV after the swept
 /// name, one row per value.
 #[pyfunction]
-#[pyo3(signature = (car, name, values, speed=20.0, duration=6.25, distance=None, dt=0.001, method="exact", road=None, contact=None, model="energy", outputs=None, k_z=1.0, k_y=1.0, window=None))]
+#[pyo3(signature = (car, name, values, speed=20.0, duration=6.25, distance=None, dt=0.001, method="exact", road=None, contact=None, model="energy", outputs=None, k_z=1.0, k_y=1.0, window=None, control=None))]
 #[allow(clippy::too_many_arguments)]
 fn sweep<'py>(
     py: Python<'py>,
@@ -405,8 +433,9 @@ fn sweep<'py>(
     k_z: f64,
     k_y: f64,
     window: Option<f64>,
+    control: Option<&str>,
 ) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
-    let vehicle = vehicle_with(car, contact)?;
+    let vehicle = vehicle_with(car, contact, control)?;
     let outputs = match outputs {
         Some(names) => {
             Outputs::from_names(names.iter().map(String::as_str)).map_err(python_error)?
@@ -445,7 +474,7 @@ fn sweep<'py>(
 #[pyfunction]
 #[pyo3(signature = (car, lam=5.0))]
 fn modes<'py>(py: Python<'py>, car: &Car, lam: f64) -> PyResult<Bound<'py, PyList>> {
-    let model = car.car()?;
+    let model = car.linear(py)?;
     let rows = PyList::empty(py);
     for (k, m) in undamped_modes(&model).iter().enumerate() {
         let row = PyDict::new(py);
@@ -499,7 +528,7 @@ fn frf(
     input: &str,
     speed: f64,
 ) -> PyResult<(Vec<f64>, Vec<f64>)> {
-    let model = car.car()?;
+    let model = car.linear(py)?;
     let response = Response::parse(response).map_err(python_error)?;
     let input = match input {
         "wheel1" => RoadInput::Wheel(0),

@@ -116,3 +116,43 @@ def test_bad_arguments_raise_with_the_name(call, error, words):
     with pytest.raises(error) as raised:
         call()
     assert words in str(raised.value)
+
+
+def test_settings_combine_as_in_files_and_controls_are_first_class():
+    # One rule in every face: a group before a single corner, whatever the order given; the
+    # same car as the parameter file with the same lines.
+    keywords = fullcar.Car(control="hybrid", alpha_w1z=0.2, alpha_wz=0.8)
+    text = 'control = "hybrid"\nalpha_w1z = 0.2\nalpha_wz = 0.8\n'
+    assert keywords == fullcar.Car.from_toml_string(text)
+    assert keywords.settings["alpha_w1z"] == 0.2 and keywords.settings["alpha_w2z"] == 0.8
+    # A gain does not choose a control, and one that would not act is refused.
+    with pytest.raises(ValueError, match="lqr_travel does not act"):
+        fullcar.Car(lqr_travel=400.0)
+    with pytest.raises(TypeError, match="bool"):
+        fullcar.Car(m_c=True)
+    with pytest.raises(TypeError, match="`m_c` must be a number"):
+        fullcar.Car(m_c="500")
+    # A gain survives the file and pickling (so every Dask worker gets it) and acts.
+    sky = fullcar.Car(control="skyhook", c_wz_hook=5000.0)
+    again = pickle.loads(pickle.dumps(sky))
+    assert again == sky and again.control == "skyhook" and again.settings["c_w3z_hook"] == 5000.0
+    assert "control='skyhook'" in repr(sky) and "c_w1z_hook=5000.0" in repr(sky)
+    runs = [fullcar.simulate(c, duration=1.0) for c in (sky, again, fullcar.Car(control="skyhook"))]
+    np.testing.assert_array_equal(runs[0].data, runs[1].data)
+    assert not np.array_equal(runs[0].data, runs[2].data), "the gain acts"
+    assert runs[0].metrics["actuator_force_peak_w1"] > 0
+
+
+def test_an_lqr_car_is_described_by_its_closed_loop():
+    passive, active = fullcar.Car(), fullcar.Car(control="lqr")
+    a_passive = passive.state_space().A
+    a_active = active.state_space().A
+    assert not np.allclose(a_passive, a_active), "the loop is closed"
+    # The closed loop is stable apart from the lateral drift's double zero.
+    assert np.sort(np.linalg.eigvals(a_active).real)[-3] < 0
+    run = fullcar.simulate(active, duration=1.0)
+    assert run.metrics["actuator_force_rms_w1"] > 0
+    assert fullcar.simulate(passive, duration=1.0, control="lqr").metrics == run.metrics
+    # A semi-active car has no linear model of its own: the passive one, with a warning.
+    with pytest.warns(UserWarning, match="leaves out: skyhook semi-active dampers"):
+        fullcar.modes(fullcar.Car(control="skyhook"))

@@ -120,22 +120,39 @@ fn a_controlled_car_written_by_params_runs_as_its_flags_do() {
 }
 
 #[test]
-fn the_linear_only_commands_note_the_controls_they_leave_out() {
+fn the_linear_commands_describe_the_lqr_closed_loop_and_note_what_they_leave_out() {
     let dir = tempfile::tempdir().unwrap();
-    for (control, needle) in [
-        ("lqr", "an active suspension (LQR)"),
-        ("groundhook", "groundhook semi-active dampers"),
-    ] {
-        let output = fullcar(dir.path())
-            .args(["modes", "--control", control])
-            .output()
-            .unwrap();
-        let note = String::from_utf8(output.stderr).unwrap();
+    let run = |args: &[&str]| {
+        let output = fullcar(dir.path()).args(args).output().unwrap();
+        assert!(output.status.success(), "{args:?}");
+        (
+            String::from_utf8(output.stdout).unwrap(),
+            String::from_utf8(output.stderr).unwrap(),
+        )
+    };
+    // The active suspension is linear: its closed loop's modes and matrices are not the
+    // passive car's.
+    for command in ["modes", "matrices"] {
+        let (passive, quiet) = run(&[command]);
+        let (active, note) = run(&[command, "--control", "lqr"]);
+        assert!(quiet.is_empty(), "{quiet}");
+        assert_ne!(passive, active, "{command}: the loop is closed");
         assert!(
-            output.status.success() && note.contains(needle),
-            "{control}: {note}"
+            note.contains("closed loop of the active suspension (LQR)"),
+            "{note}"
         );
     }
+    // A semi-active car has no linear model of its own: the passive one, said so.
+    let (_, note) = run(&["modes", "--control", "groundhook"]);
+    assert!(
+        note.contains("it leaves out: groundhook semi-active dampers"),
+        "{note}"
+    );
+    let (_, note) = run(&["equations", "--control", "lqr"]);
+    assert!(
+        note.contains("it leaves out: an active suspension (LQR)"),
+        "{note}"
+    );
 }
 
 #[test]

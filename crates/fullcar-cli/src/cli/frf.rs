@@ -11,7 +11,6 @@ use fullcar::analysis::{
     Derivative, Outputs, Response, RoadInput, RunLength, SweepBase, frequency_response,
     log_frequencies, range, steady_state_against_speed, sweep,
 };
-use fullcar::model::FullCar;
 use fullcar::numerics::Method;
 use fullcar::road::RoadSpec;
 
@@ -114,9 +113,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             .into());
         }
     }
-    let (params, note) = args.model.linear_params("frf")?;
-    let car =
-        FullCar::with_variant(&params, args.run.model.into()).map_err(fullcar::Error::from)?;
+    let (car, params, note) = args.model.linear_model("frf", args.run.model.into())?;
     let road = args.run.road(&params)?;
     // The report is held until the files have landed.
     let mut out: Vec<u8> = Vec::new();

@@ -6,7 +6,6 @@ use std::io::Write;
 use crate::output::{matrices_csv, matrices_json};
 use clap::{Args, ValueEnum};
 use fullcar::analysis::model_matrices;
-use fullcar::model::FullCar;
 
 use super::{ModelArg, ModelArgs};
 
@@ -46,8 +45,7 @@ pub fn run(args: &MatricesArgs) -> anyhow::Result<()> {
         .as_ref()
         .map(|p| outputs.add("--out", p))
         .transpose()?;
-    let (params, note) = args.model.linear_params("matrices")?;
-    let car = FullCar::with_variant(&params, args.variant.into()).map_err(fullcar::Error::from)?;
+    let (car, _, note) = args.model.linear_model("matrices", args.variant.into())?;
     let matrices = model_matrices(&car);
     let text = match args.format {
         FormatArg::Csv => matrices_csv(&matrices),

@@ -156,11 +156,42 @@ impl ModelArgs {
         let parts = crate::output::nonlinear_parts(&vehicle.nonlinear);
         let note = (!parts.is_empty()).then(|| {
             format!(
-                "fullcar {command}: note: describes the paper's linear, passive model, tyres in contact; the {} given do not act in it",
+                "fullcar {command}: note: describes the paper's linear, passive model, tyres in contact; it leaves out: {}",
                 parts.join(", ")
             )
         });
         Ok((vehicle.params, LinearNote(note)))
+    }
+}
+
+impl ModelArgs {
+    /// The car's linear model for the commands that describe one (modes, frf, matrices): the
+    /// closed loop of an active suspension, and the note to print once the command has
+    /// succeeded, naming what the linear model leaves out.
+    fn linear_model(
+        &self,
+        command: &str,
+        variant: ModelVariant,
+    ) -> Result<(fullcar::model::FullCar, Params, LinearNote), fullcar::Error> {
+        let vehicle = self.vehicle()?;
+        let model = fullcar::analysis::linear_model(&vehicle, variant)?;
+        let closed = if model.closed_loop {
+            " with the active suspension's loop closed (LQR)"
+        } else {
+            ""
+        };
+        let note = (!model.left_out.is_empty()).then(|| {
+            format!(
+                "fullcar {command}: note: describes the linear model{closed}, tyres in contact; it leaves out: {}",
+                model.left_out.join(", ")
+            )
+        });
+        let note = note.or_else(|| {
+            model
+                .closed_loop
+                .then(|| format!("fullcar {command}: note: describes the closed loop of the active suspension (LQR)"))
+        });
+        Ok((model.car, vehicle.params, LinearNote(note)))
     }
 }
 
@@ -418,50 +449,14 @@ fn warn_if_undersampled(
     speed: f64,
     dt: f64,
 ) {
-    let spacing = speed * dt;
-    if let Some(n) = road.max_wavenumber()
-        && spacing > 0.0
-        && n > 1.0 / (2.0 * spacing)
-    {
-        eprintln!(
-            "fullcar: warning: the road has content up to {} cycles/m, but at {} m/s samples {} m apart resolve only {}: use a smaller --dt",
-            fullcar::Num(fullcar::significant(n, 4)),
-            fullcar::Num(speed),
-            fullcar::Num(fullcar::significant(spacing, 4)),
-            fullcar::Num(fullcar::significant(1.0 / (2.0 * spacing), 4))
-        );
+    for warning in fullcar::analysis::sampling_warnings(road, spec, car, speed, dt) {
+        print_warning(&warning);
     }
-    // Peaks are read from the samples: a sine sampled N times a period can read up to
-    // 1 − cos(π/N) low (5 % at N = 10). What sets the peaks: the car's fastest mode and, on the
-    // paper's sine, the road's one frequency v / 2λ.
-    let fastest_mode = fullcar::analysis::undamped_modes(car)
-        .iter()
-        .map(|m| m.frequency_hz)
-        .fold(0.0, f64::max);
-    let mut sources = vec![(fastest_mode, "the car's fastest mode")];
-    if let RoadSpec::PaperSine(settings) = spec {
-        sources.push((speed / (2.0 * settings.lambda), "the sine road's frequency"));
-    }
-    if let Some((frequency, what)) = sources
-        .into_iter()
-        .filter(|(f, _)| f.is_finite() && f * dt > 0.1)
-        .max_by(|a, b| a.0.total_cmp(&b.0))
-    {
-        let per_period = 1.0 / (frequency * dt);
-        let low = if per_period > 2.0 {
-            1.0 - (std::f64::consts::PI / per_period).cos()
-        } else {
-            1.0
-        };
-        eprintln!(
-            "fullcar: warning: --dt {} s samples {what} ({} Hz) {} times a period: peaks read from the samples may be up to {:.0} % low; use --dt {} or less",
-            fullcar::Num(dt),
-            fullcar::Num(fullcar::significant(frequency, 4)),
-            fullcar::Num(fullcar::significant(per_period, 4)),
-            100.0 * low,
-            fullcar::Num(fullcar::significant(0.1 / frequency, 4))
-        );
-    }
+}
+
+/// A run's warning on standard error, its settings named as flags.
+fn print_warning(warning: &fullcar::analysis::RunWarning) {
+    eprintln!("fullcar: warning: {}", warning.describe(&words::Flags));
 }
 
 /// The memory the system can give this process now, bytes (`MemAvailable` of

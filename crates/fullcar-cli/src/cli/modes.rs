@@ -5,7 +5,7 @@ use std::io::Write;
 use crate::output::{mode_rows, modes_csv, modes_json, modes_table};
 use clap::{Args, ValueEnum};
 use fullcar::analysis::{damped_modes, undamped_modes};
-use fullcar::model::FullCar;
+use fullcar::model::ModelVariant;
 
 use super::ModelArgs;
 
@@ -45,8 +45,7 @@ pub struct ModesArgs {
 }
 
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
-    let (params, note) = args.model.linear_params("modes")?;
-    let car = FullCar::new(&params).map_err(fullcar::Error::from)?;
+    let (car, _, note) = args.model.linear_model("modes", ModelVariant::Energy)?;
     if !(args.lambda.is_finite() && args.lambda > 0.0) {
         return Err(fullcar::Error::from(fullcar::road::RoadError::Invalid {
             name: "--lambda".into(),

@@ -8,7 +8,7 @@ use crate::output::{
     metrics_text, peaks_table, write_trajectory_csv,
 };
 use clap::Args;
-use fullcar::analysis::{TimeHistory, peaks, simulate_and_summarise};
+use fullcar::analysis::{TimeHistory, peaks};
 use fullcar::model::FullCar;
 use fullcar::numerics::{RunSettings, trajectory_bytes};
 
@@ -74,11 +74,6 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let vehicle = args.model.vehicle()?;
     let params = vehicle.params.clone();
     let variant = args.run.model.into();
-    // The car with its active suspension's loop closed, if it has one: designed once here, for
-    // the run and for the actuators' report.
-    let car = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
-    let car =
-        fullcar::analysis::closed_loop(&car, &vehicle.nonlinear).map_err(fullcar::Error::from)?;
     let settings = RunSettings {
         speed: args.speed,
         duration: args.duration,
@@ -89,46 +84,32 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     // need.
     settings.steps().map_err(fullcar::Error::from)?;
     let spec = args.road.spec(&args.run.road_set)?;
-    let road = spec
-        .build(params.a + params.b, args.speed.max(0.0) * args.duration)
-        .map_err(fullcar::Error::from)?;
 
     // The whole history is held (about 380 bytes a sample): refuse what the machine cannot hold.
     let steps = settings.steps().map_err(fullcar::Error::from)?;
+    let passive = FullCar::with_variant(&params, variant).map_err(fullcar::Error::from)?;
     let elements = vehicle
         .nonlinear
-        .elements(&car, &car.static_tyre_loads())
+        .elements(&passive, &passive.static_tyre_loads())
         .len();
     super::check_memory(trajectory_bytes(steps + 1, elements), "the time history")?;
-    let (trajectory, metrics) = simulate_and_summarise(
-        &car,
-        &vehicle.nonlinear,
-        road.as_ref(),
+    let fullcar::analysis::Run {
+        car,
+        trajectory,
+        summary: metrics,
+        actuators,
+        warnings,
+    } = fullcar::analysis::run(
+        &vehicle,
+        variant,
+        &spec,
         &settings,
         &args.comfort.settings(),
     )?;
-    // What the actuators or the semi-active valves did.
-    let nonlinear_elements = vehicle.nonlinear.elements(&car, &car.static_tyre_loads());
-    let actuators = fullcar::analysis::actuator_metrics(
-        &car,
-        &vehicle.nonlinear,
-        &nonlinear_elements,
-        &trajectory,
-    );
     // After the run: a refused setting is the one line said.
-    if let fullcar::road::RoadSpec::Measured(profile) = &spec {
-        // The front wheels pass the profile's end first; from there they see its last
-        // heights held.
-        let covered = settings.speed * settings.duration;
-        if covered > profile.length() {
-            eprintln!(
-                "fullcar: warning: the run covers {} m but the profile is {} m long: beyond its end the wheels see its last heights held",
-                fullcar::Num(fullcar::significant(covered, 4)),
-                fullcar::Num(fullcar::significant(profile.length(), 4))
-            );
-        }
+    for warning in &warnings {
+        super::print_warning(warning);
     }
-    super::warn_if_undersampled(road.as_ref(), &spec, &car, args.speed, args.run.dt);
     if let Some(slot) = csv {
         let history = TimeHistory::new(&car, &trajectory);
         outputs.write(slot, |out| write_trajectory_csv(out, &history))?;

@@ -256,6 +256,42 @@ pub fn closed_loop(car: &FullCar, nonlinear: &Nonlinear) -> Result<FullCar, Para
     }
 }
 
+/// The linear model of a car, as the analyses that need one (modes, frequency responses, the
+/// matrices, the state space) describe it: the closed loop of an active suspension (it is
+/// linear), and the elements of the car that a linear model leaves out, in words (unilateral
+/// tyres, stops, damper laws, semi-active dampers), for the face to say so.
+#[derive(Clone, Debug)]
+pub struct LinearModel {
+    /// The linear car: the paper's, with its LQR loop closed if it has one.
+    pub car: FullCar,
+    /// What of the car does not act in it (empty when the linear model is the whole car).
+    pub left_out: Vec<String>,
+    /// Whether `car` is the closed loop of an active suspension.
+    pub closed_loop: bool,
+}
+
+/// The linear model of `vehicle` (see [`LinearModel`]), assembled as `variant`.
+pub fn linear_model(
+    vehicle: &crate::model::Vehicle,
+    variant: crate::model::ModelVariant,
+) -> Result<LinearModel, ParamError> {
+    vehicle.validate()?;
+    let passive = FullCar::with_variant(&vehicle.params, variant)?;
+    let car = closed_loop(&passive, &vehicle.nonlinear)?;
+    let closed = vehicle.nonlinear.active().is_some();
+    let left_out = vehicle
+        .nonlinear
+        .parts()
+        .into_iter()
+        .filter(|part| !(closed && part.contains("LQR")))
+        .collect();
+    Ok(LinearModel {
+        car,
+        left_out,
+        closed_loop: closed,
+    })
+}
+
 /// What one corner's actuator did over a run: the active suspension's force, or a semi-active
 /// damper's whole force.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -271,6 +307,31 @@ pub struct ActuatorMetrics {
     pub power_rms: f64,
     /// The mean of `P`, W: negative when it takes energy out (a damper always does).
     pub power_mean: f64,
+}
+
+impl ActuatorMetrics {
+    /// The four corners' figures as named columns, `actuator_force_peak_w1` (N) …
+    /// `actuator_power_mean_w4` (W), in the order force peak, force r.m.s., power peak, power
+    /// r.m.s., power mean.
+    pub fn columns(corners: &[ActuatorMetrics; N_WHEELS]) -> Vec<(String, f64)> {
+        type Figure = fn(&ActuatorMetrics) -> f64;
+        let figures: [(&str, Figure); 5] = [
+            ("force_peak", |a| a.force_peak),
+            ("force_rms", |a| a.force_rms),
+            ("power_peak", |a| a.power_peak),
+            ("power_rms", |a| a.power_rms),
+            ("power_mean", |a| a.power_mean),
+        ];
+        figures
+            .iter()
+            .flat_map(|(name, figure)| {
+                corners
+                    .iter()
+                    .enumerate()
+                    .map(move |(k, a)| (format!("actuator_{name}_w{}", k + 1), figure(a)))
+            })
+            .collect()
+    }
 }
 
 /// Each corner's actuator over a recorded run of the closed-loop car (with its nonlinear

@@ -9,6 +9,7 @@ mod modes;
 mod optimise;
 mod outputs;
 mod peaks;
+mod run;
 mod studies;
 mod sweep;
 
@@ -17,7 +18,10 @@ pub use comfort::{
     DEFLECTION_ELEMENTS, GRAVITY, ISO_WINDOW, N_DEFLECTIONS, RoadHolding, WorkingSpace,
     comfort_band, static_tyre_loads,
 };
-pub use control::{ActuatorMetrics, LqrDesign, actuator_metrics, closed_loop, lqr_design};
+pub use control::{
+    ActuatorMetrics, LinearModel, LqrDesign, actuator_metrics, closed_loop, linear_model,
+    lqr_design,
+};
 pub use frf::{
     Derivative, FrfError, MAX_FREQUENCIES, Response, RoadInput, frequency_response,
     log_frequencies, steady_state_against_speed, unwrapped_phase_deg,
@@ -37,6 +41,7 @@ pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,
 };
 pub use peaks::{Peak, ResponsePeaks, peaks};
+pub use run::{Run, RunWarning, run, sampling_warnings};
 pub use studies::{
     Check, Claim, Finding, ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION,
     STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, SpeedStudy, StudySettings, Tolerance, UnilateralStudy,
