@@ -51,7 +51,7 @@ fn the_fmu_holds_its_description_binary_and_car_which_belong_together() {
     let car = read("resources/car.toml");
     let description = read("modelDescription.xml");
     assert!(car.contains("m_c = 1500.0") && car.contains("contact = \"unilateral\""));
-    assert!(description.contains(&format!("guid=\"{}\"", fullcar_fmi::guid(&car))));
+    assert!(description.contains(&format!("guid=\"{}\"", fullcar_fmi::guid(&car, 2))));
     assert!(description.contains(r#"name="m_c" valueReference="#));
     assert!(description.contains(r#"start="1500.0""#));
     // The same car, the same FMU, byte for byte.

@@ -3,7 +3,8 @@
 
 use std::fmt::Write as _;
 
-use fullcar::model::{Coordinate, N_WHEELS, PARAMETERS, Vehicle};
+use fullcar::model::settings::{self, Entry, Kind as SettingKind, Section};
+use fullcar::model::{Coordinate, N_WHEELS, Value, Vehicle};
 
 /// The model identifier: the binary's file name in the archive and the functions' prefix.
 pub const MODEL_IDENTIFIER: &str = "fullcar_fmi";
@@ -25,7 +26,8 @@ pub enum Kind {
     TyreLoad(usize),
     /// A tyre's whole force on the road, N.
     TyreForce(usize),
-    /// A parameter of the paper (index into [`PARAMETERS`]).
+    /// A setting of the car (index into [`settings::entries`]): Table 1's, and each number
+    /// beyond it that acts on this car.
     Parameter(usize),
 }
 
@@ -53,10 +55,38 @@ fn derivative_unit(unit: &'static str, order: usize) -> &'static str {
     }
 }
 
-/// Every variable, in value-reference order: the four road heights, the 14 coordinates, their
-/// rates and second rates, the two weighted seat accelerations, the tyre loads and forces, and
-/// the paper's parameters.
-pub fn variables() -> Vec<Var> {
+/// The settings of `vehicle` an FMU offers as parameters, from the settings table: every Table 1
+/// parameter, and each number beyond it that acts on this car and has a value (a stop's
+/// stiffness and clearances, a rebound coefficient given, a control's gains and weights).
+pub fn parameters(vehicle: &Vehicle) -> Vec<(usize, &'static Entry)> {
+    settings::entries()
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| matches!(e.setting.kind, SettingKind::Number(_)))
+        .filter(|(_, e)| matches!(e.in_force(vehicle), Some(Value::Number(_))))
+        .filter(|(_, e)| e.setting.section == Section::Paper || e.needs(vehicle).is_none())
+        .collect()
+}
+
+/// A unit as ASCII, as Modelica importers expect (`N.s/m`, `kg.m2`); empty for a pure number.
+pub fn ascii_unit(unit: &str) -> &'static str {
+    match unit {
+        "kg·m²" => "kg.m2",
+        "N·s/m" => "N.s/m",
+        "s⁴/m²" => "s4/m2",
+        "1/m²" => "1/m2",
+        "1/N²" => "1/N2",
+        "kg" => "kg",
+        "m" => "m",
+        "N/m" => "N/m",
+        _ => "",
+    }
+}
+
+/// Every variable of an FMU of `vehicle`, in value-reference order: the four road heights, the
+/// 14 coordinates, their rates and second rates, the two weighted seat accelerations, the tyre
+/// loads and forces, and the car's [`parameters`].
+pub fn variables(vehicle: &Vehicle) -> Vec<Var> {
     let mut out = Vec::new();
     for w in 0..N_WHEELS {
         out.push(Var {
@@ -114,21 +144,23 @@ pub fn variables() -> Vec<Var> {
             description: format!("whole force of tyre {} on the road", w + 1),
         });
     }
-    for (i, info) in PARAMETERS.iter().enumerate() {
+    for (i, entry) in parameters(vehicle) {
         out.push(Var {
-            name: info.name.to_string(),
+            name: entry.name.clone(),
             kind: Kind::Parameter(i),
-            unit: info.kind.unit(),
-            description: info.description.to_string(),
+            unit: ascii_unit(entry.setting.unit),
+            description: entry.setting.doc.to_string(),
         });
     }
     out
 }
 
-/// How many variables [`variables`] has (counted once).
-pub fn variable_count() -> usize {
-    static COUNT: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-    *COUNT.get_or_init(|| variables().len())
+/// The start value of a parameter: the setting in force on `vehicle`.
+pub fn start_value(vehicle: &Vehicle, entry: usize) -> f64 {
+    match settings::entries()[entry].in_force(vehicle) {
+        Some(Value::Number(x)) => x,
+        _ => f64::NAN,
+    }
 }
 
 /// The FNV-1a hash of a text.
@@ -138,9 +170,15 @@ fn fnv1a(text: &str) -> u64 {
     })
 }
 
-/// The FMU's GUID, from the car it carries: the same car, the same GUID.
-pub fn guid(car_toml: &str) -> String {
-    let (a, b) = (fnv1a(car_toml), fnv1a(&format!("fullcar {car_toml}")));
+/// The FMU's GUID (FMI 3.0's instantiation token), from the car it carries, the FMI version
+/// (1 for 2.0, 3 for 3.0: their value references differ) and fullcar's version: the same car
+/// from the same tool in the same version, the same GUID.
+pub fn guid(car_toml: &str, fmi_version: u8) -> String {
+    let tagged = format!(
+        "fullcar {} fmi {fmi_version}\n{car_toml}",
+        env!("CARGO_PKG_VERSION")
+    );
+    let (a, b) = (fnv1a(&tagged), fnv1a(&format!("fullcar {tagged}")));
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
         a >> 32,
@@ -171,9 +209,12 @@ fn base_unit(unit: &str) -> (i32, i32, i32, i32) {
         "rad/s2" => (0, 0, -2, 1),
         "N" => (1, 1, -2, 0),
         "kg" => (1, 0, 0, 0),
-        "kg·m²" => (1, 2, 0, 0),
+        "kg.m2" => (1, 2, 0, 0),
         "N/m" => (1, 0, -2, 0),
-        "N·s/m" => (1, 0, -1, 0),
+        "N.s/m" => (1, 0, -1, 0),
+        "s4/m2" => (0, -2, 4, 0),
+        "1/m2" => (0, -2, 0, 0),
+        "1/N2" => (-2, -2, 4, 0),
         "s" => (0, 0, 1, 0),
         _ => (0, 0, 0, 0),
     }
@@ -212,8 +253,12 @@ fn output_indices(variables: &[Var]) -> impl Iterator<Item = usize> + '_ {
 /// archive's resources): FMI 2.0 co-simulation, the parameters' start values the car's.
 /// It holds no date: the same car gives the same file.
 pub fn model_description(vehicle: &Vehicle, car_toml: &str) -> String {
-    let variables = variables();
-    let mut units: Vec<&str> = variables.iter().map(|v| v.unit).collect();
+    let variables = variables(vehicle);
+    let mut units: Vec<&str> = variables
+        .iter()
+        .map(|v| v.unit)
+        .filter(|u| !u.is_empty())
+        .collect();
     units.sort_unstable();
     units.dedup();
     let mut x = String::new();
@@ -221,7 +266,7 @@ pub fn model_description(vehicle: &Vehicle, car_toml: &str) -> String {
     let _ = writeln!(
         x,
         r#"<fmiModelDescription fmiVersion="2.0" modelName="fullcar" guid="{}" description="{}" author="the fullcar developers" version="{}" generationTool="fullcar {}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
-        guid(car_toml),
+        guid(car_toml, 2),
         escape(&format!(
             "14-DOF full car with a passenger seat ({}): exact first-order-hold steps for a road linear over each communication step",
             describe(vehicle)
@@ -246,7 +291,7 @@ pub fn model_description(vehicle: &Vehicle, car_toml: &str) -> String {
                 "parameter",
                 "fixed",
                 Some("exact"),
-                vehicle.params.get(PARAMETERS[i].name),
+                Some(start_value(vehicle, i)),
             ),
             _ => ("output", "continuous", Some("calculated"), None),
         };
@@ -259,7 +304,10 @@ pub fn model_description(vehicle: &Vehicle, car_toml: &str) -> String {
         if let Some(initial) = initial {
             let _ = write!(x, r#" initial="{initial}""#);
         }
-        let _ = write!(x, r#"><Real unit="{}""#, escape(v.unit));
+        let _ = write!(x, "><Real");
+        if !v.unit.is_empty() {
+            let _ = write!(x, r#" unit="{}""#, escape(v.unit));
+        }
         if let Some(start) = start {
             let _ = write!(x, r#" start="{start:?}""#);
         }
@@ -301,8 +349,12 @@ pub fn reference3(index: usize) -> u32 {
 /// shifted by one, time at 0), and the road's rates as inputs whose `derivative` is their
 /// height, held until set again.
 pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
-    let variables = variables();
-    let mut units: Vec<&str> = variables.iter().map(|v| v.unit).collect();
+    let variables = variables(vehicle);
+    let mut units: Vec<&str> = variables
+        .iter()
+        .map(|v| v.unit)
+        .filter(|u| !u.is_empty())
+        .collect();
     units.push("s");
     units.sort_unstable();
     units.dedup();
@@ -311,7 +363,7 @@ pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
     let _ = writeln!(
         x,
         r#"<fmiModelDescription fmiVersion="3.0" modelName="fullcar" instantiationToken="{}" description="{}" author="the fullcar developers" version="{}" generationTool="fullcar {}" variableNamingConvention="structured">"#,
-        guid(car_toml),
+        guid(car_toml, 3),
         escape(&format!(
             "14-DOF full car with a passenger seat ({}): exact first-order-hold steps for a road linear over each communication step",
             describe(vehicle)
@@ -337,12 +389,16 @@ pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
         let vr = reference3(k);
         let name = escape(&v.name);
         let description = escape(&v.description);
-        let unit = escape(v.unit);
+        let unit = if v.unit.is_empty() {
+            String::new()
+        } else {
+            format!(r#" unit="{}""#, escape(v.unit))
+        };
         match v.kind {
             Kind::Road(w) => {
                 let _ = writeln!(
                     x,
-                    r#"    <Float64 name="{name}" valueReference="{vr}" description="{description}" causality="input" variability="continuous" unit="{unit}" start="0"/>"#
+                    r#"    <Float64 name="{name}" valueReference="{vr}" description="{description}" causality="input" variability="continuous"{unit} start="0"/>"#
                 );
                 let _ = writeln!(
                     x,
@@ -352,16 +408,16 @@ pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
                 );
             }
             Kind::Parameter(i) => {
-                let start = vehicle.params.get(PARAMETERS[i].name).unwrap_or(f64::NAN);
+                let start = start_value(vehicle, i);
                 let _ = writeln!(
                     x,
-                    r#"    <Float64 name="{name}" valueReference="{vr}" description="{description}" causality="parameter" variability="fixed" unit="{unit}" start="{start:?}"/>"#
+                    r#"    <Float64 name="{name}" valueReference="{vr}" description="{description}" causality="parameter" variability="fixed"{unit} start="{start:?}"/>"#
                 );
             }
             _ => {
                 let _ = writeln!(
                     x,
-                    r#"    <Float64 name="{name}" valueReference="{vr}" description="{description}" causality="output" variability="continuous" unit="{unit}"/>"#
+                    r#"    <Float64 name="{name}" valueReference="{vr}" description="{description}" causality="output" variability="continuous"{unit}/>"#
                 );
             }
         }
@@ -391,8 +447,12 @@ mod tests {
 
     #[test]
     fn the_table_has_every_variable_once() {
-        let v = variables();
-        assert_eq!(v.len(), 4 + 3 * 14 + 2 + 8 + PARAMETERS.len());
+        let v = variables(&Vehicle::default());
+        assert_eq!(
+            v.len(),
+            4 + 3 * 14 + 2 + 8 + fullcar::model::PARAMETERS.len() + 4,
+            "Table 1 and the stops' stiffnesses (their clearances need a stop)"
+        );
         let mut names: Vec<&str> = v.iter().map(|v| v.name.as_str()).collect();
         names.sort_unstable();
         names.dedup();
@@ -401,8 +461,13 @@ mod tests {
 
     #[test]
     fn the_guid_follows_the_car() {
-        assert_eq!(guid("a = 1"), guid("a = 1"));
-        assert_ne!(guid("a = 1"), guid("a = 2"));
-        assert_eq!(guid("x").len(), 38);
+        assert_eq!(guid("a = 1", 2), guid("a = 1", 2));
+        assert_ne!(guid("a = 1", 2), guid("a = 2", 2));
+        assert_ne!(
+            guid("a = 1", 2),
+            guid("a = 1", 3),
+            "the versions' references differ"
+        );
+        assert_eq!(guid("x", 2).len(), 38);
     }
 }

@@ -221,7 +221,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Ok(t) => t,
             Err(e) => return refuse(format!("cannot read {}: {e}", file.display())),
         };
-        let expected = guid(&toml);
+        let expected = guid(&toml, 2);
         if text(fmu_guid).as_deref() != Some(expected.as_str()) {
             return refuse(format!(
                 "the GUID given is not this FMU's {expected}: the model description and the resources do not belong together"

@@ -16,7 +16,7 @@
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::panic::catch_unwind;
 
-use crate::description::{TIME_REFERENCE, guid, variable_count};
+use crate::description::{TIME_REFERENCE, guid};
 use crate::ffi::{slice, slice_mut, text};
 use crate::slave::Slave;
 
@@ -74,14 +74,13 @@ enum Reference {
     Rate(usize),
 }
 
-fn reference(vr: u32) -> Result<Reference, String> {
+fn reference(vr: u32, count: usize) -> Result<Reference, String> {
     if vr == TIME_REFERENCE {
         return Ok(Reference::Time);
     }
     if (1000..1004).contains(&vr) {
         return Ok(Reference::Rate((vr - 1000) as usize));
     }
-    let count = variable_count();
     match (vr as usize).checked_sub(1) {
         Some(index) if index < count => Ok(Reference::Variable(index)),
         _ => Err(format!(
@@ -129,7 +128,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             Ok(t) => t,
             Err(e) => return refuse(format!("cannot read {}: {e}", file.display())),
         };
-        let expected = guid(&toml);
+        let expected = guid(&toml, 3);
         if text(token).as_deref() != Some(expected.as_str()) {
             return refuse(format!(
                 "the instantiation token given is not this FMU's {expected}: the model description and the resources do not belong together"
@@ -236,7 +235,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
             return Err("fmi3GetFloat64: null array".into());
         };
         for (r, v) in vr.iter().zip(values.iter_mut()) {
-            *v = match reference(*r)? {
+            *v = match reference(*r, s.variable_count())? {
                 Reference::Time => s.time(),
                 Reference::Rate(w) => s.rate(w).unwrap_or(0.0),
                 Reference::Variable(i) => s.get(i)?,
@@ -266,7 +265,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
             return Err("fmi3SetFloat64: null array".into());
         };
         for (r, v) in vr.iter().zip(values) {
-            match reference(*r)? {
+            match reference(*r, s.variable_count())? {
                 Reference::Time => {
                     return Err("time is the independent variable: it cannot be set".into());
                 }
@@ -418,16 +417,19 @@ mod tests {
 
     #[test]
     fn value_references_name_time_the_variables_and_the_rates() {
-        assert!(matches!(reference(0), Ok(Reference::Time)));
-        assert!(matches!(reference(1), Ok(Reference::Variable(0))));
-        assert!(matches!(reference(1003), Ok(Reference::Rate(3))));
-        let count = variable_count() as u32;
-        assert!(matches!(reference(count), Ok(Reference::Variable(i)) if i as u32 == count - 1));
-        assert!(reference(count + 1).is_err());
-        assert!(reference(1004).unwrap_err().contains("1004"));
+        let vehicle = fullcar::model::Vehicle::default();
+        let variables = crate::variables(&vehicle);
+        let n = variables.len();
+        assert!(matches!(reference(0, n), Ok(Reference::Time)));
+        assert!(matches!(reference(1, n), Ok(Reference::Variable(0))));
+        assert!(matches!(reference(1003, n), Ok(Reference::Rate(3))));
+        let count = n as u32;
+        assert!(matches!(reference(count, n), Ok(Reference::Variable(i)) if i as u32 == count - 1));
+        assert!(reference(count + 1, n).is_err());
+        assert!(reference(1004, n).unwrap_err().contains("1004"));
         // The rates' targets: the first four variables are the road heights.
-        for w in 0..4 {
-            assert_eq!(crate::variables()[w].kind, crate::Kind::Road(w));
+        for (w, var) in variables.iter().take(4).enumerate() {
+            assert_eq!(var.kind, crate::Kind::Road(w));
         }
     }
 }

@@ -1,18 +1,61 @@
 //! One FMU instance as plain Rust: its phase, parameters, inputs and state, and its exact step.
 //! The C interface (`ffi`) only translates to and from it.
 
-use std::collections::HashMap;
-
 use fullcar::analysis::closed_loop;
-use fullcar::model::{FullCar, ModelVariant, N_WHEELS, PARAMETERS, Vehicle};
+use fullcar::model::settings::entries;
+use fullcar::model::{FullCar, ModelVariant, N_WHEELS, Value, Vehicle};
 use fullcar::numerics::{
     Discrete, Input, LinearStepper, Method, Mode, ModeCache, N_STATE, PwlModel, Row,
     SEAT_WEIGHTINGS, Sample, Signal, Stepper, System,
 };
 
-use crate::description::{Kind, Var, variables};
+use crate::description::{Kind, Var, start_value, variables};
 
 // `variables()` allocates its table: an instance keeps its own copy (`Slave::variables`).
+
+/// The step maps of the communication step sizes met most recently, at most
+/// [`StepCache::CAPACITY`] of them: a master that varies its step every step costs a map per
+/// step, not memory without bound.
+struct StepCache<T> {
+    /// `(h.to_bits(), map)`, the most recently used last.
+    maps: Vec<(u64, T)>,
+}
+
+impl<T> StepCache<T> {
+    /// Step sizes kept: a master alternating among a few sizes keeps them all.
+    const CAPACITY: usize = 8;
+
+    fn new() -> Self {
+        Self { maps: Vec::new() }
+    }
+
+    /// The map of step `key`, made by `make` when it is not kept (the least recently used
+    /// dropped when full).
+    fn get_or_try_insert(
+        &mut self,
+        key: u64,
+        make: impl FnOnce() -> Result<T, String>,
+    ) -> Result<&mut T, String> {
+        match self.maps.iter().position(|(k, _)| *k == key) {
+            Some(at) => {
+                let entry = self.maps.remove(at);
+                self.maps.push(entry);
+            }
+            None => {
+                if self.maps.len() == Self::CAPACITY {
+                    self.maps.remove(0);
+                }
+                self.maps.push((key, make()?));
+            }
+        }
+        let last = self.maps.len() - 1;
+        Ok(&mut self.maps[last].1)
+    }
+
+    fn len(&self) -> usize {
+        self.maps.len()
+    }
+}
 
 /// Where an instance is in the FMI 2.0 co-simulation state machine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,8 +78,8 @@ struct Built {
     psi: Vec<f64>,
     /// Whether `psi` is of the current state and road heights.
     psi_current: bool,
-    linear: HashMap<u64, Discrete>,
-    piecewise: HashMap<u64, ModeCache>,
+    linear: StepCache<Discrete>,
+    piecewise: StepCache<ModeCache>,
     events: usize,
 }
 
@@ -58,8 +101,8 @@ impl Slave {
     pub fn new(vehicle: Vehicle) -> Self {
         Self {
             base: vehicle.clone(),
+            variables: variables(&vehicle),
             vehicle,
-            variables: variables(),
             phase: Phase::Instantiated,
             time: 0.0,
             u: [0.0; N_WHEELS],
@@ -78,6 +121,18 @@ impl Slave {
     /// The rate set for a road height, m/s.
     pub fn rate(&self, wheel: usize) -> Option<f64> {
         self.du.get(wheel).copied()
+    }
+
+    /// How many variables the instance has (value references 0 to this less one).
+    pub fn variable_count(&self) -> usize {
+        self.variables.len()
+    }
+
+    /// How many step maps the instance keeps (at most [`StepCache::CAPACITY`] per kind).
+    pub fn cached_steps(&self) -> usize {
+        self.built
+            .as_ref()
+            .map_or(0, |b| b.linear.len() + b.piecewise.len())
     }
 
     /// The phase.
@@ -184,8 +239,8 @@ impl Slave {
                 x: vec![0.0; order],
                 psi,
                 psi_current: false,
-                linear: HashMap::new(),
-                piecewise: HashMap::new(),
+                linear: StepCache::new(),
+                piecewise: StepCache::new(),
                 events: 0,
             });
         }
@@ -203,11 +258,7 @@ impl Slave {
             .ok_or_else(|| unknown(reference, self.variables.len()))?;
         match kind {
             Kind::Road(w) => Ok(self.u[w]),
-            Kind::Parameter(i) => self
-                .vehicle
-                .params
-                .get(PARAMETERS[i].name)
-                .ok_or_else(|| unknown(reference, self.variables.len())),
+            Kind::Parameter(i) => Ok(start_value(&self.vehicle, i)),
             _ => {
                 let u = self.u;
                 let built = self.build()?;
@@ -258,8 +309,7 @@ impl Slave {
                     ));
                 }
                 self.vehicle
-                    .params
-                    .set(PARAMETERS[i].name, value)
+                    .set_value(&entries()[i].name, Value::Number(value))
                     .map_err(|e| e.to_string())?;
                 self.built = None;
                 Ok(())
@@ -329,12 +379,11 @@ impl Slave {
         let key = h.to_bits();
         let mut x = built.x.clone();
         if built.system.nonlinear().is_empty() {
-            if !built.linear.contains_key(&key) {
-                let discrete = Discrete::new(&built.system, h, Method::Exact)
-                    .map_err(|e| format!("the step {h} s cannot be taken: {e}"))?;
-                built.linear.insert(key, discrete);
-            }
-            let discrete = &built.linear[&key];
+            let system = &built.system;
+            let discrete = built.linear.get_or_try_insert(key, || {
+                Discrete::new(system, h, Method::Exact)
+                    .map_err(|e| format!("the step {h} s cannot be taken: {e}"))
+            })?;
             LinearStepper::new(discrete).step(&mut x, &u0, &u1);
         } else {
             let model = PwlModel::new(&built.system, h)
@@ -352,7 +401,9 @@ impl Slave {
                 .iter()
                 .map(|e| e.law.segment(e.variable.eval(&sample)) as u16)
                 .collect();
-            let cache = built.piecewise.entry(key).or_default();
+            let cache = built
+                .piecewise
+                .get_or_try_insert(key, || Ok(ModeCache::default()))?;
             model.step(cache, &mut mode, &mut x, &u0, &u1, &mut built.events);
         }
         if !x.iter().all(|v| v.is_finite()) {

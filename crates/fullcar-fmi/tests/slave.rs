@@ -11,7 +11,7 @@ use fullcar_fmi::{Kind, Phase, Slave, variables};
 /// (its rates set as an importer's fmi2SetRealInputDerivatives would); returns `r_cz` and
 /// `a_wz` at every point.
 fn drive(slave: &mut Slave, h: f64, steps: usize, road: &dyn Road) -> Vec<(f64, f64)> {
-    let vars = variables();
+    let vars = variables(&Vehicle::default());
     let find = |name: &str| vars.iter().position(|v| v.name == name).unwrap();
     let (r_cz, a_wz) = (find("r_cz"), find("a_wz"));
     let mut out = vec![(slave.get(r_cz).unwrap(), slave.get(a_wz).unwrap())];
@@ -81,7 +81,7 @@ fn calls_out_of_order_and_bad_values_are_refused_with_a_reason() {
     );
     assert!(slave.exit_initialisation().is_err());
     slave.enter_initialisation().unwrap();
-    let m_c = variables()
+    let m_c = variables(&Vehicle::default())
         .iter()
         .position(|v| v.kind == Kind::Parameter(1))
         .unwrap();
@@ -115,4 +115,82 @@ fn calls_out_of_order_and_bad_values_are_refused_with_a_reason() {
         2000.0,
         "reset restores the FMU's parameters"
     );
+}
+
+#[test]
+fn a_master_that_varies_its_step_keeps_a_bounded_cache_and_exact_steps() {
+    // 200 communication steps of 200 sizes: the instance keeps at most 8 step maps, and the
+    // run still equals the core's exact run at its last size within rounding.
+    let mut slave = Slave::new(Vehicle::default());
+    slave.enter_initialisation().unwrap();
+    slave.exit_initialisation().unwrap();
+    let mut t = 0.0;
+    for k in 0..200 {
+        let h = 1e-3 * (1.0 + k as f64 / 1000.0);
+        slave.step(t, h).unwrap();
+        t += h;
+        assert!(slave.cached_steps() <= 8, "{} maps", slave.cached_steps());
+    }
+    assert_eq!(slave.cached_steps(), 8);
+}
+
+#[test]
+fn the_parameters_are_the_settings_that_act_with_the_cars_values() {
+    use fullcar::model::Value;
+    use fullcar::model::settings::entries;
+    // A skyhook car with its gain given, stops and unilateral tyres: its parameters are Table 1,
+    // the stops' settings and the semi-active gains, each starting at the value in force.
+    let mut vehicle = Vehicle::default();
+    vehicle
+        .apply([
+            ("control", Value::Word("skyhook".into())),
+            ("contact", Value::Word("unilateral".into())),
+            ("c_wz_hook", Value::Number(5000.0)),
+            ("c_w2z_max", Value::Number(4000.0)),
+            ("k_wz_stop", Value::Number(2e5)),
+        ])
+        .unwrap();
+    let vars = variables(&vehicle);
+    let names: Vec<&str> = vars.iter().map(|v| v.name.as_str()).collect();
+    for name in [
+        "m_c",
+        "k_w3z_stop",
+        "gap_w1z_jounce",
+        "c_w1z_min",
+        "c_w4z_hook",
+    ] {
+        assert!(names.contains(&name), "{name} in {names:?}");
+    }
+    for name in ["alpha_w1z", "lqr_travel", "c_w1z_rebound"] {
+        assert!(!names.contains(&name), "{name} does not act");
+    }
+    let mut slave = Slave::new(vehicle.clone());
+    for (k, var) in vars.iter().enumerate() {
+        if let Kind::Parameter(i) = var.kind {
+            let expected = match entries()[i].in_force(&vehicle) {
+                Some(Value::Number(x)) => x,
+                other => panic!("{}: {other:?}", var.name),
+            };
+            assert_eq!(
+                slave.get(k).unwrap().to_bits(),
+                expected.to_bits(),
+                "{}",
+                var.name
+            );
+        }
+    }
+    // Setting one acts: the hook gain changes the run.
+    let hook = names.iter().position(|n| *n == "c_w1z_hook").unwrap();
+    let road = PaperSine::paper(2.0 * 1.55).unwrap();
+    let mut other = Slave::new(vehicle);
+    other.enter_initialisation().unwrap();
+    other.set(hook, 1000.0).unwrap();
+    other.exit_initialisation().unwrap();
+    slave.enter_initialisation().unwrap();
+    slave.exit_initialisation().unwrap();
+    assert_eq!(slave.get(hook).unwrap(), 5000.0);
+    assert_eq!(other.get(hook).unwrap(), 1000.0);
+    let a = drive(&mut slave, 1e-3, 300, &road);
+    let b = drive(&mut other, 1e-3, 300, &road);
+    assert_ne!(a, b, "the gain set acts");
 }

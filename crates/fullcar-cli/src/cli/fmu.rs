@@ -150,7 +150,7 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         "fullcar fmu: FMI {}.0 co-simulation FMU of the car ({}) for {platform}, {} variables: inputs r_1..r_4 (m){}, outputs the 14 coordinates, their rates and accelerations, a_wz, a_wy, tyre loads and forces; parameters as in `fullcar params`",
         args.fmi_version,
         crate::output::describe_nonlinear(&vehicle.nonlinear),
-        fullcar_fmi::variables().len() + if version3 { 5 } else { 0 },
+        fullcar_fmi::variables(&vehicle).len() + if version3 { 5 } else { 0 },
         if version3 {
             " and their rates der(r_1)..der(r_4) (m/s)"
         } else {
