@@ -128,7 +128,7 @@ impl Slave {
         self.variables.len()
     }
 
-    /// How many step maps the instance keeps (at most [`StepCache::CAPACITY`] per kind).
+    /// How many step maps the instance keeps (at most 8 per kind: linear and piecewise linear).
     pub fn cached_steps(&self) -> usize {
         self.built
             .as_ref()

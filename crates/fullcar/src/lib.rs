@@ -81,10 +81,12 @@ pub mod config;
 mod error;
 pub mod model;
 mod names;
+mod words;
 pub mod numerics;
 pub mod road;
 
-pub use error::{Error, ErrorKind, Num, Plain, Setting, Vocabulary, significant};
+pub use error::{Error, ErrorKind};
+pub use words::{Num, Plain, Setting, Vocabulary, significant};
 
 /// The README's Rust examples, compiled and run as doctests so that they work as pasted.
 #[cfg(doctest)]

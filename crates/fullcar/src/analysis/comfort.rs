@@ -84,7 +84,7 @@ impl ComfortError {
     }
 }
 
-crate::error::display_with_plain_names!(ComfortError);
+crate::words::display_with_plain_names!(ComfortError);
 
 impl ComfortSettings {
     /// Checks the comfort factors, and gives the running-r.m.s. window in samples for a run of

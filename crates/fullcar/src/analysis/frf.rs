@@ -99,7 +99,7 @@ impl FrfError {
     }
 }
 
-crate::error::display_with_plain_names!(FrfError);
+crate::words::display_with_plain_names!(FrfError);
 
 impl Response {
     /// Every response name: the coordinates and their derivatives in the order of the simulate

@@ -6,7 +6,7 @@ use super::comfort::ComfortSettings;
 use super::control::{ActuatorMetrics, actuator_metrics, closed_loop};
 use super::modes::undamped_modes;
 use super::outputs::{RunSummary, simulate_and_summarise};
-use crate::error::{Setting, Vocabulary};
+use crate::words::{Setting, Vocabulary};
 use crate::model::{FullCar, ModelVariant, N_WHEELS, Vehicle};
 use crate::numerics::{RunSettings, Trajectory};
 use crate::road::{Road, RoadSpec};

@@ -205,7 +205,7 @@ impl SweepError {
     }
 }
 
-crate::error::display_with_plain_names!(SweepError);
+crate::words::display_with_plain_names!(SweepError);
 
 impl From<ParamError> for SweepError {
     fn from(error: ParamError) -> Self {

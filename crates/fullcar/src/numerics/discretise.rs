@@ -158,7 +158,7 @@ impl DiscretiseError {
     }
 }
 
-crate::error::display_with_plain_names!(DiscretiseError);
+crate::words::display_with_plain_names!(DiscretiseError);
 
 /// The step-to-step map `x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1]` for one step `dt`, of the car
 /// and of any weighting filters appended to it.

@@ -131,7 +131,7 @@ impl From<DiscretiseError> for RunError {
     }
 }
 
-crate::error::display_with_plain_names!(RunError);
+crate::words::display_with_plain_names!(RunError);
 
 /// The settings of one run at constant speed.
 #[derive(Clone, Copy, Debug, PartialEq)]
