@@ -81,9 +81,9 @@ pub mod config;
 mod error;
 pub mod model;
 mod names;
-mod words;
 pub mod numerics;
 pub mod road;
+mod words;
 
 pub use error::{Error, ErrorKind};
 pub use words::{Num, Plain, Setting, Vocabulary, significant};

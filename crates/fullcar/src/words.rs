@@ -140,4 +140,3 @@ macro_rules! display_with_plain_names {
     };
 }
 pub(crate) use display_with_plain_names;
-

@@ -7,7 +7,8 @@ use std::time::Instant;
 
 use clap::Args;
 use fullcar::analysis::{
-    Constraint, OptimiseSettings, Outputs, Relation, RunLength, SweepBase, Variable, optimise,
+    Constraint, DesignRow, OptimiseSettings, Outputs, Relation, RunLength, SweepBase, Variable,
+    optimise,
 };
 use fullcar::model::Vehicle;
 
@@ -362,123 +363,21 @@ const REPORT_FILES: [&str; 5] = [
     "best.toml",
 ];
 
-/// One car on one road, for the design report.
-struct DesignRow {
-    design: &'static str,
-    road: &'static str,
-    summary: fullcar::analysis::RunSummary,
-    actuators: Option<[fullcar::analysis::ActuatorMetrics; 4]>,
-}
-
-impl DesignRow {
-    fn comfort(&self) -> f64 {
-        self.summary.comfort.map_or(f64::NAN, |c| c.seat_z.rms)
-    }
-    fn a_v(&self) -> f64 {
-        self.summary.comfort.map_or(f64::NAN, |c| c.a_v)
-    }
-    fn vdv(&self) -> f64 {
-        self.summary.comfort.map_or(f64::NAN, |c| c.seat_z.vdv)
-    }
-    fn road_holding(&self) -> f64 {
-        self.summary
-            .road_holding
-            .map_or(f64::NAN, |r| r.rms_dynamic_load.iter().sum::<f64>() / 4.0)
-    }
-    fn unloading(&self) -> f64 {
-        self.summary.road_holding.map_or(f64::NAN, |r| {
-            r.unloading_ratio.iter().copied().fold(0.0, f64::max)
-        })
-    }
-    fn travel(&self) -> f64 {
-        self.summary.working_space.map_or(f64::NAN, |w| {
-            w.deflections[..4].iter().map(|d| d.0).fold(0.0, f64::max)
-        })
-    }
-    fn force_rms(&self) -> f64 {
-        self.actuators.map_or(f64::NAN, |a| {
-            a.iter().map(|m| m.force_rms).fold(0.0, f64::max)
-        })
-    }
-    fn power_mean(&self) -> f64 {
-        self.actuators
-            .map_or(f64::NAN, |a| a.iter().map(|m| m.power_mean).sum())
-    }
-}
-
-/// The four cars of the report on its two roads at 20 m/s, each run once and recorded.
+/// The four cars of the report on its two roads at 20 m/s, each run once (the core's
+/// comparison).
 fn design_rows(
     args: &OptimiseArgs,
     base: &Vehicle,
     best: &Vehicle,
 ) -> anyhow::Result<Vec<DesignRow>> {
-    use fullcar::model::Control;
-    let with = |control: Control| {
-        let mut v = base.clone();
-        v.nonlinear.control = control;
-        if control.is_semi_active() {
-            // The semi-active valve replaces whatever passive law the base car has.
-            v.nonlinear.dampers = Default::default();
-        }
-        v
-    };
-    let designs = [
-        ("passive, base car", base.clone()),
-        ("passive, optimised", best.clone()),
-        ("skyhook", with(Control::Skyhook)),
-        ("LQR", with(Control::Lqr)),
-    ];
-    let seed = args.road.seed.unwrap_or(0);
-    let roads = [
-        ("the paper's sine", fullcar::road::RoadSpec::default()),
-        (
-            "ISO 8608 class C",
-            fullcar::road::RoadSpec::Iso8608(fullcar::road::Iso8608Settings {
-                seed,
-                ..Default::default()
-            }),
-        ),
-    ];
-    let run = fullcar::numerics::RunSettings {
-        speed: 20.0,
+    let settings = fullcar::analysis::DesignComparison {
+        variant: args.run.model.into(),
+        seed: args.road.seed.unwrap_or(0),
         duration: args.duration,
         dt: args.run.dt,
-        method: fullcar::numerics::Method::Exact,
+        comfort: args.comfort.settings(),
     };
-    let mut rows = Vec::new();
-    for (road_name, spec) in &roads {
-        for (design, vehicle) in &designs {
-            let car = fullcar::model::FullCar::with_variant(&vehicle.params, args.run.model.into())
-                .map_err(fullcar::Error::from)?;
-            // Closed once, for the run and for the actuators' report.
-            let car = fullcar::analysis::closed_loop(&car, &vehicle.nonlinear)
-                .map_err(fullcar::Error::from)?;
-            let road = spec
-                .build(car.wheelbase(), run.speed * run.duration)
-                .map_err(fullcar::Error::from)?;
-            let (trajectory, summary) = fullcar::analysis::simulate_and_summarise(
-                &car,
-                &vehicle.nonlinear,
-                road.as_ref(),
-                &run,
-                &args.comfort.settings(),
-            )?;
-            let elements = vehicle.nonlinear.elements(&car, &car.static_tyre_loads());
-            let actuators = fullcar::analysis::actuator_metrics(
-                &car,
-                &vehicle.nonlinear,
-                &elements,
-                &trajectory,
-            );
-            rows.push(DesignRow {
-                design,
-                road: road_name,
-                summary,
-                actuators,
-            });
-        }
-    }
-    Ok(rows)
+    Ok(fullcar::analysis::compare_designs(base, best, &settings)?)
 }
 
 /// A number for the report's table: six significant digits, `–` for none.

@@ -2,6 +2,7 @@
 
 mod comfort;
 mod control;
+mod designs;
 mod frf;
 mod history;
 mod matrices;
@@ -22,6 +23,7 @@ pub use control::{
     ActuatorMetrics, LinearModel, LqrDesign, actuator_metrics, closed_loop, linear_model,
     lqr_design,
 };
+pub use designs::{DesignComparison, DesignRow, compare_designs};
 pub use frf::{
     Derivative, FrfError, MAX_FREQUENCIES, Response, RoadInput, frequency_response,
     log_frequencies, steady_state_against_speed, unwrapped_phase_deg,

@@ -6,10 +6,10 @@ use super::comfort::ComfortSettings;
 use super::control::{ActuatorMetrics, actuator_metrics, closed_loop};
 use super::modes::undamped_modes;
 use super::outputs::{RunSummary, simulate_and_summarise};
-use crate::words::{Setting, Vocabulary};
 use crate::model::{FullCar, ModelVariant, N_WHEELS, Vehicle};
 use crate::numerics::{RunSettings, Trajectory};
 use crate::road::{Road, RoadSpec};
+use crate::words::{Setting, Vocabulary};
 use crate::{Num, significant};
 
 /// Something about a run its user should know: the result stands, but may not say what they
