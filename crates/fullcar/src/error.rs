@@ -7,17 +7,8 @@
 
 use std::fmt;
 
+pub use crate::words::ErrorKind;
 use crate::words::{Plain, Vocabulary};
-
-/// What kind of failure an error is, for a face to choose its response (an exit code, an
-/// exception type).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ErrorKind {
-    /// A value, a name or a file's content that is not allowed.
-    BadInput,
-    /// A file that could not be read.
-    Io,
-}
 
 /// Every error the library reports.
 #[derive(Debug)]
@@ -94,6 +85,18 @@ from_errors!(
     Config(crate::config::ConfigError),
     Outputs(crate::analysis::OutputsError),
 );
+
+impl From<crate::analysis::AnalysisError> for Error {
+    fn from(error: crate::analysis::AnalysisError) -> Self {
+        use crate::analysis::AnalysisError as A;
+        match error {
+            A::Param(e) => Error::Param(e),
+            A::Road(e) => Error::Road(e),
+            A::Run(e) => Error::Run(e),
+            A::Comfort(e) => Error::Comfort(e),
+        }
+    }
+}
 
 impl From<crate::analysis::PlanError> for Error {
     fn from(error: crate::analysis::PlanError) -> Self {

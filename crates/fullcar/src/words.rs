@@ -140,3 +140,13 @@ macro_rules! display_with_plain_names {
     };
 }
 pub(crate) use display_with_plain_names;
+
+/// What kind of failure an error is, for a face to choose its response (an exit code, an
+/// exception type).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// A value, a name or a file's content that is not allowed.
+    BadInput,
+    /// A file that could not be read.
+    Io,
+}

@@ -377,7 +377,7 @@ fn design_rows(
         dt: args.run.dt,
         comfort: args.comfort.settings(),
     };
-    Ok(fullcar::analysis::compare_designs(base, best, &settings)?)
+    Ok(fullcar::analysis::compare_designs(base, best, &settings).map_err(fullcar::Error::from)?)
 }
 
 /// A number for the report's table: six significant digits, `–` for none.

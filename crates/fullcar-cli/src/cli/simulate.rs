@@ -105,7 +105,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         &spec,
         &settings,
         &args.comfort.settings(),
-    )?;
+    )
+    .map_err(fullcar::Error::from)?;
     // After the run: a refused setting is the one line said.
     for warning in &warnings {
         super::print_warning(warning);

@@ -88,7 +88,7 @@ pub fn compare_designs(
     base: &Vehicle,
     best: &Vehicle,
     settings: &DesignComparison,
-) -> Result<Vec<DesignRow>, crate::Error> {
+) -> Result<Vec<DesignRow>, super::run::AnalysisError> {
     let with = |control: Control| {
         let mut v = base.clone();
         v.nonlinear.control = control;
@@ -105,8 +105,14 @@ pub fn compare_designs(
         v
     };
     let designs = [
-        (format!("{}, base car", base.nonlinear.control.name()), base.clone()),
-        (format!("{}, optimised", best.nonlinear.control.name()), best.clone()),
+        (
+            format!("{}, base car", base.nonlinear.control.name()),
+            base.clone(),
+        ),
+        (
+            format!("{}, optimised", best.nonlinear.control.name()),
+            best.clone(),
+        ),
         ("skyhook".to_string(), with(Control::Skyhook)),
         ("LQR".to_string(), with(Control::Lqr)),
     ];

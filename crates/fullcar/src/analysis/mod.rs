@@ -43,7 +43,7 @@ pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,
 };
 pub use peaks::{Peak, ResponsePeaks, peaks};
-pub use run::{Run, RunWarning, run, sampling_warnings};
+pub use run::{AnalysisError, Run, RunWarning, run, sampling_warnings};
 pub use studies::{
     Check, Claim, Finding, ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION,
     STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, SpeedStudy, StudySettings, Tolerance, UnilateralStudy,

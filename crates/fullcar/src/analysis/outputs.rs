@@ -539,8 +539,8 @@ pub fn simulate_and_summarise(
     road: &dyn Road,
     settings: &RunSettings,
     comfort: &ComfortSettings,
-) -> Result<(Trajectory, RunSummary), crate::Error> {
-    let car = &super::control::closed_loop(car, nonlinear).map_err(crate::Error::Param)?;
+) -> Result<(Trajectory, RunSummary), super::run::AnalysisError> {
+    let car = &super::control::closed_loop(car, nonlinear)?;
     let plan = Plan::new(
         car,
         nonlinear,

@@ -12,6 +12,64 @@ use crate::road::{Road, RoadSpec};
 use crate::words::{Setting, Vocabulary};
 use crate::{Num, significant};
 
+/// Why a run could not be made: a setting of the car, of the road, of the run or of its
+/// comfort weighting. (The library's [`crate::Error`] gathers it with the others.)
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum AnalysisError {
+    /// A setting of the car.
+    Param(crate::model::ParamError),
+    /// A setting of the road.
+    Road(crate::road::RoadError),
+    /// A setting of the run, or a run gone wrong.
+    Run(crate::numerics::RunError),
+    /// The comfort settings.
+    Comfort(super::comfort::ComfortError),
+}
+
+impl AnalysisError {
+    /// The error in words, settings named in `words`.
+    pub fn describe(&self, words: &dyn Vocabulary) -> String {
+        match self {
+            AnalysisError::Param(e) => e.to_string(),
+            AnalysisError::Road(e) => e.to_string(),
+            AnalysisError::Run(e) => e.describe(words),
+            AnalysisError::Comfort(e) => e.describe(words),
+        }
+    }
+}
+
+crate::words::display_with_plain_names!(AnalysisError);
+
+impl From<crate::model::ParamError> for AnalysisError {
+    fn from(e: crate::model::ParamError) -> Self {
+        AnalysisError::Param(e)
+    }
+}
+impl From<crate::road::RoadError> for AnalysisError {
+    fn from(e: crate::road::RoadError) -> Self {
+        AnalysisError::Road(e)
+    }
+}
+impl From<crate::numerics::RunError> for AnalysisError {
+    fn from(e: crate::numerics::RunError) -> Self {
+        AnalysisError::Run(e)
+    }
+}
+impl From<crate::numerics::DiscretiseError> for AnalysisError {
+    fn from(e: crate::numerics::DiscretiseError) -> Self {
+        AnalysisError::Run(e.into())
+    }
+}
+impl From<super::outputs::PlanError> for AnalysisError {
+    fn from(e: super::outputs::PlanError) -> Self {
+        match e {
+            super::outputs::PlanError::Comfort(e) => AnalysisError::Comfort(e),
+            super::outputs::PlanError::Nonlinear(e) => AnalysisError::Param(e),
+        }
+    }
+}
+
 /// Something about a run its user should know: the result stands, but may not say what they
 /// think.
 #[derive(Clone, Debug, PartialEq)]
@@ -159,7 +217,7 @@ pub fn run(
     spec: &RoadSpec,
     settings: &RunSettings,
     comfort: &ComfortSettings,
-) -> Result<Run, crate::Error> {
+) -> Result<Run, AnalysisError> {
     vehicle.validate()?;
     settings.steps()?;
     let passive = FullCar::with_variant(&vehicle.params, variant)?;

@@ -17,6 +17,7 @@ mod reduce;
 mod riccati;
 mod simulate;
 mod state_space;
+mod stepper;
 mod system;
 mod weighting;
 
@@ -30,9 +31,10 @@ pub use pwl::{Mode, ModeCache, ModeMap, PwlModel, PwlStepper};
 pub use reduce::{Accumulator, Excursions, Probe, Reduced, Reducer};
 pub use riccati::{RiccatiError, RiccatiSolution, care, lyapunov, riccati_residual};
 pub use simulate::{
-    LinearStepper, MAX_SAMPLES, MAX_SPEED, RunError, RunSettings, Stepper, Trajectory,
-    run_from_rest, run_system, sample_road, simulate, simulate_nonlinear, step, trajectory_bytes,
+    MAX_SAMPLES, MAX_SPEED, RunError, RunSettings, Trajectory, run_from_rest, run_system,
+    sample_road, simulate, simulate_nonlinear, step, trajectory_bytes,
 };
 pub use state_space::{Input, N_STATE, State, StateSpace};
+pub use stepper::{LinearStepper, Stepper};
 pub use system::{ElementRows, Row, Sample, Signal, System, Var};
 pub use weighting::{Weighting, WeightingParameters};

@@ -17,8 +17,8 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, DVector, SVector};
 
 use super::discretise::{DiscretiseError, MAX_EVENT_RATE, MAX_SCALE, first_order_hold};
-use super::simulate::Stepper;
 use super::state_space::{Input, N_STATE};
+use super::stepper::Stepper;
 use super::system::{ElementRows, Sample, System, Var};
 use crate::model::{N_DOF, N_WHEELS};
 
