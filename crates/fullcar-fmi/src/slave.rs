@@ -55,6 +55,10 @@ impl<T> StepCache<T> {
     fn len(&self) -> usize {
         self.maps.len()
     }
+
+    fn contains(&self, key: u64) -> bool {
+        self.maps.iter().any(|(k, _)| *k == key)
+    }
 }
 
 /// Where an instance is in the FMI 2.0 co-simulation state machine.
@@ -386,8 +390,13 @@ impl Slave {
             })?;
             LinearStepper::new(discrete).step(&mut x, &u0, &u1);
         } else {
-            let model = PwlModel::new(&built.system, h)
-                .map_err(|e| format!("the step {h} s cannot be taken: {e}"))?;
+            // A step size met before was checked then: its model is built without the checks.
+            let model = if built.piecewise.contains(key) {
+                PwlModel::accepted(&built.system, h)
+            } else {
+                PwlModel::new(&built.system, h)
+                    .map_err(|e| format!("the step {h} s cannot be taken: {e}"))?
+            };
             // The segments at the step's start, from the state and the heights set now (which
             // may have jumped since the last step's end).
             let sample = Sample {

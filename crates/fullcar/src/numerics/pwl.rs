@@ -90,6 +90,17 @@ pub struct PwlModel<'a> {
 }
 
 impl<'a> PwlModel<'a> {
+    /// The model of a step `dt` that [`PwlModel::new`] has accepted for this `system` before,
+    /// without its checks again: a co-simulation's communication steps repeat, and each new one
+    /// is checked once.
+    pub fn accepted(system: &'a System, dt: f64) -> Self {
+        Self {
+            system,
+            dt,
+            n: N_STATE + system.filter_order(),
+        }
+    }
+
     /// The model of `system` (with its nonlinear elements) stepped by `dt`, s.
     pub fn new(system: &'a System, dt: f64) -> Result<Self, DiscretiseError> {
         if !(dt.is_finite() && dt > 0.0) {
