@@ -24,6 +24,11 @@ fn prepare(dir: &Path) {
     std::fs::write(dir.join("bump.toml"), "type = \"bump\"\nheight = 0.05\n").unwrap();
     std::fs::write(dir.join("prof.csv"), "d,r,l\n0,0,0\n10,0.01,0\n40,0,0\n").unwrap();
     std::fs::write(dir.join("badprof.csv"), "d,r,l\n0,0,0\n1,x,0\n").unwrap();
+    std::fs::write(
+        dir.join("measured.toml"),
+        "type = \"measured\"\nfile = \"prof.csv\"\n",
+    )
+    .unwrap();
     std::fs::write(dir.join("old.csv"), "precious").unwrap();
     std::fs::write(dir.join("ro.csv"), "protected").unwrap();
     let mut readonly = std::fs::metadata(dir.join("ro.csv")).unwrap().permissions();
@@ -243,6 +248,37 @@ fn outputs_never_harm_what_was_there() {
             "simulate --road-file bump.toml --metrics bump.toml",
             2,
             "--road-file",
+        ),
+        // A profile a road file or a road setting names is an input too, however it is named.
+        case(
+            "simulate --road-file measured.toml --out prof.csv",
+            2,
+            "the input file of the road prof.csv",
+        ),
+        case(
+            "simulate --road-file measured.toml --metrics ./prof.csv",
+            2,
+            "file of the road",
+        ),
+        case(
+            "simulate --road measured --road-set file=prof.csv --out prof.csv",
+            2,
+            "file of the road",
+        ),
+        case(
+            "sweep --param speed --values 10,20 --road-file measured.toml --out prof.csv",
+            2,
+            "file of the road",
+        ),
+        case(
+            "road --road-file measured.toml --out prof.csv",
+            2,
+            "file of the road",
+        ),
+        case(
+            "optimise --minimise a_wz_rms --vary c_wz=500:4000 --road-file measured.toml --out prof.csv",
+            2,
+            "file of the road",
         ),
         case("simulate --out o.csv --metrics o.csv", 2, "same file"),
         case("simulate --out o.csv --metrics ./o.csv", 2, "same file"),

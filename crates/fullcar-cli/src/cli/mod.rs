@@ -265,8 +265,33 @@ impl RoadArgs {
             .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()))
     }
 
-    /// Records the road file and the measured profile as inputs.
-    fn declare_inputs(&self, outputs: &mut crate::output::OutputFiles) {
+    /// Records every file the road reads as an input: the road file, the measured profile,
+    /// and the profile the road file or `--road-set file=…` names.
+    fn declare_inputs(&self, road_set: &[String], outputs: &mut crate::output::OutputFiles) {
+        let Ok(settings) = road_assignments(road_set) else {
+            // A malformed --road-set is refused when the road is built.
+            return self.declare_given(outputs);
+        };
+        let request = RoadRequest {
+            kind: self.road.clone(),
+            file: self.road_file.clone(),
+            settings,
+            profile: self.road_csv.clone(),
+            settings_origin: "--road-set".into(),
+        };
+        for path in fullcar::config::road_inputs(&request) {
+            let flag = if Some(&path) == self.road_file.as_ref() {
+                "--road-file"
+            } else if Some(&path) == self.road_csv.as_ref() {
+                "--road-csv"
+            } else {
+                "file of the road"
+            };
+            outputs.input(flag, &path);
+        }
+    }
+
+    fn declare_given(&self, outputs: &mut crate::output::OutputFiles) {
         if let Some(path) = &self.road_file {
             outputs.input("--road-file", path);
         }

@@ -144,7 +144,7 @@ fn constraint(text: &str) -> Result<Constraint, Usage> {
 pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
-    args.road.declare_inputs(&mut outputs);
+    args.road.declare_inputs(&args.run.road_set, &mut outputs);
     let toml = outputs.add_optional("--out", args.out.as_ref())?;
     let history_file = outputs.add_optional("--history", args.history.as_ref())?;
     let csv_file = outputs.add_optional("--csv", args.csv.as_ref())?;

@@ -49,7 +49,7 @@ const MAX_ROAD_COMMAND_LENGTH: f64 = 1e4;
 pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
-    args.road.declare_inputs(&mut outputs);
+    args.road.declare_inputs(&args.road_set, &mut outputs);
     let csv = outputs.add_optional("--out", args.out.as_ref())?;
     let plots = outputs.add_plots("--plot", args.plot.as_ref())?;
     let params = args.model.vehicle()?.params;

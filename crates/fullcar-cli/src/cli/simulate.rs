@@ -67,7 +67,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     // Every output checked before any work: none may be an input or another output.
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
-    args.road.declare_inputs(&mut outputs);
+    args.road.declare_inputs(&args.run.road_set, &mut outputs);
     let csv = outputs.add_optional("--out", args.out.as_ref())?;
     let json = outputs.add_optional("--metrics", args.metrics.as_ref())?;
     let meta_file = outputs.add_optional("--meta", args.meta.as_ref())?;

@@ -139,7 +139,7 @@ impl Progress {
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
-    args.road.declare_inputs(&mut outputs);
+    args.road.declare_inputs(&args.run.road_set, &mut outputs);
     let csv = outputs.add_optional("--out", args.out.as_ref())?;
     let meta_file = outputs.add_optional("--meta", args.meta.as_ref())?;
     let values = match (args.from, args.to, args.step) {

@@ -12,7 +12,8 @@ pub use params::{
     vehicle_from_toml, vehicle_to_toml,
 };
 pub use roads::{
-    RoadRequest, read_profile_csv, read_road_file, road, road_to_toml, setting_value, sine_settings,
+    RoadRequest, read_profile_csv, read_road_file, road, road_inputs, road_to_toml, setting_value,
+    sine_settings,
 };
 
 use crate::model::ParamError;

@@ -41,6 +41,40 @@ pub fn setting_value(text: &str) -> toml::Value {
     }
 }
 
+/// Every file the road a request describes reads: the road file, the measured profile given
+/// beside it, and the profile a road file or a `file` setting names (relative to the road
+/// file's folder, as [`road`] reads it). A face declares them all as inputs, which no output
+/// may replace; a road file that cannot be read names no more (reading it is [`road`]'s error).
+pub fn road_inputs(request: &RoadRequest) -> Vec<PathBuf> {
+    let mut inputs: Vec<PathBuf> = request
+        .file
+        .iter()
+        .chain(&request.profile)
+        .cloned()
+        .collect();
+    let (table, base) = match &request.file {
+        Some(path) => (
+            read_text(path)
+                .ok()
+                .and_then(|text| text.parse::<toml::Table>().ok())
+                .unwrap_or_default(),
+            path.parent().map(Path::to_path_buf).unwrap_or_default(),
+        ),
+        None => (toml::Table::new(), PathBuf::new()),
+    };
+    let named = request
+        .settings
+        .iter()
+        .rev()
+        .find(|(key, _)| key.trim() == "file")
+        .map(|(_, value)| value.clone())
+        .or_else(|| table.get("file").and_then(|v| v.as_str()).map(String::from));
+    if let Some(file) = named {
+        inputs.push(base.join(file));
+    }
+    inputs
+}
+
 /// The road a request describes, every setting checked.
 pub fn road(request: &RoadRequest) -> Result<RoadSpec, ConfigError> {
     let (mut table, origin, base) = match &request.file {
