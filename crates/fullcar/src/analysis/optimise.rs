@@ -94,6 +94,13 @@ pub enum OptimiseError {
         /// Why it is not allowed.
         source: ParamError,
     },
+    /// A parameter varied twice.
+    #[error("{0} is varied twice: give each parameter once")]
+    Duplicate(String),
+    /// A parameter that does not act on the base car (a damper's coefficient under a
+    /// semi-active control), or one that cannot be varied.
+    #[error("{0}")]
+    NotVaried(ParamError),
     /// An objective or constraint that is not a column of the sweep.
     #[error("`{}` is not a column of the sweep: use one of {}", crate::names::excerpt(.0), .1)]
     UnknownColumn(String, String),
@@ -135,9 +142,12 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
-    /// Whether every constraint is met.
+    /// Whether the design can be judged and meets every constraint: a non-finite objective or
+    /// constraint (a car that cannot carry its load, a run gone wrong) is never feasible.
     pub fn feasible(&self) -> bool {
-        self.margins.iter().all(|m| *m > 0.0)
+        self.objective.is_finite()
+            && self.constrained.iter().all(|c| c.is_finite())
+            && self.margins.iter().all(|m| m.is_finite() && *m > 0.0)
     }
 }
 
@@ -263,7 +273,8 @@ impl CostFunction for Problem<'_> {
             Ok(e) => penalised(&e, &self.settings.constraints, self.scale),
             Err(_) => f64::INFINITY,
         };
-        let cost = if cost.is_nan() { f64::INFINITY } else { cost };
+        // A cost that is not a number, or minus infinity, is no design to prefer.
+        let cost = if cost.is_finite() { cost } else { f64::INFINITY };
         let mut log = self.log.lock().unwrap_or_else(|p| p.into_inner());
         log.0 += 1;
         log.1 = log.1.min(cost);
@@ -289,7 +300,15 @@ fn check(settings: &OptimiseSettings) -> Result<(), OptimiseError> {
             settings.iterations,
         ));
     }
-    for v in &settings.variables {
+    let base = crate::model::Vehicle {
+        params: settings.base.params.clone(),
+        nonlinear: settings.base.nonlinear.clone(),
+    };
+    for (k, v) in settings.variables.iter().enumerate() {
+        if settings.variables[..k].iter().any(|u| u.name == v.name) {
+            return Err(OptimiseError::Duplicate(v.name.clone()));
+        }
+        base.acts(&v.name).map_err(OptimiseError::NotVaried)?;
         if !(v.lo.is_finite() && v.hi.is_finite() && v.lo < v.hi) {
             return Err(OptimiseError::BadBounds {
                 name: v.name.clone(),

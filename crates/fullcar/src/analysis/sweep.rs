@@ -352,6 +352,15 @@ pub fn sweep_on(
     if values.len() > MAX_SWEEP_VALUES {
         return Err(SweepError::TooManyValues(values.len() as f64));
     }
+    if name != "speed" {
+        // What does not act on the car (a damper's coefficient under a semi-active control or
+        // a table) is not swept as if it did.
+        let vehicle = crate::model::Vehicle {
+            params: base.params.clone(),
+            nonlinear: base.nonlinear.clone(),
+        };
+        vehicle.acts(name).map_err(SweepError::UnknownParam)?;
+    }
     let car_at = |value: f64| -> Result<(Params, f64), SweepError> {
         let mut params = base.params.clone();
         if name == "speed" {

@@ -148,6 +148,13 @@ pub enum ParamError {
         /// Why they cannot go together.
         why: &'static str,
     },
+    /// A setting beyond Table 1 where only Table 1's parameters (and the speed) can be swept or
+    /// varied.
+    #[error("{name} is a setting beyond Table 1: only the speed and Table 1's parameters and groups are swept or varied (give it with --set or in the file)")]
+    NotVaried {
+        /// The setting.
+        name: String,
+    },
     /// A damper table that cannot be a damper.
     #[error("{name}: {problem}")]
     BadTable {
@@ -351,6 +358,13 @@ impl Params {
             .map(|info| info.name)
             .collect();
         if members.is_empty() {
+            if super::settings::entry(name).is_some()
+                || super::settings::groups().any(|(group, _)| group == name)
+            {
+                return Err(ParamError::NotVaried {
+                    name: name.to_string(),
+                });
+            }
             return Err(ParamError::Unknown {
                 name: name.to_string(),
                 suggestion: nearest_name(name),
@@ -364,7 +378,8 @@ impl Params {
         Ok(())
     }
 
-    /// Checks every value against the rule of its kind; the first offender is the error.
+    /// Checks every value against the rule of its kind, and that the car can carry its weight
+    /// (every tyre and vertical suspension spring stiff); the first offender is the error.
     pub fn validate(&self) -> Result<(), ParamError> {
         for info in PARAMETERS {
             let value = self.get(info.name).unwrap_or(f64::NAN);
@@ -373,6 +388,16 @@ impl Params {
                     name: info.name,
                     value,
                     rule,
+                    unit: info.kind.unit(),
+                });
+            }
+            let carries = info.name.starts_with("k_r")
+                || (info.name.starts_with("k_w") && info.name.ends_with('z'));
+            if carries && value == 0.0 {
+                return Err(ParamError::Invalid {
+                    name: info.name,
+                    value,
+                    rule: "a tyre or vertical spring without stiffness cannot carry the car's weight: it must be above 0",
                     unit: info.kind.unit(),
                 });
             }

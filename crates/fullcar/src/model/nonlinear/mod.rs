@@ -136,6 +136,16 @@ impl Nonlinear {
         super::settings::check_nonlinear(self)?;
         for corner in 0..N_WHEELS {
             let n = corner + 1;
+            let stop = self.stops[corner];
+            if stop.stiffness > 0.0 && stop.jounce == 0.0 && stop.rebound == 0.0 {
+                // Both breakpoints at rest: no segment where the stop is free. Refused rather
+                // than dropped (it was ignored) or turned into a stiffer spring unasked.
+                return Err(ParamError::Contradiction {
+                    first: format!("gap_w{n}z_jounce = 0"),
+                    second: format!("gap_w{n}z_rebound = 0"),
+                    why: "a stop engaged at rest both ways is a stiffer suspension spring (raise k_wnz), give it a clearance",
+                });
+            }
             let damper = &self.dampers[corner];
             if damper.rebound.is_some() && damper.table.is_some() {
                 return Err(ParamError::Contradiction {
