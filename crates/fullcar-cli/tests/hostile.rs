@@ -29,6 +29,11 @@ fn prepare(dir: &Path) {
         "type = \"measured\"\nfile = \"prof.csv\"\n",
     )
     .unwrap();
+    std::fs::write(
+        dir.join("table.toml"),
+        "damper_wz = [[-1.0, -900.0], [0.0, 0.0], [1.0, 1500.0]]\n",
+    )
+    .unwrap();
     std::fs::write(dir.join("old.csv"), "precious").unwrap();
     std::fs::write(dir.join("ro.csv"), "protected").unwrap();
     let mut readonly = std::fs::metadata(dir.join("ro.csv")).unwrap().permissions();
@@ -349,6 +354,59 @@ fn outputs_never_harm_what_was_there() {
 #[test]
 fn silently_wrong_results_are_errors_or_warnings() {
     for c in [
+        // Settings that contradict each other, or do not act, are refused, not resolved.
+        case(
+            "simulate --set k_wz_stop=2e5 --set gap_wz_jounce=0 --set gap_wz_rebound=0",
+            2,
+            "engaged at rest",
+        ),
+        case(
+            "simulate --config table.toml --set c_wz_rebound=3000",
+            2,
+            "c_w1z_rebound and damper_w1z are both given",
+        ),
+        case(
+            "simulate --control skyhook --set alpha_wz=nan",
+            2,
+            "alpha_w1z = NaN",
+        ),
+        case(
+            "simulate --control skyhook --set alpha_wz=0.5",
+            2,
+            "alpha_w1z does not act",
+        ),
+        case(
+            "simulate --set c_wz_hook=5000",
+            2,
+            "c_w1z_hook does not act",
+        ),
+        case(
+            "optimise --minimise a_wz_rms --vary c_wz=500:4000 --control skyhook",
+            2,
+            "c_wz does not act",
+        ),
+        case(
+            "sweep --param c_wz --values 1000,2000 --config table.toml",
+            2,
+            "c_wz does not act",
+        ),
+        case(
+            "optimise --minimise a_wz_rms --vary c_wz=500:4000 --vary c_wz=600:3000",
+            2,
+            "varied twice",
+        ),
+        case("sweep --param k_wz_stop --values 1,2", 2, "beyond Table 1"),
+        // A car that cannot carry its weight is refused, not optimised or swept into NaN.
+        case(
+            "sweep --param speed --values 10 --set k_r=0",
+            2,
+            "cannot carry",
+        ),
+        case(
+            "optimise --minimise a_wz_rms --vary k_r=0:100",
+            2,
+            "cannot carry",
+        ),
         case(
             "simulate --speed 100 --dt 0.05 --duration 5",
             0,

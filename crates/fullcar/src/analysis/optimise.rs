@@ -274,7 +274,11 @@ impl CostFunction for Problem<'_> {
             Err(_) => f64::INFINITY,
         };
         // A cost that is not a number, or minus infinity, is no design to prefer.
-        let cost = if cost.is_finite() { cost } else { f64::INFINITY };
+        let cost = if cost.is_finite() {
+            cost
+        } else {
+            f64::INFINITY
+        };
         let mut log = self.log.lock().unwrap_or_else(|p| p.into_inner());
         log.0 += 1;
         log.1 = log.1.min(cost);

@@ -150,7 +150,9 @@ pub enum ParamError {
     },
     /// A setting beyond Table 1 where only Table 1's parameters (and the speed) can be swept or
     /// varied.
-    #[error("{name} is a setting beyond Table 1: only the speed and Table 1's parameters and groups are swept or varied (give it with --set or in the file)")]
+    #[error(
+        "{name} is a setting beyond Table 1: only the speed and Table 1's parameters and groups are swept or varied (give it with --set or in the file)"
+    )]
     NotVaried {
         /// The setting.
         name: String,
