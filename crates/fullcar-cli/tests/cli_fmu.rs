@@ -118,3 +118,33 @@ fn bad_cars_and_a_missing_binary_are_refused_without_writing() {
     assert!(String::from_utf8_lossy(&output.stderr).contains("missing.so"));
     assert!(!dir.path().join("car.fmu").exists());
 }
+
+#[test]
+fn a_binary_that_is_not_the_library_is_refused_before_anything_is_written() {
+    // FULLCAR_FMI_LIBRARY naming /dev/zero read under a cap (it grew to 24 GB), a text file
+    // refused (it was packed as the binary), a missing file a failed read (it said "cannot
+    // write"); no FMU is left either way.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("notes.txt"), "not a library\n").unwrap();
+    for (library, code, needle) in [
+        ("/dev/zero", 2, "larger than 256 MiB"),
+        ("notes.txt", 2, "not an ELF file"),
+        ("missing.so", 1, "cannot read missing.so"),
+    ] {
+        let output = fullcar(dir.path())
+            .env("FULLCAR_FMI_LIBRARY", library)
+            .args(["fmu", "--out", "car.fmu"])
+            .timeout(std::time::Duration::from_secs(30))
+            .output()
+            .unwrap();
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(code), "{library}: {message}");
+        assert!(message.contains(needle), "{library}: {message}");
+        assert_eq!(message.trim_end().lines().count(), 1, "{message}");
+        assert!(!dir.path().join("car.fmu").exists(), "{library}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("notes.txt")).unwrap(),
+        "not a library\n"
+    );
+}

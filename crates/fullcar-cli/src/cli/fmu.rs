@@ -96,6 +96,87 @@ fn library(extension: &str) -> anyhow::Result<PathBuf> {
     .into())
 }
 
+/// The largest FMU binary read: far above the few megabytes the library is, so that
+/// `/dev/zero` or a runaway file is refused instead of filling memory.
+const MAX_LIBRARY_BYTES: u64 = 256 << 20;
+
+/// The FMU's binary, read whole (a failed read exits 1) and checked to be a shared library
+/// for this platform (anything else, say a text file, is refused: exit 2).
+fn read_library(path: &std::path::Path) -> anyhow::Result<Vec<u8>> {
+    use std::io::Read;
+    let read_error = |source| {
+        fullcar::Error::from(fullcar::config::ConfigError::Read {
+            path: path.to_path_buf(),
+            source,
+        })
+    };
+    let file = std::fs::File::open(path).map_err(read_error)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_LIBRARY_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read_error)?;
+    if bytes.len() as u64 > MAX_LIBRARY_BYTES {
+        return Err(super::Usage(format!(
+            "the FMU's binary {} is larger than {} MiB: it is not fullcar's library",
+            super::shown(path),
+            MAX_LIBRARY_BYTES >> 20
+        ))
+        .into());
+    }
+    let exports = |name: &[u8]| bytes.windows(name.len()).any(|w| w == name);
+    let problem = not_a_library(&bytes).or_else(|| {
+        (!exports(b"fmi2DoStep") || !exports(b"fmi3DoStep"))
+            .then_some("a library without the FMI functions")
+    });
+    if let Some(problem) = problem {
+        return Err(super::Usage(format!(
+            "the FMU's binary {} is {problem}: name fullcar's library ({}) with FULLCAR_FMI_LIBRARY",
+            super::shown(path),
+            platform().map_or("?", |p| p.1)
+        ))
+        .into());
+    }
+    Ok(bytes)
+}
+
+/// What is wrong with `bytes` as a shared library for this platform, or `None`.
+fn not_a_library(bytes: &[u8]) -> Option<&'static str> {
+    if cfg!(target_os = "linux") {
+        // ELF: magic, 64- or 32-bit as this build, a shared object (e_type 3), this machine.
+        if bytes.len() < 20 || &bytes[..4] != b"\x7fELF" {
+            return Some("not an ELF file");
+        }
+        let class = if cfg!(target_pointer_width = "64") {
+            2
+        } else {
+            1
+        };
+        if bytes[4] != class {
+            return Some("an ELF file of the other word size");
+        }
+        if u16::from_le_bytes([bytes[16], bytes[17]]) != 3 {
+            return Some("an ELF file that is not a shared library");
+        }
+        let machine = u16::from_le_bytes([bytes[18], bytes[19]]);
+        let expected = if cfg!(target_arch = "x86_64") {
+            62
+        } else if cfg!(target_arch = "aarch64") {
+            183
+        } else {
+            machine
+        };
+        (machine != expected).then_some("a shared library for another processor")
+    } else if cfg!(target_os = "macos") {
+        let magic = bytes.get(..4);
+        let mach_o = [[0xcf, 0xfa, 0xed, 0xfe], [0xca, 0xfe, 0xba, 0xbe]];
+        (!mach_o.iter().any(|m| Some(&m[..]) == magic)).then_some("not a Mach-O file")
+    } else if cfg!(target_os = "windows") {
+        (bytes.get(..2) != Some(b"MZ")).then_some("not a Windows DLL")
+    } else {
+        None
+    }
+}
+
 pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
@@ -113,10 +194,7 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
     };
     let platform = if version3 { tuple } else { platform2 };
     let binary_path = library(extension)?;
-    let binary = std::fs::read(&binary_path).map_err(|source| crate::output::OutputError {
-        path: binary_path.clone(),
-        source,
-    })?;
+    let binary = read_library(&binary_path)?;
     let car_toml = fullcar::config::vehicle_to_toml(&vehicle);
     let description = if version3 {
         fullcar_fmi::model_description_3(&vehicle, &car_toml)
