@@ -209,6 +209,32 @@ fn panics_and_aborts_end_in_one_line() {
 #[test]
 fn what_used_to_hang_is_refused_before_the_numerics() {
     for c in [
+        // A search's whole work is refused before it starts (11 GB, or past a minute, before).
+        case(
+            "optimise --minimise a_wz_rms --vary c_wz=500:4000 --particles 100000000 --iterations 1",
+            2,
+            "one search may compute",
+        ),
+        case(
+            "optimise --minimise a_wz_rms --vary c_wz=500:4000 --iterations 18446744073709551615",
+            2,
+            "one search may compute",
+        ),
+        case(
+            "optimise --minimise a_wz_rms --vary c_wz=500:4000 --duration 6000",
+            2,
+            "one search may compute",
+        ),
+        case(
+            "optimise --minimise a_wz_rms --vary c_wz=500:4000 --dt 1e-6",
+            2,
+            "one search may compute",
+        ),
+        case(
+            "optimise --pareto --grid 300 --minimise a_wz_rms --vary c_wz=500:4000 --vary k_wz=15000:40000 --duration 60",
+            2,
+            "one search may compute",
+        ),
         case("simulate --set e=1e308", 2, "e = 1e308"),
         case("simulate --set m_d=1e-50", 2, "m_d = 1e-50"),
         case("simulate --set k_r=1e100", 2, "k_r1 = 1e100"),

@@ -35,9 +35,9 @@ pub use modes::{
     resonant_speed, undamped_modes, wheel_pattern,
 };
 pub use optimise::{
-    Constraint, Design, Evaluation, Front, MAX_FRONT_DESIGNS, OptimiseError, OptimiseSettings,
-    Optimum, ROAD_HOLDING, Relation, Variable, minimise_bounded, non_dominated, optimise,
-    pareto_front,
+    Constraint, Design, Evaluation, Front, MAX_FRONT_DESIGNS, MAX_SEARCH_SAMPLES, OptimiseError,
+    OptimiseSettings, Optimum, ROAD_HOLDING, Relation, Variable, minimise_bounded, non_dominated,
+    optimise, pareto_front,
 };
 pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,

@@ -94,6 +94,20 @@ pub enum OptimiseError {
         /// Why it is not allowed.
         source: ParamError,
     },
+    /// The whole search would compute more samples than a sweep may.
+    #[error(
+        "the search's {} evaluations of {} samples each add up to {} samples, more than the {} one search may compute (a quarter of an hour or more): use fewer particles, iterations or speeds, a shorter run or a longer dt",
+        crate::Num(crate::significant(*.evaluations, 4)),
+        crate::Num(crate::significant(*.per_evaluation, 4)),
+        crate::Num(crate::significant(*.evaluations * *.per_evaluation, 4)),
+        crate::Num(MAX_SEARCH_SAMPLES)
+    )]
+    TooMuchWork {
+        /// Designs evaluated (the swarm's, or the grid's).
+        evaluations: f64,
+        /// Samples run per design, over the operating speeds.
+        per_evaluation: f64,
+    },
     /// A parameter varied twice.
     #[error("{0} is varied twice: give each parameter once")]
     Duplicate(String),
@@ -291,6 +305,30 @@ impl CostFunction for Problem<'_> {
 }
 
 /// Checks the settings: bounds, names, the swarm.
+/// The most samples one search may compute: 5e8, a quarter of an hour or more at the half a
+/// million samples a second a search's one-design sweeps run at on 2 cores (the default search,
+/// 417 designs of 6251 samples, is 2.6e6). A sweep's own cap is higher: its runs are batched.
+pub const MAX_SEARCH_SAMPLES: f64 = 5e8;
+
+/// Refuses a search of `evaluations` designs whose runs add up to more than
+/// [`MAX_SEARCH_SAMPLES`], before any is run.
+fn check_work(settings: &OptimiseSettings, evaluations: f64) -> Result<(), OptimiseError> {
+    let dt = settings.base.dt;
+    let per_run = |speed: f64| match settings.base.length {
+        super::sweep::RunLength::Duration(d) => d / dt + 1.0,
+        super::sweep::RunLength::Distance(x) => x / speed.abs().max(1e-3) / dt + 1.0,
+    };
+    let per_evaluation: f64 = settings.speeds.iter().map(|&v| per_run(v)).sum();
+    let work = per_evaluation * evaluations;
+    if !(work <= MAX_SEARCH_SAMPLES) {
+        return Err(OptimiseError::TooMuchWork {
+            evaluations,
+            per_evaluation,
+        });
+    }
+    Ok(())
+}
+
 fn check(settings: &OptimiseSettings) -> Result<(), OptimiseError> {
     if settings.variables.is_empty() {
         return Err(OptimiseError::NoVariables);
@@ -390,6 +428,9 @@ fn base_settings(settings: &OptimiseSettings) -> OptimiseSettings {
 /// Minimises the objective over the variables' bounds, subject to the constraints.
 pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
     check(settings)?;
+    // The swarm's first round, each iteration's, and the base car.
+    let evaluations = settings.particles as f64 * (settings.iterations as f64 + 1.0) + 1.0;
+    check_work(settings, evaluations)?;
     let base_x = base_values(settings);
     let base_settings = base_settings(settings);
     let road = build_road(settings)?;
@@ -512,6 +553,7 @@ pub fn pareto_front(settings: &OptimiseSettings, points: usize) -> Result<Front,
             variables: settings.variables.len(),
         });
     }
+    check_work(settings, total + 1.0)?;
     let grid: Vec<Vec<f64>> = (0..points.pow(dimensions))
         .map(|index| {
             let mut rest = index;
