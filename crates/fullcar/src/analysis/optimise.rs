@@ -320,7 +320,7 @@ fn check_work(settings: &OptimiseSettings, evaluations: f64) -> Result<(), Optim
     };
     let per_evaluation: f64 = settings.speeds.iter().map(|&v| per_run(v)).sum();
     let work = per_evaluation * evaluations;
-    if !(work <= MAX_SEARCH_SAMPLES) {
+    if work.is_nan() || work > MAX_SEARCH_SAMPLES {
         return Err(OptimiseError::TooMuchWork {
             evaluations,
             per_evaluation,
