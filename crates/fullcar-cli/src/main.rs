@@ -25,7 +25,7 @@ fn main() -> ExitCode {
                 Some(error) => {
                     eprintln!(
                         "fullcar: error: {}",
-                        fullcar_cli::cli::words::describe(error)
+                        one_line(&fullcar_cli::cli::words::describe(error))
                     );
                     match error.kind() {
                         fullcar::ErrorKind::BadInput => ExitCode::from(2),
@@ -33,7 +33,7 @@ fn main() -> ExitCode {
                     }
                 }
                 None => {
-                    eprintln!("fullcar: error: {error}");
+                    eprintln!("fullcar: error: {}", one_line(&error.to_string()));
                     if error.downcast_ref::<fullcar_cli::cli::Usage>().is_some()
                         || error
                             .downcast_ref::<fullcar_cli::output::SameFile>()
@@ -47,6 +47,21 @@ fn main() -> ExitCode {
             }
         }
     }
+}
+
+/// A message as one line of plain text: control characters a user's text brought in (a newline
+/// in a file name, a terminal escape) shown escaped, never acted on.
+fn one_line(message: &str) -> String {
+    message
+        .chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// Help and version go to standard output as clap renders them; a usage error becomes one

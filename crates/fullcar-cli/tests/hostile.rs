@@ -34,6 +34,11 @@ fn prepare(dir: &Path) {
         "damper_wz = [[-1.0, -900.0], [0.0, 0.0], [1.0, 1500.0]]\n",
     )
     .unwrap();
+    std::fs::write(
+        dir.join("hugepoint.toml"),
+        "damper_w1z = [[-1e300, -1.0], [0.0, 0.0]]\n",
+    )
+    .unwrap();
     std::fs::write(dir.join("old.csv"), "precious").unwrap();
     std::fs::write(dir.join("ro.csv"), "protected").unwrap();
     let mut readonly = std::fs::metadata(dir.join("ro.csv")).unwrap().permissions();
@@ -491,6 +496,27 @@ fn silently_wrong_results_are_errors_or_warnings() {
 
 #[test]
 fn messages_name_the_value_and_what_is_allowed() {
+    // Numbers in messages are short, whatever their size.
+    run_case(&case(
+        "simulate --config hugepoint.toml",
+        2,
+        "point 1 (-1e300, -1)",
+    ));
+    run_case(&case(
+        "optimise --minimise a_wz_rms --vary c_wz=500:4000 --constraint a_v>1e300 --iterations 1 --particles 4 --duration 0.5",
+        0,
+        "constraint a_v>1e300: worst",
+    ));
+    // A file name with a newline or a terminal escape gives one line, the characters escaped.
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args(["simulate", "--config", "a\nb\u{1b}[31m.toml"])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert_eq!(message.trim_end().lines().count(), 1, "{message}");
+    assert!(message.contains(r"a\nb\u{1b}[31m.toml"), "{message}");
     let mut cases = vec![
         case("simulate --road-file missing.toml", 1, "missing.toml"),
         case(

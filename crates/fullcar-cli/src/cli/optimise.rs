@@ -329,13 +329,19 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         };
         writeln!(
             out,
-            "  constraint {}{sign}{}: worst {value:.6}, margin {margin:.6} ({})",
+            "  constraint {}{sign}{}: worst {}, margin {} ({})",
             c.column,
-            c.limit,
+            fullcar::Num(c.limit),
+            fullcar::Num(fullcar::significant(*value, 6)),
+            fullcar::Num(fullcar::significant(*margin, 6)),
             if *margin > 0.0 { "met" } else { "NOT met" }
         )?;
     }
-    let shown: Vec<String> = optimum.history.iter().map(|c| format!("{c:.6}")).collect();
+    let shown: Vec<String> = optimum
+        .history
+        .iter()
+        .map(|c| fullcar::Num(fullcar::significant(*c, 6)).to_string())
+        .collect();
     writeln!(
         out,
         "  best penalised cost by iteration: {}",

@@ -51,21 +51,26 @@ pub(crate) fn check_table(name: &str, points: &[(f64, f64)]) -> Result<(), Param
     for (i, &(v, f)) in points.iter().enumerate() {
         if !(v.abs() <= 1e3 && f.abs() <= 1e9) {
             return bad(format!(
-                "point {} ({v}, {f}) is out of range: velocities within ±1000 m/s, forces within ±1e9 N",
-                i + 1
+                "point {} ({}, {}) is out of range: velocities within ±1000 m/s, forces within ±1e9 N",
+                i + 1,
+                crate::Num(v),
+                crate::Num(f)
             ));
         }
         if i > 0 && v.partial_cmp(&points[i - 1].0) != Some(std::cmp::Ordering::Greater) {
             return bad(format!(
-                "point {} has velocity {v} m/s, not above the previous {} m/s: sort the points by velocity",
+                "point {} has velocity {} m/s, not above the previous {} m/s: sort the points by velocity",
                 i + 1,
-                points[i - 1].0
+                crate::Num(v),
+                crate::Num(points[i - 1].0)
             ));
         }
         if v * f < 0.0 {
             return bad(format!(
-                "point {} ({v} m/s, {f} N) pushes with the motion: a damper's force has the sign of its velocity",
-                i + 1
+                "point {} ({} m/s, {} N) pushes with the motion: a damper's force has the sign of its velocity",
+                i + 1,
+                crate::Num(v),
+                crate::Num(f)
             ));
         }
     }
@@ -77,7 +82,8 @@ pub(crate) fn check_table(name: &str, points: &[(f64, f64)]) -> Result<(), Param
         .max(1.0);
     if at_zero.abs() > 1e-9 * scale {
         return bad(format!(
-            "it gives {at_zero} N at zero velocity: a damper's force is zero at rest"
+            "it gives {} N at zero velocity: a damper's force is zero at rest",
+            crate::Num(crate::significant(at_zero, 6))
         ));
     }
     Ok(())
