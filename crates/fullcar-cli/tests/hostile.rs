@@ -496,6 +496,16 @@ fn silently_wrong_results_are_errors_or_warnings() {
 
 #[test]
 fn messages_name_the_value_and_what_is_allowed() {
+    run_case(&case(
+        "optimise --minimise a_wz_rms --vary c_wz=500:4000 --speeds 0",
+        2,
+        "an operating speed of 0 m/s is not allowed",
+    ));
+    run_case(&case(
+        "optimise --minimise a_wz_rms --vary =500:4000",
+        2,
+        "names no parameter",
+    ));
     // Numbers in messages are short, whatever their size.
     run_case(&case(
         "simulate --config hugepoint.toml",

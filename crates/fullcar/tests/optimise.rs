@@ -269,3 +269,40 @@ fn the_front_over_the_damping_is_the_trade_off_between_its_two_minima() {
         last.road_holding
     );
 }
+
+#[test]
+fn a_search_never_returns_a_car_worse_than_the_base_within_its_bounds() {
+    // A swarm too small to search (4 particles, no iteration) over many seeds: whenever the base
+    // car lies within the bounds and meets the constraints, the optimum is at least as good.
+    for seed in 0..6 {
+        let settings = OptimiseSettings {
+            base: SweepBase {
+                length: RunLength::Duration(0.5),
+                ..base()
+            },
+            speeds: vec![20.0],
+            variables: vec![Variable {
+                name: "c_wz".into(),
+                lo: 200.0,
+                hi: 9000.0,
+            }],
+            objective: "a_wz_rms".into(),
+            constraints: vec![],
+            particles: 4,
+            iterations: 1,
+            seed,
+        };
+        let optimum = optimise(&settings).unwrap();
+        assert!(optimum.base_within_bounds);
+        assert!(
+            optimum.best.objective <= optimum.base.objective,
+            "seed {seed}: {} against the base's {}",
+            optimum.best.objective,
+            optimum.base.objective
+        );
+        assert_eq!(
+            optimum.params.c_w1z, optimum.best.x[0],
+            "the car saved is the best"
+        );
+    }
+}

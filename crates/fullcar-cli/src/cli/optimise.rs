@@ -107,6 +107,12 @@ fn variable(text: &str) -> Result<Variable, Usage> {
         ))
     };
     let (name, range) = text.split_once('=').ok_or_else(bad)?;
+    if name.trim().is_empty() {
+        return Err(Usage(format!(
+            "--vary `{}` names no parameter: NAME=LO:HI (--vary c_wz=500:4000)",
+            text.chars().take(40).collect::<String>()
+        )));
+    }
     let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
     Ok(Variable {
         name: name.trim().to_string(),
@@ -232,7 +238,7 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     };
     if let Some(slot) = toml {
         let mut text = format!(
-            "# Optimised by {}\n# {} = {} averaged over {} m/s (Table-1 base car: {})\n",
+            "# Optimised by {}\n# {} = {} averaged over {} m/s (the base car, as given: {})\n",
             crate::output::command_line(),
             settings.objective,
             optimum.best.objective,
@@ -299,18 +305,24 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         writeln!(out, "  {:<12} {:>12.6}   (base car {base})", v.name, x)?;
     }
     let change = 100.0 * (optimum.best.objective / optimum.base.objective - 1.0);
+    // Why an optimum can be worse than the base car, said as it is.
+    let why = if !optimum.base_within_bounds {
+        "higher: the base car lies outside the bounds"
+    } else if !optimum.base.feasible() && optimum.best.feasible() {
+        "higher: the base car breaks a constraint the optimum keeps"
+    } else if !optimum.best.feasible() {
+        "higher: no design within the bounds meets every constraint"
+    } else {
+        "higher"
+    };
     writeln!(
         out,
-        "  {} = {:.6} against {:.6} for the base car: {:.1} % {}",
+        "  {} = {} against {} for the base car: {} % {}",
         settings.objective,
-        optimum.best.objective,
-        optimum.base.objective,
-        change.abs(),
-        if change <= 0.0 {
-            "lower"
-        } else {
-            "higher (the base car breaks the constraints the optimum keeps, or none could be kept)"
-        }
+        fullcar::Num(fullcar::significant(optimum.best.objective, 6)),
+        fullcar::Num(fullcar::significant(optimum.base.objective, 6)),
+        fullcar::Num(fullcar::significant(change.abs(), 3)),
+        if change <= 0.0 { "lower" } else { why }
     )?;
     if !optimum.best.feasible() {
         writeln!(

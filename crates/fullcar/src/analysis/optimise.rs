@@ -118,6 +118,9 @@ pub enum OptimiseError {
     /// An objective or constraint that is not a column of the sweep.
     #[error("`{}` is not a column of the sweep: use one of {}", crate::names::excerpt(.0), .1)]
     UnknownColumn(String, String),
+    /// An operating speed that is not a speed a car runs at.
+    #[error("an operating speed of {} m/s is not allowed: speeds must be above 0 and at most {} m/s", crate::Num(*.0), crate::Num(crate::numerics::MAX_SPEED))]
+    BadSpeed(f64),
     /// No operating point.
     #[error("no operating speed: give at least one")]
     NoSpeeds,
@@ -172,6 +175,8 @@ pub struct Optimum {
     pub best: Evaluation,
     /// The base car (its parameters as given), for the improvement.
     pub base: Evaluation,
+    /// Whether the base car's values lie within every variable's bounds.
+    pub base_within_bounds: bool,
     /// The best penalised cost after the first evaluation of the swarm and after each
     /// iteration.
     pub history: Vec<f64>,
@@ -336,6 +341,13 @@ fn check(settings: &OptimiseSettings) -> Result<(), OptimiseError> {
     if settings.speeds.is_empty() {
         return Err(OptimiseError::NoSpeeds);
     }
+    if let Some(&v) = settings
+        .speeds
+        .iter()
+        .find(|v| !(v.is_finite() && **v > 0.0 && **v <= crate::numerics::MAX_SPEED))
+    {
+        return Err(OptimiseError::BadSpeed(v));
+    }
     if settings.particles < 4 || settings.iterations < 1 {
         return Err(OptimiseError::BadSwarm(
             settings.particles,
@@ -458,7 +470,23 @@ pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
         .get_best_param()
         .map(|p| p.position.clone())
         .ok_or_else(|| OptimiseError::Search("no design was evaluated".into()))?;
-    let best = evaluate(settings, &position, road).map_err(OptimiseError::Sweep)?;
+    let found = evaluate(settings, &position, road).map_err(OptimiseError::Sweep)?;
+    // The base car is a design too: if it lies within the bounds, meets the constraints and is
+    // better than what the swarm found, it is the optimum (a search never saves a car worse
+    // than the one it started from).
+    let base_within = settings
+        .variables
+        .iter()
+        .zip(&base.x)
+        .all(|(v, x)| (v.lo..=v.hi).contains(x));
+    let best = if base_within
+        && base.feasible()
+        && (!found.feasible() || base.objective < found.objective)
+    {
+        base.clone()
+    } else {
+        found
+    };
     let (evaluations, _, history) = log.into_inner().unwrap_or_else(|p| p.into_inner());
     let mut params = settings.base.params.clone();
     for (v, x) in settings.variables.iter().zip(&best.x) {
@@ -469,6 +497,7 @@ pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
     Ok(Optimum {
         best,
         base,
+        base_within_bounds: base_within,
         history,
         evaluations,
         params,
