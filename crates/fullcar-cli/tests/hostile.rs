@@ -506,6 +506,14 @@ fn messages_name_the_value_and_what_is_allowed() {
         2,
         "names no parameter",
     ));
+    // What a front does not use is refused, not ignored.
+    for flag in ["--particles 8", "--iterations 3", "--search-seed 4"] {
+        run_case(&case(
+            &format!("optimise --pareto --minimise a_wz_rms --vary c_wz=500:4000 {flag}"),
+            2,
+            "cannot be used with",
+        ));
+    }
     // Numbers in messages are short, whatever their size.
     run_case(&case(
         "simulate --config hugepoint.toml",

@@ -308,8 +308,13 @@ impl Slave {
             Kind::Parameter(i) => {
                 if self.phase == Phase::Stepping {
                     return Err(format!(
-                        "{} is a parameter: it can be set before fmi2ExitInitializationMode only",
-                        var.name
+                        "{} is a parameter: it can be set before {} only",
+                        var.name,
+                        if self.hold_rates {
+                            "fmi3ExitInitializationMode"
+                        } else {
+                            "fmi2ExitInitializationMode"
+                        }
                     ));
                 }
                 self.vehicle

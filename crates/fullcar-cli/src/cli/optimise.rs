@@ -61,13 +61,18 @@ pub struct OptimiseArgs {
     #[arg(long, default_value_t = 6.25, allow_hyphen_values = true)]
     duration: f64,
     /// Particles of the swarm.
-    #[arg(long, default_value_t = 16, value_parser = super::whole_usize_parser)]
+    #[arg(long, default_value_t = 16, value_parser = super::whole_usize_parser, conflicts_with = "pareto")]
     particles: usize,
     /// Iterations of the swarm.
-    #[arg(long, default_value_t = 25, value_parser = super::whole_u64)]
+    #[arg(long, default_value_t = 25, value_parser = super::whole_u64, conflicts_with = "pareto")]
     iterations: u64,
     /// Seed of the swarm's random numbers (the same seed, the same search).
-    #[arg(long = "search-seed", default_value_t = 1, value_parser = super::whole_u64)]
+    #[arg(
+        long = "search-seed",
+        default_value_t = 1,
+        value_parser = super::whole_u64,
+        conflicts_with = "pareto"
+    )]
     search_seed: u64,
     /// Write the optimised car here as a parameter file that `simulate --config` takes.
     #[arg(long, value_name = "FILE", conflicts_with = "pareto")]

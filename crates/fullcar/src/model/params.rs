@@ -99,7 +99,7 @@ pub enum ParamError {
         allowed: &'static str,
     },
     /// A setting of the nonlinear elements out of its range.
-    #[error("{name} = {} is not allowed: {rule} ({unit})", crate::Num(*.value))]
+    #[error("{name} = {} is not allowed: {rule}{}", crate::Num(*.value), unit_text(.unit))]
     InvalidSetting {
         /// The setting (`gap_w2z_jounce`).
         name: String,
@@ -202,7 +202,7 @@ pub enum ParamError {
     #[error("the LQR design failed: {0}")]
     NoRegulator(String),
     /// The value breaks the rule of the parameter's kind.
-    #[error("{name} = {} is not allowed: {rule} ({unit})", crate::Num(*.value))]
+    #[error("{name} = {} is not allowed: {rule}{}", crate::Num(*.value), unit_text(.unit))]
     Invalid {
         /// The parameter.
         name: &'static str,
@@ -213,6 +213,15 @@ pub enum ParamError {
         /// The parameter's unit.
         unit: &'static str,
     },
+}
+
+/// A unit in parentheses after a rule, or nothing for a pure number.
+fn unit_text(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" ({unit})")
+    }
 }
 
 fn suggestion_text(suggestion: &Option<&'static str>) -> String {
