@@ -385,6 +385,12 @@ fn outputs_never_harm_what_was_there() {
 #[test]
 fn silently_wrong_results_are_errors_or_warnings() {
     for c in [
+        // optimise warns as simulate does.
+        case(
+            "optimise --minimise a_wz_rms --vary c_wz=500:4000 --speed 100 --dt 0.05 --duration 5 --iterations 1 --particles 4",
+            0,
+            "peaks read from the samples",
+        ),
         // Settings that contradict each other, or do not act, are refused, not resolved.
         case(
             "simulate --set k_wz_stop=2e5 --set gap_wz_jounce=0 --set gap_wz_rebound=0",
@@ -505,6 +511,11 @@ fn messages_name_the_value_and_what_is_allowed() {
         "optimise --minimise a_wz_rms --vary =500:4000",
         2,
         "names no parameter",
+    ));
+    run_case(&case(
+        "simulate --control lqr --set lqr_force=1e-300",
+        2,
+        "lqr_force = 1e-300 failed",
     ));
     // What a front does not use is refused, not ignored.
     for flag in ["--particles 8", "--iterations 3", "--search-seed 4"] {

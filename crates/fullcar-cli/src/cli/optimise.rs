@@ -103,6 +103,18 @@ pub struct OptimiseArgs {
     plot: Option<PathBuf>,
 }
 
+/// After a search or a front (a refused setting is the one line said), what `simulate` warns of
+/// at the fastest operating speed, for the base car.
+fn warn_if_undersampled(settings: &OptimiseSettings) {
+    let base = &settings.base;
+    let fastest = settings.speeds.iter().copied().fold(0.0, f64::max);
+    if let Ok(probe) = base.road.build(base.params.a + base.params.b, 1.0)
+        && let Ok(car) = fullcar::model::FullCar::with_variant(&base.params, base.variant)
+    {
+        super::warn_if_undersampled(probe.as_ref(), &base.road, &car, fastest, base.dt);
+    }
+}
+
 /// `NAME=LO:HI`.
 fn variable(text: &str) -> Result<Variable, Usage> {
     let bad = || {
@@ -236,6 +248,7 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let optimum = optimise(&settings).map_err(worded)?;
     let elapsed = start.elapsed().as_secs_f64();
+    warn_if_undersampled(&settings);
 
     let best_vehicle = Vehicle {
         params: optimum.params.clone(),
@@ -616,6 +629,7 @@ fn pareto(
 ) -> anyhow::Result<()> {
     let start = Instant::now();
     let front = fullcar::analysis::pareto_front(settings, points).map_err(worded)?;
+    warn_if_undersampled(settings);
     let elapsed = start.elapsed().as_secs_f64();
     let comfort = &settings.objective;
     let unit = column_unit(comfort);

@@ -98,7 +98,16 @@ fn dense<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> DMatrix<f64>
 
 /// Designs the regulator of `weights` for the car's actuators (see the module's notes).
 pub fn lqr_design(car: &FullCar, weights: &Lqr) -> Result<LqrDesign, ParamError> {
-    let failed = |e: RiccatiError| ParamError::NoRegulator(e.to_string());
+    let named = [
+        weights.acceleration,
+        weights.travel,
+        weights.tyre,
+        weights.force,
+    ];
+    let failed = |e: RiccatiError| ParamError::BadWeights {
+        weights: named,
+        why: e.to_string(),
+    };
     let (m, k, c) = (
         DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(car.mass().as_slice())),
         dense(car.stiffness()),
@@ -190,8 +199,10 @@ pub fn lqr_design(car: &FullCar, weights: &Lqr) -> Result<LqrDesign, ParamError>
     .map_err(failed)?;
     let residual = riccati_residual(&a, &b, &q_cost, &r_cost, &n_cost, &solution.p);
     let closed = &a - &b * &solution.k;
-    let max_real_eigenvalue = slowest_decay(&closed)
-        .ok_or_else(|| ParamError::NoRegulator("the closed loop is not stable".into()))?;
+    let max_real_eigenvalue = slowest_decay(&closed).ok_or_else(|| ParamError::BadWeights {
+        weights: named,
+        why: "the closed loop is not stable".into(),
+    })?;
     // Back to the coordinates: u = −K_η T⁺ q − K_η̇ T⁺ q̇.
     let t_plus = &m_r_inv * t.transpose() * &m;
     let k_q = solution.k.columns(0, reduced) * &t_plus;

@@ -201,6 +201,14 @@ pub enum ParamError {
     /// The active suspension's regulator could not be designed for this car and these weights.
     #[error("the LQR design failed: {0}")]
     NoRegulator(String),
+    /// The regulator could not be designed for these weights.
+    #[error("the LQR design with lqr_acceleration = {}, lqr_travel = {}, lqr_tyre = {}, lqr_force = {} failed: {why}; weights nearer the defaults (1, 400, 4e4, 2.5e-7) balance better", crate::Num(.weights[0]), crate::Num(.weights[1]), crate::Num(.weights[2]), crate::Num(.weights[3]))]
+    BadWeights {
+        /// The four weights, in the order of the settings.
+        weights: [f64; 4],
+        /// What went wrong.
+        why: String,
+    },
     /// The value breaks the rule of the parameter's kind.
     #[error("{name} = {} is not allowed: {rule}{}", crate::Num(*.value), unit_text(.unit))]
     Invalid {
