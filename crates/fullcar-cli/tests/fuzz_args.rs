@@ -99,6 +99,14 @@ fn any_assignment() -> impl Strategy<Value = String> {
             "alpha_wz",
             "lqr_force",
             "lqr_travel",
+            "lqr_acceleration",
+            "alpha_w2z",
+            "c_wz_rebound",
+            "gap_w3z_rebound",
+            "k_r1",
+            "control",
+            "contact",
+            "c_wz",
         ])
         .prop_map(String::from),
         "\\PC{0,6}",
@@ -184,6 +192,33 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
     // The controls on short runs only (a semi-active car is stepped event by event).
     let controlled = any_flag(&["--k-z"], &["--control", "--contact"], ASSIGNMENTS).boxed();
     let fmu = any_flag(&["--set"], &["--contact", "--control"], &["--set"]).boxed();
+    // The design surfaces on small searches: hostile speeds and steps, columns, controls,
+    // settings and varied ranges (a search's whole work is checked before it starts).
+    let design = prop_oneof![
+        any_flag(
+            &["--speed", "--dt"],
+            &["--minimise", "--control", "--contact"],
+            &["--set", "--vary", "--constraint"]
+        ),
+        proptest::collection::vec(any_number(), 1..3)
+            .prop_map(|v| vec!["--speeds".to_string(), v.join(",")]),
+        (any_word(), any_number(), any_number())
+            .prop_map(|(n, lo, hi)| vec!["--vary".to_string(), format!("{n}={lo}:{hi}")]),
+    ]
+    .boxed();
+    const SEARCH: &[&str] = &[
+        "optimise",
+        "--minimise",
+        "a_wz_rms",
+        "--vary",
+        "c_wz=500:4000",
+        "--particles",
+        "4",
+        "--iterations",
+        "1",
+        "--duration",
+        "0.3",
+    ];
     prop_oneof![
         with(&["simulate"], run.clone()),
         with(&["simulate", "--road", "bump"], run),
@@ -199,6 +234,40 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
         with(&["params"], params),
         with(&["simulate", "--duration", "0.5"], controlled),
         with(&["fmu", "--out", "car.fmu"], fmu),
+        with(SEARCH, design.clone()),
+        with(
+            &[
+                "optimise",
+                "--pareto",
+                "--grid",
+                "3",
+                "--minimise",
+                "a_wz_rms",
+                "--vary",
+                "c_wz=500:4000",
+                "--duration",
+                "0.3"
+            ],
+            design.clone()
+        ),
+        with(
+            &[
+                "optimise",
+                "--minimise",
+                "a_wz_rms",
+                "--vary",
+                "c_wz=500:4000",
+                "--particles",
+                "4",
+                "--iterations",
+                "1",
+                "--duration",
+                "0.3",
+                "--report",
+                "rep"
+            ],
+            design
+        ),
     ]
 }
 

@@ -66,6 +66,7 @@ fn any_value() -> impl Strategy<Value = String> {
         Just("\"skyhook\"".to_string()),
         Just("\"hybrid\"".to_string()),
         Just("\"lqr\"".to_string()),
+        Just("\"prof.csv\"".to_string()),
         Just("\"bump\"".to_string()),
         Just("\"iso8608\"".to_string()),
         Just("\"left\"".to_string()),
@@ -118,6 +119,7 @@ fn any_road_document() -> impl Strategy<Value = String> {
         "correlation",
         "depth",
         "width",
+        "file",
     ]);
     let line = prop_oneof![
         6 => (key, any_value()).prop_map(|(k, v)| format!("{k} = {v}")),
@@ -171,10 +173,12 @@ proptest! {
     }
 
     #[test]
-    fn road_files_never_panic(text in any_road_document(), x in -1e3f64..1e3) {
+    fn road_files_never_panic(text in any_road_document(), profile in any_profile(), x in -1e3f64..1e3) {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("road.toml");
         std::fs::write(&path, &text).unwrap();
+        // A road file may name a profile (`file = "…"`): one is there beside it, any text.
+        std::fs::write(dir.path().join("prof.csv"), &profile).unwrap();
         if let Ok(spec) = read_road_file(&path) {
             ACCEPTED[1].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             // An accepted road is built for a car and sampled anywhere without a panic.
