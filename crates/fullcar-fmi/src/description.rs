@@ -318,7 +318,11 @@ pub fn model_description(vehicle: &Vehicle, car_toml: &str) -> String {
     let outputs: Vec<usize> = output_indices(&variables).map(|k| k + 1).collect();
     let _ = writeln!(x, "    <Outputs>");
     for index in &outputs {
-        let _ = writeln!(x, r#"      <Unknown index="{index}"/>"#);
+        let _ = writeln!(
+            x,
+            r#"      <Unknown index="{index}"{}/>"#,
+            dependencies(variables[index - 1].kind)
+        );
     }
     let _ = writeln!(x, "    </Outputs>");
     let _ = writeln!(x, "    <InitialUnknowns>");
@@ -425,8 +429,12 @@ pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
     let _ = writeln!(x, "  </ModelVariables>");
     let _ = writeln!(x, "  <ModelStructure>");
     let outputs: Vec<u32> = output_indices(&variables).map(reference3).collect();
-    for vr in &outputs {
-        let _ = writeln!(x, r#"    <Output valueReference="{vr}"/>"#);
+    for (index, vr) in output_indices(&variables).zip(&outputs) {
+        let _ = writeln!(
+            x,
+            r#"    <Output valueReference="{vr}"{}/>"#,
+            dependencies(variables[index].kind)
+        );
     }
     for vr in &outputs {
         let _ = writeln!(x, r#"    <InitialUnknown valueReference="{vr}"/>"#);
@@ -434,6 +442,18 @@ pub fn model_description_3(vehicle: &Vehicle, car_toml: &str) -> String {
     let _ = writeln!(x, "  </ModelStructure>");
     let _ = writeln!(x, "</fmiModelDescription>");
     x
+}
+
+/// An output's direct dependence on the inputs, as the model structure declares it: the
+/// coordinates and their rates are states, so they depend on no input directly (`""`); the
+/// others (accelerations, tyre loads and forces, the weighted accelerations) may depend on the
+/// road heights through the tyres or an active suspension's feedback, so the attribute is left
+/// out, which the standard reads as "on every input".
+fn dependencies(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Displacement(_) | Kind::Velocity(_) => r#" dependencies="""#,
+        _ => "",
+    }
 }
 
 /// The car's model in a few words, for the description.

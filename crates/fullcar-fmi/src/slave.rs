@@ -263,6 +263,15 @@ impl Slave {
         match kind {
             Kind::Road(w) => Ok(self.u[w]),
             Kind::Parameter(i) => Ok(start_value(&self.vehicle, i)),
+            _ if self.phase == Phase::Instantiated => Err(format!(
+                "{} is an output: it is defined from {} on (the car at rest in its static equilibrium on a flat road)",
+                self.variables[reference].name,
+                if self.hold_rates {
+                    "fmi3EnterInitializationMode"
+                } else {
+                    "fmi2EnterInitializationMode"
+                }
+            )),
             _ => {
                 let u = self.u;
                 let built = self.build()?;

@@ -194,3 +194,24 @@ fn the_parameters_are_the_settings_that_act_with_the_cars_values() {
     let b = drive(&mut other, 1e-3, 300, &road);
     assert_ne!(a, b, "the gain set acts");
 }
+
+#[test]
+fn outputs_are_defined_from_initialisation_on_and_positions_depend_on_no_input() {
+    let vehicle = Vehicle::default();
+    let vars = variables(&vehicle);
+    let r_cz = vars.iter().position(|v| v.name == "r_cz").unwrap();
+    let mut slave = Slave::new(vehicle.clone());
+    let err = slave.get(r_cz).unwrap_err();
+    assert!(err.contains("fmi2EnterInitializationMode"), "{err}");
+    assert_eq!(slave.get(0).unwrap(), 0.0, "an input is readable at once");
+    slave.enter_initialisation().unwrap();
+    assert_eq!(slave.get(r_cz).unwrap(), 0.0, "at rest in static equilibrium");
+    let description = fullcar_fmi::model_description(&vehicle, "x");
+    let index = r_cz + 1;
+    assert!(
+        description.contains(&format!(r#"<Unknown index="{index}" dependencies=""/>"#)),
+        "a position depends on no input directly"
+    );
+    let tyre = vars.iter().position(|v| v.name == "tyre_load_1").unwrap() + 1;
+    assert!(description.contains(&format!(r#"<Unknown index="{tyre}"/>"#)));
+}
