@@ -39,6 +39,11 @@ fn prepare(dir: &Path) {
         "damper_w1z = [[-1e300, -1.0], [0.0, 0.0]]\n",
     )
     .unwrap();
+    std::fs::write(
+        dir.join("steep.toml"),
+        "damper_w1z = [[-1.0, -1000.0], [0.0, 0.0], [1e-300, 100.0], [1.0, 1500.0]]\n",
+    )
+    .unwrap();
     std::fs::write(dir.join("old.csv"), "precious").unwrap();
     std::fs::write(dir.join("ro.csv"), "protected").unwrap();
     let mut readonly = std::fs::metadata(dir.join("ro.csv")).unwrap().permissions();
@@ -525,6 +530,12 @@ fn messages_name_the_value_and_what_is_allowed() {
             "cannot be used with",
         ));
     }
+    // A damper's steep segment is named as the table's, not blamed on the step.
+    run_case(&case(
+        "simulate --config steep.toml",
+        2,
+        "has a slope of 1e302 N·s/m",
+    ));
     // Numbers in messages are short, whatever their size.
     run_case(&case(
         "simulate --config hugepoint.toml",

@@ -205,7 +205,11 @@ fn outputs_are_defined_from_initialisation_on_and_positions_depend_on_no_input()
     assert!(err.contains("fmi2EnterInitializationMode"), "{err}");
     assert_eq!(slave.get(0).unwrap(), 0.0, "an input is readable at once");
     slave.enter_initialisation().unwrap();
-    assert_eq!(slave.get(r_cz).unwrap(), 0.0, "at rest in static equilibrium");
+    assert_eq!(
+        slave.get(r_cz).unwrap(),
+        0.0,
+        "at rest in static equilibrium"
+    );
     let description = fullcar_fmi::model_description(&vehicle, "x");
     let index = r_cz + 1;
     assert!(

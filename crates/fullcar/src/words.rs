@@ -92,18 +92,14 @@ impl fmt::Display for Num {
 /// `x` rounded to `digits` significant digits, for a number shown to a reader (a limit, a
 /// frequency in a warning); exact in the digits kept (no `999999999999.9999`).
 pub fn significant(x: f64, digits: i32) -> f64 {
-    if x == 0.0 || !x.is_finite() {
+    if x == 0.0 || !x.is_finite() || digits < 1 {
         return x;
     }
-    let shift = digits - 1 - x.abs().log10().floor() as i32;
-    let rounded = if shift >= 0 {
-        let scale = 10f64.powi(shift);
-        (x * scale).round() / scale
-    } else {
-        let scale = 10f64.powi(-shift);
-        (x / scale).round() * scale
-    };
-    if rounded.is_finite() { rounded } else { x }
+    // Through the decimal text: the double nearest to the rounded decimal, so that a reader
+    // sees 1e302, not the 1.0000000000000006e302 a multiplication by 10^k leaves.
+    format!("{:.*e}", (digits - 1) as usize, x)
+        .parse()
+        .unwrap_or(x)
 }
 
 /// How a face names the settings in its messages.

@@ -65,6 +65,19 @@ pub(crate) fn check_table(name: &str, points: &[(f64, f64)]) -> Result<(), Param
                 crate::Num(points[i - 1].0)
             ));
         }
+        if i > 0 {
+            // A segment's slope is a damping coefficient: within the range of one, or the
+            // steepest segment would be reported as a step too long.
+            let (v0, f0) = points[i - 1];
+            let slope = (f - f0) / (v - v0);
+            if slope.is_nan() || slope.abs() > 1e9 {
+                return bad(format!(
+                    "the segment from point {i} to point {} has a slope of {} N·s/m: a damper's slope must be within ±1e9 N·s/m, like a damping coefficient",
+                    i + 1,
+                    crate::Num(crate::significant(slope, 4))
+                ));
+            }
+        }
         if v * f < 0.0 {
             return bad(format!(
                 "point {} ({} m/s, {} N) pushes with the motion: a damper's force has the sign of its velocity",
