@@ -234,7 +234,6 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
         with(&["params"], params),
         with(&["simulate", "--duration", "0.5"], controlled),
         with(&["fmu", "--out", "car.fmu"], fmu),
-        with(SEARCH, design.clone()),
         with(
             &[
                 "optimise",
@@ -250,23 +249,16 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
             ],
             design.clone()
         ),
-        with(
-            &[
-                "optimise",
-                "--minimise",
-                "a_wz_rms",
-                "--vary",
-                "c_wz=500:4000",
-                "--particles",
-                "4",
-                "--iterations",
-                "1",
-                "--duration",
-                "0.3",
-                "--report",
-                "rep"
-            ],
-            design
+        (proptest::collection::vec(design, 1..3), proptest::bool::ANY).prop_map(
+            |(flags, report)| {
+                // The search, with a design report half the time.
+                let mut args: Vec<String> = SEARCH.iter().map(|s| s.to_string()).collect();
+                if report {
+                    args.extend(["--report".to_string(), "rep".to_string()]);
+                }
+                args.extend(flags.into_iter().flatten());
+                args
+            }
         ),
     ]
 }

@@ -96,14 +96,8 @@ pub struct ModelArgs {
 
 /// The help of `--set`, from the settings table: every group and setting beyond the paper's.
 fn set_help() -> String {
-    use fullcar::model::settings::{SETTINGS, Section, groups};
-    let paper: Vec<&str> = groups()
-        .filter(|(_, members)| {
-            fullcar::model::settings::entry(members[0])
-                .is_some_and(|e| e.setting.section == Section::Paper)
-        })
-        .map(|(name, _)| name)
-        .collect();
+    use fullcar::model::settings::{SETTINGS, Section};
+    let paper = fullcar::model::settings::paper_groups();
     let beyond: Vec<String> = SETTINGS
         .iter()
         .filter(|s| s.section != Section::Paper)

@@ -4,7 +4,7 @@ use std::io::Write;
 
 use clap::Args;
 use fullcar::config::vehicle_to_toml;
-use fullcar::model::settings::{Kind, SETTINGS, Section, groups};
+use fullcar::model::settings::{Kind, SETTINGS};
 
 use super::ModelArgs;
 
@@ -30,14 +30,17 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<()> {
         for setting in SETTINGS.iter() {
             if section != Some(setting.section) {
                 section = Some(setting.section);
-                if setting.section == Section::Paper {
-                    writeln!(out, "# {}", setting.section.title())?;
-                } else {
+                let per_corner = SETTINGS
+                    .iter()
+                    .any(|s| s.section == setting.section && s.per_corner);
+                if per_corner {
                     writeln!(
                         out,
                         "# {} (per corner: n = 1..4, or all four without n)",
                         setting.section.title()
                     )?;
+                } else {
+                    writeln!(out, "# {}", setting.section.title())?;
                 }
             }
             let unit = match setting.kind {
@@ -46,13 +49,7 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<()> {
             };
             writeln!(out, "{:<18} {:<8} {}", setting.name, unit, setting.doc)?;
         }
-        let paper: Vec<&str> = groups()
-            .filter(|(_, members)| {
-                fullcar::model::settings::entry(members[0])
-                    .is_some_and(|e| e.setting.section == Section::Paper)
-            })
-            .map(|(name, _)| name)
-            .collect();
+        let paper = fullcar::model::settings::paper_groups();
         writeln!(out, "# groups (set all four wheels): {}", paper.join(", "))?;
         return Ok(());
     }

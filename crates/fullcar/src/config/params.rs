@@ -98,14 +98,21 @@ pub fn read_params_file(path: &Path) -> Result<Params, ConfigError> {
 pub fn vehicle_to_toml(vehicle: &Vehicle) -> String {
     let mut text = params_to_toml(&vehicle.params);
     let mut section = Section::Paper;
+    let mut lines = String::new();
+    let flush = |section: Section, lines: &mut String, text: &mut String| {
+        if !lines.is_empty() {
+            let _ = write!(text, "\n# {} (docs/model.md)\n{lines}", section.title());
+            lines.clear();
+        }
+    };
     for entry in settings::entries() {
         let setting = entry.setting;
         if setting.section == Section::Paper {
             continue;
         }
         if setting.section != section {
+            flush(section, &mut lines, &mut text);
             section = setting.section;
-            let _ = writeln!(text, "\n# {} (docs/model.md)", section.title());
         }
         let unit = if setting.unit.is_empty() {
             String::new()
@@ -114,17 +121,18 @@ pub fn vehicle_to_toml(vehicle: &Vehicle) -> String {
         };
         match entry.given(vehicle) {
             Some(value) => {
-                let _ = writeln!(text, "{} = {value}  # {}{unit}", entry.name, setting.doc);
+                let _ = writeln!(lines, "{} = {value}  # {}{unit}", entry.name, setting.doc);
             }
             None => {
                 if entry.needs(vehicle).is_none()
                     && let Some(value) = entry.in_force(vehicle)
                 {
-                    let _ = writeln!(text, "# {} = {value}  # default{unit}", entry.name);
+                    let _ = writeln!(lines, "# {} = {value}  # default{unit}", entry.name);
                 }
             }
         }
     }
+    flush(section, &mut lines, &mut text);
     text
 }
 

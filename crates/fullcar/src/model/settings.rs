@@ -664,6 +664,16 @@ pub fn groups() -> impl Iterator<Item = (&'static str, Vec<&'static str>)> {
     })
 }
 
+/// The groups of Table 1's per-wheel parameters (`k_wz`, `k_wy`, `c_wz`, `c_wy`, `k_r`).
+pub fn paper_groups() -> Vec<&'static str> {
+    groups()
+        .filter(|(_, members)| {
+            entry(members[0]).is_some_and(|e| e.setting.section == Section::Paper)
+        })
+        .map(|(name, _)| name)
+        .collect()
+}
+
 /// Every name a setting takes, single and group.
 pub fn names() -> impl Iterator<Item = &'static str> {
     INDEX
