@@ -219,3 +219,20 @@ fn outputs_are_defined_from_initialisation_on_and_positions_depend_on_no_input()
     let tyre = vars.iter().position(|v| v.name == "tyre_load_1").unwrap() + 1;
     assert!(description.contains(&format!(r#"<Unknown index="{tyre}"/>"#)));
 }
+
+#[test]
+fn the_fmi_3_instance_names_its_own_functions() {
+    let vehicle = Vehicle::default();
+    let m_c = variables(&vehicle)
+        .iter()
+        .position(|v| v.name == "m_c")
+        .unwrap();
+    let mut slave = Slave::new(vehicle);
+    slave.hold_rates(true);
+    let early = slave.get(4).unwrap_err();
+    assert!(early.contains("fmi3EnterInitializationMode"), "{early}");
+    slave.enter_initialisation().unwrap();
+    slave.exit_initialisation().unwrap();
+    let late = slave.set(m_c, 1500.0).unwrap_err();
+    assert!(late.contains("fmi3ExitInitializationMode"), "{late}");
+}

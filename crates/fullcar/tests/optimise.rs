@@ -306,3 +306,30 @@ fn a_search_never_returns_a_car_worse_than_the_base_within_its_bounds() {
         );
     }
 }
+
+#[test]
+fn a_design_that_cannot_be_judged_is_never_feasible() {
+    // A NaN or infinite objective or constraint (a car that cannot carry its load) was counted
+    // feasible, and could be the optimum or on the front.
+    use fullcar::analysis::Evaluation;
+    let design = |objective: f64, constrained: f64, margin: f64| Evaluation {
+        x: vec![1.0],
+        objective,
+        constrained: vec![constrained],
+        margins: vec![margin],
+    };
+    assert!(design(0.3, 0.5, 0.2).feasible());
+    for (objective, constrained, margin) in [
+        (f64::NAN, 0.5, 0.2),
+        (f64::NEG_INFINITY, 0.5, 0.2),
+        (0.3, f64::NAN, 0.2),
+        (0.3, f64::NEG_INFINITY, f64::INFINITY),
+        (0.3, 0.5, f64::NAN),
+        (0.3, 0.5, -0.1),
+    ] {
+        assert!(
+            !design(objective, constrained, margin).feasible(),
+            "{objective} {constrained} {margin}"
+        );
+    }
+}

@@ -927,6 +927,16 @@ mod tests {
             err.contains("lqr_force = 0") && err.contains("above 0"),
             "{err}"
         );
+        let mut hybrid = Vehicle::default();
+        hybrid
+            .set_value("control", Value::Word("hybrid".into()))
+            .unwrap();
+        hybrid.set("alpha_w2z", 2.0).unwrap();
+        let err = hybrid.nonlinear.validate().unwrap_err().to_string();
+        assert!(
+            err.ends_with("from 0 to 1"),
+            "a pure number has no '()' unit: {err}"
+        );
         let err = v.set("c_wz_hok", 1.0).unwrap_err().to_string();
         assert!(err.contains("did you mean `c_wz_hook`"), "{err}");
     }
