@@ -3,7 +3,7 @@
 //! summary. The sweeps alone are benchmarked in the core crate (`crates/fullcar/benches`).
 
 use fullcar::analysis::{
-    StudySettings, explain_peaks, findings, mass_study, speed_study, unilateral_study,
+    StudySettings, explain_peaks, ledger, mass_study, speed_study, unilateral_study,
 };
 use fullcar::model::{ModelVariant, Params};
 use fullcar::numerics::Method;
@@ -25,6 +25,7 @@ fn settings() -> StudySettings {
         variant: ModelVariant::Energy,
         nonlinear: Default::default(),
         comfort: Default::default(),
+        scale_inertia: false,
     }
 }
 
@@ -35,7 +36,7 @@ fn reproduce_everything(bencher: divan::Bencher) {
     bencher.bench(|| {
         let mass = mass_study(&settings).unwrap();
         let speed = speed_study(&settings, &|_| {}).unwrap();
-        let results = findings(&mass, &speed);
+        let results = ledger(&settings, &mass, &speed);
         let mut figures = paper_figures(&mass, &speed);
         figures.push(comfort_figure(&speed));
         let unilateral = unilateral_study(&settings).unwrap();
@@ -56,6 +57,7 @@ fn reproduce_everything(bencher: divan::Bencher) {
             &speed,
             &settings,
             Some(&unilateral),
+            None,
             &[],
             &Default::default(),
         )

@@ -5,12 +5,12 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::output::{
-    OutputError, OutputFiles, Provenance, ResultFile, claim_text, comfort_figure, computed_text,
-    contact_figure, paper_figures, paper_text, save_figure, summary_markdown, write_figure_csv,
+    OutputError, OutputFiles, Provenance, ResultFile, comfort_figure, contact_figure, counts_text,
+    findings_json, paper_figures, save_figure, summary_markdown, write_figure_csv,
 };
 use clap::Args;
 use fullcar::analysis::{
-    StudySettings, explain_peaks, findings, mass_study, speed_study, unilateral_study,
+    StudySettings, Verdict, explain_peaks, ledger, mass_study, speed_study, unilateral_study,
 };
 use fullcar::numerics::Method;
 
@@ -20,6 +20,7 @@ pub const EXAMPLES: &str = "Examples:
   fullcar reproduce                          # everything into results/
   fullcar reproduce --out paper --set h=0.3  # the same with another seat lever
   fullcar reproduce --method euler           # as the paper computed it (no Figure 9)
+  fullcar reproduce --scale-inertia          # also the mass study with I_cx, I_cy scaled
   fullcar reproduce --set k_wz_stop=2e5      # Figure 9's unilateral car with bump stops";
 
 #[derive(Debug, Args)]
@@ -34,6 +35,10 @@ pub struct ReproduceArgs {
     /// needed, written only when everything has been computed and drawn.
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
+    /// Also run the mass study with I_cx and I_cy scaled with m_c (the radii of gyration of
+    /// the given car kept), and check its claims again; the paper changes m_c alone.
+    #[arg(long)]
+    scale_inertia: bool,
 }
 
 pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
@@ -59,6 +64,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         .iter()
         .flat_map(|name| ["csv", "png", "svg"].map(|extension| format!("{name}.{extension}")))
         .collect();
+    files.push("findings.json".into());
     files.push("summary.md".into());
     let mut slots = std::collections::HashMap::new();
     for file in &files {
@@ -77,10 +83,22 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         method: args.run.method.into(),
         variant: args.run.model.into(),
         comfort: args.comfort.settings(),
+        scale_inertia: false,
     };
     let mass = mass_study(&settings).map_err(fullcar::Error::from)?;
     let speed = speed_study(&settings, &|_| {}).map_err(fullcar::Error::from)?;
-    let results = findings(&mass, &speed);
+    let results = ledger(&settings, &mass, &speed);
+    let scaled = if args.scale_inertia {
+        let scaled_settings = StudySettings {
+            scale_inertia: true,
+            ..settings.clone()
+        };
+        let scaled_mass = mass_study(&scaled_settings).map_err(fullcar::Error::from)?;
+        let scaled_ledger = ledger(&scaled_settings, &scaled_mass, &speed);
+        Some((scaled_mass, scaled_ledger))
+    } else {
+        None
+    };
     let explanations = explain_peaks(&settings, &speed).map_err(fullcar::Error::from)?;
     let mut figures = paper_figures(&mass, &speed);
     figures.push(comfort_figure(&speed));
@@ -144,10 +162,16 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
                 description: format!("{} ({kind})", figure.title),
             })
         })
-        .chain([ResultFile {
-            name: "summary.md".into(),
-            description: "this summary".into(),
-        }])
+        .chain([
+            ResultFile {
+                name: "findings.json".into(),
+                description: "the ledger of the paper's claims, machine-readable".into(),
+            },
+            ResultFile {
+                name: "summary.md".into(),
+                description: "this summary".into(),
+            },
+        ])
         .collect();
     let provenance = Provenance {
         command: crate::output::command_line(),
@@ -160,15 +184,24 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         &speed,
         &settings,
         contrast.as_ref(),
+        scaled.as_ref().map(|(m, l)| (m, l.as_slice())),
         &described,
         &provenance,
     );
+    let json = findings_json(
+        &results,
+        contrast.as_ref().map(|c| c.ledger.as_slice()),
+        scaled.as_ref().map(|(_, l)| l.as_slice()),
+        &provenance.command,
+    );
+    outputs.write(slot("findings.json".into())?, |out| {
+        out.write_all(json.as_bytes())
+    })?;
     outputs.write(slot("summary.md".into())?, |out| {
         out.write_all(summary.as_bytes())
     })?;
     let mut out = super::report(&outputs);
     outputs.commit()?;
-    let agreed = results.iter().filter(|f| f.agrees()).count();
     writeln!(
         out,
         "fullcar reproduce: mass study (4 runs) and speed sweep ({} speeds){} in {:.2} s, \
@@ -184,27 +217,37 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     )?;
     writeln!(
         out,
-        "{agreed} of {} findings of the paper agree:",
-        results.len()
+        "of the paper's {} claims (§3-§4): {}; those that do not hold as written:",
+        results.len(),
+        counts_text(&results)
     )?;
-    for f in &results {
-        let mark = if f.agrees() { "agrees " } else { "DIFFERS" };
-        let (figure, claim) = claim_text(f.claim);
-        writeln!(
-            out,
-            "  {mark} {figure:<8} {claim}: paper {}, computed {}",
-            paper_text(f),
-            computed_text(f)
-        )?;
+    for c in results.iter().filter(|c| c.verdict != Verdict::Holds) {
+        writeln!(out, "  {:<7} {:<9} {}", c.verdict.word(), c.figure, c.id)?;
     }
     if let Some(contrast) = &contrast {
-        let holding = contrast.findings.iter().filter(|f| f.agrees()).count();
         writeln!(
             out,
-            "with unilateral tyres (Figure 9), {holding} of {} still agree; see summary.md",
-            contrast.findings.len()
+            "with unilateral tyres (Figure 9): {}",
+            counts_text(&contrast.ledger)
         )?;
     }
+    if let Some((_, scaled)) = &scaled {
+        let mass_only: Vec<_> = scaled
+            .iter()
+            .filter(|c| c.study == fullcar::analysis::Study::Mass)
+            .cloned()
+            .collect();
+        writeln!(
+            out,
+            "mass study with the radii of gyration kept: {} of its {} claims",
+            counts_text(&mass_only),
+            mass_only.len()
+        )?;
+    }
+    writeln!(
+        out,
+        "each claim with its sentence, rule and reason: summary.md, findings.json"
+    )?;
     writeln!(
         out,
         "written to {}/ ({} files)",

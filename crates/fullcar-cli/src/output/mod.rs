@@ -28,7 +28,7 @@ pub use figure::{
     save_figure, tick_label, write_figure_csv,
 };
 pub use files::{OutputError, OutputFiles, SameFile, Slot, interrupts};
-pub use findings::{claim_text, computed_text, margin_text, paper_text, tolerance_text};
+pub use findings::{counts_text, findings_json, ledger_json};
 pub use frf_out::{frf_figure, speed_response_figure};
 pub use metrics_out::{
     RunMetadata, actuators_text, command_line, describe_nonlinear, metadata_json, metrics_json,

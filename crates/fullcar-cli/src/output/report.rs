@@ -4,12 +4,12 @@
 use std::fmt::Write as _;
 
 use fullcar::analysis::{
-    CREST_LIMIT, Claim, Finding, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES,
-    STUDY_SPEED, STUDY_SPEEDS, SpeedStudy, StudySettings, UnilateralStudy, comfort_band,
+    CREST_LIMIT, ClaimCheck, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
+    STUDY_SPEEDS, SpeedStudy, Study, StudySettings, UnilateralStudy, comfort_band,
 };
 use fullcar::model::{Coordinate, ModelVariant, PARAMETERS, Params};
 
-use super::findings::{claim_text, computed_text, margin_text, paper_text, tolerance_text};
+use super::findings::{contrast_markdown, counts_text, ledger_markdown};
 use super::metrics_out::nonlinear_parts;
 
 /// Where a summary came from: the command that made it and the car it ran.
@@ -40,17 +40,17 @@ fn fingerprint(text: &str) -> u64 {
 /// The summary as Markdown.
 #[allow(clippy::too_many_arguments)]
 pub fn summary_markdown(
-    findings: &[Finding],
+    ledger: &[ClaimCheck],
     explanations: &[PeakExplanation],
     mass: &MassStudy,
     speed: &SpeedStudy,
     settings: &StudySettings,
     unilateral: Option<&UnilateralStudy>,
+    scaled: Option<(&MassStudy, &[ClaimCheck])>,
     files: &[ResultFile],
     provenance: &Provenance,
 ) -> String {
     let mut md = String::new();
-    let agreed = findings.iter().filter(|f| f.agrees()).count();
     let p = &settings.params;
     let _ = writeln!(md, "# Reproduction of the paper's studies\n");
     let _ = writeln!(
@@ -58,9 +58,13 @@ pub fn summary_markdown(
         "The studies of M. Eroğlu, *Investigation of Lateral and Vertical Dynamic Responses of a \
          Full Car Model Exposed to Sine Road Input*, Sakarya University Journal of Science \
          (SAUJS), computed by fullcar {} from the 14-DOF model assembled from the paper's energy \
-         functions. **{agreed} of {} findings agree** within the stated tolerance.\n",
+         functions. Of the paper's **{} claims** (every statement of its results, §3, and \
+         conclusions, §4, split into checkable parts), **{}** as written. Each is listed below \
+         with the paper's sentence, the rule, its tolerance and why, and the verdict's reason; \
+         `findings.json` holds the same ledger for programs.\n",
         env!("CARGO_PKG_VERSION"),
-        findings.len()
+        ledger.len(),
+        counts_text(ledger)
     );
     let _ = writeln!(
         md,
@@ -69,27 +73,56 @@ pub fn summary_markdown(
         provenance.command.replace('`', "'"),
         fingerprint(&provenance.parameters)
     );
-    let _ = writeln!(md, "## Findings\n");
+    let _ = writeln!(md, "## The paper's claims, checked\n");
     let _ = writeln!(
         md,
-        "| figure | the paper says | paper | computed | tolerance | margin | agrees |"
+        "The rules: a value or ratio read off a figure within ±20 %; a peak's speed within \
+         ±2 m/s; a trend over every point of the stated range, a move against it counting once \
+         it exceeds 5 % of the running extreme (*partly* when the curve still ends on the \
+         stated side, with the stretches against it named); similar curves, each over its own \
+         largest value, within 0.2 everywhere. The mass study changes `m_c` alone and keeps \
+         `I_cy = {} kg·m²` and `I_cx = {} kg·m²` at Table 1 at every mass{}.",
+        p.I_cy,
+        p.I_cx,
+        if scaled.is_some() {
+            " (the mass study with the radii of gyration kept is below)"
+        } else {
+            "; `fullcar reproduce --scale-inertia` also runs it with the radii of gyration kept"
+        }
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
-    for f in findings {
-        let (figure, claim) = claim_text(f.claim);
+    ledger_markdown(&mut md, ledger);
+    if let Some((scaled_mass, scaled_ledger)) = scaled {
         let _ = writeln!(
             md,
-            "| {figure} | {} | {} | {} | {} | {} | {} |",
-            cell(claim),
-            cell(&paper_text(f)),
-            cell(&computed_text(f)),
-            cell(tolerance_text(f.claim)),
-            cell(&margin_text(f)),
-            if f.agrees() { "yes" } else { "**no**" }
+            "\n## The mass study with the radii of gyration kept (beyond the paper)\n"
+        );
+        let cars: Vec<String> = scaled_mass
+            .cars
+            .iter()
+            .map(|c| format!("{} kg: I_cy = {}, I_cx = {} kg·m²", c.m_c, c.I_cy, c.I_cx))
+            .collect();
+        let mass_only: Vec<ClaimCheck> = scaled_ledger
+            .iter()
+            .filter(|c| c.study == Study::Mass)
+            .cloned()
+            .collect();
+        let _ = writeln!(
+            md,
+            "The paper changes `m_c` alone. Here `I_cx` and `I_cy` scale with it, as a bigger \
+             body of the same shape would have them ({}). Of the {} claims on the mass study, \
+             {} this way:\n",
+            cars.join("; "),
+            mass_only.len(),
+            counts_text(&mass_only)
+        );
+        contrast_markdown(
+            &mut md,
+            ledger,
+            scaled_ledger,
+            ("Table 1 inertias", "radii kept"),
+            &|c| c.study == Study::Mass,
         );
     }
-    diagnoses(&mut md, findings, mass);
-
     let _ = writeln!(md, "\n## Which mode makes each peak of the speed sweep\n");
     let _ = writeln!(
         md,
@@ -188,7 +221,7 @@ pub fn summary_markdown(
         ),
     };
     match unilateral {
-        Some(unilateral) => unilateral_section(&mut md, findings, speed, unilateral),
+        Some(unilateral) => unilateral_section(&mut md, ledger, speed, unilateral),
         None => {
             let _ = writeln!(
                 md,
@@ -274,49 +307,11 @@ pub fn summary_markdown(
     md
 }
 
-/// Why each finding that differs does: the numbers behind it.
-fn diagnoses(md: &mut String, findings: &[Finding], mass: &MassStudy) {
-    let differing: Vec<&Finding> = findings.iter().filter(|f| !f.agrees()).collect();
-    if differing.is_empty() {
-        return;
-    }
-    let _ = writeln!(md, "\n### Where a finding differs, and why\n");
-    for f in differing {
-        let (figure, claim) = claim_text(f.claim);
-        match (f.claim, f.details.as_slice()) {
-            (Claim::BodyAccelerationFalls, [light, heavy, seat_light, seat_heavy]) => {
-                let _ = writeln!(
-                    md,
-                    "- **{figure}, {claim}.** At the body's centre of mass (`r_cz`) the peak falls \
-                     from {light:.2} to {heavy:.2} m/s², {:.2} times. Where the seat stands on the \
-                     body, `r_cz − e θ_cy + f θ_cx` \
-                     (e = {} m, f = {} m), the peak falls from {seat_light:.2} to \
-                     {seat_heavy:.2} m/s², {:.2} times: the paper's \"about 3 times\" holds \
-                     there, once the body's pitch and roll at the seat (`−e θ̈_cy + f θ̈_cx`) are \
-                     added. Its Figure 4(c) may show the body under the passenger; the text does \
-                     not say, so `r_cz` keeps its meaning here.",
-                    light / heavy,
-                    super::clean(mass.params.e),
-                    super::clean(mass.params.f),
-                    seat_light / seat_heavy
-                );
-            }
-            _ => {
-                let _ = writeln!(
-                    md,
-                    "- **{figure}, {claim}.** Computed {}; no diagnosis is computed for it.",
-                    computed_text(f)
-                );
-            }
-        }
-    }
-}
-
 /// The section on the unilateral model: the findings in both models, the airborne time of each
 /// wheel in the mass study, and where in the speed sweep the models part.
 fn unilateral_section(
     md: &mut String,
-    linear: &[Finding],
+    linear: &[ClaimCheck],
     speed: &SpeedStudy,
     contrast: &UnilateralStudy,
 ) {
@@ -331,90 +326,27 @@ fn unilateral_section(
          would go negative. Here the same studies are run again with {}: a tyre's force is \
          `max(0, W + k_r (r − r_wz))`, so a wheel leaves the road, flies under gravity and its \
          suspension, and lands. Figure 9 sets the peaks of both models side by side. The \
-         paper's findings, with the same tolerances:\n",
-        extra.join(", ")
+         paper's claims, with the same rules: {} with unilateral tyres (with linear ones, {}). \
+         Where a verdict changes:\n",
+        extra.join(", "),
+        counts_text(&contrast.ledger),
+        counts_text(linear)
     );
-    let _ = writeln!(
+    let changed = |c: &ClaimCheck| {
+        contrast
+            .ledger
+            .iter()
+            .find(|u| u.id == c.id)
+            .is_some_and(|u| u.verdict != c.verdict)
+    };
+    contrast_markdown(
         md,
-        "| figure | the paper says | paper | linear tyres | unilateral tyres | still holds |"
+        linear,
+        &contrast.ledger,
+        ("linear tyres", "unilateral tyres"),
+        &changed,
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|");
-    let mut holding = 0;
-    for (l, u) in linear.iter().zip(&contrast.findings) {
-        let (figure, claim) = claim_text(u.claim);
-        holding += usize::from(u.agrees());
-        let verdict = match (l.agrees(), u.agrees()) {
-            (true, true) => "yes",
-            (true, false) => "**no**",
-            (false, true) => "yes (not with linear tyres)",
-            (false, false) => "no (nor with linear tyres)",
-        };
-        let _ = writeln!(
-            md,
-            "| {figure} | {} | {} | {} | {} | {verdict} |",
-            cell(claim),
-            cell(&paper_text(u)),
-            cell(&computed_text(l)),
-            cell(&computed_text(u)),
-        );
-    }
-    let _ = writeln!(
-        md,
-        "\n**{holding} of {} findings still hold** when the tyres may leave the road.\n",
-        contrast.findings.len()
-    );
-    let airborne_light: f64 = contrast
-        .mass
-        .summaries
-        .first()
-        .and_then(|s| s.road_holding)
-        .map_or(0.0, |r| r.airborne.iter().sum());
-    let lifting_speeds = contrast
-        .speed
-        .summaries
-        .iter()
-        .filter(|s| {
-            s.road_holding
-                .is_some_and(|r| r.lift_offs.iter().any(|&n| n > 0.0))
-        })
-        .count();
-    for (l, u) in linear.iter().zip(&contrast.findings) {
-        if !l.agrees() || u.agrees() {
-            continue;
-        }
-        let (figure, claim) = claim_text(u.claim);
-        let why = match u.claim {
-            Claim::SeatLateralUnchanged
-            | Claim::BodyLateralFalls
-            | Claim::SeatAccelerationLight => {
-                format!(
-                    "it rests on the light cars, which leave the road: at {} kg the wheels are \
-                     airborne {airborne_light:.2} s in all over the run, where the paper's tyres \
-                     pull them down",
-                    contrast.mass.masses.first().copied().unwrap_or(0.0)
-                )
-            }
-            _ => format!(
-                "it rests on the speed sweep at {} kg, where a wheel leaves the road at \
-                 {lifting_speeds} of {} speeds and every landing is a jolt",
-                contrast.settings.params.m_c,
-                contrast.speed.speeds.len()
-            ),
-        };
-        let _ = writeln!(
-            md,
-            "- **{figure}, {claim}**: {} with linear tyres, {} with unilateral ones; {why}.",
-            computed_text(l),
-            computed_text(u)
-        );
-    }
-    if linear
-        .iter()
-        .zip(&contrast.findings)
-        .any(|(l, u)| l.agrees() && !u.agrees())
-    {
-        let _ = writeln!(md);
-    }
+    let _ = writeln!(md);
     let _ = writeln!(
         md,
         "How long each wheel is airborne in the mass study's runs ({STUDY_SPEED} m/s, \
@@ -444,6 +376,15 @@ fn unilateral_section(
             summary.events
         );
     }
+    let lifting_speeds = contrast
+        .speed
+        .summaries
+        .iter()
+        .filter(|s| {
+            s.road_holding
+                .is_some_and(|r| r.lift_offs.iter().any(|&n| n > 0.0))
+        })
+        .count();
     // Where the two sweeps part: the largest relative difference of each figure's peaks.
     let events: usize = contrast.speed.summaries.iter().map(|s| s.events).sum();
     let _ = writeln!(

@@ -5,6 +5,7 @@ mod control;
 mod designs;
 mod frf;
 mod history;
+mod ledger;
 mod matrices;
 mod modes;
 mod optimise;
@@ -29,6 +30,10 @@ pub use frf::{
     log_frequencies, steady_state_against_speed, unwrapped_phase_deg,
 };
 pub use history::TimeHistory;
+pub use ledger::{
+    ClaimCheck, LOCATION_TOLERANCE, Margin, Quantity, READING_TOLERANCE, SIMILARITY_TOLERANCE,
+    Study, TREND_TOLERANCE, Verdict, ledger, verdict_counts,
+};
 pub use matrices::{NamedMatrix, model_matrices};
 pub use modes::{
     DampedKind, DampedMode, Shares, UndampedMode, damped_modes, mode_label, mode_label_with_wheels,
@@ -45,9 +50,9 @@ pub use outputs::{
 pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use run::{AnalysisError, Run, RunWarning, run, sampling_warnings};
 pub use studies::{
-    Check, Claim, Finding, ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION,
-    STUDY_MASSES, STUDY_SPEED, STUDY_SPEEDS, SpeedStudy, StudySettings, Tolerance, UnilateralStudy,
-    explain_peaks, findings, mass_study, settling_distance, speed_study, unilateral_study,
+    ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
+    STUDY_SPEEDS, SpeedStudy, StudySettings, UnilateralStudy, explain_peaks, mass_study,
+    settling_distance, speed_study, study_car, unilateral_study,
 };
 pub use sweep::{
     MAX_SWEEP_SAMPLES, MAX_SWEEP_VALUES, RunLength, SweepBase, SweepError, mean_and_spread, range,
