@@ -427,7 +427,9 @@ impl Slave {
             let cache = built
                 .piecewise
                 .get_or_try_insert(key, || Ok(ModeCache::default()))?;
-            model.step(cache, &mut mode, &mut x, &u0, &u1, &mut built.events);
+            let mut located = Vec::new();
+            model.step(cache, &mut mode, &mut x, &u0, &u1, t, &mut located);
+            built.events += located.len();
         }
         if !x.iter().all(|v| v.is_finite()) {
             return Err(format!(

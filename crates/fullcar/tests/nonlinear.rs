@@ -194,8 +194,10 @@ fn unilateral_contact_agrees_with_an_independent_integrator() {
     // Tolerances: the exact method is exact to rounding; the reference RK4 at 20 µs errs by
     // about (ω h)⁵/120 ≈ 3e-17 per step for the fastest mode (ω ≈ 62 1/s), a few 1e-12 of a
     // signal over the run, and locates each switch to the bisection's 1e-18 s. Peaks must
-    // agree to 1e-8 of their size; lift-off times to 1e-5 s and airborne times to 1e-4 s (the
-    // issue asks 1 ms: the library interpolates its crossings between 1 ms samples).
+    // agree to 1e-8 of their size. Every event, lift-off and airborne time to 1e-7 s: the
+    // library locates its switches on the exact flow (to rounding), the reference by
+    // bisection on RK4 steps whose state errs by ~1e-12 m, i.e. ~1e-11 s at the contact
+    // force's rate.
     let params = Params::default();
     let car = FullCar::new(&params).unwrap();
     let road = PaperSine::paper(car.wheelbase()).unwrap();
@@ -215,6 +217,23 @@ fn unilateral_contact_agrees_with_an_independent_integrator() {
         reference.events.len(),
         "the same number of switches"
     );
+    // Each switch located by the library, against the reference's, in order.
+    assert_eq!(run.event_log.len(), reference.events.len());
+    for (ours, &(wheel, t, lifting)) in run.event_log.iter().zip(&reference.events) {
+        let element = &run.elements[ours.element];
+        assert_eq!(
+            element.kind,
+            fullcar::model::ElementKind::Tyre(wheel),
+            "event at {t} s"
+        );
+        assert_eq!(ours.to != element.linear_segment as u16, lifting);
+        assert!(
+            (ours.time - t).abs() < 1e-7,
+            "wheel {}: switch at {} s, reference {t} s",
+            wheel + 1,
+            ours.time
+        );
+    }
     for i in 0..N_DOF {
         let name = Coordinate::ALL[i].name();
         let peak = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0, |m: f64, x| m.max(x.abs()));
@@ -262,15 +281,14 @@ fn unilateral_contact_agrees_with_an_independent_integrator() {
             holding.airborne[w],
             holding.first_lift_off[w]
         );
-        // The library's airborne time interpolates the contact force linearly between 1 ms
-        // samples, which errs by dt²|φ''|/(8|φ'|) at each crossing, tens of µs: 1e-4 s.
+        // From the located events: each end of each flight to 1e-7 s.
         assert!(
-            (holding.airborne[w] - airborne).abs() < 1e-4,
+            (holding.airborne[w] - airborne).abs() < 2e-7,
             "wheel {} airborne",
             w + 1
         );
         match (holding.first_lift_off[w], first) {
-            (Some(a), Some(b)) => assert!((a - b).abs() < 1e-5, "wheel {} lift-off", w + 1),
+            (Some(a), Some(b)) => assert!((a - b).abs() < 1e-7, "wheel {} lift-off", w + 1),
             (None, None) => {}
             other => panic!("wheel {}: lift-off {other:?}", w + 1),
         }
@@ -303,14 +321,26 @@ fn a_unilateral_tyre_never_pulls_on_the_road() {
                 .unwrap()
         })
         .collect();
+    // Which wheels are in the air at each sample, from the located events.
+    let mut in_air = [false; 4];
+    let mut events = run.event_log.iter().peekable();
     let mut row = Vec::new();
     let mut airborne = 0;
     for k in 0..history.len() {
+        let t = run.time(k);
+        while let Some(e) = events.next_if(|e| e.time <= t) {
+            if let fullcar::model::ElementKind::Tyre(w) = run.elements[e.element].kind {
+                in_air[w] = e.to != run.elements[e.element].linear_segment as u16;
+            }
+        }
         history.row(k, &mut row);
-        for &j in &forces {
-            // Exactly zero in the air; ψ and the contact force cancel to rounding at most.
-            assert!(row[j] >= -1e-9, "sample {k}: tyre force {}", row[j]);
-            airborne += usize::from(row[j].abs() < 1e-9);
+        for (w, &j) in forces.iter().enumerate() {
+            assert!(row[j] >= 0.0, "sample {k}: tyre force {}", row[j]);
+            if in_air[w] {
+                // Exactly zero in the air, not ψ and the contact force cancelling to rounding.
+                assert_eq!(row[j], 0.0, "sample {k}: wheel {} is airborne", w + 1);
+                airborne += 1;
+            }
         }
     }
     assert!(airborne > 100, "wheels spend time in the air");

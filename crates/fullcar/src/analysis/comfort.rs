@@ -155,15 +155,18 @@ pub struct RoadHolding {
     pub rms_dynamic_load: [f64; N_WHEELS],
     /// Largest unloading per wheel as a share of its static load (1 = the wheel leaves).
     pub unloading_ratio: [f64; N_WHEELS],
-    /// The first wheel (0-based) to leave the road and when, s (the first sample at which its
-    /// tyre would have to pull); `None` if none does.
+    /// The first wheel (0-based) to leave the road and when, s: with unilateral tyres the
+    /// instant located on the exact flow, with linear ones the first sample at which its tyre
+    /// would have to pull; `None` if none does.
     pub leaves_road: Option<(usize, f64)>,
-    /// How long each wheel is in the air, s (in the linear model: how long its tyre pulls on
-    /// the road), the crossings interpolated between samples.
+    /// How long each wheel is in the air, s: with unilateral tyres from the lift-off and
+    /// touch-down instants located on the exact flow; in the linear model how long its tyre
+    /// pulls on the road, the crossings interpolated between samples.
     pub airborne: [f64; N_WHEELS],
     /// How many times each wheel leaves the road.
     pub lift_offs: [f64; N_WHEELS],
-    /// When each wheel first leaves the road, s, interpolated between samples.
+    /// When each wheel first leaves the road, s: located on the exact flow with unilateral
+    /// tyres, interpolated between samples with linear ones.
     pub first_lift_off: [Option<f64>; N_WHEELS],
 }
 
@@ -177,6 +180,9 @@ pub struct WorkingSpace {
     pub stop_contacts: [f64; N_WHEELS],
     /// The largest force of each corner's stops, N (0 without stops).
     pub peak_stop_force: [f64; N_WHEELS],
+    /// When each corner first meets a stop, s, located on the exact flow (`None` without
+    /// stops or contact).
+    pub first_stop_contact: [Option<f64>; N_WHEELS],
 }
 
 /// Number of deflections in [`WorkingSpace`]: four corners, the seat vertical and lateral.

@@ -2,7 +2,7 @@
 //! binding returns as a DataFrame.
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
-use crate::numerics::{Row, Sample, Signal, System, Trajectory};
+use crate::numerics::{Row, Sample, Signal, System, Trajectory, TyreForce};
 
 /// The time history of a recorded run, one row per sample.
 ///
@@ -15,7 +15,7 @@ use crate::numerics::{Row, Sample, Signal, System, Trajectory};
 pub struct TimeHistory<'a> {
     trajectory: &'a Trajectory,
     tyre_loads: Vec<Row>,
-    tyre_forces: Vec<Row>,
+    tyre_forces: Vec<TyreForce>,
 }
 
 impl<'a> TimeHistory<'a> {
@@ -32,7 +32,9 @@ impl<'a> TimeHistory<'a> {
         Self {
             trajectory,
             tyre_loads: rows(Signal::TyreLoad),
-            tyre_forces: rows(Signal::TyreForce),
+            tyre_forces: (0..N_WHEELS)
+                .map(|w| system.tyre_force(w).unwrap_or_default())
+                .collect(),
         }
     }
 
@@ -82,8 +84,11 @@ impl<'a> TimeHistory<'a> {
             psi,
             ..Sample::default()
         };
-        for load in self.tyre_loads.iter().chain(&self.tyre_forces) {
+        for load in &self.tyre_loads {
             row.push(load.eval(&sample));
+        }
+        for force in &self.tyre_forces {
+            row.push(force.eval(&sample));
         }
     }
 }

@@ -13,7 +13,7 @@ use crate::model::{
     Contact, Coordinate, ElementKind, FullCar, N_DOF, N_WHEELS, Nonlinear, ParamError,
 };
 use crate::numerics::{
-    Accumulator, Excursions, N_STATE, Probe, Reduced, Reducer, RunError, RunSettings,
+    Accumulator, Event, Excursions, N_STATE, Probe, Reduced, Reducer, RunError, RunSettings,
     SEAT_WEIGHTINGS, Sample, Signal, System, Trajectory, run_system,
 };
 use crate::road::Road;
@@ -230,6 +230,10 @@ pub struct Plan {
     static_loads: [f64; N_WHEELS],
     /// Each corner's stop element, if it has stops.
     stops: [Option<usize>; N_WHEELS],
+    /// Each wheel's unilateral tyre element and its segment on the road, if its tyre may lift.
+    tyres: [Option<(usize, u16)>; N_WHEELS],
+    /// Each corner's stop element's free segment.
+    free: [u16; N_WHEELS],
     dt: f64,
 }
 
@@ -252,9 +256,18 @@ impl Plan {
         let static_loads = car.static_tyre_loads();
         let elements = nonlinear.elements(car, &static_loads);
         let mut stops = [None; N_WHEELS];
+        let mut tyres = [None; N_WHEELS];
+        let mut free = [0; N_WHEELS];
         for (e, element) in elements.iter().enumerate() {
-            if let ElementKind::Stop(corner) = element.kind {
-                stops[corner] = Some(e);
+            match element.kind {
+                ElementKind::Stop(corner) => {
+                    stops[corner] = Some(e);
+                    free[corner] = element.linear_segment as u16;
+                }
+                ElementKind::Tyre(wheel) => {
+                    tyres[wheel] = Some((e, element.linear_segment as u16));
+                }
+                _ => {}
             }
         }
         let mut asked: Vec<(Signal, Vec<Reducer>)> = Vec::new();
@@ -337,6 +350,8 @@ impl Plan {
             system,
             static_loads,
             stops,
+            tyres,
+            free,
             dt,
         })
     }
@@ -379,8 +394,66 @@ impl Plan {
             return Err(RunError::NotFinite);
         }
         let mut summary = self.summary(&accumulator.finish(), steps + 1);
-        summary.events = events;
+        self.apply_events(&mut summary, &events, steps as f64 * settings.dt);
         Ok(summary)
+    }
+
+    /// What the run's located events give exactly (not read off samples): each wheel's
+    /// lift-offs, first lift-off, airborne time and the first to leave the road for unilateral
+    /// tyres; each corner's stop contacts and its first. `duration` is the run's, s (a wheel
+    /// airborne at the end counts to it); events after it are not the run's.
+    pub fn apply_events(&self, summary: &mut RunSummary, events: &[Event], duration: f64) {
+        let events: Vec<&Event> = events.iter().filter(|e| e.time <= duration).collect();
+        summary.events = events.len();
+        if let Some(road) = &mut summary.road_holding {
+            for (w, tyre) in self.tyres.iter().enumerate() {
+                let Some((e, on_road)) = *tyre else {
+                    continue;
+                };
+                let (mut airborne, mut count, mut first) = (0.0, 0usize, None);
+                let mut since: Option<f64> = None;
+                for ev in events.iter().filter(|ev| ev.element == e) {
+                    if ev.from == on_road && ev.to != on_road {
+                        since = Some(ev.time);
+                        count += 1;
+                        first.get_or_insert(ev.time);
+                    } else if ev.to == on_road
+                        && let Some(t) = since.take()
+                    {
+                        airborne += ev.time - t;
+                    }
+                }
+                if let Some(t) = since {
+                    airborne += duration - t;
+                }
+                road.airborne[w] = airborne;
+                road.lift_offs[w] = count as f64;
+                road.first_lift_off[w] = first;
+            }
+            if self.tyres.iter().any(Option::is_some) {
+                road.leaves_road = road
+                    .first_lift_off
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(w, t)| t.map(|t| (w, t)))
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+            }
+        }
+        if let Some(space) = &mut summary.working_space {
+            for (corner, stop) in self.stops.iter().enumerate() {
+                let Some(e) = *stop else {
+                    continue;
+                };
+                let free = self.free[corner];
+                let contacts: Vec<f64> = events
+                    .iter()
+                    .filter(|ev| ev.element == e && ev.from == free && ev.to != free)
+                    .map(|ev| ev.time)
+                    .collect();
+                space.stop_contacts[corner] = contacts.len() as f64;
+                space.first_stop_contact[corner] = contacts.first().copied();
+            }
+        }
     }
 
     /// The summary of a recorded run: each probe evaluated at every sample, the weighted seat
@@ -428,7 +501,8 @@ impl Plan {
             accumulator.observe_values(k, &values);
         }
         let mut summary = self.summary(&accumulator.finish(), trajectory.len());
-        summary.events = trajectory.events;
+        let duration = trajectory.len().saturating_sub(1) as f64 * trajectory.dt;
+        self.apply_events(&mut summary, &trajectory.event_log, duration);
         summary
     }
 

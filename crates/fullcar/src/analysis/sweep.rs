@@ -453,9 +453,10 @@ pub fn sweep_on(
             .iter()
             .zip(&outcome.events)
             .zip(&runs)
-            .map(|((r, events), run)| RunSummary {
-                events: *events,
-                ..plan.summary(r, run.steps + 1)
+            .map(|((r, events), run)| {
+                let mut summary = plan.summary(r, run.steps + 1);
+                plan.apply_events(&mut summary, events, run.steps as f64 * base.dt);
+                summary
             })
             .collect());
     }

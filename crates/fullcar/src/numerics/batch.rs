@@ -8,7 +8,7 @@ use nalgebra::{DMatrix, SMatrix};
 use rayon::prelude::*;
 
 use super::discretise::Discrete;
-use super::pwl::{Mode, ModeCache, PwlModel};
+use super::pwl::{Event, Mode, ModeCache, PwlModel};
 use super::reduce::{Excursions, Probe, Reduced, Reducer};
 use super::state_space::{Input, N_STATE};
 use super::system::Var;
@@ -40,8 +40,8 @@ pub enum Stepping<'a> {
 pub struct BatchOutcome {
     /// One list of [`Reduced`] per run, in the order of the probes and their reducers.
     pub reduced: Vec<Vec<Reduced>>,
-    /// Mode switches of each run.
-    pub events: Vec<usize>,
+    /// The switches of each run, located on the exact flow, in time order.
+    pub events: Vec<Vec<Event>>,
     /// Distinct modes met over the batch.
     pub modes: usize,
     /// Whether each run's state stayed finite (a run that overflows stays non-finite to its end).
@@ -50,7 +50,7 @@ pub struct BatchOutcome {
 
 /// What one group of runs gives: per run its reductions, its events and whether it stayed
 /// finite; and the modes the group met.
-type GroupOutcome = (Vec<Vec<Reduced>>, Vec<usize>, ModeCache, Vec<bool>);
+type GroupOutcome = (Vec<Vec<Reduced>>, Vec<Vec<Event>>, ModeCache, Vec<bool>);
 
 /// Columns of the kernel's per-run variables: `[u[k] (4) | u[k+1] (4) | x (28) | x_f | ψ | 1]`.
 /// The inputs come first so that, once the road is behind a run, the products can skip them by
@@ -248,7 +248,7 @@ pub fn batch_reduce(
         .collect();
     let mut out = BatchOutcome {
         reduced: vec![Vec::new(); runs.len()],
-        events: vec![0; runs.len()],
+        events: vec![Vec::new(); runs.len()],
         modes: 0,
         finite: vec![true; runs.len()],
     };
@@ -481,7 +481,7 @@ impl Kernel<'_> {
                     &mut z_next,
                     n,
                     order,
-                    self.dt,
+                    (self.dt, k as f64 * self.dt),
                     self.layout,
                     &mut buffer,
                 );
@@ -490,7 +490,7 @@ impl Kernel<'_> {
         }
         let (events, cache) = match state {
             Some(st) => (st.events, st.cache),
-            None => (vec![0; n], ModeCache::default()),
+            None => (vec![Vec::new(); n], ModeCache::default()),
         };
         let reduced = (0..wanted)
             .map(|r| {
@@ -621,7 +621,7 @@ impl Kernel<'_> {
 struct PiecewiseState {
     modes: Vec<Mode>,
     linear: Mode,
-    events: Vec<usize>,
+    events: Vec<Vec<Event>>,
     cache: ModeCache,
     /// Each element's variable at the current sample, one value per run.
     values: Vec<Vec<f64>>,
@@ -643,7 +643,7 @@ impl PiecewiseState {
         Self {
             modes: vec![linear.clone(); n],
             linear,
-            events: vec![0; n],
+            events: vec![Vec::new(); n],
             cache: ModeCache::default(),
             values: vec![vec![0.0; n]; elements],
             ends: vec![vec![0.0; n]; elements],
@@ -693,7 +693,7 @@ impl PiecewiseState {
         z_next: &mut DMatrix<f64>,
         n: usize,
         order: usize,
-        dt: f64,
+        (dt, t0): (f64, f64),
         layout: Layout,
         buffer: &mut [f64],
     ) {
@@ -751,6 +751,7 @@ impl PiecewiseState {
                 &mut x,
                 &u0,
                 &u1,
+                t0,
                 &mut self.events[r],
             );
             self.modes[r] = mode;

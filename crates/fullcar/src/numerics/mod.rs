@@ -27,7 +27,7 @@ pub use discretise::{
     euler_stability_limit, first_order_hold, rk4_stability_limit,
 };
 pub use lti::{Siso, TransferError};
-pub use pwl::{Mode, ModeCache, ModeMap, PwlModel, PwlStepper};
+pub use pwl::{Event, Mode, ModeCache, ModeMap, PwlModel, PwlStepper};
 pub use reduce::{Accumulator, Excursions, Probe, Reduced, Reducer};
 pub use riccati::{RiccatiError, RiccatiSolution, care, lyapunov, riccati_residual};
 pub use simulate::{
@@ -36,5 +36,5 @@ pub use simulate::{
 };
 pub use state_space::{Input, N_STATE, State, StateSpace};
 pub use stepper::{LinearStepper, Stepper};
-pub use system::{ElementRows, Row, Sample, Signal, System, Var};
+pub use system::{ElementRows, Row, Sample, Signal, System, TyreForce, Var};
 pub use weighting::{Weighting, WeightingParameters};

@@ -25,6 +25,19 @@ use crate::model::{N_DOF, N_WHEELS};
 /// The segment each nonlinear element is on, in the system's order.
 pub type Mode = Vec<u16>;
 
+/// One located switch of an element's segment: the instant found on the mode's exact flow.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Event {
+    /// When, s from the run's start.
+    pub time: f64,
+    /// The element, an index into the system's nonlinear elements.
+    pub element: usize,
+    /// The segment it leaves.
+    pub from: u16,
+    /// The segment it enters.
+    pub to: u16,
+}
+
 /// One mode of the car: `ẋ = A x + B u + e` over the car and its filters, and its exact step
 /// `x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1] + d`.
 #[derive(Clone, Debug)]
@@ -276,8 +289,9 @@ impl<'a> PwlModel<'a> {
         }
     }
 
-    /// One exact step of a run in `mode` (updated), `x` the car's and filters' state;
-    /// `events` counts the switches.
+    /// One exact step of a run in `mode` (updated), `x` the car's and filters' state, from
+    /// time `t0`; every switch located is pushed on `events`.
+    #[allow(clippy::too_many_arguments)]
     pub fn step(
         &self,
         cache: &mut ModeCache,
@@ -285,7 +299,8 @@ impl<'a> PwlModel<'a> {
         x: &mut [f64],
         u0: &Input,
         u1: &Input,
-        events: &mut usize,
+        t0: f64,
+        events: &mut Vec<Event>,
     ) {
         let dt = self.dt;
         let slope: Input = (u1 - u0) / dt;
@@ -321,8 +336,13 @@ impl<'a> PwlModel<'a> {
                 Some((h, element, segment)) => {
                     state = flow.at(h);
                     t += h;
+                    events.push(Event {
+                        time: t0 + t,
+                        element,
+                        from: mode[element],
+                        to: segment,
+                    });
                     mode[element] = segment;
-                    *events += 1;
                     if t >= dt {
                         break;
                     }
@@ -681,7 +701,8 @@ pub struct PwlStepper<'a> {
     model: PwlModel<'a>,
     cache: ModeCache,
     mode: Option<Mode>,
-    events: usize,
+    events: Vec<Event>,
+    steps: usize,
 }
 
 impl<'a> PwlStepper<'a> {
@@ -691,12 +712,18 @@ impl<'a> PwlStepper<'a> {
             model,
             cache: ModeCache::default(),
             mode: None,
-            events: 0,
+            events: Vec::new(),
+            steps: 0,
         }
     }
 
-    /// The switches so far.
-    pub fn events(&self) -> usize {
+    /// The switches so far, located on the exact flow, in time order.
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// The switches, given up.
+    pub fn into_events(self) -> Vec<Event> {
         self.events
     }
 
@@ -716,8 +743,10 @@ impl Stepper for PwlStepper<'_> {
             Some(mode) => mode,
             None => self.model.mode_of(u0.as_slice(), &x[..N_STATE]),
         };
+        let t0 = self.steps as f64 * self.model.dt;
         self.model
-            .step(&mut self.cache, &mut mode, x, u0, u1, &mut self.events);
+            .step(&mut self.cache, &mut mode, x, u0, u1, t0, &mut self.events);
+        self.steps += 1;
         self.mode = Some(mode);
     }
 }

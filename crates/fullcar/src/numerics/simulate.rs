@@ -3,7 +3,7 @@
 use nalgebra::SVector;
 
 use super::discretise::{Discrete, DiscretiseError, Method, SEAT_WEIGHTINGS};
-use super::pwl::{PwlModel, PwlStepper};
+use super::pwl::{Event, PwlModel, PwlStepper};
 use super::state_space::{Input, N_STATE, State};
 use super::stepper::{LinearStepper, Stepper, car_step};
 use super::system::{Row, Sample, Signal, System};
@@ -218,6 +218,8 @@ pub struct Trajectory {
     pub elements: Vec<NonlinearElement>,
     /// The mode switches of the run (0 for the linear car).
     pub events: usize,
+    /// Each switch, located on the exact flow, in time order (empty for the linear car).
+    pub event_log: Vec<Event>,
     /// The distinct modes the run met (1 for the linear car).
     pub modes: usize,
 }
@@ -271,14 +273,15 @@ pub fn step(discrete: &Discrete, x0: State, inputs: &[Input]) -> Vec<State> {
 
 /// Runs `system` from rest over `road` for `steps` steps: the linear car on its one exact map
 /// (or the chosen method), the piecewise-linear car stepped exactly between events (the exact
-/// method only). `observe` sees every sample; returns the events and the distinct modes met.
+/// method only). `observe` sees every sample; returns the events, located on the exact flow,
+/// and the distinct modes met.
 pub fn run_system(
     system: &System,
     road: &dyn Road,
     settings: &RunSettings,
     steps: usize,
     observe: &mut dyn FnMut(usize, &Input, &[f64]),
-) -> Result<(usize, usize), RunError> {
+) -> Result<(Vec<Event>, usize), RunError> {
     if system.nonlinear().is_empty() {
         let discrete = Discrete::new(system, settings.dt, settings.method)?;
         let mut stepper = LinearStepper::new(&discrete);
@@ -290,7 +293,7 @@ pub fn run_system(
             steps,
             observe,
         );
-        return Ok((0, 1));
+        return Ok((Vec::new(), 1));
     }
     if settings.method != Method::Exact {
         return Err(DiscretiseError::NonlinearNeedsExact(settings.method).into());
@@ -304,7 +307,8 @@ pub fn run_system(
         steps,
         observe,
     );
-    Ok((stepper.events(), stepper.modes().len()))
+    let modes = stepper.modes().len();
+    Ok((stepper.into_events(), modes))
 }
 
 /// Runs from rest (every state zero: static equilibrium) over `steps` steps of `dt` at `speed`,
@@ -371,6 +375,7 @@ pub fn simulate_nonlinear(
         corrections: Vec::new(),
         elements: elements.to_vec(),
         events: 0,
+        event_log: Vec::new(),
         modes: 1,
     };
     let nonlinear = system.nonlinear();
@@ -399,7 +404,8 @@ pub fn simulate_nonlinear(
         trajectory.states.push(state);
     };
     let (events, modes) = run_system(&system, road, settings, steps, &mut |_, u, x| record(u, x))?;
-    trajectory.events = events;
+    trajectory.events = events.len();
+    trajectory.event_log = events;
     trajectory.modes = modes;
     // A non-finite state stays non-finite under the linear maps: the last sample tells.
     if !trajectory

@@ -43,6 +43,25 @@ pub struct Sample<'a> {
     pub psi: &'a [f64],
 }
 
+/// A wheel's total tyre force ([`System::tyre_force`]).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct TyreForce {
+    contact: Row,
+    unilateral: bool,
+}
+
+impl TyreForce {
+    /// The force at a sample, N.
+    pub fn eval(&self, sample: &Sample) -> f64 {
+        let force = self.contact.eval(sample);
+        if self.unilateral && (force.is_nan() || force <= 0.0) {
+            0.0
+        } else {
+            force
+        }
+    }
+}
+
 /// A linear output `y = Σ c·v`, its terms summed in the order they are listed (so that two
 /// paths building the same row add the same numbers in the same order). Zero terms are left out.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -335,6 +354,19 @@ impl System {
     /// run stays on one linear mode, and the batched kernel steps each on its own.
     pub fn has_gates(&self) -> bool {
         self.nonlinear.iter().any(|e| e.gate.is_some())
+    }
+
+    /// Wheel `w`'s total tyre force, `W + k_r (r − r_wz)`: linear with the paper's tyres (it
+    /// may pull); with a unilateral tyre that clamped at zero, so exactly zero while the wheel
+    /// is in the air (the row of [`Signal::TyreForce`] sums to zero there only to rounding).
+    pub fn tyre_force(&self, w: usize) -> Option<TyreForce> {
+        Some(TyreForce {
+            contact: self.row(&Signal::TyreContact(w))?,
+            unilateral: self
+                .nonlinear
+                .iter()
+                .any(|e| e.kind == ElementKind::Tyre(w)),
+        })
     }
 
     /// The row that gives `signal` at a sample, or `None` for a weighted signal whose filter

@@ -226,6 +226,42 @@ pub fn reference_summary_with(
             road.lift_offs[w] += f64::from(u8::from(a >= 0.0 && b < 0.0));
         }
     }
+    if contact == fullcar::model::Contact::Unilateral {
+        // A unilateral tyre's flights are the run's located switches, not the samples': each
+        // lift-off to its touch-down (or the run's end).
+        let end = (run.len() - 1) as f64 * run.dt;
+        road.leaves_road = None;
+        for w in 0..4 {
+            let (mut airborne, mut count, mut first, mut since) = (0.0, 0.0, None, None);
+            for e in &run.event_log {
+                let element = &run.elements[e.element];
+                if element.kind != fullcar::model::ElementKind::Tyre(w) {
+                    continue;
+                }
+                let on_road = element.linear_segment as u16;
+                if e.to != on_road && since.is_none() {
+                    since = Some(e.time);
+                    count += 1.0;
+                    first.get_or_insert(e.time);
+                } else if e.to == on_road
+                    && let Some(t) = since.take()
+                {
+                    airborne += e.time - t;
+                }
+            }
+            if let Some(t) = since {
+                airborne += end - t;
+            }
+            road.airborne[w] = airborne;
+            road.lift_offs[w] = count;
+            road.first_lift_off[w] = first;
+            if let Some(t) = first
+                && road.leaves_road.is_none_or(|(_, earliest)| t < earliest)
+            {
+                road.leaves_road = Some((w, t));
+            }
+        }
+    }
     let mut space = WorkingSpace::default();
     for (d, name) in fullcar::analysis::DEFLECTION_ELEMENTS.iter().enumerate() {
         let element = car
@@ -329,10 +365,16 @@ pub fn assert_same_summary(
                 &format!("unloading {w}"),
             );
         }
-        assert_eq!(x.leaves_road, y.leaves_road, "{what}: lift-off");
+        match (x.leaves_road, y.leaves_road) {
+            (Some((w, s)), Some((v, t))) => {
+                assert_eq!(w, v, "{what}: first wheel to lift");
+                near(s, t, 1.0, "first lift-off");
+            }
+            (p, q) => assert_eq!(p, q, "{what}: lift-off"),
+        }
         for w in 0..4 {
-            // Time in the air: the same interpolation; its sums carry rounding of the sample
-            // values, not of the times.
+            // Time in the air: the same interpolation or the same located events; its sums
+            // carry rounding of the values, not of the times.
             near(x.airborne[w], y.airborne[w], 1e-3, &format!("airborne {w}"));
             assert_eq!(
                 x.lift_offs[w], y.lift_offs[w],
