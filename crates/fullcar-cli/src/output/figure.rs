@@ -555,11 +555,25 @@ where
             .iter()
             .copied()
             .zip(series.y.iter().map(|y| y * panel.scale));
-        let drawn = chart.draw_series(LineSeries::new(points, style))?;
+        // Each line its own dash as well as its colour, so that lines lying on each other
+        // (and a print in grey) are still told apart: solid, dashed, dotted, long dashes.
+        let dash = match (panel.underlay, k % 4) {
+            (true, _) | (false, 0) => None,
+            (false, 1) => Some((10, 6)),
+            (false, 2) => Some((3, 4)),
+            _ => Some((18, 5)),
+        };
+        let drawn = match dash {
+            None => chart.draw_series(LineSeries::new(points, style))?,
+            Some((size, gap)) => {
+                chart.draw_series(DashedLineSeries::new(points, size, gap, style))?
+            }
+        };
         if layout.legend.is_some() {
-            drawn
-                .label(&series.label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+            drawn.label(&series.label).legend(move |(x, y)| {
+                let (size, gap) = dash.unwrap_or((24, 0));
+                DashedPathElement::new(vec![(x, y), (x + 24, y)], size, gap, style)
+            });
         }
     }
     for threshold in &layout.thresholds {

@@ -29,7 +29,7 @@ fn drawn_unit(q: Coordinate, signal: Signal) -> (&'static str, f64) {
     match (signal, q.unit()) {
         (Signal::Displacement, "rad") => ("°", 180.0 / std::f64::consts::PI),
         (Signal::Displacement, _) => ("mm", 1000.0),
-        (Signal::Acceleration, "rad") => ("rad/s²", 1.0),
+        (Signal::Acceleration, "rad") => ("°/s²", 180.0 / std::f64::consts::PI),
         (Signal::Acceleration, _) => ("m/s²", 1.0),
     }
 }
