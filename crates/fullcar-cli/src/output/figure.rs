@@ -9,6 +9,7 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One line of a panel.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,6 +31,18 @@ pub struct Threshold {
     pub label: String,
 }
 
+/// A labelled range of the y axis drawn shaded behind the lines (a comfort band of ISO 2631-1
+/// Annex C). Bands may overlap; each is labelled at its lower edge, on the left.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Band {
+    /// Its lower edge, in the panel's SI unit.
+    pub lo: f64,
+    /// Its upper edge (may be infinite).
+    pub hi: f64,
+    /// Its label.
+    pub label: String,
+}
+
 /// One panel of a figure.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Panel {
@@ -41,6 +54,13 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Reference lines; one outside the data's range is left out rather than stretch the axis.
     pub thresholds: Vec<Threshold>,
+    /// Shaded, labelled ranges behind the lines; they never stretch the axis.
+    pub bands: Vec<Band>,
+    /// Ranges of x shaded grey the panel's full height, with one legend entry: where
+    /// something holds (a wheel in the air).
+    pub spans: Vec<(f64, f64)>,
+    /// The legend entry of the spans.
+    pub span_label: String,
     /// A logarithmic y axis (for magnitudes spanning decades).
     pub log_y: bool,
     /// The factor from the SI values to the unit drawn (1000 for mm, 180/π for degrees); the
@@ -59,6 +79,9 @@ impl Panel {
             y_label: y_label.into(),
             series,
             thresholds: Vec::new(),
+            bands: Vec::new(),
+            spans: Vec::new(),
+            span_label: String::new(),
             log_y: false,
             scale: 1.0,
             underlay: false,
@@ -543,6 +566,43 @@ where
         .axis_desc_style(("sans-serif", 16))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
+    // The bands, alternately tinted so that overlapping ones show as darker strips, each
+    // labelled at its lower edge on the left.
+    let tints = [RGBColor(255, 200, 120), RGBColor(120, 170, 255)];
+    for (k, band) in panel.bands.iter().enumerate() {
+        let (lo, hi) = (band.lo * panel.scale, (band.hi * panel.scale).min(y_hi));
+        if lo >= y_hi || hi <= y_lo {
+            continue;
+        }
+        let lo = lo.max(y_lo);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(x_lo, lo), (x_hi, hi)],
+            tints[k % 2].mix(0.16).filled(),
+        )))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(x_lo, lo), (x_hi, lo)],
+            tints[k % 2].mix(0.9).stroke_width(1),
+        )))?;
+        let font = ("sans-serif", 13)
+            .into_font()
+            .color(&RGBColor(60, 60, 60))
+            .pos(Pos::new(HPos::Left, VPos::Bottom));
+        chart.draw_series(std::iter::once(
+            EmptyElement::at((x_lo, lo)) + Text::new(band.label.clone(), (6, -3), font),
+        ))?;
+    }
+    let grey = RGBColor(120, 120, 120).mix(0.15);
+    for (k, &(from, to)) in panel.spans.iter().enumerate() {
+        let drawn = chart.draw_series(std::iter::once(Rectangle::new(
+            [(from.max(x_lo), y_lo), (to.min(x_hi), y_hi)],
+            grey.filled(),
+        )))?;
+        if k == 0 && layout.legend.is_some() {
+            drawn
+                .label(&panel.span_label)
+                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 24, y + 6)], grey.filled()));
+        }
+    }
     for (k, series) in panel.series.iter().enumerate() {
         let colour = COLOURS[k % COLOURS.len()];
         let style = if panel.underlay && k == 0 {

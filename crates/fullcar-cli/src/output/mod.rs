@@ -23,9 +23,9 @@ pub use csv_out::{
 };
 pub use equations::{EquationFormat, equation_line, equations_document};
 pub use figure::{
-    Corner, FIGURE_SIZE, Figure, Panel, PanelLayout, SecondaryX, Series, Threshold, draw_figure,
-    figure_layouts, log_tick_label, register_embedded_font, render_png, render_svg, save_drawing,
-    save_figure, tick_label, write_figure_csv,
+    Band, Corner, FIGURE_SIZE, Figure, Panel, PanelLayout, SecondaryX, Series, Threshold,
+    draw_figure, figure_layouts, log_tick_label, register_embedded_font, render_png, render_svg,
+    save_drawing, save_figure, tick_label, write_figure_csv,
 };
 pub use files::{OutputError, OutputFiles, SameFile, Slot, interrupts};
 pub use findings::{counts_text, findings_json, ledger_json};

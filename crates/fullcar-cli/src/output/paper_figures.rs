@@ -1,10 +1,12 @@
 //! The paper's Figures 3-7 laid out from the studies' results: which signal goes in which
 //! panel, with labels and units. Selection only; nothing is computed here.
 
-use fullcar::analysis::{COMFORT_BANDS, ISO_2631_LEVEL, MassStudy, Peaks, SpeedStudy};
+use fullcar::analysis::{
+    COMFORT_BANDS, ISO_2631_LEVEL, MassStudy, Peaks, STUDY_DURATION, SpeedStudy,
+};
 use fullcar::model::{Coordinate, N_DOF};
 
-use super::figure::{Figure, Panel, SecondaryX, Series, Threshold};
+use super::figure::{Band, Figure, Panel, SecondaryX, Series, Threshold};
 
 /// Which signal of a coordinate a panel shows.
 #[derive(Clone, Copy)]
@@ -89,6 +91,9 @@ fn mass_figure(
                 })
                 .collect(),
             thresholds: Vec::new(),
+            bands: Vec::new(),
+            spans: Vec::new(),
+            span_label: String::new(),
             log_y: false,
             underlay: false,
         })
@@ -141,6 +146,9 @@ fn speed_figure(
                     column: format!("max_abs_{}", column(q, signal)),
                     y: study.peaks().iter().map(|p| peak(p, q, signal)).collect(),
                 }],
+                bands: Vec::new(),
+                spans: Vec::new(),
+                span_label: String::new(),
                 thresholds: linear_acceleration
                     .then(|| Threshold {
                         value: ISO_2631_LEVEL,
@@ -221,19 +229,26 @@ pub fn comfort_figure(speed: &SpeedStudy) -> Figure {
         .map(|s| s.road_holding.unwrap_or_default())
         .collect();
     let m = &comfort;
-    // The lower edges of the reaction bands of ISO 2631-1 Annex C (which overlap).
+    // The reaction bands of ISO 2631-1 Annex C (which overlap), shaded and labelled.
     let bands = COMFORT_BANDS
         .iter()
-        .skip(1)
-        .map(|(lo, _, name)| Threshold {
-            value: *lo,
-            label: format!("{lo} m/s²: {name} from here (Annex C)"),
+        .map(|(lo, hi, name)| Band {
+            lo: *lo,
+            hi: *hi,
+            label: if hi.is_finite() {
+                format!("{lo}–{hi} m/s²: {name}")
+            } else {
+                format!("above {lo} m/s²: {name}")
+            },
         })
         .collect();
     let weighted = Panel {
-        thresholds: bands,
+        bands,
         ..Panel::new(
-            "(a) seat weighted r.m.s. acceleration (ISO 2631-1)",
+            format!(
+                "(a) seat weighted r.m.s. acceleration (ISO 2631-1, Annex C bands), each over \
+                 the run's {STUDY_DURATION} s"
+            ),
             "weighted r.m.s. a_w (m/s²)",
             vec![
                 series(
@@ -301,6 +316,26 @@ pub fn contact_figure(linear: &SpeedStudy, unilateral: &SpeedStudy) -> Figure {
         (theta_cx, Signal::Displacement, "roll angle"),
         (theta_cy, Signal::Displacement, "pitch angle"),
     ];
+    // The speeds at which a wheel of the unilateral car leaves the road, as ranges (each speed
+    // standing for half a step either side).
+    let half = linear
+        .speeds
+        .windows(2)
+        .next()
+        .map_or(0.05, |w| 0.5 * (w[1] - w[0]));
+    let mut spans: Vec<(f64, f64)> = Vec::new();
+    for (&v, s) in unilateral.speeds.iter().zip(&unilateral.summaries) {
+        if !s
+            .road_holding
+            .is_some_and(|r| r.lift_offs.iter().any(|&n| n > 0.0))
+        {
+            continue;
+        }
+        match spans.last_mut() {
+            Some(last) if v - half <= last.1 + 1e-9 => last.1 = v + half,
+            _ => spans.push((v - half, v + half)),
+        }
+    }
     let panels = panels
         .iter()
         .zip(LETTERS)
@@ -314,6 +349,8 @@ pub fn contact_figure(linear: &SpeedStudy, unilateral: &SpeedStudy) -> Figure {
             Panel {
                 scale,
                 underlay: true,
+                spans: spans.clone(),
+                span_label: "speeds at which a wheel leaves the road (unilateral)".into(),
                 ..Panel::new(
                     format!("{letter} peak {what}"),
                     format!("peak {what} |{}| ({unit})", symbol(q, signal)),
