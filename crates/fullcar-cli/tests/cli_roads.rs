@@ -152,3 +152,59 @@ fn a_sweep_over_random_roads_reports_the_mean_and_spread_over_seeds() {
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("--seeds needs --road iso8608"));
 }
+
+#[test]
+fn road_psd_lies_on_the_class_the_road_was_drawn_from() {
+    let dir = tempfile::tempdir().unwrap();
+    common::fullcar(dir.path())
+        .args([
+            "road",
+            "--road",
+            "iso8608",
+            "--road-set",
+            "class=E",
+            "--seed",
+            "4",
+            "--length",
+            "500",
+            "--psd",
+            "p",
+        ])
+        .assert()
+        .success();
+    for extension in ["png", "svg"] {
+        assert!(dir.path().join(format!("p.{extension}")).exists());
+    }
+    let svg = std::fs::read_to_string(dir.path().join("p.svg")).unwrap();
+    assert!(
+        svg.contains("ISO 8608 class E, seed 4"),
+        "the title names class and seed"
+    );
+    let csv = std::fs::read_to_string(dir.path().join("p.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("n,gd_right,gd_left"));
+    // Class E's line, Gd(n0) = 16e-6 · 4⁴ m³ at n0 = 0.1 cycles/m, falling as n⁻²: the
+    // band-averaged estimate within a factor 2 of it in every band above 0.1 cycles/m (a
+    // band's scatter over 500 m is some 10 %; a class away is a factor 4).
+    let mut checked = 0;
+    for line in lines {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        if v[0] < 0.1 {
+            continue;
+        }
+        let class = 16e-6 * 256.0 * (v[0] / 0.1).powi(-2);
+        for g in &v[1..] {
+            let ratio = g / class;
+            assert!((0.5..2.0).contains(&ratio), "n = {}: {ratio}", v[0]);
+        }
+        checked += 1;
+    }
+    assert!(checked > 30, "{checked} bands");
+    // Too short a road for a PSD is refused in one line, nothing written.
+    let output = common::fullcar(dir.path())
+        .args(["road", "--length", "1", "--psd", "q"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(!dir.path().join("q.png").exists());
+}

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::PathBuf;
 
-use crate::output::{Figure, OutputFiles, Panel, Series, save_figure, write_figure_csv};
+use crate::output::{Figure, OutputFiles, Panel, Series, road_name, save_figure, write_figure_csv};
 use clap::Args;
 
 use fullcar::road::RoadSpec;
@@ -16,7 +16,8 @@ use super::{ModelArgs, RoadArgs};
 pub const EXAMPLES: &str = "Examples:
   fullcar road --road bump                          # the settings of a bump, as a road file
   fullcar road --road iso8608 --road-set class=D --seed 3 --plot road_d
-  fullcar road --road-file bump.toml --length 20 --out profile.csv";
+  fullcar road --road-file bump.toml --length 20 --out profile.csv
+  fullcar road --road iso8608 --length 2000 --psd psd  # its PSD against the ISO 8608 classes";
 
 #[derive(Debug, Args)]
 pub struct RoadCommandArgs {
@@ -41,6 +42,11 @@ pub struct RoadCommandArgs {
     /// Draw the profile to STEM.png and STEM.svg.
     #[arg(long, value_name = "STEM")]
     plot: Option<PathBuf>,
+    /// Draw the displacement PSD of both tracks of the --length of road (Welch, Hann
+    /// segments) against the class lines of ISO 8608 to STEM.png and STEM.svg, with the data
+    /// as STEM.csv.
+    #[arg(long, value_name = "STEM")]
+    psd: Option<PathBuf>,
 }
 
 /// The longest road `fullcar road` writes or draws, m.
@@ -52,6 +58,11 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     args.road.declare_inputs(&args.road_set, &mut outputs);
     let csv = outputs.add_optional("--out", args.out.as_ref())?;
     let plots = outputs.add_plots("--plot", args.plot.as_ref())?;
+    let psd_plots = outputs.add_plots("--psd", args.psd.as_ref())?;
+    let psd_csv = match &args.psd {
+        Some(stem) => outputs.add_optional("--psd", Some(&stem.with_extension("csv")))?,
+        None => None,
+    };
     let params = args.model.vehicle()?.params;
     params.validate().map_err(fullcar::Error::from)?;
     let spec = args.road.spec(&args.road_set)?;
@@ -91,7 +102,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     };
     let figure = Figure {
         name: "road".into(),
-        title: format!("Road {}: heights under the wheels", spec.name()),
+        title: format!("Road: {}: heights under the wheels", road_name(&spec)),
         x_label: "x, distance travelled by the front axle (m)".into(),
         x_column: "x".into(),
         x,
@@ -104,6 +115,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
                 bands: Vec::new(),
                 spans: Vec::new(),
                 span_label: String::new(),
+                guides: Vec::new(),
                 log_y: false,
                 scale: 1000.0,
                 underlay: true,
@@ -116,6 +128,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
                 bands: Vec::new(),
                 spans: Vec::new(),
                 span_label: String::new(),
+                guides: Vec::new(),
                 log_y: false,
                 scale: 1000.0,
                 underlay: true,
@@ -130,8 +143,95 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     for (slot, _) in plots {
         save_figure(&figure, &mut outputs, slot)?;
     }
+    if args.psd.is_some() {
+        let psd = psd_figure(&spec, &heights, args.length)?;
+        if let Some(slot) = psd_csv {
+            outputs.write(slot, |w| write_figure_csv(w, &psd))?;
+        }
+        for (slot, _) in psd_plots {
+            save_figure(&psd, &mut outputs, slot)?;
+        }
+    }
     let mut out = super::report(&outputs);
     outputs.commit()?;
     out.write_all(text.as_bytes())?;
     Ok(())
+}
+
+/// The displacement PSD of both tracks against the ISO 8608 class lines: Welch over segments
+/// of an eighth of the road (at most 2¹⁶ samples, 655 m), averaged over 60 log-spaced bands
+/// from four segments' resolution to 10 cycles/m (where ISO 8608 stops; the 1 cm sampling
+/// reaches 50).
+fn psd_figure(spec: &RoadSpec, heights: &[[f64; 4]], length: f64) -> anyhow::Result<Figure> {
+    const DX: f64 = 0.01;
+    if length < 2.0 {
+        return Err(super::Usage(format!(
+            "--length {} is too short for --psd: it must be at least 2 m (a PSD needs some \
+             wavelengths of road)",
+            fullcar::Num(length)
+        ))
+        .into());
+    }
+    let segment = (heights.len() / 8).clamp(200, 1 << 16);
+    let lowest = 4.0 / (segment as f64 * DX);
+    let highest = 10.0;
+    let count = 60;
+    let edges: Vec<f64> = (0..=count)
+        .map(|i| lowest * (highest / lowest).powf(i as f64 / count as f64))
+        .collect();
+    let n: Vec<f64> = edges.windows(2).map(|e| (e[0] * e[1]).sqrt()).collect();
+    let track = |w: usize| -> Vec<f64> { heights.iter().map(|h| h[w]).collect() };
+    let right = fullcar::road::displacement_psd(&track(0), DX, segment).band_average(&edges);
+    let left = fullcar::road::displacement_psd(&track(1), DX, segment).band_average(&edges);
+    // The lowest bands may hold no wavenumber of the grid: left out.
+    let kept: Vec<usize> = (0..n.len())
+        .filter(|&i| right[i].is_finite() && left[i].is_finite())
+        .collect();
+    let pick = |v: &[f64]| -> Vec<f64> { kept.iter().map(|&i| v[i]).collect() };
+    let (n, right, left) = (pick(&n), pick(&right), pick(&left));
+    let guides = fullcar::road::RoadClass::ALL
+        .iter()
+        .map(|&class| {
+            (
+                n.iter()
+                    .map(|&k| (k, fullcar::road::class_psd(class, k)))
+                    .collect(),
+                format!("{class}"),
+            )
+        })
+        .collect();
+    Ok(Figure {
+        name: "psd".into(),
+        title: format!(
+            "Road: {}: displacement PSD over {} m",
+            road_name(spec),
+            clean(length)
+        ),
+        x_label: "wavenumber n (cycles/m)".into(),
+        x_column: "n".into(),
+        x: n,
+        panels: vec![Panel {
+            guides,
+            log_y: true,
+            ..Panel::new(
+                "both tracks (Welch, Hann, averaged in bands) against the ISO 8608 class lines \
+                 A-H, Gd(n0)(n/n0)^-2",
+                "displacement PSD Gd(n) (m³)",
+                vec![
+                    Series {
+                        label: "right track (r_1)".into(),
+                        column: "gd_right".into(),
+                        y: right,
+                    },
+                    Series {
+                        label: "left track (r_2)".into(),
+                        column: "gd_left".into(),
+                        y: left,
+                    },
+                ],
+            )
+        }],
+        log_x: true,
+        x2: None,
+    })
 }

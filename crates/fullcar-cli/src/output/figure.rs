@@ -61,6 +61,9 @@ pub struct Panel {
     pub spans: Vec<(f64, f64)>,
     /// The legend entry of the spans.
     pub span_label: String,
+    /// Thin grey reference curves, each labelled at its right end and not in the legend (the
+    /// ISO 8608 classes' lines under a road's PSD), in the panel's SI unit.
+    pub guides: Vec<(Vec<(f64, f64)>, String)>,
     /// A logarithmic y axis (for magnitudes spanning decades).
     pub log_y: bool,
     /// The factor from the SI values to the unit drawn (1000 for mm, 180/π for degrees); the
@@ -82,6 +85,7 @@ impl Panel {
             bands: Vec::new(),
             spans: Vec::new(),
             span_label: String::new(),
+            guides: Vec::new(),
             log_y: false,
             scale: 1.0,
             underlay: false,
@@ -603,6 +607,25 @@ where
                 .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 24, y + 6)], grey.filled()));
         }
     }
+    let guide_style = RGBColor(140, 140, 140).stroke_width(1);
+    for (points, label) in &panel.guides {
+        let visible: Vec<(f64, f64)> = points
+            .iter()
+            .map(|&(x, y)| (x, y * panel.scale))
+            .filter(|&(x, y)| x >= x_lo && x <= x_hi && y >= y_lo && y <= y_hi)
+            .collect();
+        let Some(&end) = visible.last() else {
+            continue;
+        };
+        chart.draw_series(DashedLineSeries::new(visible, 6, 4, guide_style))?;
+        let font = ("sans-serif", 14)
+            .into_font()
+            .color(&RGBColor(90, 90, 90))
+            .pos(Pos::new(HPos::Right, VPos::Bottom));
+        chart.draw_series(std::iter::once(
+            EmptyElement::at(end) + Text::new(label.clone(), (-4, -2), font),
+        ))?;
+    }
     for (k, series) in panel.series.iter().enumerate() {
         let colour = COLOURS[k % COLOURS.len()];
         let style = if panel.underlay && k == 0 {
@@ -792,6 +815,7 @@ mod tests {
             bands: Vec::new(),
             spans: Vec::new(),
             span_label: String::new(),
+            guides: Vec::new(),
             log_y: n == 4,
             scale: 1.0,
             underlay: false,

@@ -16,6 +16,22 @@ pub fn clean(x: f64) -> String {
     rounded.to_string()
 }
 
+/// A road in a few words for titles: its kind, and a random road's class and seed.
+pub fn road_name(spec: &fullcar::road::RoadSpec) -> String {
+    use fullcar::road::RoadSpec;
+    match spec {
+        RoadSpec::PaperSine(s) => format!(
+            "the paper's sine (A = {} m, λ = {} m, L = {} m)",
+            clean(s.amplitude),
+            clean(s.lambda),
+            clean(s.length)
+        ),
+        RoadSpec::Iso8608(s) => format!("ISO 8608 class {}, seed {}", s.class, s.seed),
+        RoadSpec::Measured(_) => "a measured profile".into(),
+        other => format!("a {}", other.name()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::clean;

@@ -94,6 +94,7 @@ fn mass_figure(
             bands: Vec::new(),
             spans: Vec::new(),
             span_label: String::new(),
+            guides: Vec::new(),
             log_y: false,
             underlay: false,
         })
@@ -149,6 +150,7 @@ fn speed_figure(
                 bands: Vec::new(),
                 spans: Vec::new(),
                 span_label: String::new(),
+                guides: Vec::new(),
                 thresholds: linear_acceleration
                     .then(|| Threshold {
                         value: ISO_2631_LEVEL,

@@ -10,6 +10,7 @@ mod measured;
 mod paper_sine;
 mod profiles;
 mod spec;
+mod spectrum;
 
 pub use iso8608::{Iso8608, Iso8608Settings, MAX_GRID_POINTS, MAX_SYNTHESIS_TERMS, N0, RoadClass};
 pub use measured::{Measured, Profile};
@@ -18,6 +19,7 @@ pub use profiles::{
     BumpSettings, BumpShape, Obstacle, ObstacleKind, PotholeSettings, Side, StepSettings,
 };
 pub use spec::RoadSpec;
+pub use spectrum::{Welch, class_psd, displacement_psd};
 
 /// The largest road height or amplitude a road may have, m: far beyond any road, small enough
 /// that the responses stay finite.
