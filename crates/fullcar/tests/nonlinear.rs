@@ -679,3 +679,81 @@ fn a_damper_table_on_the_asymmetric_law_runs_as_the_asymmetric_law() {
         "rebound damping changes the body's heave: {gap}"
     );
 }
+
+#[test]
+fn peaks_between_samples_agree_with_a_twenty_times_finer_step() {
+    // The paper's sine as a measured profile linear between knots 2 cm apart: at 20 m/s and
+    // 1 ms every sample lands on a knot (the rear wheels, 2.8 m behind, too), so a run at 1 ms
+    // and one at 0.05 ms step exactly the same road. The fine run's peaks are its samples'
+    // (its step's own cubic error, (ω h)⁴/384 with ω ≈ 63 1/s for wheel hop, is ~1e-14); the
+    // coarse run's between-sample peaks err by (ω h)⁴/384 ≈ 4e-8 of the swing, plus rounding.
+    // They must agree to 1e-6 of the peak, while the coarse samples alone miss by more.
+    let params = Params::default();
+    let car = FullCar::new(&params).unwrap();
+    let sine = PaperSine::paper(car.wheelbase()).unwrap();
+    let knots: Vec<f64> = (0..=2000).map(|k| k as f64 * 0.02).collect();
+    let track =
+        |side: usize| -> Vec<f64> { knots.iter().map(|&x| sine.heights(x)[side]).collect() };
+    let profile = fullcar::road::Profile::new(knots.clone(), track(0), track(1)).unwrap();
+    let road = fullcar::road::Measured::new(std::sync::Arc::new(profile), car.wheelbase()).unwrap();
+    assert!(((car.wheelbase() / 0.02) - (car.wheelbase() / 0.02).round()).abs() < 1e-9);
+    let mut nonlinear = unilateral();
+    nonlinear.set("k_wz_stop", 2e5).unwrap();
+    nonlinear.set("gap_wz_jounce", 0.04).unwrap();
+    nonlinear.set("gap_wz_rebound", 0.06).unwrap();
+    let comfort = ComfortSettings::default();
+    let summarise = |dt: f64| {
+        let settings = RunSettings {
+            speed: 20.0,
+            duration: 2.0,
+            dt,
+            method: Method::Exact,
+        };
+        fullcar::analysis::simulate_and_summarise(&car, &nonlinear, &road, &settings, &comfort)
+            .unwrap()
+    };
+    let (coarse_run, coarse) = summarise(1e-3);
+    let (_, fine) = summarise(5e-5);
+    let (c, f) = (coarse.road_holding.unwrap(), fine.road_holding.unwrap());
+    let loads = car.static_tyre_loads();
+    let k_r = params.k_r();
+    for w in 0..4 {
+        let (a, b) = (c.peak_dynamic_load[w], f.peak_dynamic_load[w]);
+        assert!((a - b).abs() < 1e-6 * b, "wheel {}: {a} vs {b}", w + 1);
+        // The coarse samples alone: the largest |load| they hold.
+        let sampled = coarse_run
+            .states
+            .iter()
+            .zip(&coarse_run.inputs)
+            .map(|(x, u)| {
+                let needed = loads[w] + k_r[w] * (u[w] - x[Coordinate::WHEEL_Z[w].index()]);
+                (needed.max(0.0) - loads[w]).abs()
+            })
+            .fold(0.0, f64::max);
+        eprintln!(
+            "wheel {}: peak dynamic load {a:.9} N between samples, {b:.9} N fine, {sampled:.9} N at the samples",
+            w + 1
+        );
+        assert!(
+            sampled <= a + 1e-9,
+            "between samples is at least the samples' peak"
+        );
+    }
+    let (c, f) = (coarse.working_space.unwrap(), fine.working_space.unwrap());
+    let mut stopped = 0;
+    for corner in 0..4 {
+        let (a, b) = (c.peak_stop_force[corner], f.peak_stop_force[corner]);
+        if b > 0.0 {
+            stopped += 1;
+            assert!((a - b).abs() < 1e-6 * b, "stop {}: {a} vs {b}", corner + 1);
+        }
+        // The first contact's instant, located on the flow at either step.
+        match (c.first_stop_contact[corner], f.first_stop_contact[corner]) {
+            (Some(s), Some(t)) => {
+                assert!((s - t).abs() < 1e-7, "corner {}: {s} vs {t}", corner + 1)
+            }
+            (s, t) => assert_eq!(s, t),
+        }
+    }
+    assert!(stopped > 0, "some corner meets its stops");
+}

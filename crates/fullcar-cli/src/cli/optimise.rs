@@ -676,6 +676,7 @@ fn pareto(
                 .map(pair)
                 .collect(),
             marker: Marker::Dot,
+            labels: Vec::new(),
         }];
         let infeasible: Vec<(f64, f64)> = front
             .designs
@@ -688,24 +689,44 @@ fn pareto(
                 label: "breaks a constraint".into(),
                 points: infeasible,
                 marker: Marker::Cross,
+                labels: Vec::new(),
             });
         }
         groups.push(Group {
             label: "the front".into(),
             points: on_front.iter().map(|d| pair(d)).collect(),
             marker: Marker::Line,
+            // Each point of the front with its design, every other one where they crowd.
+            labels: on_front
+                .iter()
+                .enumerate()
+                .map(|(i, d)| {
+                    if on_front.len() > 12 && i % 2 == 1 {
+                        return String::new();
+                    }
+                    settings
+                        .variables
+                        .iter()
+                        .zip(&d.x)
+                        .map(|(v, x)| format!("{} = {}", v.name, fullcar::significant(*x, 3)))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                })
+                .collect(),
         });
         groups.push(Group {
             label: "the base car (Table 1 unless --config/--set)".into(),
             points: vec![pair(&front.base)],
             marker: Marker::Triangle,
+            labels: Vec::new(),
         });
         let names: Vec<&str> = settings.variables.iter().map(|v| v.name.as_str()).collect();
         let speeds: Vec<String> = settings.speeds.iter().map(|v| v.to_string()).collect();
         let scatter = Scatter {
             title: format!(
-                "Comfort against road holding over {} ({} m/s)",
+                "Comfort against road holding over {}: {} at {} m/s",
                 names.join(", "),
+                crate::output::road_name(&settings.base.road),
                 speeds.join(", ")
             ),
             x_label: "road holding: dynamic tyre load r.m.s., mean of the four wheels (N)".into(),

@@ -6,6 +6,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::figure::{FIGURE_SIZE, register_embedded_font, tick_label};
 
@@ -100,6 +101,15 @@ pub fn draw_bars<DB: DrawingBackend>(
             plot.draw_series(bars)?.label(label).legend(move |(x, y)| {
                 Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.filled())
             });
+            // Each bar's value above it, to two decimals (the ratios read as 0.71, 1.05).
+            let font = ("sans-serif", 12)
+                .into_font()
+                .color(&RGBColor(40, 40, 40))
+                .pos(Pos::new(HPos::Center, VPos::Bottom));
+            plot.draw_series(values.iter().enumerate().map(|(g, v)| {
+                let x = g as f64 + 0.1 + s as f64 * width + width * 0.45;
+                EmptyElement::at((x, *v)) + Text::new(format!("{v:.2}"), (0, -3), font.clone())
+            }))?;
         }
         if let Some((value, label)) = &chart.reference {
             let style = BLACK.stroke_width(1);

@@ -198,6 +198,13 @@ pub fn summary_markdown(
             worst_wheel + 1
         );
     }
+    let _ = writeln!(
+        md,
+        "\nFigure 8(a) draws the same values against speed over the Annex C bands. Each is the \
+         r.m.s. over the run's fixed {STUDY_DURATION} s, while the 25 m of sine pass in 25/v s: \
+         a fast run's transient is averaged over more quiet time, so a_w shrinks with speed for \
+         that reason as well as for the car's; it is not the stationary comfort of a long road."
+    );
     let leaving: Vec<f64> = speed
         .speeds
         .iter()

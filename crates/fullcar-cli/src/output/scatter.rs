@@ -6,6 +6,7 @@ use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::figure::{FIGURE_SIZE, register_embedded_font, tick_label};
 
@@ -31,6 +32,8 @@ pub struct Group {
     pub points: Vec<(f64, f64)>,
     /// How.
     pub marker: Marker,
+    /// A label beside each point (empty: none).
+    pub labels: Vec<String>,
 }
 
 /// A scatter plot.
@@ -120,6 +123,36 @@ pub fn draw_scatter<DB: DrawingBackend>(
             Marker::Line => {
                 let style = blue.stroke_width(3);
                 chart.draw_series(LineSeries::new(points.clone(), style))?;
+                // Each labelled point numbered beside it, its label listed by number in the
+                // lower right corner (labels beside crowded points would overlap).
+                let labelled: Vec<(usize, (f64, f64), &String)> = group
+                    .points
+                    .iter()
+                    .zip(&group.labels)
+                    .filter(|(_, text)| !text.is_empty())
+                    .enumerate()
+                    .map(|(i, (&p, text))| (i + 1, p, text))
+                    .collect();
+                let number = ("sans-serif", 14)
+                    .into_font()
+                    .color(&blue)
+                    .pos(Pos::new(HPos::Right, VPos::Bottom));
+                chart.draw_series(labelled.iter().map(|&(i, p, _)| {
+                    EmptyElement::at(p) + Text::new(format!("{i}"), (-6, -6), number.clone())
+                }))?;
+                let listed = ("sans-serif", 14)
+                    .into_font()
+                    .color(&RGBColor(40, 40, 40))
+                    .pos(Pos::new(HPos::Right, VPos::Bottom));
+                let count = labelled.len() as i32;
+                chart.draw_series(labelled.iter().map(|&(i, _, text)| {
+                    EmptyElement::at((x1, y0))
+                        + Text::new(
+                            format!("{i}: {text}"),
+                            (-12, -10 - 18 * (count - i as i32)),
+                            listed.clone(),
+                        )
+                }))?;
                 chart
                     .draw_series(points.map(|p| Circle::new(p, 5, blue.filled())))?
                     .label(&group.label)

@@ -296,12 +296,18 @@ impl Plan {
                 // falls below zero. With linear tyres that is the dynamic load falling below −W,
                 // read on the load's own row; a unilateral tyre's load stops at −W, so there the
                 // would-be force has a row of its own.
-                let mut reducers = vec![Reducer::Max, Reducer::Min, Reducer::SumSquares];
+                // The largest and smallest load between samples too (each step's cubic through
+                // the samples' values and rates), read on a row of displacements and road
+                // heights: the load's own with linear tyres, the would-be contact force's with
+                // unilateral ones (whose load is that clamped at zero, less W).
+                let extremes = [Reducer::MaxBetween { dt }, Reducer::MinBetween { dt }];
                 if nonlinear.contact == Contact::Unilateral {
-                    asked.push((Signal::TyreLoad(w), reducers));
+                    asked.push((Signal::TyreContact(w), extremes.to_vec()));
+                    asked.push((Signal::TyreLoad(w), vec![Reducer::SumSquares]));
                     asked.push((Signal::TyreContact(w), vec![Reducer::Below { level: 0.0 }]));
                 } else {
-                    reducers.push(Reducer::Below { level: -load });
+                    let mut reducers = extremes.to_vec();
+                    reducers.extend([Reducer::SumSquares, Reducer::Below { level: -load }]);
                     asked.push((Signal::TyreLoad(w), reducers));
                 }
             }
@@ -320,9 +326,14 @@ impl Plan {
             for (corner, stop) in stops.iter().enumerate() {
                 if let Some(e) = stop {
                     let gaps = nonlinear.stops[corner];
-                    asked.push((Signal::Element(*e), vec![Reducer::PeakAbs]));
+                    let _ = e;
                     let suspension = index(&format!("k_w{}z", corner + 1));
+                    // The stop's force is its law of the deflection, which rises with it: its
+                    // peak is at the deflection's largest or smallest value, found between
+                    // samples too.
                     let reducers = vec![
+                        Reducer::MaxBetween { dt },
+                        Reducer::MinBetween { dt },
                         Reducer::Below {
                             level: -gaps.jounce,
                         },
@@ -498,7 +509,7 @@ impl Plan {
                     Source::Row => probe.row.eval(&sample),
                 };
             }
-            accumulator.observe_values(k, &values);
+            accumulator.observe_values(k, &values, &sample);
         }
         let mut summary = self.summary(&accumulator.finish(), trajectory.len());
         let duration = trajectory.len().saturating_sub(1) as f64 * trajectory.dt;
@@ -553,8 +564,13 @@ impl Plan {
                 ..RoadHolding::default()
             };
             for w in 0..N_WHEELS {
-                let (max, min, squares, air) =
+                let (mut max, mut min, squares, air) =
                     (read.value(), read.value(), read.value(), read.excursions());
+                if self.tyres[w].is_some() {
+                    // The contact force's extremes, as the load: clamped at zero, less W.
+                    let load = self.static_loads[w];
+                    (max, min) = (max.max(0.0) - load, min.max(0.0) - load);
+                }
                 road.peak_dynamic_load[w] = max.max(-min);
                 road.rms_dynamic_load[w] = (squares / n).sqrt();
                 road.unloading_ratio[w] = (-min).max(0.0) / self.static_loads[w];
@@ -577,8 +593,11 @@ impl Plan {
                 *d = (peak, (squares / n).sqrt());
             }
             for (corner, stop) in self.stops.iter().enumerate() {
-                if stop.is_some() {
-                    space.peak_stop_force[corner] = read.value();
+                if let Some(e) = *stop {
+                    let (most, least) = (read.value(), read.value());
+                    let law = &self.system.nonlinear()[e].law;
+                    space.peak_stop_force[corner] =
+                        law.value(most).abs().max(law.value(least).abs());
                     let bump = read.excursions().count as f64;
                     space.stop_contacts[corner] = bump + read.value();
                 }

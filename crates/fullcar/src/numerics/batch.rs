@@ -186,9 +186,16 @@ pub fn batch_reduce(
             .filter(|(j, _)| *j < layout.columns())
             .collect()
     };
-    let probes: Vec<(Sparse, Vec<Reducer>)> = probes
+    let probes: Vec<Probed> = probes
         .iter()
-        .map(|p| (sparse(p.row.terms()), p.reducers.clone()))
+        .map(|p| Probed {
+            terms: sparse(p.row.terms()),
+            reducers: p.reducers.clone(),
+            between: p
+                .between
+                .as_ref()
+                .map(|b| (sparse(b.velocity.terms()), sparse(b.road.terms()))),
+        })
         .collect();
     let piecewise = match stepping {
         Stepping::Piecewise(model) => Some(Piecewise {
@@ -281,7 +288,7 @@ struct Kernel<'a> {
     step_t: DMatrix<f64>,
     /// `[Φ_x Γ0_f Γ1_f Φ_f]ᵀ`, (36 + F) × F.
     filter_t: DMatrix<f64>,
-    probes: Vec<(Sparse, Vec<Reducer>)>,
+    probes: Vec<Probed>,
     dt: f64,
     layout: Layout,
     piecewise: Option<Piecewise<'a>>,
@@ -306,6 +313,12 @@ enum Slots {
         previous: Vec<f64>,
         excursions: Vec<Excursions>,
     },
+    /// The extreme between samples and the previous sample (value, state rate, road part) of
+    /// each run.
+    Between {
+        previous: Vec<[f64; 3]>,
+        extreme: Vec<f64>,
+    },
 }
 
 impl Slots {
@@ -329,6 +342,14 @@ impl Slots {
                 previous: vec![f64::NAN; n],
                 excursions: vec![Excursions::default(); n],
             },
+            Reducer::MaxBetween { .. } => Slots::Between {
+                previous: vec![[f64::NAN; 3]; n],
+                extreme: vec![f64::NEG_INFINITY; n],
+            },
+            Reducer::MinBetween { .. } => Slots::Between {
+                previous: vec![[f64::NAN; 3]; n],
+                extreme: vec![f64::INFINITY; n],
+            },
         }
     }
 
@@ -338,8 +359,17 @@ impl Slots {
             Slots::Window { max, .. } => Reduced::Value(max[r]),
             Slots::Above { count, .. } => Reduced::Value(count[r]),
             Slots::Below { excursions, .. } => Reduced::Below(excursions[r]),
+            Slots::Between { extreme, .. } => Reduced::Value(extreme[r]),
         }
     }
+}
+
+/// A probe as the kernel evaluates it: its terms over the columns, its reducers, and the
+/// rows a reducer between samples needs (the state rate's and the road part's terms).
+struct Probed {
+    terms: Sparse,
+    reducers: Vec<Reducer>,
+    between: Option<(Sparse, Sparse)>,
 }
 
 /// Runs summed together in registers: one AVX-512 vector of doubles per block, four blocks at
@@ -401,14 +431,15 @@ impl Kernel<'_> {
         let mut slots: Vec<Vec<Slots>> = self
             .probes
             .iter()
-            .map(|(_, reducers)| reducers.iter().map(|r| Slots::new(r, n)).collect())
+            .map(|p| p.reducers.iter().map(|r| Slots::new(r, n)).collect())
             .collect();
         let width = self.layout.columns();
         let mut z = DMatrix::<f64>::zeros(n, width);
         let mut z_next = DMatrix::<f64>::zeros(n, width);
         z.column_mut(self.layout.one).fill(1.0);
         z_next.column_mut(self.layout.one).fill(1.0);
-        let mut buffer = vec![0.0; n];
+        // One column for a probe's values, two for the rows a reducer between samples reads.
+        let mut buffer = vec![0.0; 3 * n];
         // Every run starts at x = 0, so all see the same first road heights.
         let u0 = road.heights(0.0);
         for (wheel, height) in u0.iter().enumerate() {
@@ -600,18 +631,28 @@ impl Kernel<'_> {
         buffer: &mut [f64],
     ) {
         let r = rows;
-        for ((terms, reducers), probe_slots) in self.probes.iter().zip(slots.iter_mut()) {
+        let (buffer, aux) = buffer.split_at_mut(n);
+        let (velocity, road) = aux.split_at_mut(n);
+        for (probe, probe_slots) in self.probes.iter().zip(slots.iter_mut()) {
             // A row that reads one variable as it is uses its column directly.
-            let values: &[f64] = match terms.as_slice() {
+            let values: &[f64] = match probe.terms.as_slice() {
                 [(j, c)] if *c == 1.0 => &z[j * n..(j + 1) * n],
                 _ => {
-                    evaluate(buffer, z, n, terms, r.clone());
+                    evaluate(buffer, z, n, &probe.terms, r.clone());
                     buffer
                 }
             };
             let values = &values[r.clone()];
-            for (reducer, slot) in reducers.iter().zip(probe_slots.iter_mut()) {
-                reduce_columns(reducer, slot, values, r.clone(), k, n);
+            let between = match &probe.between {
+                Some((v, d)) if probe.reducers.iter().any(Reducer::between) => {
+                    evaluate(velocity, z, n, v, r.clone());
+                    evaluate(road, z, n, d, r.clone());
+                    Some((&velocity[r.clone()], &road[r.clone()]))
+                }
+                _ => None,
+            };
+            for (reducer, slot) in probe.reducers.iter().zip(probe_slots.iter_mut()) {
+                reduce_columns(reducer, slot, values, between, r.clone(), k, n);
             }
         }
     }
@@ -774,11 +815,32 @@ fn reduce_columns(
     reducer: &Reducer,
     slot: &mut Slots,
     values: &[f64],
+    between: Option<(&[f64], &[f64])>,
     r: std::ops::Range<usize>,
     k: usize,
     n: usize,
 ) {
     match (reducer, slot) {
+        (
+            Reducer::MaxBetween { dt } | Reducer::MinBetween { dt },
+            Slots::Between { previous, extreme },
+        ) => {
+            let sign = if matches!(reducer, Reducer::MaxBetween { .. }) {
+                1.0
+            } else {
+                -1.0
+            };
+            for (i, &y) in values.iter().enumerate() {
+                let run = r.start + i;
+                let now = match between {
+                    Some((v, d)) => [y, v[i], d[i]],
+                    None => [y, f64::NAN, f64::NAN],
+                };
+                extreme[run] =
+                    super::reduce::between_step(extreme[run], previous[run], now, k, *dt, sign);
+                previous[run] = now;
+            }
+        }
         (Reducer::PeakAbs, Slots::Fold(peak)) => {
             for (p, v) in peak[r].iter_mut().zip(values) {
                 // `max` and an unconditional store: a conditional assignment compiles to

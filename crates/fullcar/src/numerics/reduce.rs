@@ -35,6 +35,106 @@ pub enum Reducer {
         /// The level.
         level: f64,
     },
+    /// `max y` over the run, between samples too: on each step, the cubic through the two
+    /// samples' values and rates (Hermite), whose error is `O(dt⁴)`. Needs the probe's
+    /// `Between` rows; without them, `max y` over the samples.
+    MaxBetween {
+        /// The step, s.
+        dt: f64,
+    },
+    /// `min y` over the run, between samples too (as [`Reducer::MaxBetween`]).
+    MinBetween {
+        /// The step, s.
+        dt: f64,
+    },
+}
+
+impl Reducer {
+    /// Whether it reads between samples ([`Reducer::MaxBetween`], [`Reducer::MinBetween`]).
+    pub fn between(&self) -> bool {
+        matches!(
+            self,
+            Reducer::MaxBetween { .. } | Reducer::MinBetween { .. }
+        )
+    }
+}
+
+/// What a reducer between samples needs beside `y`: its rate, split into the part the
+/// state gives at a sample (`c·q̇` for `y = c·q + d·r + e`) and the road part `d·r`, whose rate
+/// over a step is its difference over the step (the road is linear between samples).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Between {
+    /// `c·q̇`: the row's displacement coefficients on the matching velocities.
+    pub velocity: Row,
+    /// `d·r`: the row's road terms.
+    pub road: Row,
+}
+
+impl Between {
+    /// The rows for `row`, if it reads displacements, road heights and constants only (a
+    /// velocity, a filter or a nonlinear correction in it would need more than the state to
+    /// give its rate).
+    pub fn of(row: &Row) -> Option<Self> {
+        use super::state_space::N_STATE;
+        use super::system::Var;
+        let half = N_STATE / 2;
+        let mut velocity = Vec::new();
+        let mut road = Vec::new();
+        for &(var, c) in row.terms() {
+            match var {
+                Var::State(i) if i < half => velocity.push((Var::State(i + half), c)),
+                Var::Road(w) => road.push((Var::Road(w), c)),
+                Var::One => {}
+                _ => return None,
+            }
+        }
+        Some(Self {
+            velocity: Row::new(velocity),
+            road: Row::new(road),
+        })
+    }
+}
+
+/// The largest (`sign` 1) or smallest (−1) value of the cubic Hermite interpolant on a step
+/// of `h` from `(y0, m0)` to `(y1, m1)` (values and rates), at the ends or inside.
+#[inline]
+pub(crate) fn hermite_extreme(y0: f64, m0: f64, y1: f64, m1: f64, h: f64, sign: f64) -> f64 {
+    let ends = if sign > 0.0 { y0.max(y1) } else { y0.min(y1) };
+    let (a0, a1) = (h * m0, h * m1);
+    // p'(τ)/1 = a τ² + b τ + c on τ ∈ [0, 1].
+    let a = 6.0 * (y0 - y1) + 3.0 * (a0 + a1);
+    let b = 6.0 * (y1 - y0) - 4.0 * a0 - 2.0 * a1;
+    let c = a0;
+    let p = |t: f64| {
+        let (t2, t3) = (t * t, t * t * t);
+        (2.0 * t3 - 3.0 * t2 + 1.0) * y0
+            + (t3 - 2.0 * t2 + t) * a0
+            + (-2.0 * t3 + 3.0 * t2) * y1
+            + (t3 - t2) * a1
+    };
+    let mut best = ends;
+    let mut consider = |t: f64| {
+        if t > 0.0 && t < 1.0 {
+            let v = p(t);
+            best = if sign > 0.0 { best.max(v) } else { best.min(v) };
+        }
+    };
+    if a.abs() < 1e-300 {
+        if b != 0.0 {
+            consider(-c / b);
+        }
+    } else {
+        let d = b * b - 4.0 * a * c;
+        if d >= 0.0 {
+            // The stable form of the two roots.
+            let q = -0.5 * (b + b.signum() * d.sqrt());
+            consider(q / a);
+            if q != 0.0 {
+                consider(c / q);
+            }
+        }
+    }
+    best
 }
 
 /// The share of the interval from `y0` to `y1` (linear between them) spent below `level`.
@@ -109,6 +209,34 @@ impl Reduced {
     }
 }
 
+/// One step of a reducer between samples: the extreme so far with the step from `previous`
+/// to `now` (each `[y, c·q̇, d·r]`) taken in; at `k = 0`, the first sample alone. Without the
+/// rates (`NaN`), the samples alone.
+#[inline]
+pub(crate) fn between_step(
+    extreme: f64,
+    previous: [f64; 3],
+    now: [f64; 3],
+    k: usize,
+    dt: f64,
+    sign: f64,
+) -> f64 {
+    let pick = |a: f64, b: f64| if sign > 0.0 { a.max(b) } else { a.min(b) };
+    if k == 0 || now[1].is_nan() || previous[1].is_nan() {
+        return pick(extreme, now[0]);
+    }
+    let slope = (now[2] - previous[2]) / dt;
+    let peak = hermite_extreme(
+        previous[0],
+        previous[1] + slope,
+        now[0],
+        now[1] + slope,
+        dt,
+        sign,
+    );
+    pick(extreme, peak)
+}
+
 /// A linear output and what to keep of it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Probe {
@@ -116,14 +244,20 @@ pub struct Probe {
     pub row: Row,
     /// The reducers, each giving one [`Reduced`] in this order.
     pub reducers: Vec<Reducer>,
+    /// The rows the reducers between samples need, when the row has them.
+    pub between: Option<Between>,
 }
 
 impl Probe {
     /// An output with its reducers.
     pub fn new(row: Row, reducers: impl Into<Vec<Reducer>>) -> Self {
+        let reducers: Vec<Reducer> = reducers.into();
+        let needs = reducers.iter().any(Reducer::between);
+        let between = if needs { Between::of(&row) } else { None };
         Self {
             row,
-            reducers: reducers.into(),
+            reducers,
+            between,
         }
     }
 }
@@ -147,6 +281,12 @@ enum State {
         previous: f64,
         excursions: Excursions,
     },
+    /// The extreme between samples, with the previous sample's value, state rate and road
+    /// part.
+    Between {
+        previous: [f64; 3],
+        extreme: f64,
+    },
 }
 
 impl State {
@@ -167,6 +307,14 @@ impl State {
             Reducer::Below { .. } => State::Below {
                 previous: f64::NAN,
                 excursions: Excursions::default(),
+            },
+            Reducer::MaxBetween { .. } => State::Between {
+                previous: [f64::NAN; 3],
+                extreme: f64::NEG_INFINITY,
+            },
+            Reducer::MinBetween { .. } => State::Between {
+                previous: [f64::NAN; 3],
+                extreme: f64::INFINITY,
             },
         }
     }
@@ -198,19 +346,26 @@ impl Accumulator {
         let mut slot = 0;
         for probe in &self.probes {
             let y = probe.row.eval(sample);
+            let aux = probe.between.as_ref().map_or([f64::NAN; 2], |b| {
+                [b.velocity.eval(sample), b.road.eval(sample)]
+            });
             for reducer in &probe.reducers {
-                update(&mut self.states[slot], reducer, k, y);
+                update(&mut self.states[slot], reducer, k, y, aux);
                 slot += 1;
             }
         }
     }
 
-    /// Adds sample `k` given as one value per probe, already evaluated.
-    pub fn observe_values(&mut self, k: usize, values: &[f64]) {
+    /// Adds sample `k` given as one value per probe, already evaluated, with the sample for
+    /// the rows a reducer between samples needs.
+    pub fn observe_values(&mut self, k: usize, values: &[f64], sample: &Sample) {
         let mut slot = 0;
         for (probe, &y) in self.probes.iter().zip(values) {
+            let aux = probe.between.as_ref().map_or([f64::NAN; 2], |b| {
+                [b.velocity.eval(sample), b.road.eval(sample)]
+            });
             for reducer in &probe.reducers {
-                update(&mut self.states[slot], reducer, k, y);
+                update(&mut self.states[slot], reducer, k, y, aux);
                 slot += 1;
             }
         }
@@ -226,14 +381,28 @@ impl Accumulator {
                 State::Window { max, .. } => Reduced::Value(max),
                 State::Above { count, .. } => Reduced::Value(count),
                 State::Below { excursions, .. } => Reduced::Below(excursions),
+                State::Between { extreme, .. } => Reduced::Value(extreme),
             })
             .collect()
     }
 }
 
-/// One sample into one reducer. The arithmetic is the batched kernel's, term for term.
-fn update(state: &mut State, reducer: &Reducer, k: usize, y: f64) {
+/// One sample into one reducer, `aux` the state rate and road part of a probe between
+/// samples. The arithmetic is the batched kernel's, term for term.
+fn update(state: &mut State, reducer: &Reducer, k: usize, y: f64, aux: [f64; 2]) {
     match (state, reducer) {
+        (
+            State::Between { previous, extreme },
+            Reducer::MaxBetween { dt } | Reducer::MinBetween { dt },
+        ) => {
+            let sign = if matches!(reducer, Reducer::MaxBetween { .. }) {
+                1.0
+            } else {
+                -1.0
+            };
+            *extreme = between_step(*extreme, *previous, [y, aux[0], aux[1]], k, *dt, sign);
+            *previous = [y, aux[0], aux[1]];
+        }
         (State::Fold(p), Reducer::PeakAbs) => *p = p.max(y.abs()),
         (State::Fold(m), Reducer::Max) => *m = m.max(y),
         (State::Fold(m), Reducer::Min) => *m = m.min(y),

@@ -195,9 +195,48 @@ pub fn reference_summary_with(
                 fullcar::model::Contact::Linear => n - static_loads[w],
             })
             .collect();
-        let (max, min) = loads
-            .iter()
-            .fold((f64::MIN, f64::MAX), |(hi, lo), l| (hi.max(*l), lo.min(*l)));
+        // The needed force's extremes between samples too: on each step the cubic in power
+        // form through the two samples' values and rates, k (ṙ − ż) with the road's rate its
+        // difference over the step.
+        let wheel = Coordinate::WHEEL_Z[w].index();
+        let (mut hi, mut lo) = (needed[0], needed[0]);
+        for k in 0..needed.len().saturating_sub(1) {
+            let h = run.dt;
+            let slope = (run.inputs[k + 1][w] - run.inputs[k][w]) / h;
+            let rate = |j: usize| k_r[w] * (slope - run.states[j][N_DOF + wheel]);
+            let (y0, y1) = (needed[k], needed[k + 1]);
+            let (a0, a1) = (h * rate(k), h * rate(k + 1));
+            let (b, c) = (3.0 * (y1 - y0) - 2.0 * a0 - a1, 2.0 * (y0 - y1) + a0 + a1);
+            let p = |t: f64| y0 + t * (a0 + t * (b + t * c));
+            let mut candidates = vec![y0, y1];
+            // p'(t) = a0 + 2 b t + 3 c t² = 0.
+            if c != 0.0 {
+                let d = 4.0 * b * b - 12.0 * c * a0;
+                if d >= 0.0 {
+                    for t in [
+                        (-2.0 * b + d.sqrt()) / (6.0 * c),
+                        (-2.0 * b - d.sqrt()) / (6.0 * c),
+                    ] {
+                        if t > 0.0 && t < 1.0 {
+                            candidates.push(p(t));
+                        }
+                    }
+                }
+            } else if b != 0.0 {
+                let t = -a0 / (2.0 * b);
+                if t > 0.0 && t < 1.0 {
+                    candidates.push(p(t));
+                }
+            }
+            for v in candidates {
+                (hi, lo) = (hi.max(v), lo.min(v));
+            }
+        }
+        let clamp = |n: f64| match contact {
+            fullcar::model::Contact::Unilateral => n.max(0.0) - static_loads[w],
+            fullcar::model::Contact::Linear => n - static_loads[w],
+        };
+        let (max, min) = (clamp(hi), clamp(lo));
         road.peak_dynamic_load[w] = max.max(-min);
         road.rms_dynamic_load[w] =
             (loads.iter().map(|l| l * l).sum::<f64>() / loads.len() as f64).sqrt();
