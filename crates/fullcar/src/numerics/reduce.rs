@@ -226,14 +226,20 @@ pub(crate) fn between_step(
         return pick(extreme, now[0]);
     }
     let slope = (now[2] - previous[2]) / dt;
-    let peak = hermite_extreme(
-        previous[0],
-        previous[1] + slope,
-        now[0],
-        now[1] + slope,
-        dt,
-        sign,
-    );
+    let (m0, m1) = (previous[1] + slope, now[1] + slope);
+    // The cubic strays from the chord's ends by at most 4/27 (|h m0| + |h m1|) (the largest
+    // of its two rate weights on [0, 1]): a step that cannot reach past the extreme so far is
+    // passed over, which is most of them.
+    let reach = (4.0 / 27.0) * dt * (m0.abs() + m1.abs());
+    let passed = if sign > 0.0 {
+        previous[0].max(now[0]) + reach <= extreme
+    } else {
+        previous[0].min(now[0]) - reach >= extreme
+    };
+    if passed {
+        return extreme;
+    }
+    let peak = hermite_extreme(previous[0], m0, now[0], m1, dt, sign);
     pick(extreme, peak)
 }
 
