@@ -78,6 +78,8 @@ pub enum Phase {
 struct Built {
     system: System,
     rows: Vec<Option<Row>>,
+    /// The tyre forces' readers, in the place of their variables (exactly zero in the air).
+    tyre_forces: Vec<Option<fullcar::numerics::TyreForce>>,
     x: Vec<f64>,
     psi: Vec<f64>,
     /// Whether `psi` is of the current state and road heights.
@@ -235,11 +237,20 @@ impl Slave {
                     system.row(&signal)
                 })
                 .collect();
+            let tyre_forces = self
+                .variables
+                .iter()
+                .map(|v| match v.kind {
+                    Kind::TyreForce(w) => system.tyre_force(w),
+                    _ => None,
+                })
+                .collect();
             let order = N_STATE + system.filter_order();
             let psi = vec![0.0; system.nonlinear().len()];
             self.built = Some(Built {
                 system,
                 rows,
+                tyre_forces,
                 x: vec![0.0; order],
                 psi,
                 psi_current: false,
@@ -286,6 +297,9 @@ impl Slave {
                     xf: filters,
                     psi: &built.psi,
                 };
+                if let Some(force) = &built.tyre_forces[reference] {
+                    return Ok(force.eval(&sample));
+                }
                 Ok(built.rows[reference]
                     .as_ref()
                     .map_or(0.0, |row| row.eval(&sample)))

@@ -189,6 +189,7 @@ pub fn metrics_json(
                 "stops".into(),
                 json!({
                     "contacts": w.stop_contacts.map(|n| n as u64),
+                    "first_contact_s": w.first_stop_contact,
                     "peak_force_n": w.peak_stop_force,
                 }),
             );
@@ -309,7 +310,7 @@ fn road_text(text: &mut String, m: &fullcar::analysis::RoadHolding, contact: Con
             };
             line += &match contact {
                 Contact::Unilateral => format!(
-                    "; airborne {:.4} s, leaving {count}{times} (first at t = {first:.4} s)",
+                    "; airborne {:.6} s, leaving {count}{times} (first at t = {first:.6} s; instants located on the exact flow)",
                     m.airborne[w]
                 ),
                 Contact::Linear => format!(
@@ -339,7 +340,7 @@ fn road_text(text: &mut String, m: &fullcar::analysis::RoadHolding, contact: Con
         (Some((w, t)), Contact::Unilateral) => {
             let _ = writeln!(
                 text,
-                "  wheel {} is the first to leave the road, at t = {t:.3} s",
+                "  wheel {} is the first to leave the road, at t = {t:.6} s",
                 w + 1
             );
         }
@@ -368,9 +369,10 @@ fn space_text(text: &mut String, m: &fullcar::analysis::WorkingSpace, stops: boo
     if stops {
         let parts: Vec<String> = (0..4)
             .map(|c| {
-                let contacts = match m.stop_contacts[c] {
-                    1.0 => "1 contact".to_string(),
-                    n => format!("{n} contacts"),
+                let contacts = match (m.stop_contacts[c], m.first_stop_contact[c]) {
+                    (1.0, Some(t)) => format!("1 contact (at {t:.6} s)"),
+                    (n, Some(t)) => format!("{n} contacts (first at {t:.6} s)"),
+                    (n, None) => format!("{n} contacts"),
                 };
                 format!(
                     "corner {} {contacts}, peak {:.0} N",
