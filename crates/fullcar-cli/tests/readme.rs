@@ -1,6 +1,7 @@
-//! Every command of the README runs as written, in order, in a fresh directory holding what
-//! the README's commands read (`examples/`, `docs/roads/measured_example.csv`): each line of
-//! its `sh` blocks that starts with `fullcar` (or is the first screen's `cargo run --release --
+//! Every command of the README and of the manual's pages runs as written, in order (the
+//! README, then the pages as `docs/README.md` lists them), in a fresh directory holding what
+//! the commands read (`examples/`, `docs/roads/measured_example.csv`): each line of their `sh`
+//! blocks that starts with `fullcar` (or is the first screen's `cargo run --release --
 //! reproduce`) is run by the shell with the built binary first on `PATH`, and must succeed.
 //! Files a command writes stay for the ones after it (`fullcar params > car.toml`, then
 //! `--config car.toml`).
@@ -20,7 +21,7 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
-/// The README's command lines, comments cut, in order.
+/// A page's command lines, comments cut, in order.
 fn commands(readme: &str) -> Vec<String> {
     let mut inside = false;
     let mut out = Vec::new();
@@ -46,12 +47,47 @@ fn commands(readme: &str) -> Vec<String> {
     out
 }
 
+/// The manual's pages in the order its index lists them: its links to `.md` files of `docs/`.
+fn pages(index: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for part in index.split("](").skip(1) {
+        let Some(end) = part.find(')') else {
+            continue;
+        };
+        let target = &part[..end];
+        if target.ends_with(".md") && !target.contains('/') && !out.iter().any(|p| p == target) {
+            out.push(target.to_string());
+        }
+    }
+    out
+}
+
 #[test]
-fn every_readme_command_runs_as_written_in_order() {
+fn every_readme_and_manual_command_runs_as_written_in_order() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
-    let commands = commands(&readme);
-    assert!(commands.len() >= 30, "{} commands found", commands.len());
+    let mut all = commands(&readme);
+    let index = std::fs::read_to_string(root.join("docs/README.md")).unwrap();
+    let pages = pages(&index);
+    // Every page of docs/ is in the index, and the index names only pages that exist.
+    let mut on_disk: Vec<String> = std::fs::read_dir(root.join("docs"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|name| name.ends_with(".md") && name != "README.md")
+        .collect();
+    on_disk.sort();
+    let mut listed = pages.clone();
+    listed.sort();
+    assert_eq!(listed, on_disk, "docs/README.md lists every page");
+    for page in &pages {
+        let text = std::fs::read_to_string(root.join("docs").join(page)).unwrap();
+        all.extend(commands(&text));
+    }
+    for extra in ["CONTRIBUTING.md", "ARCHITECTURE.md"] {
+        let text = std::fs::read_to_string(root.join(extra)).unwrap();
+        all.extend(commands(&text));
+    }
+    assert!(all.len() >= 30, "{} commands found", all.len());
     let dir = tempfile::tempdir().unwrap();
     copy_dir(&root.join("examples"), &dir.path().join("examples"));
     std::fs::create_dir_all(dir.path().join("docs/roads")).unwrap();
@@ -66,7 +102,7 @@ fn every_readme_command_runs_as_written_in_order() {
         binary.parent().unwrap().display(),
         std::env::var("PATH").unwrap_or_default()
     );
-    for command in &commands {
+    for command in &all {
         let output = std::process::Command::new("sh")
             .arg("-c")
             .arg(command)

@@ -219,6 +219,13 @@ fn unilateral_contact_agrees_with_an_independent_integrator() {
     );
     // Each switch located by the library, against the reference's, in order.
     assert_eq!(run.event_log.len(), reference.events.len());
+    let worst = run
+        .event_log
+        .iter()
+        .zip(&reference.events)
+        .map(|(ours, &(_, t, _))| (ours.time - t).abs())
+        .fold(0.0, f64::max);
+    eprintln!("largest event-time difference to the reference: {worst:e} s");
     for (ours, &(wheel, t, lifting)) in run.event_log.iter().zip(&reference.events) {
         let element = &run.elements[ours.element];
         assert_eq!(

@@ -512,6 +512,25 @@ fn mass_trend(
     trend_claim(d, draft, s, &d.mass.masses, &ys, direction, "kg", extra)
 }
 
+/// A trend claim over the sweep's speeds from `from` to `to`, m/s.
+fn speed_trend(
+    d: &Data,
+    draft: Draft,
+    s: Signal,
+    (from, to): (f64, f64),
+    direction: Direction,
+) -> ClaimCheck {
+    let (xs, ys) = within(&d.speed.speeds, &d.by_speed(s), from, to);
+    trend_claim(d, draft, s, &xs, &ys, direction, "m/s", &|t| {
+        speed_reason(d, t)
+    })
+}
+
+/// A claim that a peak falls with mass, every step of it.
+fn mass_falls(d: &Data, draft: Draft, s: Signal) -> ClaimCheck {
+    mass_trend(d, draft, s, Direction::Falls, &|t| mass_reason(d, t))
+}
+
 #[allow(clippy::too_many_arguments)]
 fn trend_claim(
     d: &Data,
@@ -823,10 +842,9 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         index_of(500.0).unwrap_or(0),
         index_of(3000.0).unwrap_or(mass.masses.len() - 1),
     );
-    let why_mass = |t: &Trend| mass_reason(&d, t);
 
     // §3.1
-    out.push(mass_trend(
+    out.push(mass_falls(
         &d,
         draft(
             "3.1-seat-z-falls-with-mass",
@@ -836,8 +854,6 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
             Study::Mass,
         ),
         disp(r_dz),
-        Direction::Falls,
-        &why_mass,
     ));
     out.push(unchanged(
         &d,
@@ -988,7 +1004,7 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         ),
         None,
     ));
-    out.push(mass_trend(
+    out.push(mass_falls(
         &d,
         draft(
             "3.1-seat-az-falls-with-mass",
@@ -998,8 +1014,6 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
             Study::Mass,
         ),
         acc(r_dz),
-        Direction::Falls,
-        &why_mass,
     ));
     for (id, figure, s) in [
         ("3.1-body-z-falls-with-mass", "4a", disp(r_cz)),
@@ -1007,12 +1021,10 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         ("3.1-body-az-falls-with-mass", "4c", acc(r_cz)),
         ("3.1-body-ay-falls-with-mass", "4d", acc(r_cy)),
     ] {
-        out.push(mass_trend(
+        out.push(mass_falls(
             &d,
             draft(id, "3.1", figure, Q_MASS_BODY, Study::Mass),
             s,
-            Direction::Falls,
-            &why_mass,
         ));
     }
     {
@@ -1192,7 +1204,6 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
             paper,
         ));
     }
-    let why_speed = |t: &Trend| speed_reason(&d, t);
     let (_, to, _) = super::studies::STUDY_SPEEDS;
     for (id, figure, s) in [
         ("3.2-seat-z-falls-above-10", "5a", disp(r_dz)),
@@ -1209,16 +1220,12 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         } else {
             10.0
         };
-        let (xs, ys) = within(&speed.speeds, &ys, from, to);
-        out.push(trend_claim(
+        out.push(speed_trend(
             &d,
             draft(id, "3.2", figure, Q_SPEED_FALLS, Study::Speed),
             s,
-            &xs,
-            &ys,
+            (from, to),
             Direction::Falls,
-            "m/s",
-            &why_speed,
         ));
     }
     for (id, figure, body, seat) in [
@@ -1290,8 +1297,7 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
                 ),
             ),
         );
-        let (xs, ys) = within(&speed.speeds, &ys, 27.0, to);
-        out.push(trend_claim(
+        out.push(speed_trend(
             &d,
             draft(
                 "3.2-body-az-rises-above-27",
@@ -1301,11 +1307,8 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
                 Study::Speed,
             ),
             s,
-            &xs,
-            &ys,
+            (27.0, to),
             Direction::Rises,
-            "m/s",
-            &why_speed,
         ));
     }
     for (id, figure, s) in [
@@ -1413,8 +1416,7 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         let s = disp(theta_cx);
         let ys = d.by_speed(s);
         let (v_peak, _) = largest(&speed.speeds, &ys);
-        let (xs, rising) = within(&speed.speeds, &ys, speed.speeds[0], v_peak);
-        out.push(trend_claim(
+        out.push(speed_trend(
             &d,
             draft(
                 "3.2-roll-rises-to-10",
@@ -1424,11 +1426,8 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
                 Study::Speed,
             ),
             s,
-            &xs,
-            &rising,
+            (speed.speeds[0], v_peak),
             Direction::Rises,
-            "m/s",
-            &why_speed,
         ));
         for (id, figure, s) in [
             ("3.2-roll-peaks-at-10", "7a", disp(theta_cx)),
@@ -1451,16 +1450,12 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         ] {
             let ys = d.by_speed(s);
             let (v_peak, _) = largest(&speed.speeds, &ys);
-            let (xs, falling) = within(&speed.speeds, &ys, v_peak, to);
-            out.push(trend_claim(
+            out.push(speed_trend(
                 &d,
                 draft(id, "3.2", figure, Q_SPEED_ROLL, Study::Speed),
                 s,
-                &xs,
-                &falling,
+                (v_peak, to),
                 Direction::Falls,
-                "m/s",
-                &why_speed,
             ));
         }
     }
@@ -1481,13 +1476,7 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         ("4-body-z-falls-considerably", "4a", disp(r_cz)),
         ("4-seat-z-falls-considerably", "3a", disp(r_dz)),
     ] {
-        let mut claim = mass_trend(
-            &d,
-            draft(id, "4", figure, Q_END_MASS, Study::Mass),
-            s,
-            Direction::Falls,
-            &why_mass,
-        );
+        let mut claim = mass_falls(&d, draft(id, "4", figure, Q_END_MASS, Study::Mass), s);
         let ys = d.by_mass(s);
         let drop = 1.0 - ys[heavy] / ys[light];
         claim
@@ -1524,7 +1513,7 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         claim.id = "4-seat-y-unchanged";
         out.push(claim);
     }
-    out.push(mass_trend(
+    out.push(mass_falls(
         &d,
         draft(
             "4-body-y-falls-with-mass",
@@ -1534,8 +1523,6 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
             Study::Mass,
         ),
         disp(r_cy),
-        Direction::Falls,
-        &why_mass,
     ));
     for (id, figure, s) in [
         ("4-body-z-peaks-at-10", "6a", disp(r_cz)),
@@ -1554,12 +1541,10 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         ("4-body-z-falls-with-mass", "4a", disp(r_cz)),
         ("4-body-az-falls-with-mass", "4c", acc(r_cz)),
     ] {
-        out.push(mass_trend(
+        out.push(mass_falls(
             &d,
             draft(id, "4", figure, Q_END_SUMMARY, Study::Mass),
             s,
-            Direction::Falls,
-            &why_mass,
         ));
     }
     out.push(settling_trend(
