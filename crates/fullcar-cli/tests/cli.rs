@@ -374,3 +374,39 @@ fn an_output_path_that_cannot_be_written_is_a_failure_to_write() {
         "nothing written"
     );
 }
+
+#[test]
+fn simulate_plot_draws_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    common::fullcar(dir.path())
+        .args([
+            "simulate",
+            "--contact",
+            "unilateral",
+            "--duration",
+            "2",
+            "--plot",
+            "run",
+        ])
+        .assert()
+        .success();
+    let png = std::fs::read(dir.path().join("run.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let svg = std::fs::read_to_string(dir.path().join("run.svg")).unwrap();
+    assert!(
+        svg.contains("One run: the paper"),
+        "the title names the road"
+    );
+    assert!(
+        svg.contains("dynamic tyre load (kN)"),
+        "the tyre panel in kN"
+    );
+    // A stem that is a directory is refused before the run, nothing written.
+    std::fs::create_dir(dir.path().join("d.png")).unwrap();
+    let output = common::fullcar(dir.path())
+        .args(["simulate", "--plot", "d"])
+        .output()
+        .unwrap();
+    assert_ne!(output.status.code(), Some(0));
+    assert!(!dir.path().join("d.svg").exists());
+}

@@ -14,7 +14,7 @@ pub const EXAMPLES: &str = "Examples:
   fullcar fmu --contact unilateral --out unilateral.fmu   # wheels that leave the road
   fullcar fmu --config examples/car.toml --control lqr --out active.fmu
   fullcar fmu --fmi-version 3 --out car3.fmu              # FMI 3.0
-  python -c \"import fmpy; print(fmpy.validate_fmu('car.fmu'))\"";
+  python -c \"from fmpy.validation import validate_fmu; print(validate_fmu('car.fmu'))\"";
 
 #[derive(Debug, Args)]
 pub struct FmuArgs {

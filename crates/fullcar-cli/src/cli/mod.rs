@@ -53,7 +53,7 @@ enum Command {
     /// speeds, subject to constraints (particle swarm).
     #[command(after_help = optimise::EXAMPLES)]
     Optimise(optimise::OptimiseArgs),
-    /// The car as an FMI 2.0 co-simulation FMU that other simulators load (FMPy,
+    /// The car as an FMI 2.0 or 3.0 co-simulation FMU that other simulators load (FMPy,
     /// OpenModelica, Simulink).
     #[command(after_help = fmu::EXAMPLES)]
     Fmu(fmu::FmuArgs),

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use crate::output::{
     OutputFiles, RunMetadata, command_line, describe_nonlinear, metadata_json, metrics_json,
-    metrics_text, peaks_table, write_trajectory_csv,
+    metrics_text, peaks_table, road_name, run_figure, save_figure, write_trajectory_csv,
 };
 use clap::Args;
 use fullcar::analysis::{TimeHistory, peaks};
@@ -20,7 +20,8 @@ pub const EXAMPLES: &str = "Examples:
   fullcar simulate --method euler --dt 0.001        # the paper's forward Euler, for comparison
   fullcar simulate --road-set amplitude=0.05 --road-set lambda=2.5
   fullcar simulate --road bump --road-set height=0.08 --road-set side=left --speed 5
-  fullcar simulate --road iso8608 --road-set class=D --seed 7 --duration 10";
+  fullcar simulate --road iso8608 --road-set class=D --seed 7 --duration 10
+  fullcar simulate --contact unilateral --plot run   # run.png, run.svg: the time history drawn";
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -61,6 +62,10 @@ pub struct SimulateArgs {
     /// `-` for standard output.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Draw the time history to STEM.png and STEM.svg: the seat's accelerations, the seat's
+    /// and the body's vertical displacement with the road, the tyre loads, pitch and roll.
+    #[arg(long, value_name = "STEM")]
+    plot: Option<PathBuf>,
 }
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
@@ -71,6 +76,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let csv = outputs.add_optional("--out", args.out.as_ref())?;
     let json = outputs.add_optional("--metrics", args.metrics.as_ref())?;
     let meta_file = outputs.add_optional("--meta", args.meta.as_ref())?;
+    let plots = outputs.add_plots("--plot", args.plot.as_ref())?;
     let vehicle = args.model.vehicle()?;
     let params = vehicle.params.clone();
     let variant = args.run.model.into();
@@ -114,6 +120,19 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     if let Some(slot) = csv {
         let history = TimeHistory::new(&car, &trajectory);
         outputs.write(slot, |out| write_trajectory_csv(out, &history))?;
+    }
+    if !plots.is_empty() {
+        let history = TimeHistory::new(&car, &trajectory);
+        let title = format!(
+            "One run: {}, {} m/s, {}",
+            road_name(&spec),
+            fullcar::significant(settings.speed, 4),
+            describe_nonlinear(&vehicle.nonlinear)
+        );
+        let figure = run_figure(&history, &title, settings.speed);
+        for (slot, _) in plots {
+            save_figure(&figure, &mut outputs, slot)?;
+        }
     }
     let meta = RunMetadata {
         command: command_line(),
@@ -182,6 +201,14 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.meta {
         writeln!(out, "metadata written to {}", shown(path))?;
+    }
+    if let Some(stem) = &args.plot {
+        writeln!(
+            out,
+            "figure written to {} and {}",
+            shown(&stem.with_extension("png")),
+            shown(&stem.with_extension("svg"))
+        )?;
     }
     Ok(())
 }

@@ -38,7 +38,7 @@ pub use modes_out::{
     ModeRow, matrices_csv, matrices_json, mode_rows, modes_csv, modes_json, modes_table,
 };
 pub use numbers::{clean, road_name};
-pub use paper_figures::{comfort_figure, contact_figure, paper_figures};
+pub use paper_figures::{comfort_figure, contact_figure, paper_figures, run_figure};
 pub use report::{Provenance, ResultFile, summary_markdown};
 pub use scatter::{Group, Marker, Scatter, draw_scatter, render_scatter};
 pub use table::peaks_table;

@@ -386,3 +386,88 @@ impl Figure {
         self
     }
 }
+
+/// `simulate --plot`: one run's time history in four panels, read off the core's time history
+/// by column: the seat's accelerations (and the ISO 2631-1 weighted vertical one), the seat's
+/// and the body's vertical displacement with the road under wheel 1, the four dynamic tyre
+/// loads, and pitch and roll.
+pub fn run_figure(history: &fullcar::analysis::TimeHistory, title: &str, speed: f64) -> Figure {
+    let header = fullcar::analysis::TimeHistory::header();
+    let mut columns: Vec<Vec<f64>> = vec![Vec::with_capacity(history.len()); header.len()];
+    let mut row = Vec::new();
+    for k in 0..history.len() {
+        history.row(k, &mut row);
+        for (column, value) in columns.iter_mut().zip(&row) {
+            column.push(*value);
+        }
+    }
+    let column = |name: &str| -> Vec<f64> {
+        header
+            .iter()
+            .position(|h| h == name)
+            .map(|i| columns[i].clone())
+            .unwrap_or_default()
+    };
+    let series = |label: &str, name: &str| Series {
+        label: label.to_string(),
+        column: name.to_string(),
+        y: column(name),
+    };
+    let panels = vec![
+        Panel::new(
+            "(a) passenger accelerations",
+            "acceleration (m/s²)",
+            vec![
+                series("vertical d²r_dz/dt²", "r_dz_ddot"),
+                series("lateral d²r_dy/dt²", "r_dy_ddot"),
+                series("vertical, ISO 2631-1 weighted (Wk) a_wz", "a_wz"),
+            ],
+        ),
+        Panel {
+            scale: 1000.0,
+            ..Panel::new(
+                "(b) vertical displacements",
+                "displacement (mm)",
+                vec![
+                    series("passenger r_dz", "r_dz"),
+                    series("body r_cz", "r_cz"),
+                    series("road under wheel 1, r_1", "r_1"),
+                ],
+            )
+        },
+        Panel {
+            scale: 1e-3,
+            ..Panel::new(
+                "(c) dynamic tyre loads k_r (r − r_wz)",
+                "dynamic tyre load (kN)",
+                (1..=4)
+                    .map(|w| series(&format!("wheel {w}"), &format!("tyre_load_{w}")))
+                    .collect(),
+            )
+        },
+        Panel {
+            scale: 180.0 / std::f64::consts::PI,
+            ..Panel::new(
+                "(d) body pitch and roll",
+                "angle (°)",
+                vec![
+                    series("pitch θ_cy", "theta_cy"),
+                    series("roll θ_cx", "theta_cx"),
+                ],
+            )
+        },
+    ];
+    Figure {
+        name: "run".into(),
+        title: title.to_string(),
+        x_label: "t (s)".into(),
+        x_column: "t".into(),
+        x: column("t"),
+        panels,
+        log_x: false,
+        x2: (speed > 0.0).then(|| SecondaryX {
+            scale: speed,
+            label: "distance travelled x = v t (m)".into(),
+        }),
+    }
+}
