@@ -333,3 +333,43 @@ fn a_design_that_cannot_be_judged_is_never_feasible() {
         );
     }
 }
+
+#[test]
+fn progress_counts_every_design_once_and_changes_nothing() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let settings = OptimiseSettings {
+        base: base(),
+        speeds: vec![20.0],
+        variables: vec![Variable {
+            name: "c_wz".into(),
+            lo: 500.0,
+            hi: 4000.0,
+        }],
+        objective: "a_wz_rms".into(),
+        constraints: vec![],
+        particles: 4,
+        iterations: 3,
+        seed: 3,
+    };
+    let count = AtomicUsize::new(0);
+    let counted = fullcar::analysis::optimise_with_progress(&settings, &|n| {
+        count.fetch_add(n, Ordering::Relaxed);
+    })
+    .unwrap();
+    assert_eq!(
+        count.load(Ordering::Relaxed),
+        fullcar::analysis::search_evaluations(&settings)
+    );
+    let plain = optimise(&settings).unwrap();
+    assert_eq!(counted.best.x, plain.best.x, "the same search");
+    let count = AtomicUsize::new(0);
+    fullcar::analysis::pareto_front_with_progress(&settings, 5, &|n| {
+        count.fetch_add(n, Ordering::Relaxed);
+    })
+    .unwrap();
+    assert_eq!(
+        count.load(Ordering::Relaxed),
+        6,
+        "the grid's designs and the base car"
+    );
+}

@@ -7,6 +7,7 @@ mod matrices;
 mod modes;
 mod optimise;
 mod params;
+mod progress;
 mod reproduce;
 mod road;
 mod simulate;

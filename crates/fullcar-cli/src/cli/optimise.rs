@@ -8,7 +8,6 @@ use std::time::Instant;
 use clap::Args;
 use fullcar::analysis::{
     Constraint, DesignRow, OptimiseSettings, Outputs, Relation, RunLength, SweepBase, Variable,
-    optimise,
 };
 use fullcar::model::Vehicle;
 
@@ -246,7 +245,11 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         );
     }
     let start = Instant::now();
-    let optimum = optimise(&settings).map_err(worded)?;
+    let progress =
+        super::progress::Progress::new(fullcar::analysis::search_evaluations(&settings), "designs");
+    let optimum = fullcar::analysis::optimise_with_progress(&settings, &|n| progress.advance(n))
+        .map_err(worded)?;
+    progress.finish();
     let elapsed = start.elapsed().as_secs_f64();
     warn_if_undersampled(&settings);
 
@@ -628,7 +631,12 @@ fn pareto(
     plots: &[(crate::output::Slot, PathBuf)],
 ) -> anyhow::Result<()> {
     let start = Instant::now();
-    let front = fullcar::analysis::pareto_front(settings, points).map_err(worded)?;
+    let total = points.saturating_pow(settings.variables.len() as u32) + 1;
+    let progress = super::progress::Progress::new(total, "designs");
+    let front =
+        fullcar::analysis::pareto_front_with_progress(settings, points, &|n| progress.advance(n))
+            .map_err(worded)?;
+    progress.finish();
     warn_if_undersampled(settings);
     let elapsed = start.elapsed().as_secs_f64();
     let comfort = &settings.objective;

@@ -1,9 +1,8 @@
 //! `fullcar sweep`: peaks of every response over a range of one parameter or the speed.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use crate::output::{
     OutputFiles, RunMetadata, command_line, describe_nonlinear, metadata_json, sweep_header,
@@ -14,7 +13,6 @@ use fullcar::analysis::{
     Outputs, Peaks, RunLength, SweepBase, mean_and_spread, range, seed_range, sweep_seeds,
 };
 use fullcar::model::{Contact, Coordinate, FullCar};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
 
@@ -102,40 +100,6 @@ pub struct SweepArgs {
     meta: Option<PathBuf>,
 }
 
-/// A progress bar on standard error that appears only when it is a terminal and the sweep has
-/// already taken more than a second.
-struct Progress {
-    bar: ProgressBar,
-    start: Instant,
-    shown: AtomicBool,
-    terminal: bool,
-}
-
-impl Progress {
-    fn new(total: usize) -> Self {
-        let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::hidden());
-        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {eta} left") {
-            bar.set_style(style);
-        }
-        Self {
-            bar,
-            start: Instant::now(),
-            shown: AtomicBool::new(false),
-            terminal: std::io::stderr().is_terminal(),
-        }
-    }
-
-    fn advance(&self, runs: usize) {
-        self.bar.inc(runs as u64);
-        if self.terminal
-            && self.start.elapsed() > Duration::from_secs(1)
-            && !self.shown.swap(true, Ordering::Relaxed)
-        {
-            self.bar.set_draw_target(ProgressDrawTarget::stderr());
-        }
-    }
-}
-
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
@@ -167,7 +131,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     };
     let first_seed = args.road.seed.unwrap_or(0);
     let seeds = seed_range(first_seed, args.seeds).map_err(fullcar::Error::from)?;
-    let progress = Progress::new(values.len() * seeds.len());
+    let progress = super::progress::Progress::new(values.len() * seeds.len(), "runs");
     let start = Instant::now();
     let per_seed = sweep_seeds(&base, &args.param, &values, &seeds, &|runs| {
         progress.advance(runs)
@@ -187,7 +151,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         super::warn_if_undersampled(probe.as_ref(), &base.road, &car, fastest, base.dt);
     }
 
-    progress.bar.finish_and_clear();
+    progress.finish();
     let summaries = &per_seed[0];
     let header = sweep_header(&args.param, &base.outputs);
     if let Some(slot) = csv {

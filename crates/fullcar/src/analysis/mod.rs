@@ -42,7 +42,7 @@ pub use modes::{
 pub use optimise::{
     Constraint, Design, Evaluation, Front, MAX_FRONT_DESIGNS, MAX_SEARCH_SAMPLES, OptimiseError,
     OptimiseSettings, Optimum, ROAD_HOLDING, Relation, Variable, minimise_bounded, non_dominated,
-    optimise, pareto_front,
+    optimise, optimise_with_progress, pareto_front, pareto_front_with_progress, search_evaluations,
 };
 pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,

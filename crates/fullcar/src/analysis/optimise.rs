@@ -206,6 +206,7 @@ struct Problem<'a> {
     scale: f64,
     log: &'a Log,
     road: Option<&'a dyn Road>,
+    progress: &'a (dyn Fn(usize) + Sync),
 }
 
 /// The runs of one design: a sweep over the operating speeds, on `road` when the road was
@@ -298,6 +299,7 @@ impl CostFunction for Problem<'_> {
         } else {
             f64::INFINITY
         };
+        (self.progress)(1);
         let mut log = self.log.lock().unwrap_or_else(|p| p.into_inner());
         log.0 += 1;
         log.1 = log.1.min(cost);
@@ -439,6 +441,21 @@ fn base_settings(settings: &OptimiseSettings) -> OptimiseSettings {
 
 /// Minimises the objective over the variables' bounds, subject to the constraints.
 pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
+    optimise_with_progress(settings, &|_| {})
+}
+
+/// The designs [`optimise`] evaluates: the swarm's first round, one round per iteration, and
+/// the base car.
+pub fn search_evaluations(settings: &OptimiseSettings) -> usize {
+    settings.particles * (settings.iterations as usize + 1) + 1
+}
+
+/// [`optimise`], calling `progress` with the designs evaluated as they are (in all,
+/// [`search_evaluations`]).
+pub fn optimise_with_progress(
+    settings: &OptimiseSettings,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Optimum, OptimiseError> {
     check(settings)?;
     // The swarm's first round, each iteration's, and the base car.
     let evaluations = settings.particles as f64 * (settings.iterations as f64 + 1.0) + 1.0;
@@ -448,6 +465,7 @@ pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
     let road = build_road(settings)?;
     let road: Option<&dyn Road> = Some(road.as_ref());
     let base = evaluate(&base_settings, &[], road).map_err(OptimiseError::Sweep)?;
+    progress(1);
     let base = Evaluation { x: base_x, ..base };
     let scale = base.objective.abs().max(1e-12);
     let log: Log = std::sync::Mutex::new((0, f64::INFINITY, Vec::new()));
@@ -456,6 +474,7 @@ pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
         scale,
         log: &log,
         road,
+        progress,
     };
     let lower: Vec<f64> = settings.variables.iter().map(|v| v.lo).collect();
     let upper: Vec<f64> = settings.variables.iter().map(|v| v.hi).collect();
@@ -572,6 +591,16 @@ pub fn non_dominated(points: &[(f64, f64)], alive: &[bool]) -> Vec<bool> {
 /// run over the operating speeds: comfort (the objective) against road holding
 /// ([`ROAD_HOLDING`]), the constraints checked, the non-dominated feasible designs marked.
 pub fn pareto_front(settings: &OptimiseSettings, points: usize) -> Result<Front, OptimiseError> {
+    pareto_front_with_progress(settings, points, &|_| {})
+}
+
+/// [`pareto_front`], calling `progress` with the designs evaluated as they are (in all,
+/// `points` to the power of the variables, and the base car).
+pub fn pareto_front_with_progress(
+    settings: &OptimiseSettings,
+    points: usize,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Front, OptimiseError> {
     use rayon::prelude::*;
     check(settings)?;
     let dimensions = settings.variables.len() as u32;
@@ -612,10 +641,15 @@ pub fn pareto_front(settings: &OptimiseSettings, points: usize) -> Result<Front,
     };
     let mut designs = grid
         .par_iter()
-        .map(|x| design(settings, x))
+        .map(|x| {
+            let d = design(settings, x);
+            progress(1);
+            d
+        })
         .collect::<Result<Vec<_>, _>>()
         .map_err(OptimiseError::Sweep)?;
     let mut base = design(&base_settings(settings), &[]).map_err(OptimiseError::Sweep)?;
+    progress(1);
     base.x = base_values(settings);
     let pairs: Vec<(f64, f64)> = designs
         .iter()
