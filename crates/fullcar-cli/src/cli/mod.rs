@@ -72,15 +72,23 @@ enum Command {
     Params(params::ParamsArgs),
 }
 
-/// The options that choose the car: a parameter file and single overrides.
+/// The options that choose the car's settings: a parameter file and single overrides (all a
+/// command takes when it reads only the car's geometry, as `road` does).
 #[derive(Debug, Args)]
-pub struct ModelArgs {
+pub struct CarArgs {
     /// TOML file of settings (names as in `fullcar params`); unlisted ones keep their defaults
     /// (Table 1, the paper's linear, passive car).
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
     #[arg(long = "set", value_name = "NAME=VALUE", help = set_help())]
     set: Vec<String>,
+}
+
+/// The options that choose the car: its settings, and the words for its contact and control.
+#[derive(Debug, Args)]
+pub struct ModelArgs {
+    #[command(flatten)]
+    car: CarArgs,
     /// How the tyres meet the road: linear (the paper's model, a tyre can pull) or unilateral
     /// (a tyre only pushes; wheels leave the road), over the config's `contact` [default: the
     /// config's, else linear].
@@ -111,11 +119,15 @@ fn set_help() -> String {
     )
 }
 
-impl ModelArgs {
+impl CarArgs {
     /// The car: the defaults, then the file, then the `--set` flags (one source: groups before
-    /// single corners), then `--contact` and `--control`; the settings beyond the paper
-    /// checked, the parameters not yet (a sweep may override a bad one).
+    /// single corners), the settings beyond the paper checked.
     fn vehicle(&self) -> Result<Vehicle, fullcar::Error> {
+        self.vehicle_with(&[])
+    }
+
+    /// The same, with `words` (`contact`, `control`) set last.
+    fn vehicle_with(&self, words: &[(&str, &Option<String>)]) -> Result<Vehicle, fullcar::Error> {
         use fullcar::config::ConfigError;
         let mut vehicle = match &self.config {
             Some(path) => read_vehicle_file(path)?,
@@ -131,8 +143,7 @@ impl ModelArgs {
             move |source| ConfigError::Param { origin, source }
         };
         vehicle.apply(sets).map_err(in_origin("--set"))?;
-        let words = [("contact", &self.contact), ("control", &self.control)];
-        for (name, word) in words {
+        for &(name, word) in words {
             if let Some(word) = word {
                 vehicle
                     .set_value(name, Value::Word(word.clone()))
@@ -141,6 +152,22 @@ impl ModelArgs {
         }
         vehicle.nonlinear.validate()?;
         Ok(vehicle)
+    }
+
+    /// Records the parameter file as an input, which no output may replace.
+    fn declare_inputs(&self, outputs: &mut crate::output::OutputFiles) {
+        if let Some(path) = &self.config {
+            outputs.input("--config", path);
+        }
+    }
+}
+
+impl ModelArgs {
+    /// The car: [`CarArgs::vehicle`], then `--contact` and `--control`; the parameters not yet
+    /// checked (a sweep may override a bad one).
+    fn vehicle(&self) -> Result<Vehicle, fullcar::Error> {
+        self.car
+            .vehicle_with(&[("contact", &self.contact), ("control", &self.control)])
     }
 
     /// The paper's parameters of the car, for the commands that describe the linear model, and
@@ -245,9 +272,7 @@ impl From<ModelArg> for ModelVariant {
 impl ModelArgs {
     /// Records the parameter file as an input, which no output may replace.
     fn declare_inputs(&self, outputs: &mut crate::output::OutputFiles) {
-        if let Some(path) = &self.config {
-            outputs.input("--config", path);
-        }
+        self.car.declare_inputs(outputs);
     }
 }
 

@@ -11,7 +11,7 @@ use fullcar::road::RoadSpec;
 
 use crate::output::clean;
 
-use super::{ModelArgs, RoadArgs};
+use super::{CarArgs, RoadArgs};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar road --road bump                          # the settings of a bump, as a road file
@@ -22,7 +22,7 @@ pub const EXAMPLES: &str = "Examples:
 #[derive(Debug, Args)]
 pub struct RoadCommandArgs {
     #[command(flatten)]
-    model: ModelArgs,
+    model: CarArgs,
     #[command(flatten)]
     road: RoadArgs,
     /// Change a setting of the road, KEY=VALUE; repeatable.
