@@ -445,9 +445,12 @@ pub fn optimise(settings: &OptimiseSettings) -> Result<Optimum, OptimiseError> {
 }
 
 /// The designs [`optimise`] evaluates: the swarm's first round, one round per iteration, and
-/// the base car.
+/// the base car (saturating: settings too large to search are refused by [`optimise`]).
 pub fn search_evaluations(settings: &OptimiseSettings) -> usize {
-    settings.particles * (settings.iterations as usize + 1) + 1
+    let rounds = usize::try_from(settings.iterations)
+        .unwrap_or(usize::MAX)
+        .saturating_add(1);
+    settings.particles.saturating_mul(rounds).saturating_add(1)
 }
 
 /// [`optimise`], calling `progress` with the designs evaluated as they are (in all,
