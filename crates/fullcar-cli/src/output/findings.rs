@@ -109,7 +109,7 @@ pub fn findings_json(
 }
 
 /// Text for a Markdown table cell: a `|` would end the cell, so it is escaped.
-fn cell(text: &str) -> String {
+pub(super) fn cell(text: &str) -> String {
     text.replace('|', "\\|")
 }
 

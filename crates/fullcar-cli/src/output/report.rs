@@ -9,7 +9,7 @@ use fullcar::analysis::{
 };
 use fullcar::model::{Coordinate, ModelVariant, PARAMETERS, Params};
 
-use super::findings::{contrast_markdown, counts_text, ledger_markdown};
+use super::findings::{cell, contrast_markdown, counts_text, ledger_markdown};
 use super::metrics_out::nonlinear_parts;
 
 /// Where a summary came from: the command that made it and the car it ran.
@@ -448,11 +448,6 @@ fn unilateral_section(
             significant(pair.1 * factor, 4)
         );
     }
-}
-
-/// Text for a Markdown table cell: a `|` would end the cell, so it is escaped.
-fn cell(text: &str) -> String {
-    text.replace('|', "\\|")
 }
 
 /// `x` to `digits` significant digits, in fixed notation: `significant(0.0123456, 3)` is

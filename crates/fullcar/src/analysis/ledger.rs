@@ -1031,7 +1031,6 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
         let mut worst = (0.0, f64::NAN);
         let mut cases = Vec::new();
         for (i, run) in mass.runs.iter().enumerate() {
-            let xs: Vec<f64> = (0..run.len()).map(|k| run.time(k)).collect();
             let a: Vec<f64> = run.states.iter().map(|x| x[r_cz.index()]).collect();
             let b: Vec<f64> = run.states.iter().map(|x| x[r_dz.index()]).collect();
             let amax = a.iter().fold(0.0, |m: f64, y| m.max(y.abs()));
@@ -1041,7 +1040,6 @@ pub fn ledger(settings: &StudySettings, mass: &MassStudy, speed: &SpeedStudy) ->
                 .zip(&b)
                 .map(|(p, q)| (p / amax - q / bmax).abs())
                 .fold(0.0, f64::max);
-            let _ = xs;
             cases.push((mass.masses[i], difference));
             if difference > worst.0 {
                 worst = (difference, mass.masses[i]);

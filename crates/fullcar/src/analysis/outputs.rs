@@ -324,9 +324,8 @@ impl Plan {
                 asked.push((Signal::Deflection(index(name)), reducers));
             }
             for (corner, stop) in stops.iter().enumerate() {
-                if let Some(e) = stop {
+                if stop.is_some() {
                     let gaps = nonlinear.stops[corner];
-                    let _ = e;
                     let suspension = index(&format!("k_w{}z", corner + 1));
                     // The stop's force is its law of the deflection, which rises with it: its
                     // peak is at the deflection's largest or smallest value, found between
