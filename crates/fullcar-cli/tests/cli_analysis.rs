@@ -82,13 +82,8 @@ fn frf_writes_its_data_and_figure() {
             "frf",
             "--response",
             "theta_cx",
-            "--against-speed",
-            "--from",
-            "5",
-            "--to",
-            "15",
-            "--step",
-            "1",
+            "--speeds",
+            "5:15:1",
             "--out",
             "v.csv",
         ],
@@ -119,12 +114,13 @@ fn bad_frf_input_is_refused() {
         &["frf", "--response", "r_dz_acc"],
         "unknown response `r_dz_acc`",
     );
-    assert_refused(&["frf", "--response", "r_dz", "--from", "0"], "--from 0");
+    assert_refused(&["frf", "--response", "r_dz", "--freqs", "0:30"], "'0:30'");
+    assert_refused(&["frf", "--response", "r_dz", "--freqs", "5:2"], "'5:2'");
     assert_refused(
-        &["frf", "--response", "r_dz", "--from", "5", "--to", "2"],
-        "--from 5 --to 2",
+        &["frf", "--response", "r_dz", "--freqs", "-1:2"],
+        "0 < LO < HI",
     );
-    assert_refused(&["frf", "--response", "r_dz", "--from", "-1"], "--from -1");
+    assert_refused(&["frf", "--response", "r_dz", "--freqs", "0.1"], "LO:HI");
     assert_refused(
         &["frf", "--response", "r_dz", "--points", "1"],
         "--points 1",
@@ -142,15 +138,20 @@ fn bad_frf_input_is_refused() {
         "--speed 0",
     );
     assert_refused(
+        &["frf", "--response", "r_dz", "--speeds", "3:50:0"],
+        "'3:50:0'",
+    );
+    assert_refused(
         &[
             "frf",
             "--response",
             "r_dz",
-            "--against-speed",
-            "--step",
-            "0",
+            "--speeds",
+            "3:50:0.1",
+            "--freqs",
+            "1:2",
         ],
-        "--step 0",
+        "--freqs",
     );
     assert_refused(&["modes", "--lambda", "0", "--set", "m_c=1"], "--lambda");
 }

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{assert_refused_in, fullcar};
+use common::fullcar;
 
 #[test]
 fn the_optimised_car_runs_again_to_the_reported_objective() {
@@ -142,9 +142,10 @@ fn bad_optimisations_are_refused() {
         ),
     ] {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        assert_refused_in(dir.path(), &args, needle);
+        assert_search_refused(dir.path(), &args, needle);
     }
-    // The front's refusals (the helper above adds --out, which --pareto does not take).
+    // The front's refusals (the helper above adds --out x.csv, which a search refuses: a
+    // parameter file is TOML).
     for (args, needle) in [
         (
             optimise(&[
@@ -176,14 +177,14 @@ fn bad_optimisations_are_refused() {
                 "--minimise",
                 "a_v",
                 "--pareto",
-                "--out",
-                "best.toml",
+                "--history",
+                "h.csv",
             ]),
             "cannot be used with",
         ),
     ] {
         let mut args = args.clone();
-        args.extend(["--csv".to_string(), "front.csv".to_string()]);
+        args.extend(["--out".to_string(), "front.csv".to_string()]);
         let output = fullcar(dir.path()).args(&args).output().unwrap();
         let message = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
@@ -223,7 +224,7 @@ fn the_front_file_marks_the_designs_no_feasible_design_betters() {
             "iso8608",
             "--duration",
             "2",
-            "--csv",
+            "--out",
             "front.csv",
             "--plot",
             "front_2.5",
@@ -363,4 +364,64 @@ fn the_design_report_compares_the_four_cars_as_separate_runs_do() {
     assert!(again.status.success());
     let md = std::fs::read_to_string(dir.path().join("design/report.md")).unwrap();
     assert!(md.contains("## On ISO 8608 class C, 20 m/s") && md.contains("| LQR |"));
+}
+
+/// A search refused in one line, exit 2, its parameter file (`--out best.toml`) not written.
+fn assert_search_refused(dir: &std::path::Path, args: &[&str], needle: &str) {
+    let output = fullcar(dir)
+        .args(args)
+        .args(["--out", "best.toml"])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+    assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
+    assert!(
+        message.contains(needle),
+        "{args:?}: `{needle}` not in {message}"
+    );
+    assert!(!dir.join("best.toml").exists(), "{args:?} wrote output");
+}
+
+#[test]
+fn the_old_and_new_spellings_of_the_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = ["optimise", "--vary", "c_wz=500:4000", "--minimise", "a_v"];
+    // A search's --out is a parameter file: a .csv name is refused before any work.
+    let output = fullcar(dir.path())
+        .args(base)
+        .args(["--out", "best.csv"])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{message}");
+    assert!(message.contains("--out best.csv"), "{message}");
+    assert!(message.contains("--pareto"), "{message}");
+    assert!(!dir.path().join("best.csv").exists());
+    // The front's old --csv still works, with a note naming --out; the same front either way.
+    let front = |flag: &str, file: &str| {
+        let output = fullcar(dir.path())
+            .args(base)
+            .args(["--pareto", "--grid", "3", "--duration", "1", flag, file])
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{output:?}");
+        (
+            String::from_utf8_lossy(&output.stderr).to_string(),
+            std::fs::read_to_string(dir.path().join(file)).unwrap(),
+        )
+    };
+    let (note, old) = front("--csv", "old.csv");
+    assert!(note.contains("--csv is now --out"), "{note}");
+    let (quiet, new) = front("--out", "new.csv");
+    assert!(!quiet.contains("note"), "{quiet}");
+    assert_eq!(old, new);
+    // Both names at once is refused.
+    let output = fullcar(dir.path())
+        .args(base)
+        .args(["--pareto", "--out", "a.csv", "--csv", "b.csv"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("give --out alone"));
 }

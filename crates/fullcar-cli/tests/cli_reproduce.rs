@@ -349,7 +349,7 @@ fn changing_a_parameter_changes_the_summary() {
     let dir = tempfile::tempdir().unwrap();
     let summary = |args: &[&str], out: &str| {
         fullcar(dir.path())
-            .args(["reproduce", "--dt", "0.005", "--out", out])
+            .args(["reproduce", "--dt", "0.005", "--out-dir", out])
             .args(args)
             .assert()
             .success();
@@ -377,7 +377,7 @@ fn changing_a_parameter_changes_the_summary() {
 fn reproduce_runs_with_the_paper_s_forward_euler() {
     let dir = tempfile::tempdir().unwrap();
     fullcar(dir.path())
-        .args(["reproduce", "--method", "euler", "--out", "euler"])
+        .args(["reproduce", "--method", "euler", "--out-dir", "euler"])
         .assert()
         .success();
     let summary = std::fs::read_to_string(dir.path().join("euler/summary.md")).unwrap();
@@ -393,10 +393,10 @@ fn a_failing_reproduce_writes_nothing() {
     std::fs::create_dir(dir.path().join("old")).unwrap();
     std::fs::write(dir.path().join("old/summary.md"), "precious").unwrap();
     for args in [
-        &["--set", "m_d=-1", "--out", "new"][..],
-        &["--dt", "0", "--out", "new"],
-        &["--set", "m_d=-1", "--out", "old"],
-        &["--method", "euler", "--dt", "0.00625", "--out", "old"],
+        &["--set", "m_d=-1", "--out-dir", "new"][..],
+        &["--dt", "0", "--out-dir", "new"],
+        &["--set", "m_d=-1", "--out-dir", "old"],
+        &["--method", "euler", "--dt", "0.00625", "--out-dir", "old"],
     ] {
         let output = fullcar(dir.path())
             .arg("reproduce")
@@ -420,10 +420,30 @@ fn a_failing_reproduce_writes_nothing() {
     }
     std::fs::write(dir.path().join("file"), "").unwrap();
     let output = fullcar(dir.path())
-        .args(["reproduce", "--out", "file"])
+        .args(["reproduce", "--out-dir", "file"])
         .output()
         .unwrap();
     // An output directory that is a file is a failure to write (exit 1), not bad input.
     assert_eq!(output.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&output.stderr).contains("not a directory"));
+}
+
+#[test]
+fn the_old_out_of_reproduce_still_works_with_a_note() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args(["reproduce", "--dt", "0.005", "--out", "old"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    let note = String::from_utf8_lossy(&output.stderr);
+    assert!(note.contains("--out is now --out-dir"), "{note}");
+    assert!(dir.path().join("old/summary.md").exists());
+    // Both names at once is refused, and nothing written.
+    let output = fullcar(dir.path())
+        .args(["reproduce", "--out", "a", "--out-dir", "b"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(!dir.path().join("a").exists() && !dir.path().join("b").exists());
 }

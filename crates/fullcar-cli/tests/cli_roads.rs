@@ -165,7 +165,7 @@ fn road_psd_lies_on_the_class_the_road_was_drawn_from() {
             "class=E",
             "--seed",
             "4",
-            "--length",
+            "--distance",
             "500",
             "--psd",
             "p",
@@ -202,7 +202,7 @@ fn road_psd_lies_on_the_class_the_road_was_drawn_from() {
     assert!(checked > 30, "{checked} bands");
     // Too short a road for a PSD is refused in one line, nothing written.
     let output = common::fullcar(dir.path())
-        .args(["road", "--length", "1", "--psd", "q"])
+        .args(["road", "--distance", "1", "--psd", "q"])
         .output()
         .unwrap();
     assert_eq!(output.status.code(), Some(2));

@@ -139,3 +139,52 @@ fn bad_sweeps_are_refused() {
     assert_refused(&["--param", "m_c"], "--values");
     assert_refused(&["--param", "h", "--values", "-0.5,abc"], "'abc'");
 }
+
+#[test]
+fn speeds_is_the_speed_sweep_spelled_as_optimise_and_frf_spell_it() {
+    // `--speeds A:B:S` and `--speeds v1,v2` are `--param speed` with a range or a list: the
+    // same files byte for byte.
+    let dir = tempfile::tempdir().unwrap();
+    let csv = |args: &[&str], file: &str| {
+        let output = fullcar(dir.path())
+            .arg("sweep")
+            .args(args)
+            .args(["--duration", "0.2", "--outputs", "peaks", "--out", file])
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{args:?}: {output:?}");
+        std::fs::read_to_string(dir.path().join(file)).unwrap()
+    };
+    let range = csv(&["--speeds", "3:5:0.5"], "a.csv");
+    assert_eq!(range.lines().count(), 6);
+    assert_eq!(
+        range,
+        csv(
+            &[
+                "--param", "speed", "--from", "3", "--to", "5", "--step", "0.5"
+            ],
+            "b.csv"
+        )
+    );
+    assert_eq!(
+        csv(&["--speeds", "10,20"], "c.csv"),
+        csv(&["--param", "speed", "--values", "10,20"], "d.csv")
+    );
+    for (args, needle) in [
+        (&["--speeds", "3:50:0"][..], "'3:50:0'"),
+        (&["--speeds", "3:50"], "FROM:TO:STEP"),
+        (&["--speeds", "10,x"], "`x` is not a number"),
+        (&["--speeds", "10", "--param", "m_c"], "cannot be used with"),
+        (&["--speeds", "10", "--speed", "20"], "cannot be used with"),
+    ] {
+        let output = fullcar(dir.path())
+            .arg("sweep")
+            .args(args)
+            .output()
+            .unwrap();
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+        assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
+        assert!(message.contains(needle), "{args:?}: {message}");
+    }
+}

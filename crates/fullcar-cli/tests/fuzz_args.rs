@@ -181,12 +181,14 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
         .to_vec()
     });
     let frf = any_flag(
-        &["--from", "--to", "--points", "--speed", "--step"],
+        &[
+            "--from", "--to", "--points", "--speed", "--step", "--freqs", "--speeds",
+        ],
         &["--response", "--input"],
         &["--set"],
     )
     .boxed();
-    let road = any_flag(&["--length", "--seed"], &["--road"], ASSIGNMENTS).boxed();
+    let road = any_flag(&["--distance", "--seed"], &["--road"], ASSIGNMENTS).boxed();
     let modes = any_flag(&["--lambda"], &["--format", "--contact"], &["--set"]).boxed();
     let params = any_flag(&["--set"], &["--contact", "--control"], &["--set"]).boxed();
     // The controls on short runs only (a semi-active car is stepped event by event).
@@ -229,7 +231,7 @@ fn any_case() -> impl Strategy<Value = Vec<String>> {
         with(&["sweep", "--param", "k_wz", "--values", "2e4,3e4"], sweep),
         range,
         with(&["frf", "--response", "r_dz", "--points", "20"], frf),
-        with(&["road", "--length", "5"], road),
+        with(&["road", "--distance", "5"], road),
         with(&["modes"], modes),
         with(&["params"], params),
         with(&["simulate", "--duration", "0.5"], controlled),

@@ -195,14 +195,14 @@ fn panics_and_aborts_end_in_one_line() {
             2,
             "--points",
         ),
-        case("road --length 1e20 --out o.csv", 2, "--length 1e20"),
+        case("road --distance 1e20 --out o.csv", 2, "--distance 1e20"),
         case(
             "sweep --param speed --from 0 --to 1e12 --step 1",
             2,
             "1000000",
         ),
         case("frf --response r_dz --points 1e12", 2, "whole number"),
-        case("road --length 1e7 --out o.csv", 2, "10000 m"),
+        case("road --distance 1e7 --out o.csv", 2, "10000 m"),
         case("simulate --road iso8608 --speed 1e6", 2, "--speed 1000000"),
         case("simulate --road measured --road-csv /dev/zero", 2, "64 MiB"),
         case(
@@ -253,7 +253,11 @@ fn what_used_to_hang_is_refused_before_the_numerics() {
             2,
             "amplitude = 1e308",
         ),
-        case("frf --response r_dz --to 1e308 --plot f", 2, "--to 1e308"),
+        case(
+            "frf --response r_dz --freqs 0.1:1e308 --plot f",
+            2,
+            "--freqs 0.1:1e308",
+        ),
         case(
             "road --road iso8608 --road-set n_max=1e6",
             2,
@@ -317,7 +321,7 @@ fn outputs_never_harm_what_was_there() {
             "file of the road",
         ),
         case(
-            "optimise --minimise a_wz_rms --vary c_wz=500:4000 --road-file measured.toml --out prof.csv",
+            "optimise --pareto --minimise a_wz_rms --vary c_wz=500:4000 --road-file measured.toml --out prof.csv",
             2,
             "file of the road",
         ),
@@ -359,7 +363,7 @@ fn outputs_never_harm_what_was_there() {
             "same file",
         ),
         case(
-            "optimise --pareto --vary c_wz=500:4000 --minimise a_v --csv car.toml --config car.toml",
+            "optimise --pareto --vary c_wz=500:4000 --minimise a_v --out car.toml --config car.toml",
             2,
             "the input --config",
         ),
@@ -470,7 +474,7 @@ fn silently_wrong_results_are_errors_or_warnings() {
         case("simulate --set c_dz=1e100", 2, "c_dz = 1e100"),
         case("simulate --speed 1e308", 2, "--speed 1e308"),
         case("modes --set k_r=1e40", 2, "k_r1 = 1e40"),
-        case("frf --response r_dz --to 1e308", 2, "1e308"),
+        case("frf --response r_dz --to 1e308", 2, "1e308"), // the old spelling, refused as the new
         // Groups first, then single values, whatever the order in the file.
         case("params --config order.toml", 0, "k_w1z = 2000.0"),
         case(
@@ -578,9 +582,9 @@ fn messages_name_the_value_and_what_is_allowed() {
         case("modes --set m_c=-1", 2, "m_c = -1"),
         // Found by the fuzz: the linear-only commands' note came before the error, two lines.
         case(
-            "frf --response r_dz --set k_wz_stop=0.5 --from 25000",
+            "frf --response r_dz --set k_wz_stop=0.5 --freqs 0.1:1e7",
             2,
-            "frequency range",
+            "--freqs 0.1:10000000",
         ),
     ];
     #[cfg(unix)]
@@ -780,7 +784,7 @@ fn file_names_that_are_not_utf8_work_for_every_output_and_input_flag() {
             name(".toml"),
         ),
         (
-            vec!["reproduce".into(), "--out".into(), name("dir")],
+            vec!["reproduce".into(), "--out-dir".into(), name("dir")],
             name("dir"),
         ),
         (

@@ -117,3 +117,84 @@ fn every_readme_and_manual_command_runs_as_written_in_order() {
         );
     }
 }
+
+/// The examples of a command's `--help` (its `after_help`): each line that starts with
+/// `fullcar`, continuation lines (ending in `\`) joined, comments cut.
+fn help_examples(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut pending = String::new();
+    for line in text.lines() {
+        let line = match line.find("  #") {
+            Some(i) => &line[..i],
+            None => line,
+        }
+        .trim();
+        if pending.is_empty() && !line.starts_with("fullcar ") {
+            continue;
+        }
+        match line.strip_suffix('\\') {
+            Some(start) => {
+                pending.push_str(start);
+                pending.push(' ');
+            }
+            None => {
+                pending.push_str(line);
+                out.push(std::mem::take(&mut pending));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_example_of_every_command_s_help_runs_as_written() {
+    use clap::CommandFactory;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let binary = assert_cmd::cargo::cargo_bin("fullcar");
+    let path = format!(
+        "{}:{}",
+        binary.parent().unwrap().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let cli = fullcar_cli::cli::Cli::command();
+    let mut count = 0;
+    for command in cli.get_subcommands() {
+        let name = command.get_name();
+        let examples = help_examples(
+            &command
+                .get_after_help()
+                .map(|h| h.to_string())
+                .unwrap_or_default(),
+        );
+        if ["help"].contains(&name) {
+            continue;
+        }
+        assert!(
+            !examples.is_empty(),
+            "`fullcar {name} --help` has no examples"
+        );
+        // Each command's examples in order in a fresh directory with the example files.
+        let dir = tempfile::tempdir().unwrap();
+        copy_dir(&root.join("examples"), &dir.path().join("examples"));
+        for example in &examples {
+            assert!(
+                example.starts_with(&format!("fullcar {name} ")) || example.starts_with("fullcar "),
+                "{example}"
+            );
+            let output = std::process::Command::new("sh")
+                .arg("-c")
+                .arg(example)
+                .current_dir(dir.path())
+                .env("PATH", &path)
+                .output()
+                .unwrap();
+            assert!(
+                output.status.success(),
+                "`{example}` (fullcar {name} --help) failed: {}",
+                String::from_utf8_lossy(&output.stderr)
+            );
+            count += 1;
+        }
+    }
+    assert!(count >= 30, "{count} examples");
+}

@@ -86,6 +86,7 @@ pub mod road;
 mod words;
 
 pub use error::{Error, ErrorKind};
+pub use names::excerpt;
 pub use words::{Num, Plain, Setting, Vocabulary, significant};
 
 /// The README's Rust examples, compiled and run as doctests so that they work as pasted.

@@ -30,7 +30,7 @@ pub struct EquationsArgs {
     #[arg(long, value_enum, default_value_t = FormatArg::Markdown)]
     format: FormatArg,
     /// Which equations: the energy-consistent model, or the paper's as printed.
-    #[arg(long = "model", value_enum, default_value_t = ModelArg::Energy)]
+    #[arg(long = "model", value_name = "MODEL", value_enum, default_value_t = ModelArg::Energy)]
     variant: ModelArg,
     /// After the equations, list the terms that eq. 6-19 as printed leave out.
     #[arg(long)]

@@ -30,7 +30,7 @@ pub struct MatricesArgs {
     #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
     format: FormatArg,
     /// Which equations: the energy-consistent model, or the paper's as printed.
-    #[arg(long = "model", value_enum, default_value_t = ModelArg::Energy)]
+    #[arg(long = "model", value_name = "MODEL", value_enum, default_value_t = ModelArg::Energy)]
     variant: ModelArg,
     /// Write to this file instead of standard output (whole or not at all).
     #[arg(long, value_name = "FILE")]

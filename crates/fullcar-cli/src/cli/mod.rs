@@ -7,6 +7,7 @@ mod matrices;
 mod modes;
 mod optimise;
 mod params;
+mod plot;
 mod progress;
 mod reproduce;
 mod road;
@@ -70,6 +71,9 @@ enum Command {
     /// Print the parameters in force, as TOML that `--config` loads back unchanged.
     #[command(after_help = params::EXAMPLES)]
     Params(params::ParamsArgs),
+    /// Draw any CSV the tool writes: columns against a column, in the units an engineer reads.
+    #[command(after_help = plot::EXAMPLES)]
+    Plot(plot::PlotArgs),
 }
 
 /// The options that choose the car's settings: a parameter file and single overrides (all a
@@ -449,6 +453,76 @@ pub(crate) fn whole_usize_parser(text: &str) -> Result<usize, String> {
         .map_err(|_| format!("it must be a whole number from 0 to {}", usize::MAX))
 }
 
+/// Speeds given by `--speeds`, m/s: a list `v1,v2,…` or a range `FROM:TO:STEP` (the last
+/// value included when it is on the grid), spelled the same in every command that takes them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedList(pub Vec<f64>);
+
+/// The value name of `--speeds` in every command.
+pub const SPEEDS: &str = "V1,V2,…|FROM:TO:STEP";
+
+/// `--speeds`: the list or the range, each value a finite number; the range's own rules (a
+/// step leading from FROM to TO, a bounded count) are the sweep's.
+pub(crate) fn speeds_parser(text: &str) -> Result<SpeedList, String> {
+    let number = |part: &str| -> Result<f64, String> {
+        let value: f64 = part
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{}` is not a number", part.trim()))?;
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(format!("`{}` is not a finite number", part.trim()))
+        }
+    };
+    if text.contains(':') {
+        let parts: Vec<&str> = text.split(':').collect();
+        let [from, to, step] = parts[..] else {
+            return Err("a range is FROM:TO:STEP, m/s (3:50:0.1), a list v1,v2,…".into());
+        };
+        let (from, to, step) = (number(from)?, number(to)?, number(step)?);
+        fullcar::analysis::range(from, to, step)
+            .map(SpeedList)
+            .map_err(|error| match error {
+                fullcar::analysis::SweepError::TooManyValues(count) => format!(
+                    "the range has {} speeds, more than the {} a sweep takes",
+                    fullcar::Num(count.round()),
+                    fullcar::analysis::MAX_SWEEP_VALUES
+                ),
+                _ => format!(
+                    "the range {from}:{to}:{step} is empty: the step must be non-zero and lead from FROM to TO"
+                ),
+            })
+    } else {
+        text.split(',')
+            .map(number)
+            .collect::<Result<_, _>>()
+            .map(SpeedList)
+    }
+}
+
+/// A flag's old spelling, kept hidden so that command lines written for an earlier version
+/// still run: the value given under either name, with a note on standard error naming the new
+/// one; both at once is refused.
+pub(crate) fn renamed<T: Clone>(
+    command: &str,
+    (new_flag, new): (&str, &Option<T>),
+    (old_flag, old): (&str, &Option<T>),
+) -> Result<Option<T>, Usage> {
+    match (new, old) {
+        (Some(_), Some(_)) => Err(Usage(format!(
+            "{old_flag} is the old name of {new_flag}: give {new_flag} alone"
+        ))),
+        (None, Some(value)) => {
+            note_later(format!(
+                "fullcar {command}: note: {old_flag} is now {new_flag}; the old name still works but will go"
+            ));
+            Ok(Some(value.clone()))
+        }
+        (new, None) => Ok(new.clone()),
+    }
+}
+
 /// The `--road-set KEY=VALUE` texts as `(key, value)`, values kept as text: each road parses
 /// its own (`side=left`, `height=0.1`).
 fn road_assignments(road_set: &[String]) -> Result<Vec<(String, String)>, fullcar::Error> {
@@ -527,7 +601,30 @@ fn check_memory(needed: f64, what: &str) -> Result<(), Usage> {
 }
 
 /// Runs a parsed command line.
+/// Notes printed once the command has succeeded (an old spelling used), so that a refusal
+/// stays one line.
+static NOTES: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+/// Keeps a note for standard error, printed if the command succeeds.
+fn note_later(note: String) {
+    if let Ok(mut notes) = NOTES.lock() {
+        notes.push(note);
+    }
+}
+
 pub fn run(cli: Cli) -> anyhow::Result<()> {
+    let result = run_command(cli);
+    if result.is_ok()
+        && let Ok(notes) = NOTES.lock()
+    {
+        for note in notes.iter() {
+            eprintln!("{note}");
+        }
+    }
+    result
+}
+
+fn run_command(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Simulate(args) => simulate::run(&args),
         Command::Sweep(args) => sweep::run(&args),
@@ -540,6 +637,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Frf(args) => frf::run(&args),
         Command::Road(args) => road::run(&args),
         Command::Params(args) => params::run(&args),
+        Command::Plot(args) => plot::run(&args),
     }
 }
 

@@ -22,7 +22,7 @@ pub const EXAMPLES: &str = "Examples:
       --constraint 'airborne_w1<0.001' --constraint 'airborne_w3<0.001'
   fullcar simulate --config best.toml        # the optimum, run again
   fullcar optimise --pareto --vary c_wz=500:4000 --vary k_wz=15000:40000 --minimise a_wz_rms \\
-      --road iso8608 --csv front.csv --plot front";
+      --road iso8608 --out front.csv --plot front";
 
 #[derive(Debug, Args)]
 pub struct OptimiseArgs {
@@ -49,15 +49,26 @@ pub struct OptimiseArgs {
     #[arg(
         long,
         default_value_t = 20.0,
+        value_name = "M_PER_S",
         allow_hyphen_values = true,
         conflicts_with = "speeds"
     )]
     speed: f64,
-    /// Several operating speeds instead, m/s: v1,v2,…
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    speeds: Vec<f64>,
+    /// Several operating speeds instead, m/s: a list v1,v2,… or a range FROM:TO:STEP.
+    #[arg(
+        long,
+        value_name = super::SPEEDS,
+        value_parser = super::speeds_parser,
+        allow_hyphen_values = true
+    )]
+    speeds: Option<super::SpeedList>,
     /// Duration of each run, s.
-    #[arg(long, default_value_t = 6.25, allow_hyphen_values = true)]
+    #[arg(
+        long,
+        default_value_t = 6.25,
+        value_name = "S",
+        allow_hyphen_values = true
+    )]
     duration: f64,
     /// Particles of the swarm.
     #[arg(long, default_value_t = 16, value_parser = super::whole_usize_parser, conflicts_with = "pareto")]
@@ -73,8 +84,9 @@ pub struct OptimiseArgs {
         conflicts_with = "pareto"
     )]
     search_seed: u64,
-    /// Write the optimised car here as a parameter file that `simulate --config` takes.
-    #[arg(long, value_name = "FILE", conflicts_with = "pareto")]
+    /// Write the optimised car here as a parameter file (TOML) that `simulate --config` takes;
+    /// with --pareto, every design of the grid as CSV, the base car first.
+    #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Write the convergence history here as CSV (iteration, best penalised cost).
     #[arg(long, value_name = "FILE", conflicts_with = "pareto")]
@@ -94,8 +106,8 @@ pub struct OptimiseArgs {
     /// three, 4 beyond].
     #[arg(long, value_name = "N", requires = "pareto", value_parser = super::whole_usize_parser)]
     grid: Option<usize>,
-    /// With --pareto: write every design of the grid here as CSV, the base car first.
-    #[arg(long, value_name = "FILE", requires = "pareto")]
+    /// The old name of --out with --pareto.
+    #[arg(long, value_name = "FILE", requires = "pareto", hide = true)]
     csv: Option<PathBuf>,
     /// With --pareto: draw the front to STEM.png and STEM.svg.
     #[arg(long, value_name = "STEM", requires = "pareto")]
@@ -167,9 +179,27 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
     args.road.declare_inputs(&args.run.road_set, &mut outputs);
-    let toml = outputs.add_optional("--out", args.out.as_ref())?;
+    let front = match args.pareto {
+        true => super::renamed("optimise", ("--out", &args.out), ("--csv", &args.csv))?,
+        false => None,
+    };
+    if let Some(path) = args.out.as_ref().filter(|_| !args.pareto)
+        && path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+    {
+        return Err(Usage(format!(
+            "--out {} would be a parameter file (TOML) named .csv: name it .toml, or add --pareto for the front as CSV",
+            super::shown(path)
+        ))
+        .into());
+    }
+    let toml = match args.pareto {
+        true => None,
+        false => outputs.add_optional("--out", args.out.as_ref())?,
+    };
     let history_file = outputs.add_optional("--history", args.history.as_ref())?;
-    let csv_file = outputs.add_optional("--csv", args.csv.as_ref())?;
+    let csv_file = outputs.add_optional("--out", front.as_ref())?;
     let plots = outputs.add_plots("--plot", args.plot.as_ref())?;
     let report_files = match &args.report {
         Some(dir) => {
@@ -201,10 +231,9 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         .map(|c| constraint(c))
         .collect::<Result<Vec<_>, _>>()?;
     let vehicle = args.model.vehicle()?;
-    let speeds = if args.speeds.is_empty() {
-        vec![args.speed]
-    } else {
-        args.speeds.clone()
+    let speeds = match &args.speeds {
+        Some(speeds) => speeds.0.clone(),
+        None => vec![args.speed],
     };
     let settings = OptimiseSettings {
         base: SweepBase {
@@ -235,14 +264,7 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
             3 => 7,
             _ => 4,
         });
-        return pareto(
-            &settings,
-            points,
-            outputs,
-            csv_file,
-            args.csv.as_ref(),
-            &plots,
-        );
+        return pareto(&settings, points, outputs, csv_file, front.as_ref(), &plots);
     }
     let start = Instant::now();
     let progress =

@@ -18,7 +18,7 @@ use super::{ComfortArgs, ModelArgs, RunArgs};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar reproduce                          # everything into results/
-  fullcar reproduce --out paper --set h=0.3  # the same with another seat lever
+  fullcar reproduce --out-dir paper --set h=0.3  # the same with another seat lever
   fullcar reproduce --method euler           # as the paper computed it (no Figure 9)
   fullcar reproduce --scale-inertia          # also the mass study with I_cx, I_cy scaled
   fullcar reproduce --set k_wz_stop=2e5      # Figure 9's unilateral car with bump stops";
@@ -33,8 +33,11 @@ pub struct ReproduceArgs {
     comfort: ComfortArgs,
     /// Directory for the figures (PNG, SVG), their data (CSV) and summary.md; created if
     /// needed, written only when everything has been computed and drawn.
-    #[arg(long, value_name = "DIR", default_value = "results")]
-    out: PathBuf,
+    #[arg(long = "out-dir", value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+    /// The old name of --out-dir.
+    #[arg(long, value_name = "DIR", hide = true)]
+    out: Option<PathBuf>,
     /// Also run the mass study with I_cx and I_cy scaled with m_c (the radii of gyration of
     /// the given car kept), and check its claims again; the paper changes m_c alone.
     #[arg(long)]
@@ -43,13 +46,19 @@ pub struct ReproduceArgs {
 
 pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     let start = Instant::now();
+    let dir = super::renamed(
+        "reproduce",
+        ("--out-dir", &args.out_dir),
+        ("--out", &args.out),
+    )?
+    .unwrap_or_else(|| PathBuf::from("results"));
     // Every file is declared, and checked, before any work: Figures 3-8, Figure 9 when the
     // method is exact, summary.md.
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
-    if args.out.as_os_str() == "-" || (args.out.exists() && !args.out.is_dir()) {
+    if dir.as_os_str() == "-" || (dir.exists() && !dir.is_dir()) {
         return Err(OutputError {
-            path: args.out.clone(),
+            path: dir.clone(),
             source: std::io::Error::other(
                 "it is not a directory, and reproduce writes a directory of files",
             ),
@@ -70,7 +79,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     for file in &files {
         slots.insert(
             file.clone(),
-            outputs.add_in_directory("--out", &args.out.join(file))?,
+            outputs.add_in_directory("--out-dir", &dir.join(file))?,
         );
     }
     let vehicle = args.model.vehicle()?;
@@ -248,11 +257,6 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
         out,
         "each claim with its sentence, rule and reason: summary.md, findings.json"
     )?;
-    writeln!(
-        out,
-        "written to {}/ ({} files)",
-        args.out.display(),
-        files.len()
-    )?;
+    writeln!(out, "written to {}/ ({} files)", dir.display(), files.len())?;
     Ok(())
 }

@@ -14,10 +14,10 @@ use crate::output::clean;
 use super::{CarArgs, RoadArgs};
 
 pub const EXAMPLES: &str = "Examples:
-  fullcar road --road bump                          # the settings of a bump, as a road file
+  fullcar road --road bump > bump.toml              # the settings of a bump, as a road file
   fullcar road --road iso8608 --road-set class=D --seed 3 --plot road_d
-  fullcar road --road-file bump.toml --length 20 --out profile.csv
-  fullcar road --road iso8608 --length 2000 --psd psd  # its PSD against the ISO 8608 classes";
+  fullcar road --road-file bump.toml --distance 20 --out profile.csv
+  fullcar road --road iso8608 --distance 2000 --psd psd  # its PSD against the ISO 8608 classes";
 
 #[derive(Debug, Args)]
 pub struct RoadCommandArgs {
@@ -28,21 +28,20 @@ pub struct RoadCommandArgs {
     /// Change a setting of the road, KEY=VALUE; repeatable.
     #[arg(long = "road-set", value_name = "KEY=VALUE")]
     road_set: Vec<String>,
-    /// Length of road to write or draw, m.
-    #[arg(
-        long,
-        default_value_t = 30.0,
-        value_name = "M",
-        allow_hyphen_values = true
-    )]
-    length: f64,
+    /// How far along the road to write or draw, m [default: 30] (a road's own `length`
+    /// setting, set by --road-set, is how long its disturbance is).
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    distance: Option<f64>,
+    /// The old name of --distance.
+    #[arg(long, value_name = "M", allow_hyphen_values = true, hide = true)]
+    length: Option<f64>,
     /// Write the heights under the four wheels every 1 cm as CSV (x, r_1..r_4).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Draw the profile to STEM.png and STEM.svg.
     #[arg(long, value_name = "STEM")]
     plot: Option<PathBuf>,
-    /// Draw the displacement PSD of both tracks of the --length of road (Welch, Hann
+    /// Draw the displacement PSD of both tracks of the --distance of road (Welch, Hann
     /// segments) against the class lines of ISO 8608 to STEM.png and STEM.svg, with the data
     /// as STEM.csv.
     #[arg(long, value_name = "STEM")]
@@ -67,15 +66,21 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     params.validate().map_err(fullcar::Error::from)?;
     let spec = args.road.spec(&args.road_set)?;
     // Written every 1 cm: a million rows (about 60 MB of CSV) at most.
-    if !(0.01..=MAX_ROAD_COMMAND_LENGTH).contains(&args.length) {
+    let length = super::renamed(
+        "road",
+        ("--distance", &args.distance),
+        ("--length", &args.length),
+    )?
+    .unwrap_or(30.0);
+    if !(0.01..=MAX_ROAD_COMMAND_LENGTH).contains(&length) {
         return Err(super::Usage(format!(
-            "--length {} is not allowed: it must be from 0.01 to 10000 m (the profile is sampled every 1 cm, a million rows at most)",
-            fullcar::Num(args.length)
+            "--distance {} is not allowed: it must be from 0.01 to 10000 m (the profile is sampled every 1 cm, a million rows at most)",
+            fullcar::Num(length)
         ))
         .into());
     }
     let road = spec
-        .build(params.a + params.b, args.length)
+        .build(params.a + params.b, length)
         .map_err(fullcar::Error::from)?;
     let mut text = fullcar::config::road_to_toml(&spec, args.road.profile_path().as_deref());
     if let RoadSpec::PaperSine(settings) = &spec {
@@ -91,7 +96,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
         );
     }
 
-    let x: Vec<f64> = (0..=(args.length * 100.0).round() as usize)
+    let x: Vec<f64> = (0..=(length * 100.0).round() as usize)
         .map(|k| k as f64 * 0.01)
         .collect();
     let heights: Vec<[f64; 4]> = x.iter().map(|&d| road.heights(d)).collect();
@@ -119,6 +124,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
                 log_y: false,
                 scale: 1000.0,
                 underlay: true,
+                points: false,
             },
             Panel {
                 title: "rear wheels (one wheelbase later)".into(),
@@ -132,6 +138,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
                 log_y: false,
                 scale: 1000.0,
                 underlay: true,
+                points: false,
             },
         ],
         log_x: false,
@@ -144,7 +151,7 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
         save_figure(&figure, &mut outputs, slot)?;
     }
     if args.psd.is_some() {
-        let psd = psd_figure(&spec, &heights, args.length)?;
+        let psd = psd_figure(&spec, &heights, length)?;
         if let Some(slot) = psd_csv {
             outputs.write(slot, |w| write_figure_csv(w, &psd))?;
         }
@@ -166,7 +173,7 @@ fn psd_figure(spec: &RoadSpec, heights: &[[f64; 4]], length: f64) -> anyhow::Res
     const DX: f64 = 0.01;
     if length < 2.0 {
         return Err(super::Usage(format!(
-            "--length {} is too short for --psd: it must be at least 2 m (a PSD needs some \
+            "--distance {} is too short for --psd: it must be at least 2 m (a PSD needs some \
              wavelengths of road)",
             fullcar::Num(length)
         ))

@@ -5,8 +5,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::output::{
-    OutputFiles, RunMetadata, command_line, describe_nonlinear, metadata_json, sweep_header,
-    sweep_row, write_sweep_csv, write_sweep_spread_csv,
+    OutputFiles, PlotRequest, RunMetadata, Table, command_line, describe_nonlinear, metadata_json,
+    road_name, save_figure, sweep_header, sweep_panels, sweep_row, table_figure, write_sweep_csv,
+    write_sweep_spread_csv,
 };
 use clap::Args;
 use fullcar::analysis::{
@@ -17,11 +18,11 @@ use fullcar::model::{Contact, Coordinate, FullCar};
 use super::{ComfortArgs, ModelArgs, RoadArgs, RunArgs};
 
 pub const EXAMPLES: &str = "Examples:
-  fullcar sweep --param speed --from 3 --to 50 --step 0.1 --out speed.csv   # the paper's sweep
+  fullcar sweep --speeds 3:50:0.1 --out speed.csv --plot speed   # the paper's sweep
   fullcar sweep --param m_c --values 500,1000,2000,3000 --out mass.csv
   fullcar sweep --param k_wz --from 15000 --to 40000 --step 5000 --speed 10
-  fullcar sweep --param speed --from 3 --to 50 --step 1 --distance 125      # same road length
-  fullcar sweep --param speed --from 5 --to 40 --step 5 --road iso8608 --road-set class=C --seeds 8 --out c.csv";
+  fullcar sweep --speeds 3:50:1 --distance 125      # the same length of road at every speed
+  fullcar sweep --speeds 5:40:5 --road iso8608 --road-set class=C --seeds 8 --out c.csv";
 
 #[derive(Debug, Args)]
 pub struct SweepArgs {
@@ -42,12 +43,24 @@ pub struct SweepArgs {
         long,
         default_value_t = 20.0,
         value_name = "M_PER_S",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        conflicts_with = "speeds"
     )]
     speed: f64,
-    /// What to sweep: `speed` (m/s), a parameter name, or a group of four wheels (k_wz, …).
-    #[arg(long, value_name = "NAME")]
-    param: String,
+    /// Sweep the speed over these values, m/s: a list v1,v2,… or a range FROM:TO:STEP (the
+    /// same as --param speed with --values or --from/--to/--step).
+    #[arg(
+        long,
+        value_name = super::SPEEDS,
+        value_parser = super::speeds_parser,
+        allow_hyphen_values = true,
+        conflicts_with_all = ["param", "from", "values"]
+    )]
+    speeds: Option<super::SpeedList>,
+    /// What to sweep: `speed` (m/s), a parameter name, or a group of four wheels (k_wz, …);
+    /// its values by --values or --from/--to/--step, in its own unit.
+    #[arg(long, value_name = "NAME", required_unless_present = "speeds")]
+    param: Option<String>,
     /// First value of the range.
     #[arg(long, allow_hyphen_values = true, requires_all = ["to", "step"], conflicts_with = "values")]
     from: Option<f64>,
@@ -62,7 +75,7 @@ pub struct SweepArgs {
         long,
         value_delimiter = ',',
         allow_hyphen_values = true,
-        required_unless_present = "from"
+        required_unless_present_any = ["from", "speeds"]
     )]
     values: Vec<f64>,
     /// Duration of each run, s (the paper keeps the time: 6.25 s).
@@ -98,6 +111,11 @@ pub struct SweepArgs {
     /// the base car) here as JSON.
     #[arg(long, value_name = "FILE")]
     meta: Option<PathBuf>,
+    /// Draw the sweep to STEM.png and STEM.svg: the seat's and the body's peaks, then comfort
+    /// or tyre loads, whichever the sweep has (the mean over seeds); `fullcar plot` draws any
+    /// other columns of the CSV.
+    #[arg(long, value_name = "STEM")]
+    plot: Option<PathBuf>,
 }
 
 pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
@@ -106,8 +124,11 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     args.road.declare_inputs(&args.run.road_set, &mut outputs);
     let csv = outputs.add_optional("--out", args.out.as_ref())?;
     let meta_file = outputs.add_optional("--meta", args.meta.as_ref())?;
-    let values = match (args.from, args.to, args.step) {
-        (Some(from), Some(to), Some(step)) => {
+    let plots = outputs.add_plots("--plot", args.plot.as_ref())?;
+    let param = args.param.as_deref().unwrap_or("speed");
+    let values = match (&args.speeds, args.from, args.to, args.step) {
+        (Some(speeds), ..) => speeds.0.clone(),
+        (None, Some(from), Some(to), Some(step)) => {
             range(from, to, step).map_err(fullcar::Error::from)?
         }
         _ => args.values.clone(),
@@ -133,14 +154,14 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let seeds = seed_range(first_seed, args.seeds).map_err(fullcar::Error::from)?;
     let progress = super::progress::Progress::new(values.len() * seeds.len(), "runs");
     let start = Instant::now();
-    let per_seed = sweep_seeds(&base, &args.param, &values, &seeds, &|runs| {
+    let per_seed = sweep_seeds(&base, param, &values, &seeds, &|runs| {
         progress.advance(runs)
     })
     .map_err(fullcar::Error::from)?;
     let elapsed = start.elapsed();
     // After the sweep (a refused setting is the one line said): the fastest run samples the
     // road most coarsely; warn if it cannot resolve the profile or the peaks.
-    let fastest = if args.param == "speed" {
+    let fastest = if param == "speed" {
         values.iter().copied().fold(0.0, f64::max)
     } else {
         args.speed
@@ -153,12 +174,12 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
 
     progress.finish();
     let summaries = &per_seed[0];
-    let header = sweep_header(&args.param, &base.outputs);
-    if let Some(slot) = csv {
+    let header = sweep_header(param, &base.outputs);
+    // The CSV's bytes, which the figure is drawn from: what is plotted is what is written.
+    let mut table = Vec::new();
+    if csv.is_some() || !plots.is_empty() {
         if seeds.len() == 1 {
-            outputs.write(slot, |out| {
-                write_sweep_csv(out, &header, &values, summaries)
-            })?;
+            write_sweep_csv(&mut table, &header, &values, summaries)?;
         } else {
             let (means, spreads): (Vec<_>, Vec<_>) = (0..values.len())
                 .map(|k| {
@@ -167,9 +188,39 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                     mean_and_spread(&rows)
                 })
                 .unzip();
-            outputs.write(slot, |out| {
-                write_sweep_spread_csv(out, &header, &values, &means, &spreads)
-            })?;
+            write_sweep_spread_csv(&mut table, &header, &values, &means, &spreads)?;
+        }
+    }
+    if let Some(slot) = csv {
+        outputs.write(slot, |out| out.write_all(&table))?;
+    }
+    if !plots.is_empty() {
+        let text = String::from_utf8_lossy(&table);
+        let table =
+            Table::from_csv(&text).map_err(|e| anyhow::anyhow!("the sweep's table: {e}"))?;
+        let seeds_note = match seeds.len() {
+            1 => String::new(),
+            n => format!(
+                ", mean over {n} roads (seeds {first_seed} to {})",
+                seeds[seeds.len() - 1]
+            ),
+        };
+        let (titles, panels) = sweep_panels(&table.header);
+        let request = PlotRequest {
+            x: Some(param.to_string()),
+            panels,
+            titles,
+            title: format!(
+                "Sweep of {param}: {}, {}{seeds_note}",
+                road_name(&base.road),
+                describe_nonlinear(&base.nonlinear)
+            ),
+            ..PlotRequest::default()
+        };
+        let figure = table_figure(&table, &request)
+            .map_err(|e| anyhow::anyhow!("the sweep's figure: {e}"))?;
+        for (slot, _) in &plots {
+            save_figure(&figure, &mut outputs, *slot)?;
         }
     }
 
@@ -198,7 +249,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     writeln!(
         out,
         "fullcar sweep: {} over {} values ({} to {}), {} model with {}, {} method, dt = {} s, in {:.3} s",
-        args.param,
+        param,
         values.len(),
         values[0],
         values[values.len() - 1],
@@ -212,7 +263,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     if peaks.len() < values.len() {
         writeln!(out, "columns: {}", header[1..].join(", "))?;
     } else {
-        peaks_by_value(&mut out, &args.param, &values, &peaks)?;
+        peaks_by_value(&mut out, param, &values, &peaks)?;
     }
     let leaving = summaries
         .iter()
@@ -252,6 +303,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         } else {
             writeln!(out, "results written to {path}")?;
         }
+    }
+    for (_, path) in &plots {
+        writeln!(out, "figure written to {}", super::shown(path))?;
     }
     Ok(())
 }

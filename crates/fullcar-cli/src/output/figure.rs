@@ -72,6 +72,8 @@ pub struct Panel {
     /// The first series drawn wide and pale under the others, so that where two curves are
     /// equal both still show (two models side by side).
     pub underlay: bool,
+    /// Each series as dots, unjoined (a cloud of designs, an x out of order).
+    pub points: bool,
 }
 
 impl Panel {
@@ -89,6 +91,7 @@ impl Panel {
             log_y: false,
             scale: 1.0,
             underlay: false,
+            points: false,
         }
     }
 }
@@ -646,6 +649,18 @@ where
             (false, 2) => Some((3, 4)),
             _ => Some((18, 5)),
         };
+        if panel.points {
+            let dots = points
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .map(move |p| Circle::new(p, 4, colour.filled()));
+            let drawn = chart.draw_series(dots)?;
+            if layout.legend.is_some() {
+                drawn
+                    .label(&series.label)
+                    .legend(move |(x, y)| Circle::new((x + 12, y), 4, colour.filled()));
+            }
+            continue;
+        }
         let drawn = match dash {
             None => chart.draw_series(LineSeries::new(points, style))?,
             Some((size, gap)) => {
@@ -819,6 +834,7 @@ mod tests {
             log_y: n == 4,
             scale: 1.0,
             underlay: false,
+            points: false,
         };
         Figure {
             name: "test".into(),

@@ -61,6 +61,7 @@ pub fn frf_figure(
                 log_y: true,
                 scale: 1.0,
                 underlay: false,
+                points: false,
             },
             Panel {
                 title: "phase, unwrapped".into(),
@@ -78,6 +79,7 @@ pub fn frf_figure(
                 log_y: false,
                 scale: 1.0,
                 underlay: false,
+                points: false,
             },
         ],
         log_x: true,
@@ -123,6 +125,7 @@ pub fn speed_response_figure(
             log_y: false,
             scale: 1.0,
             underlay: false,
+            points: false,
         }],
         log_x: false,
         x2: None,

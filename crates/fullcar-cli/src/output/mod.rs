@@ -13,6 +13,7 @@ mod metrics_out;
 mod modes_out;
 mod numbers;
 mod paper_figures;
+mod plots;
 mod report;
 mod scatter;
 mod table;
@@ -39,6 +40,7 @@ pub use modes_out::{
 };
 pub use numbers::{clean, road_name};
 pub use paper_figures::{comfort_figure, contact_figure, paper_figures, run_figure};
+pub use plots::{PlotError, PlotRequest, Table, engineering, sweep_panels, table_figure};
 pub use report::{Provenance, ResultFile, summary_markdown};
 pub use scatter::{Group, Marker, Scatter, draw_scatter, render_scatter};
 pub use table::peaks_table;

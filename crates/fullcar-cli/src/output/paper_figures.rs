@@ -97,6 +97,7 @@ fn mass_figure(
             guides: Vec::new(),
             log_y: false,
             underlay: false,
+            points: false,
         })
         .collect();
     Figure {
@@ -161,6 +162,7 @@ fn speed_figure(
                 log_y: false,
                 scale,
                 underlay: false,
+                points: false,
             }
         })
         .collect();

@@ -14,6 +14,7 @@ mod peaks;
 mod run;
 mod studies;
 mod sweep;
+mod units;
 
 pub use comfort::{
     AxisComfort, COMFORT_BANDS, CREST_LIMIT, Comfort, ComfortError, ComfortSettings,
@@ -58,3 +59,4 @@ pub use sweep::{
     MAX_SWEEP_SAMPLES, MAX_SWEEP_VALUES, RunLength, SweepBase, SweepError, mean_and_spread, range,
     seed_range, sweep, sweep_seeds,
 };
+pub use units::column_unit;

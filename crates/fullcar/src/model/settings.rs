@@ -683,6 +683,14 @@ pub fn names() -> impl Iterator<Item = &'static str> {
         .chain(INDEX.groups.iter().map(|(name, _)| name.as_str()))
 }
 
+/// The SI unit of a setting or group by name (`k_wz`: N/m; `"1"` for a pure number or a
+/// word), or `None` for a name that is not a setting.
+pub fn unit_of(name: &str) -> Option<&'static str> {
+    let (entries, _) = resolve(name)?;
+    let unit = entries.first()?.setting.unit;
+    Some(if unit.is_empty() { "1" } else { unit })
+}
+
 /// The entries a name sets, and whether it is a group.
 fn resolve(name: &str) -> Option<(Vec<&'static Entry>, bool)> {
     if let Some(entry) = INDEX.entries.iter().find(|e| e.name == name) {
