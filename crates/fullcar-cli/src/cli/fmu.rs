@@ -24,7 +24,7 @@ pub struct FmuArgs {
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
     /// The FMI version: 2 (2.0, which every importer reads) or 3 (3.0).
-    #[arg(long, default_value = "2", value_parser = ["2", "3"])]
+    #[arg(long, default_value = "2", value_name = "N", value_parser = ["2", "3"])]
     fmi_version: String,
 }
 

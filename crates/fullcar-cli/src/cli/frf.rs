@@ -63,7 +63,7 @@ pub struct FrfArgs {
     #[arg(long, value_name = "LO:HI", value_parser = freqs_parser, allow_hyphen_values = true)]
     freqs: Option<(f64, f64)>,
     /// Number of log-spaced frequencies.
-    #[arg(long, default_value_t = 400, allow_hyphen_values = true, value_parser = frf_points)]
+    #[arg(long, default_value_t = 400, value_name = "N", allow_hyphen_values = true, value_parser = frf_points)]
     points: usize,
     /// Instead of a band of frequencies: the steady-state amplitude on the endless paper road
     /// against speed, beside the transient peak of the sweep over the finite road, at these

@@ -385,10 +385,20 @@ impl RunArgs {
 #[derive(Debug, Args)]
 pub struct ComfortArgs {
     /// Comfort factor k_z of the seat's vertical axis in the total value a_v (seat surface: 1).
-    #[arg(long = "k-z", default_value_t = 1.0, allow_hyphen_values = true)]
+    #[arg(
+        long = "k-z",
+        default_value_t = 1.0,
+        value_name = "FACTOR",
+        allow_hyphen_values = true
+    )]
     k_z: f64,
     /// Comfort factor k_y of the seat's lateral axis (seat surface: 1).
-    #[arg(long = "k-y", default_value_t = 1.0, allow_hyphen_values = true)]
+    #[arg(
+        long = "k-y",
+        default_value_t = 1.0,
+        value_name = "FACTOR",
+        allow_hyphen_values = true
+    )]
     k_y: f64,
     /// Integration time of the running r.m.s. for MTVV, s [default: ISO 2631-1's 1 s, or the
     /// whole run if shorter].
@@ -421,7 +431,7 @@ pub struct RoadArgs {
     #[arg(long, value_name = "FILE")]
     road_csv: Option<PathBuf>,
     /// Seed of the random phases of --road iso8608.
-    #[arg(long, allow_hyphen_values = true, value_parser = whole_u64)]
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = whole_u64)]
     pub(crate) seed: Option<u64>,
 }
 
@@ -459,7 +469,7 @@ pub(crate) fn whole_usize_parser(text: &str) -> Result<usize, String> {
 pub struct SpeedList(pub Vec<f64>);
 
 /// The value name of `--speeds` in every command.
-pub const SPEEDS: &str = "V1,V2,…|FROM:TO:STEP";
+pub const SPEEDS: &str = "SPEEDS";
 
 /// `--speeds`: the list or the range, each value a finite number; the range's own rules (a
 /// step leading from FROM to TO, a bounded count) are the sweep's.

@@ -71,15 +71,16 @@ pub struct OptimiseArgs {
     )]
     duration: f64,
     /// Particles of the swarm.
-    #[arg(long, default_value_t = 16, value_parser = super::whole_usize_parser, conflicts_with = "pareto")]
+    #[arg(long, default_value_t = 16, value_name = "N", value_parser = super::whole_usize_parser, conflicts_with = "pareto")]
     particles: usize,
     /// Iterations of the swarm.
-    #[arg(long, default_value_t = 25, value_parser = super::whole_u64, conflicts_with = "pareto")]
+    #[arg(long, default_value_t = 25, value_name = "N", value_parser = super::whole_u64, conflicts_with = "pareto")]
     iterations: u64,
     /// Seed of the swarm's random numbers (the same seed, the same search).
     #[arg(
         long = "search-seed",
         default_value_t = 1,
+        value_name = "N",
         value_parser = super::whole_u64,
         conflicts_with = "pareto"
     )]

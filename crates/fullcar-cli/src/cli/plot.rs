@@ -38,7 +38,7 @@ pub struct PlotArgs {
     log_y: bool,
     /// Dots instead of lines [default: lines, unless x is out of order].
     #[arg(long)]
-    points: bool,
+    dots: bool,
     /// The figure's title [default: the file's name].
     #[arg(long, value_name = "TEXT")]
     title: Option<String>,
@@ -84,7 +84,7 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
         log_y: args.log_y,
         title,
         titles: Vec::new(),
-        points: args.points,
+        points: args.dots,
     };
     let figure = table_figure(&table, &request).map_err(worded)?;
     for (slot, _) in &plots {

@@ -36,7 +36,7 @@ pub struct SweepArgs {
     road: RoadArgs,
     /// With --road iso8608: repeat the sweep on this many random roads (seeds --seed, --seed+1,
     /// …) and report the mean and the standard deviation of every column over them.
-    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::whole_u64)]
+    #[arg(long, default_value_t = 1, value_name = "N", allow_hyphen_values = true, value_parser = super::whole_u64)]
     seeds: u64,
     /// Constant speed v for sweeps of a parameter, m/s.
     #[arg(
@@ -74,6 +74,7 @@ pub struct SweepArgs {
     #[arg(
         long,
         value_delimiter = ',',
+        value_name = "V1,V2,…",
         allow_hyphen_values = true,
         required_unless_present_any = ["from", "speeds"]
     )]
