@@ -378,7 +378,7 @@ fn simulate<'py>(
         .detach(|| -> Result<_, Error> {
             let run = fullcar::analysis::run(&vehicle, variant, &spec, &settings, &comfort)?;
             let history = TimeHistory::new(&run.car, &run.trajectory);
-            let columns = TimeHistory::header();
+            let columns = history.columns();
             let mut data = Vec::with_capacity(history.len() * columns.len());
             let mut row = Vec::new();
             for k in 0..history.len() {

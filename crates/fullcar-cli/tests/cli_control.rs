@@ -199,3 +199,50 @@ fn bad_controls_are_refused() {
         assert_refused_without_output(&args, needle);
     }
 }
+
+#[test]
+fn controlled_cars_write_their_corner_forces_in_the_time_history() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let run = |extra: &[&str], csv: &str| {
+        let output = fullcar(d)
+            .args([
+                "simulate",
+                "--duration",
+                "2",
+                "--out",
+                csv,
+                "--metrics",
+                "m.json",
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{output:?}");
+        common::read_csv(&d.join(csv))
+    };
+    // The paper's passive car: the history's columns are the same as ever.
+    let (header, _) = run(&[], "paper.csv");
+    assert!(!header.iter().any(|h| h.contains("_force_w")), "{header:?}");
+    // An active car: the dampers' and actuators' forces; the largest actuator force in the
+    // CSV is the peak the metrics report. Both files hold the same double; serde_json's
+    // default parser (without `float_roundtrip`) may read it one ulp off, hence 1e-15.
+    for (control, columns) in [("lqr", "actuator_force_w"), ("skyhook", "damper_force_w")] {
+        let (header, rows) = run(&["--control", control], &format!("{control}.csv"));
+        let metrics = json(&d.join("m.json"));
+        for w in 1..=4 {
+            let k = header
+                .iter()
+                .position(|h| *h == format!("{columns}{w}"))
+                .unwrap_or_else(|| panic!("{control}: no {columns}{w} in {header:?}"));
+            let peak = rows.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
+            let reported = metrics["actuators"]["force_peak_n"][w - 1]
+                .as_f64()
+                .unwrap();
+            assert!(
+                (peak - reported).abs() <= 1e-15 * peak,
+                "{control} corner {w}: {peak} against {reported}"
+            );
+        }
+    }
+}

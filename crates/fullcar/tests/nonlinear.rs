@@ -764,3 +764,73 @@ fn peaks_between_samples_agree_with_a_twenty_times_finer_step() {
     }
     assert!(stopped > 0, "some corner meets its stops");
 }
+
+#[test]
+fn the_history_s_corner_forces_are_each_element_s_own_law() {
+    // Rebound damping at 1800 N·s/m (compression at Table 1's c_wz), stops at ±7/9 cm with
+    // unilateral tyres: at every sample the damper column is −c ṡ with the c the law picks by
+    // the sign of ṡ, computed here from the states and the suspension's own g, not from the
+    // corrections ψ the history reads; the stop column is zero while the deflection is within
+    // the gaps, and pushes back beyond them.
+    let params = Params {
+        m_c: 900.0,
+        ..Params::default()
+    };
+    let car = FullCar::new(&params).unwrap();
+    let mut nonlinear = unilateral();
+    nonlinear.set("k_wz_stop", 4e5).unwrap();
+    nonlinear.set("gap_wz_jounce", 0.07).unwrap();
+    nonlinear.set("gap_wz_rebound", 0.09).unwrap();
+    nonlinear.set("c_wz_rebound", 1800.0).unwrap();
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let run = run_nonlinear(&car, &nonlinear, &road, &RunSettings::default());
+    let history = TimeHistory::new(&car, &run);
+    let columns = history.columns();
+    let index = |name: &str| columns.iter().position(|c| c == name).unwrap();
+    assert!(!columns.iter().any(|c| c.starts_with("actuator_force")));
+    let mut row = Vec::new();
+    let (mut engaged, mut checked) = (0, 0);
+    for k in 0..history.len() {
+        history.row(k, &mut row);
+        assert_eq!(row.len(), columns.len());
+        let x = &run.states[k];
+        let q = x.fixed_rows::<N_DOF>(0).into_owned();
+        let v = x.fixed_rows::<N_DOF>(N_DOF).into_owned();
+        let r: [f64; 4] = run.inputs[k].into();
+        for w in 0..4 {
+            let e = car
+                .elements()
+                .iter()
+                .find(|e| e.stiffness_name() == format!("k_w{}z", w + 1))
+                .unwrap();
+            let rate = e.g().dot(&v);
+            let c = if rate > 0.0 { 1800.0 } else { e.damping() };
+            let damper = row[index(&format!("damper_force_w{}", w + 1))];
+            // Rounding of c ṡ and ψ, each of a few kN: 1e-9 of the force.
+            assert!(
+                (damper + c * rate).abs() <= 1e-9 * (c * rate).abs().max(1.0),
+                "sample {k} corner {}: {damper} against {}",
+                w + 1,
+                -c * rate
+            );
+            let stop = row[index(&format!("stop_force_w{}", w + 1))];
+            // The stops act on the deflection from rest, δ − δ_static.
+            let delta = e.deflection(&q, &r) - e.deflection(&SVector::zeros(), &[0.0; 4]);
+            if stop != 0.0 {
+                engaged += 1;
+                // Only past a gap (the nearer is 7 cm; the event lands within rounding of it),
+                // and against the deflection.
+                assert!(
+                    delta.abs() > 0.07 - 1e-9,
+                    "sample {k}: a stop at δ = {delta}"
+                );
+                assert!(stop * delta < 0.0, "sample {k}: {stop} N at δ = {delta}");
+            }
+            checked += 1;
+        }
+    }
+    assert!(
+        checked > 20_000 && engaged > 10,
+        "{checked} checked, {engaged} on a stop"
+    );
+}

@@ -144,6 +144,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         method: settings.method.to_string(),
         model: car.variant().to_string(),
         vehicle: vehicle.clone(),
+        columns: TimeHistory::new(&car, &trajectory).columns(),
     };
     if let Some(slot) = json {
         outputs.write(slot, |out| {

@@ -242,6 +242,16 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
             method: base.method.to_string(),
             model: base.variant.to_string(),
             vehicle: vehicle.clone(),
+            columns: match seeds.len() {
+                1 => header.clone(),
+                _ => std::iter::once(header[0].clone())
+                    .chain(
+                        header[1..]
+                            .iter()
+                            .flat_map(|c| [format!("{c}_mean"), format!("{c}_std")]),
+                    )
+                    .collect(),
+            },
         };
         outputs.write(slot, |out| out.write_all(metadata_json(&meta).as_bytes()))?;
     }

@@ -8,7 +8,7 @@ use fullcar::analysis::{Outputs, RunSummary, TimeHistory};
 /// Writes one row per sample, floats in shortest round-trip form.
 pub fn write_trajectory_csv(out: &mut dyn Write, history: &TimeHistory) -> std::io::Result<()> {
     let mut writer = csv::Writer::from_writer(out);
-    writer.write_record(TimeHistory::header())?;
+    writer.write_record(history.columns())?;
     let mut row = Vec::new();
     for k in 0..history.len() {
         history.row(k, &mut row);

@@ -59,6 +59,8 @@ pub struct RunMetadata {
     pub model: String,
     /// The car: every parameter and the nonlinear elements.
     pub vehicle: fullcar::model::Vehicle,
+    /// The columns of the CSV beside it, in order, whose units the metadata names.
+    pub columns: Vec<String>,
 }
 
 /// The metadata as a JSON value.
@@ -85,6 +87,12 @@ pub fn metadata_value(meta: &RunMetadata) -> serde_json::Value {
         "elements": describe_nonlinear(&meta.vehicle.nonlinear),
         "parameters": parameters,
         "vehicle_toml": fullcar::config::vehicle_to_toml(&meta.vehicle),
+        "columns": meta.columns,
+        "units": meta
+            .columns
+            .iter()
+            .map(|c| (c.clone(), json!(fullcar::analysis::column_unit(c).unwrap_or(""))))
+            .collect::<serde_json::Map<String, serde_json::Value>>(),
     })
 }
 

@@ -345,8 +345,104 @@ impl ActuatorMetrics {
     }
 }
 
+/// The forces at each corner's vertical suspension over a recorded run, one value per
+/// sample, N, along the corner's direction `g`: positive pushing body and wheel apart, as the
+/// actuators' figures are.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CornerForces {
+    /// The vertical damper's force, `−(c ṡ + ψ)`: the paper's linear law `c ṡ` (`ṡ` the
+    /// deflection rate) with its damper table's or semi-active valve's departure `ψ`.
+    pub damper: [Vec<f64>; N_WHEELS],
+    /// The active suspension's force `−(K_q q + K_v q̇ + K_r r)`, if the car has one.
+    pub actuator: Option<[Vec<f64>; N_WHEELS]>,
+    /// The bump and rebound stops' force `−ψ`, if the car has stops.
+    pub stop: Option<[Vec<f64>; N_WHEELS]>,
+}
+
+impl CornerForces {
+    /// The forces of a run of `car` (the closed loop of an active suspension) with its
+    /// nonlinear `elements`, in the order the trajectory recorded them.
+    pub fn new(car: &FullCar, elements: &[NonlinearElement], trajectory: &Trajectory) -> Self {
+        let g = car.actuator_directions();
+        let feedback = car.feedback();
+        let has_stops = elements
+            .iter()
+            .any(|e| matches!(e.kind, ElementKind::Stop(_)));
+        let samples = trajectory.states.len();
+        let mut damper: [Vec<f64>; N_WHEELS] = Default::default();
+        let mut actuator: [Vec<f64>; N_WHEELS] = Default::default();
+        let mut stop: [Vec<f64>; N_WHEELS] = Default::default();
+        for corner in 0..N_WHEELS {
+            let direction = g.column(corner);
+            let c = car
+                .elements()
+                .iter()
+                .find(|e| e.stiffness_name() == format!("k_w{}z", corner + 1))
+                .map_or(0.0, |e| e.damping());
+            let own = |kind: ElementKind| -> Vec<usize> {
+                (0..elements.len())
+                    .filter(|&j| elements[j].kind == kind)
+                    .collect()
+            };
+            let (dampers, stops) = (
+                own(ElementKind::Damper(corner)),
+                own(ElementKind::Stop(corner)),
+            );
+            let psi = |k: usize, of: &[usize]| -> f64 {
+                trajectory
+                    .corrections
+                    .get(k)
+                    .map_or(0.0, |p| of.iter().map(|&j| p[j]).sum())
+            };
+            damper[corner].reserve(samples);
+            for (k, x) in trajectory.states.iter().enumerate() {
+                let (q, v) = (x.fixed_rows::<N_DOF>(0), x.fixed_rows::<N_DOF>(N_DOF));
+                damper[corner].push(-(c * direction.dot(&v) + psi(k, &dampers)));
+                if has_stops {
+                    stop[corner].push(-psi(k, &stops));
+                }
+                if let Some(f) = feedback {
+                    let r = trajectory.inputs[k].transpose();
+                    actuator[corner].push(
+                        -(f.k_q.row(corner).dot(&q.transpose())
+                            + f.k_v.row(corner).dot(&v.transpose())
+                            + f.k_r.row(corner).dot(&r)),
+                    );
+                }
+            }
+        }
+        Self {
+            damper,
+            actuator: feedback.is_some().then_some(actuator),
+            stop: has_stops.then_some(stop),
+        }
+    }
+
+    /// The forces as named columns, `damper_force_w1..4`, then `actuator_force_w1..4` and
+    /// `stop_force_w1..4` where the car has them.
+    pub fn columns(&self) -> Vec<(String, &[f64])> {
+        fn named<'a>(prefix: &str, forces: &'a [Vec<f64>; N_WHEELS]) -> Vec<(String, &'a [f64])> {
+            forces
+                .iter()
+                .enumerate()
+                .map(|(w, f)| (format!("{prefix}_w{}", w + 1), f.as_slice()))
+                .collect()
+        }
+        let mut out = named("damper_force", &self.damper);
+        if let Some(a) = &self.actuator {
+            out.extend(named("actuator_force", a));
+        }
+        if let Some(s) = &self.stop {
+            out.extend(named("stop_force", s));
+        }
+        out
+    }
+}
+
 /// Each corner's actuator over a recorded run of the closed-loop car (with its nonlinear
 /// `elements`): `None` when the car has neither an active suspension nor semi-active dampers.
+/// A semi-active corner's figures are of its damper's whole force, an active one's of the
+/// actuator's, both from [`CornerForces`].
 pub fn actuator_metrics(
     car: &FullCar,
     nonlinear: &Nonlinear,
@@ -355,40 +451,25 @@ pub fn actuator_metrics(
 ) -> Option<[ActuatorMetrics; N_WHEELS]> {
     let semi: [bool; N_WHEELS] =
         std::array::from_fn(|i| matches!(nonlinear.damper_law(i), DamperLaw::SemiActive(_)));
-    let feedback = car.feedback();
-    if feedback.is_none() && !semi.iter().any(|s| *s) {
+    if car.feedback().is_none() && !semi.iter().any(|s| *s) {
         return None;
     }
+    let forces = CornerForces::new(car, elements, trajectory);
     let g = car.actuator_directions();
     let mut out = [ActuatorMetrics::default(); N_WHEELS];
     let n = trajectory.states.len().max(1) as f64;
     for (corner, metrics) in out.iter_mut().enumerate() {
         let direction = g.column(corner);
-        let c = car
-            .elements()
-            .iter()
-            .find(|e| e.stiffness_name() == format!("k_w{}z", corner + 1))
-            .map_or(0.0, |e| e.damping());
-        let own: Vec<usize> = (0..elements.len())
-            .filter(|&j| elements[j].kind == ElementKind::Damper(corner))
-            .collect();
+        let force_of: &[f64] = match (semi[corner], &forces.actuator) {
+            (true, _) => &forces.damper[corner],
+            (false, Some(actuator)) => &actuator[corner],
+            (false, None) => &[],
+        };
         let (mut squares, mut power_squares, mut power_sum) = (0.0, 0.0, 0.0);
         for (k, x) in trajectory.states.iter().enumerate() {
-            let (q, v) = (x.fixed_rows::<N_DOF>(0), x.fixed_rows::<N_DOF>(N_DOF));
+            let v = x.fixed_rows::<N_DOF>(N_DOF);
             let rate = direction.dot(&v);
-            let force = if semi[corner] {
-                // The valve's force against the motion, its power −f v.
-                let psi = trajectory.corrections.get(k);
-                let extra: f64 = own.iter().filter_map(|&j| psi.map(|p| p[j])).sum();
-                -(c * rate + extra)
-            } else if let Some(f) = feedback {
-                let r = trajectory.inputs[k].transpose();
-                -(f.k_q.row(corner).dot(&q.transpose())
-                    + f.k_v.row(corner).dot(&v.transpose())
-                    + f.k_r.row(corner).dot(&r))
-            } else {
-                0.0
-            };
+            let force = force_of.get(k).copied().unwrap_or(0.0);
             let power = force * rate;
             metrics.force_peak = metrics.force_peak.max(force.abs());
             metrics.power_peak = metrics.power_peak.max(power.abs());

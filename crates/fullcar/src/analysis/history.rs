@@ -1,6 +1,7 @@
 //! A run's time history as named columns: what the command line writes as CSV and the Python
 //! binding returns as a DataFrame.
 
+use super::CornerForces;
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
 use crate::numerics::{Row, Sample, Signal, System, Trajectory, TyreForce};
 
@@ -10,12 +11,16 @@ use crate::numerics::{Row, Sample, Signal, System, Trajectory, TyreForce};
 /// the ISO 2631-1 weighted seat accelerations `a_wz, a_wy` (m/s²), the dynamic tyre loads
 /// `tyre_load_1..4` (N, positive when the tyre is compressed more than at rest) and the total
 /// tyre forces `tyre_force_1..4` (N: static plus dynamic, never negative with unilateral
-/// contact). SI units and radians.
+/// contact). SI units and radians. A controlled or nonlinear car's history goes on with the
+/// forces at its corners ([`CornerForces`]): `damper_force_w1..4`, then `actuator_force_w1..4`
+/// (an active suspension) and `stop_force_w1..4` (stops), N; [`TimeHistory::columns`] names
+/// them.
 #[derive(Clone, Debug)]
 pub struct TimeHistory<'a> {
     trajectory: &'a Trajectory,
     tyre_loads: Vec<Row>,
     tyre_forces: Vec<TyreForce>,
+    forces: Vec<(String, Vec<f64>)>,
 }
 
 impl<'a> TimeHistory<'a> {
@@ -29,16 +34,33 @@ impl<'a> TimeHistory<'a> {
                 .map(|w| system.row(&signal(w)).unwrap_or_default())
                 .collect()
         };
+        let controlled = car.feedback().is_some() || !trajectory.elements.is_empty();
         Self {
             trajectory,
             tyre_loads: rows(Signal::TyreLoad),
             tyre_forces: (0..N_WHEELS)
                 .map(|w| system.tyre_force(w).unwrap_or_default())
                 .collect(),
+            forces: match controlled {
+                true => CornerForces::new(car, &trajectory.elements, trajectory)
+                    .columns()
+                    .into_iter()
+                    .map(|(name, f)| (name, f.to_vec()))
+                    .collect(),
+                false => Vec::new(),
+            },
         }
     }
 
-    /// The column names, in order.
+    /// The column names of this history, in order: [`TimeHistory::header`], then the corner
+    /// forces of a controlled or nonlinear car.
+    pub fn columns(&self) -> Vec<String> {
+        let mut columns = Self::header();
+        columns.extend(self.forces.iter().map(|(name, _)| name.clone()));
+        columns
+    }
+
+    /// The columns every history has (the paper's linear, passive car's), in order.
     pub fn header() -> Vec<String> {
         let mut header = vec!["t".to_string(), "x".to_string()];
         header.extend((1..=N_WHEELS).map(|i| format!("r_{i}")));
@@ -66,7 +88,7 @@ impl<'a> TimeHistory<'a> {
         self.trajectory.is_empty()
     }
 
-    /// Row `k` into `row` (cleared first), in the order of [`TimeHistory::header`].
+    /// Row `k` into `row` (cleared first), in the order of [`TimeHistory::columns`].
     pub fn row(&self, k: usize, row: &mut Vec<f64>) {
         let run = self.trajectory;
         let (x, u, a) = (&run.states[k], &run.inputs[k], &run.accelerations[k]);
@@ -90,5 +112,6 @@ impl<'a> TimeHistory<'a> {
         for force in &self.tyre_forces {
             row.push(force.eval(&sample));
         }
+        row.extend(self.forces.iter().map(|(_, f)| f[k]));
     }
 }

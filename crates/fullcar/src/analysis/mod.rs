@@ -22,8 +22,8 @@ pub use comfort::{
     comfort_band, static_tyre_loads,
 };
 pub use control::{
-    ActuatorMetrics, LinearModel, LqrDesign, actuator_metrics, closed_loop, linear_model,
-    lqr_design,
+    ActuatorMetrics, CornerForces, LinearModel, LqrDesign, actuator_metrics, closed_loop,
+    linear_model, lqr_design,
 };
 pub use designs::{DesignComparison, DesignRow, compare_designs};
 pub use frf::{

@@ -226,8 +226,8 @@ pub fn run(
     let road = spec.build(car.wheelbase(), covered)?;
     let (trajectory, summary) =
         simulate_and_summarise(&car, &vehicle.nonlinear, road.as_ref(), settings, comfort)?;
-    let elements = vehicle.nonlinear.elements(&car, &car.static_tyre_loads());
-    let actuators = actuator_metrics(&car, &vehicle.nonlinear, &elements, &trajectory);
+    // The elements as the trajectory recorded them: its corrections ψ are in their order.
+    let actuators = actuator_metrics(&car, &vehicle.nonlinear, &trajectory.elements, &trajectory);
     let mut warnings = Vec::new();
     if let RoadSpec::Measured(profile) = spec
         && settings.speed * settings.duration > profile.length()

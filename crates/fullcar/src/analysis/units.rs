@@ -44,7 +44,10 @@ pub fn column_unit(name: &str) -> Option<&'static str> {
         ("r_", "m"),
         ("tyre_load_", "N"),
         ("tyre_force_", "N"),
-        ("stop_force_peak_", "N"),
+        ("stop_force_", "N"),
+        ("damper_force_", "N"),
+        ("actuator_force_", "N"),
+        ("actuator_power_", "W"),
         ("deflection_", "m"),
         ("airborne_", "s"),
         ("lift_offs_", "1"),
@@ -93,7 +96,14 @@ mod tests {
     #[test]
     fn every_column_the_library_writes_has_a_unit() {
         let all = Outputs::from_names(["all"]).unwrap();
-        for name in TimeHistory::header().iter().chain(&all.column_names()) {
+        let actuators = crate::analysis::ActuatorMetrics::columns(&Default::default());
+        let forces = ["damper_force_w1", "actuator_force_w4", "stop_force_w2"];
+        for name in TimeHistory::header()
+            .iter()
+            .chain(&all.column_names())
+            .chain(actuators.iter().map(|(n, _)| n))
+            .chain(&forces.map(String::from))
+        {
             assert!(column_unit(name).is_some(), "{name}");
         }
         for p in crate::model::PARAMETERS {
