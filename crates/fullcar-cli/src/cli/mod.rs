@@ -11,6 +11,7 @@ mod plot;
 mod progress;
 mod reproduce;
 mod road;
+mod shell;
 mod simulate;
 mod sweep;
 pub mod words;
@@ -74,6 +75,12 @@ enum Command {
     /// Draw any CSV the tool writes: columns against a column, in the units an engineer reads.
     #[command(after_help = plot::EXAMPLES)]
     Plot(plot::PlotArgs),
+    /// Shell completions for bash, zsh, fish, elvish or PowerShell, on standard output.
+    #[command(after_help = shell::COMPLETION_EXAMPLES)]
+    Completions(shell::CompletionsArgs),
+    /// The manual pages, generated from the same definitions as `--help`.
+    #[command(after_help = shell::MAN_EXAMPLES)]
+    Man(shell::ManArgs),
 }
 
 /// The options that choose the car's settings: a parameter file and single overrides (all a
@@ -648,6 +655,8 @@ fn run_command(cli: Cli) -> anyhow::Result<()> {
         Command::Road(args) => road::run(&args),
         Command::Params(args) => params::run(&args),
         Command::Plot(args) => plot::run(&args),
+        Command::Completions(args) => shell::completions(&args),
+        Command::Man(args) => shell::man(&args),
     }
 }
 
