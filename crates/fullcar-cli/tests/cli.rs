@@ -421,15 +421,24 @@ fn completions_and_manual_pages_come_from_the_command_definitions() {
         .map(|c| c.get_name().to_string())
         .collect();
     for shell in ["bash", "zsh", "fish", "elvish", "powershell"] {
-        let output = common::fullcar(d).args(["completions", shell]).output().unwrap();
+        let output = common::fullcar(d)
+            .args(["completions", shell])
+            .output()
+            .unwrap();
         assert!(output.status.success(), "{shell}");
         let text = String::from_utf8(output.stdout).unwrap();
         // Every command, and a flag of each kind, completes.
-        for name in commands.iter().chain(&["speeds".to_string(), "out-dir".to_string()]) {
+        for name in commands
+            .iter()
+            .chain(&["speeds".to_string(), "out-dir".to_string()])
+        {
             assert!(text.contains(name.as_str()), "{shell}: {name}");
         }
     }
-    let output = common::fullcar(d).args(["completions", "tcsh"]).output().unwrap();
+    let output = common::fullcar(d)
+        .args(["completions", "tcsh"])
+        .output()
+        .unwrap();
     assert_eq!(output.status.code(), Some(2));
     let output = common::fullcar(d).arg("man").output().unwrap();
     let roff = String::from_utf8(output.stdout).unwrap();
@@ -443,5 +452,8 @@ fn completions_and_manual_pages_come_from_the_command_definitions() {
         assert!(page.contains(&format!(".TH fullcar-{name} 1")), "{name}");
     }
     let sweep = std::fs::read_to_string(d.join("man/fullcar-sweep.1")).unwrap();
-    assert!(sweep.contains(r"\-\-speeds"), "the sweep's page names its flags");
+    assert!(
+        sweep.contains(r"\-\-speeds"),
+        "the sweep's page names its flags"
+    );
 }

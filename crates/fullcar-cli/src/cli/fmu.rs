@@ -70,7 +70,14 @@ fn platform() -> Option<(&'static str, &'static str)> {
     }
 }
 
-/// The FMU's binary: `FULLCAR_FMI_LIBRARY`, or the library cargo builds beside this executable.
+/// The FMU's binary as a release build embeds it (see `build.rs`), if it does.
+#[cfg(embedded_fmi)]
+const EMBEDDED: Option<&[u8]> = Some(include_bytes!(env!("FULLCAR_EMBEDDED_FMI")));
+#[cfg(not(embedded_fmi))]
+const EMBEDDED: Option<&[u8]> = None;
+
+/// The FMU's binary: `FULLCAR_FMI_LIBRARY`, or the library cargo builds beside this executable
+/// (else the one a release build embeds).
 fn library(extension: &str) -> anyhow::Result<PathBuf> {
     if let Some(path) = std::env::var_os("FULLCAR_FMI_LIBRARY") {
         return Ok(PathBuf::from(path));
@@ -90,7 +97,7 @@ fn library(extension: &str) -> anyhow::Result<PathBuf> {
     Err(crate::output::OutputError {
         path: dir.join(&name),
         source: std::io::Error::other(
-            "the FMU's binary is not built beside fullcar: build it with `cargo build --release -p fullcar-fmi` (or name it with FULLCAR_FMI_LIBRARY)",
+            "the FMU's binary is not built beside fullcar, nor built into it (a debug build): build it with `cargo build --release -p fullcar-fmi` (or name it with FULLCAR_FMI_LIBRARY)",
         ),
     }
     .into())
@@ -193,8 +200,12 @@ pub fn run(args: &FmuArgs) -> anyhow::Result<()> {
         );
     };
     let platform = if version3 { tuple } else { platform2 };
-    let binary_path = library(extension)?;
-    let binary = read_library(&binary_path)?;
+    let binary = match (library(extension), EMBEDDED) {
+        (Ok(path), _) => read_library(&path)?,
+        // Installed by `cargo install`: the library built into this executable.
+        (Err(_), Some(embedded)) => embedded.to_vec(),
+        (Err(e), None) => return Err(e),
+    };
     let car_toml = fullcar::config::vehicle_to_toml(&vehicle);
     let description = if version3 {
         fullcar_fmi::model_description_3(&vehicle, &car_toml)
