@@ -6,8 +6,8 @@ use std::time::Instant;
 
 use crate::output::{
     OutputFiles, PlotRequest, RunMetadata, Table, command_line, describe_nonlinear, metadata_json,
-    road_name, save_figure, sweep_header, sweep_panels, sweep_row, table_figure, write_sweep_csv,
-    write_sweep_spread_csv,
+    quantity, road_name, save_figure, sweep_header, sweep_panels, sweep_row, table_figure,
+    write_sweep_csv, write_sweep_spread_csv,
 };
 use clap::Args;
 use fullcar::analysis::{
@@ -330,11 +330,11 @@ fn peaks_by_value(
 ) -> std::io::Result<()> {
     writeln!(
         out,
-        "{:<9} {:>12} {:>12} {:>12} {:>12}  units",
+        "{:<9} {:>12} {:>12} {:>16} {:>12}",
         "response",
         "largest |q|",
         &format!("at {param}"),
-        "largest |q̈|",
+        "largest |q_ddot|",
         &format!("at {param}")
     )?;
     for q in Coordinate::ALL {
@@ -351,8 +351,10 @@ fn peaks_by_value(
         let unit = q.unit();
         writeln!(
             out,
-            "{:<9} {d:>12.5e} {d_at:>12} {a:>12.5e} {a_at:>12}  {unit}, {unit}/s²",
-            q.name()
+            "{:<9} {:>12} {d_at:>12} {:>16} {a_at:>12}",
+            q.name(),
+            quantity(d, unit),
+            quantity(a, &format!("{unit}/s²")),
         )?;
     }
     Ok(())

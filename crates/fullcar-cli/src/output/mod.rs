@@ -43,4 +43,4 @@ pub use paper_figures::{comfort_figure, contact_figure, paper_figures, run_figur
 pub use plots::{PlotError, PlotRequest, Table, engineering, sweep_panels, table_figure};
 pub use report::{Provenance, ResultFile, summary_markdown};
 pub use scatter::{Group, Marker, Scatter, draw_scatter, render_scatter};
-pub use table::peaks_table;
+pub use table::{peaks_table, quantity};
