@@ -116,6 +116,156 @@ fn every_readme_and_manual_command_runs_as_written_in_order() {
             String::from_utf8_lossy(&output.stderr)
         );
     }
+    numbers_the_pages_quote_are_their_commands(&root, dir.path());
+}
+
+/// A CSV the commands wrote: its header and its rows as text.
+fn table(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let header = reader.headers().unwrap().iter().map(String::from).collect();
+    let rows = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Every number the README and the pages quote from a command's result (timings aside, which
+/// name the machine), computed again here from the files the walk above wrote, and looked
+/// for in the text as the text writes it.
+fn numbers_the_pages_quote_are_their_commands(root: &Path, dir: &Path) {
+    // Whitespace as one space: a quoted number may sit across a line break.
+    let page = |name: &str| {
+        let text = std::fs::read_to_string(root.join(name)).unwrap();
+        text.split_whitespace().collect::<Vec<_>>().join(" ")
+    };
+    let says = |text: &str, name: &str, quoted: &str| {
+        assert!(
+            text.contains(quoted),
+            "{name} should say `{quoted}`, from its command's result"
+        );
+    };
+    // README: the ledger's counts, from findings.json.
+    let findings: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("results/findings.json")).unwrap())
+            .unwrap();
+    let counts = &findings["linear"]["counts"];
+    let readme = page("README.md");
+    says(
+        &readme,
+        "README.md",
+        &format!("into {} atomic claims", counts["claims"]),
+    );
+    says(
+        &readme,
+        "README.md",
+        &format!(
+            "**{} hold, {} hold in part, {} do not**",
+            counts["holds"], counts["partly"], counts["fails"]
+        ),
+    );
+    // The Pareto front of docs/optimise.md, from front.csv.
+    let optimise = page("docs/optimise.md");
+    let (header, rows) = table(&dir.join("front.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let number = |row: &Vec<String>, name: &str| row[col(name)].parse::<f64>().unwrap();
+    let (base, grid) = (&rows[0], &rows[1..]);
+    let better = grid
+        .iter()
+        .filter(|r| {
+            number(r, "a_wz_rms") < number(base, "a_wz_rms")
+                && number(r, "tyre_load_rms") < number(base, "tyre_load_rms")
+        })
+        .count();
+    says(
+        &optimise,
+        "docs/optimise.md",
+        &format!("{better} of the {} designs are better in both", grid.len()),
+    );
+    let front: Vec<&Vec<String>> = grid.iter().filter(|r| r[col("on_front")] == "1").collect();
+    let springs: std::collections::BTreeSet<String> =
+        front.iter().map(|r| r[col("k_wz")].clone()).collect();
+    assert_eq!(
+        springs.len(),
+        1,
+        "the front lies at one spring: {springs:?}"
+    );
+    says(
+        &optimise,
+        "docs/optimise.md",
+        &format!(
+            "softest spring of the grid, {}",
+            springs.iter().next().unwrap()
+        ),
+    );
+    let best = |metric: &str| {
+        front
+            .iter()
+            .min_by(|a, b| number(a, metric).total_cmp(&number(b, metric)))
+            .map(|r| number(r, "c_wz").round())
+            .unwrap()
+    };
+    says(
+        &optimise,
+        "docs/optimise.md",
+        &format!(
+            "({} N·s/m is best for comfort, {} for the tyres)",
+            best("a_wz_rms"),
+            best("tyre_load_rms")
+        ),
+    );
+    // The design report's class C changes, from design/report.csv.
+    let (header, rows) = table(&dir.join("design/report.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let class_c: Vec<&Vec<String>> = rows.iter().filter(|r| r[0].contains("8608")).collect();
+    let value = |design: &str, metric: &str| {
+        class_c
+            .iter()
+            .find(|r| r[col("design")].contains(design))
+            .map(|r| r[col(metric)].parse::<f64>().unwrap())
+            .unwrap()
+    };
+    let change = |design: &str, metric: &str| {
+        (100.0 * (value(design, metric) / value("base car", metric) - 1.0))
+            .round()
+            .abs()
+    };
+    for quoted in [
+        format!(
+            "rides {} % better than Table 1's and holds the road {} % better",
+            change("optimised", "a_wz_rms"),
+            change("optimised", "tyre_load_rms")
+        ),
+        format!("skyhook rides {} % better", change("skyhook", "a_wz_rms")),
+        format!(
+            "loads the tyres {} % more",
+            change("skyhook", "tyre_load_rms")
+        ),
+        format!(
+            "the LQR rides {} % better, holds the road {} % better and uses {} % less travel",
+            change("LQR", "a_wz_rms"),
+            change("LQR", "tyre_load_rms"),
+            change("LQR", "peak_travel")
+        ),
+        format!(
+            "about {} N r.m.s. of actuator force",
+            (value("LQR", "actuator_force_rms") / 100.0).round() * 100.0
+        ),
+    ] {
+        says(&optimise, "docs/optimise.md", &quoted);
+    }
+    let best_toml = std::fs::read_to_string(dir.join("design/best.toml")).unwrap();
+    let c_wz: f64 = best_toml
+        .lines()
+        .find_map(|l| l.strip_prefix("c_w1z = "))
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap();
+    says(
+        &optimise,
+        "docs/optimise.md",
+        &format!("c_wz = {} N·s/m", c_wz.round()),
+    );
 }
 
 /// The examples of a command's `--help` (its `after_help`): each line that starts with
