@@ -457,3 +457,17 @@ fn completions_and_manual_pages_come_from_the_command_definitions() {
         "the sweep's page names its flags"
     );
 }
+
+#[test]
+fn quiet_is_taken_by_every_command_before_or_after_its_name() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        &["--quiet", "simulate", "--duration", "0.1"][..],
+        &["sweep", "--speeds", "10,20", "--duration", "0.1", "--quiet"],
+        &["params", "--quiet"],
+    ] {
+        let output = fullcar(dir.path()).args(args).output().unwrap();
+        assert!(output.status.success(), "{args:?}: {output:?}");
+        assert!(output.stderr.is_empty(), "{args:?}");
+    }
+}

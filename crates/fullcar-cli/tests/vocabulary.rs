@@ -10,6 +10,14 @@ use clap::CommandFactory;
 /// Per flag (`--out`): its value's name (`—` for a switch) and the commands that take it.
 fn defined() -> BTreeMap<String, (BTreeSet<String>, BTreeSet<String>)> {
     let mut flags: BTreeMap<String, (BTreeSet<String>, BTreeSet<String>)> = BTreeMap::new();
+    // A global flag (`--quiet`) is taken by every command, listed as such.
+    for arg in fullcar_cli::cli::Cli::command().get_arguments() {
+        if let Some(long) = arg.get_long().filter(|_| arg.is_global_set()) {
+            let entry = flags.entry(format!("--{long}")).or_default();
+            entry.0.insert("—".to_string());
+            entry.1.insert("every command".to_string());
+        }
+    }
     for command in fullcar_cli::cli::Cli::command().get_subcommands() {
         for arg in command.get_arguments() {
             let Some(long) = arg.get_long() else {

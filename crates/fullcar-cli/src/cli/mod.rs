@@ -32,6 +32,9 @@ use fullcar::road::{PaperSine, RoadSpec, SineSettings};
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// No progress bar, even on a terminal (none is drawn when standard error is not one).
+    #[arg(long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Debug, Subcommand)]
@@ -630,6 +633,7 @@ fn note_later(note: String) {
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
+    progress::QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     let result = run_command(cli);
     if result.is_ok()
         && let Ok(notes) = NOTES.lock()

@@ -1,8 +1,12 @@
 //! A progress bar for long work: on standard error, only when it is a terminal, and only once
-//! the work has taken more than a second (a quick run, or output piped to a file, shows none).
+//! the work has taken more than a second (a quick run, output piped to a file, or `--quiet`,
+//! shows none).
 
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// `--quiet`: no bar at all.
+pub static QUIET: AtomicBool = AtomicBool::new(false);
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -27,7 +31,7 @@ impl Progress {
             bar,
             start: Instant::now(),
             shown: AtomicBool::new(false),
-            terminal: std::io::stderr().is_terminal(),
+            terminal: std::io::stderr().is_terminal() && !QUIET.load(Ordering::Relaxed),
         }
     }
 
