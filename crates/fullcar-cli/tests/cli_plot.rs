@@ -259,3 +259,48 @@ fn a_sweep_draws_what_it_writes() {
     );
     assert_figure(d, "p");
 }
+
+#[test]
+fn simulate_draws_the_signals_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    ok(
+        d,
+        &[
+            "simulate",
+            "--control",
+            "skyhook",
+            "--duration",
+            "1",
+            "--plot",
+            "s",
+            "--plot-signals",
+            "r_dz_ddot,a_wz",
+            "--plot-signals",
+            "damper_force_w1,damper_force_w3",
+        ],
+    );
+    assert_figure(d, "s");
+    let svg = std::fs::read_to_string(d.join("s.svg")).unwrap();
+    assert!(
+        svg.contains("damper_force_w3"),
+        "the legend names the columns"
+    );
+    let output = fullcar(d)
+        .args([
+            "simulate",
+            "--duration",
+            "1",
+            "--plot",
+            "t",
+            "--plot-signals",
+            "damper_force_w1",
+        ])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    // The paper's passive car has no damper-force column.
+    assert_eq!(output.status.code(), Some(2), "{message}");
+    assert!(message.contains("no column `damper_force_w1`"), "{message}");
+    assert!(!d.join("t.png").exists());
+}

@@ -98,8 +98,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     let (from, to, step) = fullcar::analysis::STUDY_SPEEDS;
     let runs = fullcar::analysis::range(from, to, step).map_or(0, |s| s.len());
     let progress = super::progress::Progress::new(runs, "runs of the speed study");
-    let speed =
-        speed_study(&settings, &|n| progress.advance(n)).map_err(fullcar::Error::from)?;
+    let speed = speed_study(&settings, &|n| progress.advance(n)).map_err(fullcar::Error::from)?;
     progress.finish();
     let results = ledger(&settings, &mass, &speed);
     let scaled = if args.scale_inertia {

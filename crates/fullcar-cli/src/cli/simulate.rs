@@ -66,6 +66,10 @@ pub struct SimulateArgs {
     /// and the body's vertical displacement with the road, the tyre loads, pitch and roll.
     #[arg(long, value_name = "STEM")]
     plot: Option<PathBuf>,
+    /// With --plot: these columns of the time history instead, comma-separated, one panel
+    /// each time it is given (up to four), as `fullcar plot --y` draws them.
+    #[arg(long, value_name = "COLUMN,…", requires = "plot")]
+    plot_signals: Vec<String>,
 }
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
@@ -129,7 +133,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             fullcar::significant(settings.speed, 4),
             describe_nonlinear(&vehicle.nonlinear)
         );
-        let figure = run_figure(&history, &title, settings.speed);
+        let figure = if args.plot_signals.is_empty() {
+            run_figure(&history, &title, settings.speed)
+        } else {
+            signals_figure(&history, &args.plot_signals, title)?
+        };
         for (slot, _) in plots {
             save_figure(&figure, &mut outputs, slot)?;
         }
@@ -212,4 +220,38 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// The time history's columns `signals` asks for (one panel per flag), drawn against time as
+/// `fullcar plot` draws a CSV's.
+fn signals_figure(
+    history: &TimeHistory,
+    signals: &[String],
+    title: String,
+) -> anyhow::Result<crate::output::Figure> {
+    let header = history.columns();
+    let mut columns = vec![Vec::with_capacity(history.len()); header.len()];
+    let mut row = Vec::new();
+    for k in 0..history.len() {
+        history.row(k, &mut row);
+        for (column, value) in columns.iter_mut().zip(&row) {
+            column.push(*value);
+        }
+    }
+    let table = crate::output::Table {
+        numeric: vec![true; header.len()],
+        header,
+        columns,
+    };
+    let request = crate::output::PlotRequest {
+        x: Some("t".into()),
+        panels: signals
+            .iter()
+            .map(|list| list.split(',').map(|c| c.trim().to_string()).collect())
+            .collect(),
+        title,
+        ..crate::output::PlotRequest::default()
+    };
+    crate::output::table_figure(&table, &request)
+        .map_err(|e| super::Usage(format!("--plot-signals: {e}")).into())
 }
