@@ -23,6 +23,8 @@ pub enum Error {
     Comfort(crate::analysis::ComfortError),
     /// A frequency response's settings.
     Frf(crate::analysis::FrfError),
+    /// A spectral response's settings.
+    Spectral(crate::analysis::SpectralError),
     /// A sweep's values or settings.
     Sweep(crate::analysis::SweepError),
     /// A parameter file, a road file, a profile or an override.
@@ -48,6 +50,7 @@ impl Error {
             Error::Run(e) => e.describe(vocabulary),
             Error::Comfort(e) => e.describe(vocabulary),
             Error::Frf(e) => e.describe(vocabulary),
+            Error::Spectral(e) => e.describe(vocabulary),
             Error::Sweep(e) => e.describe(vocabulary),
             Error::Config(e) => e.to_string(),
             Error::Outputs(e) => e.to_string(),
@@ -81,6 +84,7 @@ from_errors!(
     Run(crate::numerics::RunError),
     Comfort(crate::analysis::ComfortError),
     Frf(crate::analysis::FrfError),
+    Spectral(crate::analysis::SpectralError),
     Sweep(crate::analysis::SweepError),
     Config(crate::config::ConfigError),
     Outputs(crate::analysis::OutputsError),

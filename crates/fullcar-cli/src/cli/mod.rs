@@ -13,6 +13,7 @@ mod reproduce;
 mod road;
 mod shell;
 mod simulate;
+mod spectral;
 mod sweep;
 pub mod words;
 
@@ -78,6 +79,10 @@ enum Command {
     /// Draw any CSV the tool writes: columns against a column, in the units an engineer reads.
     #[command(after_help = plot::EXAMPLES)]
     Plot(plot::PlotArgs),
+    /// The linear car's stationary response on a random road, from the road's PSD: every
+    /// r.m.s. exact, no seeds.
+    #[command(after_help = spectral::EXAMPLES)]
+    Spectral(spectral::SpectralArgs),
     /// Shell completions for bash, zsh, fish, elvish or PowerShell, on standard output.
     #[command(after_help = shell::COMPLETION_EXAMPLES)]
     Completions(shell::CompletionsArgs),
@@ -659,6 +664,7 @@ fn run_command(cli: Cli) -> anyhow::Result<()> {
         Command::Road(args) => road::run(&args),
         Command::Params(args) => params::run(&args),
         Command::Plot(args) => plot::run(&args),
+        Command::Spectral(args) => spectral::run(&args),
         Command::Completions(args) => shell::completions(&args),
         Command::Man(args) => shell::man(&args),
     }

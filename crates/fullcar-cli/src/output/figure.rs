@@ -661,17 +661,33 @@ where
             }
             continue;
         }
-        let drawn = match dash {
-            None => chart.draw_series(LineSeries::new(points, style))?,
-            Some((size, gap)) => {
-                chart.draw_series(DashedLineSeries::new(points, size, gap, style))?
+        // A value that cannot be drawn (not finite, or not positive on a log axis) breaks
+        // the line rather than pulling it to the axis' edge.
+        let drawable = |y: f64| y.is_finite() && (!panel.log_y || y > 0.0);
+        let mut segments: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for (x, y) in points {
+            if x.is_finite() && drawable(y) {
+                if let Some(last) = segments.last_mut() {
+                    last.push((x, y));
+                }
+            } else if segments.last().is_some_and(|s| !s.is_empty()) {
+                segments.push(Vec::new());
             }
-        };
-        if layout.legend.is_some() {
-            drawn.label(&series.label).legend(move |(x, y)| {
-                let (size, gap) = dash.unwrap_or((24, 0));
-                DashedPathElement::new(vec![(x, y), (x + 24, y)], size, gap, style)
-            });
+        }
+        segments.retain(|s| !s.is_empty());
+        for (n, segment) in segments.into_iter().enumerate() {
+            let drawn = match dash {
+                None => chart.draw_series(LineSeries::new(segment, style))?,
+                Some((size, gap)) => {
+                    chart.draw_series(DashedLineSeries::new(segment, size, gap, style))?
+                }
+            };
+            if n == 0 && layout.legend.is_some() {
+                drawn.label(&series.label).legend(move |(x, y)| {
+                    let (size, gap) = dash.unwrap_or((24, 0));
+                    DashedPathElement::new(vec![(x, y), (x + 24, y)], size, gap, style)
+                });
+            }
         }
     }
     for threshold in &layout.thresholds {

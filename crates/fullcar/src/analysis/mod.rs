@@ -12,6 +12,7 @@ mod optimise;
 mod outputs;
 mod peaks;
 mod run;
+mod spectral;
 mod studies;
 mod sweep;
 mod units;
@@ -50,6 +51,10 @@ pub use outputs::{
 };
 pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use run::{AnalysisError, Run, RunWarning, run, sampling_warnings};
+pub use spectral::{
+    SpectralError, SpectralResponse, SpectralSettings, TrackSpectrum, response_psds,
+    spectral_response,
+};
 pub use studies::{
     ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,
     STUDY_SPEEDS, SpeedStudy, StudySettings, UnilateralStudy, explain_peaks, mass_study,

@@ -23,7 +23,21 @@ pub fn column_unit(name: &str) -> Option<&'static str> {
     {
         return column_unit(base);
     }
+    // A response PSD is its signal's unit squared per hertz.
+    if let Some(base) = name.strip_suffix("_psd") {
+        return match column_unit(base)? {
+            "m" => Some("m²/Hz"),
+            "m/s" => Some("(m/s)²/Hz"),
+            "m/s²" => Some("(m/s²)²/Hz"),
+            "rad" => Some("rad²/Hz"),
+            "rad/s" => Some("(rad/s)²/Hz"),
+            "rad/s²" => Some("(rad/s²)²/Hz"),
+            "N" => Some("N²/Hz"),
+            _ => None,
+        };
+    }
     let fixed = match name {
+        "f_hz" => Some("Hz"),
         "t" => Some("s"),
         "x" | "distance" => Some("m"),
         "speed" | "v" => Some("m/s"),
@@ -35,6 +49,10 @@ pub fn column_unit(name: &str) -> Option<&'static str> {
         return fixed;
     }
     if let Some(unit) = coordinate_unit(name) {
+        return Some(unit);
+    }
+    // A coordinate's r.m.s. (the spectral response's `r_dz_rms`, `theta_cy_ddot_rms`).
+    if let Some(unit) = name.strip_suffix("_rms").and_then(coordinate_unit) {
         return Some(unit);
     }
     if let Some(rest) = name.strip_prefix("max_abs_") {
@@ -124,5 +142,8 @@ mod tests {
         assert_eq!(column_unit("airborne_w2"), Some("s"));
         assert_eq!(column_unit("max_abs_nothing"), None);
         assert_eq!(column_unit("tyre_load_"), None);
+        assert_eq!(column_unit("theta_cy_rms"), Some("rad"));
+        assert_eq!(column_unit("r_dz_ddot_psd"), Some("(m/s²)²/Hz"));
+        assert_eq!(column_unit("tyre_load_w3_psd"), Some("N²/Hz"));
     }
 }

@@ -1,0 +1,154 @@
+//! `fullcar spectral` against time-domain ensembles, its files, and its refusals.
+
+mod common;
+
+use common::{fullcar, read_csv};
+
+fn column(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no {name} in {header:?}"))
+}
+
+#[test]
+fn the_stationary_response_agrees_with_an_ensemble_of_long_runs() {
+    // Eight 1 km roads at 20 m/s (50 s each) of the generator the spectral response describes,
+    // and their mean r.m.s.: the spectral value must lie within two standard errors of the
+    // mean (std / √8) plus the start's transient, which a 50 s run's r.m.s. dilutes to under
+    // 2 % (the car starts at rest on the road's first point). Fewer cosines (200) keep the
+    // roads quick to synthesise; each carries its band's variance, so the PSD is the same.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let road = [
+        "--road",
+        "iso8608",
+        "--road-set",
+        "components=200",
+        "--road-set",
+        "correlation=0.3",
+    ];
+    let output = fullcar(d)
+        .args([
+            "sweep",
+            "--speeds",
+            "20",
+            "--seeds",
+            "8",
+            "--distance",
+            "1000",
+        ])
+        .args(road)
+        .args([
+            "--outputs",
+            "comfort,road-holding,working-space",
+            "--out",
+            "ens.csv",
+        ])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    let output = fullcar(d)
+        .args([
+            "spectral",
+            "--speed",
+            "20",
+            "--road-set",
+            "correlation=0.3",
+            "--out",
+            "s.csv",
+        ])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    let (eh, ens) = read_csv(&d.join("ens.csv"));
+    let (sh, spec) = read_csv(&d.join("s.csv"));
+    for name in [
+        "a_wz_rms",
+        "a_wy_rms",
+        "tyre_load_rms_w1",
+        "tyre_load_rms_w4",
+        "deflection_rms_w3",
+    ] {
+        let mean = ens[0][column(&eh, &format!("{name}_mean"))];
+        let std = ens[0][column(&eh, &format!("{name}_std"))];
+        let exact = spec[0][column(&sh, name)];
+        let allowed = 2.0 * std / 8f64.sqrt() + 0.02 * exact;
+        assert!(
+            (mean - exact).abs() <= allowed,
+            "{name}: ensemble {mean} ± {}, spectral {exact}",
+            std / 8f64.sqrt()
+        );
+    }
+}
+
+#[test]
+fn the_psds_integrate_to_the_variances() {
+    // The PSD file's a_wz and tyre-load columns, integrated by the trapezoid over its 400
+    // log-spaced frequencies, give the variances the response reports: within 3 %, the
+    // coarse grid's error at the lightly damped peaks.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let output = fullcar(d)
+        .args(["spectral", "--speed", "15", "--out", "s.csv", "--psd", "p"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    for file in ["p.png", "p.svg", "p.csv"] {
+        assert!(d.join(file).is_file(), "{file}");
+    }
+    let (ph, psd) = read_csv(&d.join("p.csv"));
+    let (sh, s) = read_csv(&d.join("s.csv"));
+    let f = column(&ph, "f_hz");
+    for (psd_name, rms_name) in [
+        ("a_wz_psd", "a_wz_rms"),
+        ("tyre_load_w2_psd", "tyre_load_rms_w2"),
+    ] {
+        let k = column(&ph, psd_name);
+        let variance: f64 = psd
+            .windows(2)
+            .map(|w| 0.5 * (w[0][k] + w[1][k]) * (w[1][f] - w[0][f]))
+            .sum();
+        let rms = s[0][column(&sh, rms_name)];
+        assert!(
+            (variance.sqrt() / rms - 1.0).abs() < 0.03,
+            "{psd_name}: {} against {rms}",
+            variance.sqrt()
+        );
+    }
+}
+
+#[test]
+fn cars_and_roads_it_cannot_describe_are_refused_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (args, needle) in [
+        (&["--contact", "unilateral"][..], "unilateral tyres"),
+        (&["--control", "skyhook"], "skyhook"),
+        (&["--set", "k_wz_stop=2e5"], "stops"),
+        (&["--road", "bump"], "not a random road"),
+        (&["--road-set", "class=Z"], "class"),
+        (&["--speed", "0"], "--speed 0"),
+        (&["--speeds", "0,10"], "--speed 0"),
+        (&["--road-set", "n_min=20"], "n_min"),
+    ] {
+        let output = fullcar(d)
+            .arg("spectral")
+            .args(args)
+            .args(["--out", "x.csv"])
+            .output()
+            .unwrap();
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+        assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
+        assert!(message.contains(needle), "{args:?}: {message}");
+        assert!(!d.join("x.csv").exists(), "{args:?} wrote output");
+    }
+    // The active suspension's closed loop is linear: described, with a note.
+    let output = fullcar(d)
+        .args(["spectral", "--control", "lqr"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    assert!(String::from_utf8_lossy(&output.stderr).contains("closed loop"));
+}

@@ -1,0 +1,662 @@
+//! The stationary response of the linear car to a random road, from the road's PSD: no
+//! samples, no seeds.
+//!
+//! The road is two tracks of one-sided displacement PSD `G_d(n) = G_d(n₀) (n/n₀)^(−w)` on the
+//! band `n_min … n_max` (ISO 8608; `n₀ = 0.1` cycles/m), the left track correlated with the
+//! right by a constant `ρ`, as the generator builds it (cross-spectrum `ρ G_d`). At speed `v`
+//! a wavenumber `n` is the frequency `f = v n`, and the PSD in time is `G(f) = G_d(f/v) / v`.
+//! The rear wheels meet the front track `τ = L / v` later (`L` the wheelbase), so a response
+//! `y` sees each track through `T(ω) = H_front(ω) + H_rear(ω) e^(−iωτ)`, and its PSD is
+//!
+//! `S_y(f) = G(f) (|T_R|² + |T_L|² + 2ρ Re(T_R T̄_L))`,
+//!
+//! its variance `σ² = ∫ S_y df` over the band. `H` comes from the second-order form
+//! `(K − ω²M + iωC) q = F r` (the closed loop of an active suspension included), the seat's
+//! weighted accelerations through the ISO 2631-1 filters' own frequency responses.
+//!
+//! The integral is taken in `ln f` by adaptive Gauss–Kronrod (7/15 points), every interval
+//! bisected until each output's summed error estimate `|K₁₅ − G₇|` is below `tolerance` of its
+//! integral: the lightly damped modes' peaks and the rear wheels' ripple in `f` (period `1/τ`)
+//! are found by the estimate, not assumed. The estimate of `|K₁₅ − G₇|` bounds the error of
+//! the 7-point rule and so, generously, of the 15-point one the result uses.
+
+use nalgebra::{Complex, DMatrix};
+
+use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
+use crate::numerics::{SEAT_WEIGHTINGS, Weighting};
+use crate::road::{Iso8608Settings, N0};
+use crate::words::{Num, Setting, Vocabulary, display_with_plain_names};
+
+use super::ComfortSettings;
+use super::comfort::DEFLECTION_ELEMENTS;
+
+/// A random road's two tracks as a spectrum.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackSpectrum {
+    /// `G_d(n₀)`, m³ (ISO 8608 class C: 256e-6).
+    pub gd_n0: f64,
+    /// The waviness `w` (ISO 8608: 2).
+    pub waviness: f64,
+    /// The band's lowest wavenumber, cycles/m.
+    pub n_min: f64,
+    /// The band's highest wavenumber, cycles/m.
+    pub n_max: f64,
+    /// The constant correlation `ρ` of the left track with the right, 0 to 1.
+    pub correlation: f64,
+}
+
+impl TrackSpectrum {
+    /// The spectrum the generator of `settings` samples: its class's `G_d(n₀)`, `w = 2`, its
+    /// band and correlation.
+    pub fn iso8608(settings: &Iso8608Settings) -> Self {
+        Self {
+            gd_n0: settings.class.gd_n0(),
+            waviness: 2.0,
+            n_min: settings.n_min,
+            n_max: settings.n_max,
+            correlation: settings.correlation,
+        }
+    }
+
+    /// `G_d(n)`, m³ (m² per cycle/m).
+    pub fn gd(&self, n: f64) -> f64 {
+        self.gd_n0 * (n / N0).powf(-self.waviness)
+    }
+
+    fn check(&self) -> Result<(), SpectralError> {
+        let bad = |what: &'static str, value: f64, allowed: &'static str| {
+            Err(SpectralError::BadSpectrum {
+                what,
+                value,
+                allowed,
+            })
+        };
+        if !(self.gd_n0 > 0.0 && self.gd_n0.is_finite() && self.gd_n0 <= 1.0) {
+            return bad("gd_n0", self.gd_n0, "a PSD level above 0 and at most 1 m³");
+        }
+        if !(0.0..=5.0).contains(&self.waviness) {
+            return bad("waviness", self.waviness, "a waviness from 0 to 5");
+        }
+        if !(self.n_min >= 1e-6 && self.n_min < self.n_max && self.n_max <= 1e3) {
+            return bad(
+                "n_min",
+                self.n_min,
+                "a band 1e-6 <= n_min < n_max <= 1000 cycles/m",
+            );
+        }
+        if !(0.0..=1.0).contains(&self.correlation) {
+            return bad("correlation", self.correlation, "a correlation from 0 to 1");
+        }
+        Ok(())
+    }
+}
+
+/// Why a spectral response cannot be computed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SpectralError {
+    /// A speed that is not positive and finite (or too high for the band).
+    BadSpeed(f64),
+    /// A setting of the road's spectrum out of its range.
+    BadSpectrum {
+        /// Its name.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// The adaptive integral did not meet its tolerance within its budget of intervals.
+    NoConvergence {
+        /// The output whose integral had not converged.
+        output: String,
+        /// Its relative error estimate then.
+        error: f64,
+    },
+}
+
+impl SpectralError {
+    /// The error in one line, the settings named in `words`.
+    pub fn describe(&self, words: &dyn Vocabulary) -> String {
+        match self {
+            SpectralError::BadSpeed(v) => format!(
+                "{} is not allowed: the spectral response needs a finite speed above 0 and at most 1000 m/s",
+                words.assignment(Setting::Speed, &Num(*v))
+            ),
+            SpectralError::BadSpectrum {
+                what,
+                value,
+                allowed,
+            } => format!(
+                "road setting {what} = {} is not allowed: {allowed}",
+                Num(*value)
+            ),
+            SpectralError::NoConvergence { output, error } => format!(
+                "the spectral integral of {output} did not converge (relative error {} after the most intervals allowed); a band this wide at this speed is beyond it",
+                Num(crate::significant(*error, 3))
+            ),
+        }
+    }
+}
+
+display_with_plain_names!(SpectralError);
+
+/// What is asked of a spectral response.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpectralSettings {
+    /// Speed, m/s.
+    pub speed: f64,
+    /// The road.
+    pub spectrum: TrackSpectrum,
+    /// The comfort factors of the total value `a_v`.
+    pub comfort: ComfortSettings,
+    /// Relative tolerance of every output's variance (default 1e-8).
+    pub tolerance: f64,
+}
+
+impl SpectralSettings {
+    /// At `speed` on `spectrum`, the comfort factors of the seat surface, tolerance 1e-8.
+    pub fn new(speed: f64, spectrum: TrackSpectrum) -> Self {
+        Self {
+            speed,
+            spectrum,
+            comfort: ComfortSettings::default(),
+            tolerance: 1e-8,
+        }
+    }
+}
+
+/// One linear output of the car: how its phasor follows from the coordinates' and the road's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Output {
+    /// A coordinate (0), its rate (1) or its acceleration (2).
+    Coordinate(usize, u32),
+    /// A seat acceleration through its ISO 2631-1 weighting.
+    Weighted(usize, Weighting),
+    /// A tyre's dynamic load `k_r (r − r_wz)`.
+    TyreLoad(usize),
+    /// A force element's deflection `gᵀq` (the suspension's and the seat's).
+    Deflection(usize),
+}
+
+/// The outputs and their column names, in order: the sweep's r.m.s. columns of comfort, road
+/// holding and working space, then every coordinate's and acceleration's r.m.s.
+fn outputs(car: &FullCar) -> Vec<(String, Output)> {
+    let mut out = Vec::new();
+    for &(q, weighting) in SEAT_WEIGHTINGS.iter() {
+        let axis = if q == Coordinate::r_dz { "z" } else { "y" };
+        out.push((
+            format!("a_w{axis}_rms"),
+            Output::Weighted(q.index(), weighting),
+        ));
+    }
+    for w in 0..N_WHEELS {
+        out.push((format!("tyre_load_rms_w{}", w + 1), Output::TyreLoad(w)));
+    }
+    let names = ["w1", "w2", "w3", "w4", "seat_z", "seat_y"];
+    for (name, element) in names.iter().zip(DEFLECTION_ELEMENTS) {
+        if let Some(k) = car
+            .elements()
+            .iter()
+            .position(|e| e.stiffness_name() == element)
+        {
+            out.push((format!("deflection_rms_{name}"), Output::Deflection(k)));
+        }
+    }
+    for q in Coordinate::ALL {
+        out.push((
+            format!("{}_rms", q.name()),
+            Output::Coordinate(q.index(), 0),
+        ));
+        out.push((
+            format!("{}_ddot_rms", q.name()),
+            Output::Coordinate(q.index(), 2),
+        ));
+    }
+    out
+}
+
+/// The car's response phasors to the right and to the left track at one frequency.
+struct Responses<'a> {
+    car: &'a FullCar,
+    outputs: Vec<(String, Output)>,
+    tau: f64,
+    spectrum: TrackSpectrum,
+    speed: f64,
+}
+
+impl Responses<'_> {
+    /// `S_y(f)` of every output, per Hz (NaN where the system is singular).
+    fn psd(&self, f: f64, out: &mut Vec<f64>) {
+        out.clear();
+        let omega = std::f64::consts::TAU * f;
+        let car = self.car;
+        let z = DMatrix::from_fn(N_DOF, N_DOF, |i, j| {
+            let mass = if i == j { car.mass()[i] } else { 0.0 };
+            Complex::new(
+                car.stiffness()[(i, j)] - omega * omega * mass,
+                omega * car.damping()[(i, j)],
+            )
+        });
+        let delay = Complex::from_polar(1.0, -omega * self.tau);
+        let one = Complex::new(1.0, 0.0);
+        let zero = Complex::new(0.0, 0.0);
+        // The right track drives wheels 1 and 3 (3 later), the left wheels 2 and 4.
+        let heights = [[one, zero, delay, zero], [zero, one, zero, delay]];
+        let rhs = DMatrix::from_fn(N_DOF, 2, |i, t| {
+            (0..N_WHEELS)
+                .map(|w| heights[t][w] * car.road_input()[(i, w)])
+                .sum::<Complex<f64>>()
+        });
+        let Some(q) = z.lu().solve(&rhs) else {
+            out.resize(self.outputs.len(), f64::NAN);
+            return;
+        };
+        let iw = Complex::new(0.0, omega);
+        let g = self.spectrum.gd(f / self.speed) / self.speed;
+        let rho = self.spectrum.correlation;
+        for (_, output) in &self.outputs {
+            let phasor = |t: usize| -> Complex<f64> {
+                match *output {
+                    Output::Coordinate(i, order) => q[(i, t)] * iw.powu(order),
+                    Output::Weighted(i, weighting) => q[(i, t)] * iw * iw * weighting.response(f),
+                    Output::TyreLoad(w) => {
+                        let wheel = Coordinate::r_w1z.index() + w;
+                        (heights[t][w] - q[(wheel, t)]) * car.params().k_r()[w]
+                    }
+                    Output::Deflection(k) => {
+                        let e = &car.elements()[k];
+                        let mut sum: Complex<f64> = (0..N_DOF).map(|i| q[(i, t)] * e.g()[i]).sum();
+                        if let Some(w) = e.road() {
+                            sum -= heights[t][w];
+                        }
+                        sum
+                    }
+                }
+            };
+            let (right, left) = (phasor(0), phasor(1));
+            out.push(
+                g * (right.norm_sqr() + left.norm_sqr() + 2.0 * rho * (right * left.conj()).re),
+            );
+        }
+    }
+}
+
+/// The stationary response of a linear car on a random road.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpectralResponse {
+    /// The r.m.s. of every output under the sweep's column names (`a_wz_rms`, …, and `a_v`),
+    /// SI units.
+    pub columns: Vec<(String, f64)>,
+    /// Each column's relative error estimate of its variance (`a_v`'s from its parts).
+    pub errors: Vec<f64>,
+    /// Frequencies the integrand was evaluated at.
+    pub evaluations: usize,
+    /// The band in time, Hz: `v n_min … v n_max`.
+    pub band: (f64, f64),
+}
+
+impl SpectralResponse {
+    /// The r.m.s. of a column, if the response has it.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.columns
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| *v)
+    }
+}
+
+// Gauss–Kronrod 7/15 nodes and weights on [−1, 1] (Piessens et al., QUADPACK, 1983).
+const XGK: [f64; 8] = [
+    0.991_455_371_120_812_6,
+    0.949_107_912_342_758_5,
+    0.864_864_423_359_769_1,
+    0.741_531_185_599_394_4,
+    0.586_087_235_467_691_1,
+    0.405_845_151_377_397_2,
+    0.207_784_955_007_898_5,
+    0.0,
+];
+const WGK: [f64; 8] = [
+    0.022_935_322_010_529_22,
+    0.063_092_092_629_978_55,
+    0.104_790_010_322_250_2,
+    0.140_653_259_715_525_9,
+    0.169_004_726_639_267_9,
+    0.190_350_578_064_785_4,
+    0.204_432_940_075_298_9,
+    0.209_482_141_084_727_8,
+];
+/// The Gauss weights of the nodes `XGK[1], XGK[3], XGK[5], XGK[7]`.
+const WG: [f64; 4] = [
+    0.129_484_966_168_869_7,
+    0.279_705_391_489_276_7,
+    0.381_830_050_505_118_9,
+    0.417_959_183_673_469_4,
+];
+
+/// One interval of `ln f` with its Kronrod integrals and error estimates per output.
+struct Piece {
+    lo: f64,
+    hi: f64,
+    value: Vec<f64>,
+    error: Vec<f64>,
+}
+
+/// Integrals of several outputs, their error estimates, and the evaluations they took.
+pub(crate) struct Integral {
+    values: Vec<f64>,
+    errors: Vec<f64>,
+    evaluations: usize,
+}
+
+/// The most intervals the adaptive integral may split the band into.
+const MAX_PIECES: usize = 20_000;
+
+/// Integrates `h(u)` (a vector per `u`) over `[a, b]` adaptively: each output's summed error
+/// estimate below `tolerance` of its integral (or of `floor`). Returns the integrals, their
+/// error estimates and the number of evaluations, or the worst output's index and relative
+/// error when `MAX_PIECES` is reached.
+pub(crate) fn integrate(
+    a: f64,
+    b: f64,
+    initial: usize,
+    tolerance: f64,
+    h: &mut dyn FnMut(f64, &mut Vec<f64>),
+) -> Result<Integral, (usize, f64)> {
+    let mut buffer = Vec::new();
+    let mut evaluations = 0;
+    let mut rule = |lo: f64, hi: f64, evaluations: &mut usize| -> Piece {
+        let (centre, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let mut kronrod: Vec<f64> = Vec::new();
+        let mut gauss: Vec<f64> = Vec::new();
+        for (k, &x) in XGK.iter().enumerate() {
+            for sign in if x == 0.0 {
+                &[1.0][..]
+            } else {
+                &[-1.0, 1.0][..]
+            } {
+                h(centre + sign * half * x, &mut buffer);
+                *evaluations += 1;
+                if kronrod.is_empty() {
+                    kronrod = vec![0.0; buffer.len()];
+                    gauss = vec![0.0; buffer.len()];
+                }
+                for (i, v) in buffer.iter().enumerate() {
+                    kronrod[i] += WGK[k] * v;
+                    if k % 2 == 1 {
+                        gauss[i] += WG[k / 2] * v;
+                    }
+                }
+            }
+        }
+        let value: Vec<f64> = kronrod.iter().map(|v| v * half).collect();
+        let error = kronrod
+            .iter()
+            .zip(&gauss)
+            .map(|(k, g)| ((k - g) * half).abs())
+            .collect();
+        Piece {
+            lo,
+            hi,
+            value,
+            error,
+        }
+    };
+    let step = (b - a) / initial.max(1) as f64;
+    let mut pieces: Vec<Piece> = (0..initial.max(1))
+        .map(|k| {
+            let lo = a + k as f64 * step;
+            let hi = if k + 1 == initial.max(1) {
+                b
+            } else {
+                lo + step
+            };
+            rule(lo, hi, &mut evaluations)
+        })
+        .collect();
+    loop {
+        let outputs = pieces[0].value.len();
+        let total: Vec<f64> = (0..outputs)
+            .map(|i| pieces.iter().map(|p| p.value[i]).sum())
+            .collect();
+        let error: Vec<f64> = (0..outputs)
+            .map(|i| pieces.iter().map(|p| p.error[i]).sum())
+            .collect();
+        // The output furthest from its tolerance; a NaN integral cannot converge.
+        let relative = |i: usize| {
+            let scale = total[i].abs();
+            if scale.is_nan() || error[i].is_nan() {
+                f64::NAN
+            } else if scale > 0.0 {
+                error[i] / scale
+            } else if error[i] > 0.0 {
+                f64::INFINITY
+            } else {
+                0.0
+            }
+        };
+        let (worst, worst_error) =
+            (0..outputs)
+                .map(|i| (i, relative(i)))
+                .fold((0, 0.0), |best, next| {
+                    if next.1 > best.1 || next.1.is_nan() {
+                        next
+                    } else {
+                        best
+                    }
+                });
+        if worst_error <= tolerance {
+            return Ok(Integral {
+                values: total,
+                errors: error,
+                evaluations,
+            });
+        }
+        if pieces.len() >= MAX_PIECES || worst_error.is_nan() {
+            return Err((worst, worst_error));
+        }
+        // Bisect the piece contributing most error to the worst output.
+        let k = (0..pieces.len())
+            .max_by(|&p, &q| pieces[p].error[worst].total_cmp(&pieces[q].error[worst]))
+            .unwrap_or(0);
+        let piece = pieces.swap_remove(k);
+        let mid = 0.5 * (piece.lo + piece.hi);
+        pieces.push(rule(piece.lo, mid, &mut evaluations));
+        pieces.push(rule(mid, piece.hi, &mut evaluations));
+    }
+}
+
+/// The stationary response of the linear `car` (an active suspension's loop closed) to the
+/// random road of `settings`: every output's r.m.s., exact to the tolerance.
+pub fn spectral_response(
+    car: &FullCar,
+    settings: &SpectralSettings,
+) -> Result<SpectralResponse, SpectralError> {
+    let v = settings.speed;
+    if !(v > 0.0 && v <= 1e3) {
+        return Err(SpectralError::BadSpeed(v));
+    }
+    settings.spectrum.check()?;
+    let responses = Responses {
+        car,
+        outputs: outputs(car),
+        tau: car.wheelbase() / v,
+        spectrum: settings.spectrum,
+        speed: v,
+    };
+    let band = (v * settings.spectrum.n_min, v * settings.spectrum.n_max);
+    let (a, b) = (band.0.ln(), band.1.ln());
+    // About 10 pieces a decade to start with: each then spans 26 % in f.
+    let initial = ((b - a) / std::f64::consts::LN_10 * 10.0).ceil() as usize;
+    let tolerance = settings.tolerance.clamp(1e-13, 1e-2);
+    let mut h = |u: f64, out: &mut Vec<f64>| {
+        let f = u.exp();
+        responses.psd(f, out);
+        out.iter_mut().for_each(|s| *s *= f);
+    };
+    let Integral {
+        values: variances,
+        errors,
+        evaluations,
+    } = integrate(a, b, initial, tolerance, &mut h).map_err(|(worst, error)| {
+        SpectralError::NoConvergence {
+            output: responses.outputs[worst].0.clone(),
+            error,
+        }
+    })?;
+    let mut columns: Vec<(String, f64)> = responses
+        .outputs
+        .iter()
+        .zip(&variances)
+        .map(|((name, _), var)| (name.clone(), var.max(0.0).sqrt()))
+        .collect();
+    let mut relative: Vec<f64> = errors
+        .iter()
+        .zip(&variances)
+        .map(|(e, v)| if *v > 0.0 { e / v } else { 0.0 })
+        .collect();
+    // The total value of the seat's two axes, a_v = √((k_z a_wz)² + (k_y a_wy)²).
+    let (z, y) = (variances[0], variances[1]);
+    let (kz, ky) = (settings.comfort.k_z, settings.comfort.k_y);
+    let av2 = kz * kz * z + ky * ky * y;
+    columns.insert(2, ("a_v".into(), av2.max(0.0).sqrt()));
+    relative.insert(
+        2,
+        if av2 > 0.0 {
+            (kz * kz * errors[0] + ky * ky * errors[1]) / av2
+        } else {
+            0.0
+        },
+    );
+    Ok(SpectralResponse {
+        columns,
+        errors: relative,
+        evaluations,
+        band,
+    })
+}
+
+/// The response PSDs `S_y(f)` of every output at the frequencies `f` (Hz), per Hz, in the
+/// order of [`SpectralResponse::columns`] without `a_v`, named `_psd` for `_rms`
+/// (`a_wz_psd`, `tyre_load_w1_psd`, `r_dz_ddot_psd`): outside the road's band the PSD is zero.
+pub fn response_psds(
+    car: &FullCar,
+    settings: &SpectralSettings,
+    frequencies: &[f64],
+) -> Result<Vec<(String, Vec<f64>)>, SpectralError> {
+    let v = settings.speed;
+    if !(v > 0.0 && v <= 1e3) {
+        return Err(SpectralError::BadSpeed(v));
+    }
+    settings.spectrum.check()?;
+    let responses = Responses {
+        car,
+        outputs: outputs(car),
+        tau: car.wheelbase() / v,
+        spectrum: settings.spectrum,
+        speed: v,
+    };
+    let (lo, hi) = (v * settings.spectrum.n_min, v * settings.spectrum.n_max);
+    let mut columns: Vec<(String, Vec<f64>)> = responses
+        .outputs
+        .iter()
+        .map(|(name, _)| {
+            (
+                name.replacen("_rms", "", 1) + "_psd",
+                Vec::with_capacity(frequencies.len()),
+            )
+        })
+        .collect();
+    let mut row = Vec::new();
+    for &f in frequencies {
+        if f >= lo && f <= hi {
+            responses.psd(f, &mut row);
+        } else {
+            row.clear();
+            row.resize(columns.len(), 0.0);
+        }
+        for (column, value) in columns.iter_mut().zip(&row) {
+            column.1.push(*value);
+        }
+    }
+    Ok(columns)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_adaptive_integral_meets_closed_forms_with_sharp_peaks() {
+        // ∫ of a Lorentzian of half-width 1e-4 at 0.3 over [0, 1] (in one variable), and of
+        // a ripple: closed forms, each to its tolerance.
+        let (x0, g) = (0.3, 1e-4);
+        let mut h = |u: f64, out: &mut Vec<f64>| {
+            out.clear();
+            out.push(g / ((u - x0).powi(2) + g * g));
+            out.push((40.0 * u).cos() + 1.0);
+        };
+        let Integral {
+            values,
+            evaluations,
+            ..
+        } = integrate(0.0, 1.0, 8, 1e-10, &mut h).unwrap();
+        let lorentz = ((1.0 - x0) / g).atan() + (x0 / g).atan();
+        let ripple = (40.0f64).sin() / 40.0 + 1.0;
+        assert!(
+            (values[0] - lorentz).abs() < 1e-9 * lorentz,
+            "{} {lorentz}",
+            values[0]
+        );
+        assert!(
+            (values[1] - ripple).abs() < 1e-9 * ripple,
+            "{} {ripple}",
+            values[1]
+        );
+        assert!(evaluations < 20_000, "{evaluations}");
+    }
+
+    #[test]
+    fn a_quarter_car_on_white_road_velocity_meets_its_closed_form() {
+        // A quarter car (sprung m_s on k_s, c_s over an unsprung m_u on a tyre k_t) driven by a
+        // road whose velocity is white, of two-sided PSD S_0 over ω: the sprung mass's
+        // acceleration has σ² = π S_0 [k_s² (m_s + m_u) / c_s + c_s k_t] / m_s² (the classic
+        // result; e.g. Wong, Theory of Ground Vehicles, for the quarter-car ride model). The
+        // same integral here over ω from 1e-4 to 1e5 rad/s, in ln ω: the tails outside are
+        // O(ω³) below and O(ω⁻³) above, far under the tolerance.
+        let (ms, mu, ks, cs, kt, s0) = (250.0, 40.0, 16_000.0, 1_000.0, 160_000.0, 1e-4);
+        let gain = |omega: f64| -> f64 {
+            // (K − ω²M + iωC) z = [0, k_t] z_r, z̈_s = −ω² z_s, ż_r = iω z_r.
+            let i = Complex::new(0.0, omega);
+            let a = Complex::new(ks - omega * omega * ms, 0.0) + i * cs;
+            let b = Complex::new(-ks, 0.0) - i * cs;
+            let d = Complex::new(ks + kt - omega * omega * mu, 0.0) + i * cs;
+            let det = a * d - b * b;
+            let zs = -b * kt / det;
+            (-(omega * omega) * zs / i).norm_sqr()
+        };
+        let mut h = |u: f64, out: &mut Vec<f64>| {
+            let omega = u.exp();
+            out.clear();
+            out.push(2.0 * s0 * gain(omega) * omega);
+        };
+        let values = integrate((1e-4f64).ln(), (1e5f64).ln(), 90, 1e-10, &mut h)
+            .unwrap()
+            .values;
+        let closed = std::f64::consts::PI * s0 * (ks * ks * (ms + mu) / cs + cs * kt) / (ms * ms);
+        assert!(
+            (values[0] - closed).abs() < 1e-8 * closed,
+            "{} against {closed}",
+            values[0]
+        );
+    }
+
+    #[test]
+    fn a_nan_integrand_is_an_error_not_a_hang() {
+        let mut h = |_: f64, out: &mut Vec<f64>| {
+            out.clear();
+            out.push(f64::NAN);
+        };
+        assert!(integrate(0.0, 1.0, 4, 1e-8, &mut h).is_err());
+    }
+}

@@ -1,0 +1,104 @@
+//! The spectral response against a slow, obviously right computation: the frequency response
+//! of each wheel alone (the FRF's own code, one solve per wheel and output), combined by hand
+//! into the two tracks with the rear wheels' delay and the tracks' correlation, integrated by
+//! the trapezoidal rule on a fine logarithmic grid.
+
+use fullcar::analysis::{
+    Response, RoadInput, SpectralSettings, TrackSpectrum, frequency_response, spectral_response,
+};
+use fullcar::model::{FullCar, Params};
+use fullcar::road::Iso8608Settings;
+use nalgebra::Complex;
+
+/// `∫ S_y df` by the trapezoidal rule over `points` log-spaced frequencies of the band.
+fn slow_variance(
+    car: &FullCar,
+    response: Response,
+    spectrum: &TrackSpectrum,
+    v: f64,
+    points: usize,
+) -> f64 {
+    let (lo, hi) = ((v * spectrum.n_min).ln(), (v * spectrum.n_max).ln());
+    let tau = car.wheelbase() / v;
+    let psd = |f: f64| {
+        let h: Vec<Complex<f64>> = (0..4)
+            .map(|w| frequency_response(car, response, &RoadInput::Wheel(w), f))
+            .collect();
+        let delay = Complex::from_polar(1.0, -std::f64::consts::TAU * f * tau);
+        let (right, left) = (h[0] + h[2] * delay, h[1] + h[3] * delay);
+        let g = spectrum.gd(f / v) / v;
+        g * (right.norm_sqr()
+            + left.norm_sqr()
+            + 2.0 * spectrum.correlation * (right * left.conj()).re)
+    };
+    let step = (hi - lo) / (points - 1) as f64;
+    (0..points)
+        .map(|k| {
+            let f = (lo + k as f64 * step).exp();
+            let weight = if k == 0 || k == points - 1 { 0.5 } else { 1.0 };
+            weight * psd(f) * f * step
+        })
+        .sum()
+}
+
+#[test]
+fn the_spectral_response_is_the_slow_integral_of_each_wheel_s_frf() {
+    // 20 000 points over the three decades of the band put about 90 points in the half-power
+    // width of the least damped mode (ζ = 0.09) and 40 in each of the rear wheels' ripples at
+    // 30 m/s: the trapezoid's error is below 1e-6 there, so agreement to 1e-5 tests the
+    // adaptive integral and its assembly, not the reference.
+    let car = FullCar::new(&Params::default()).unwrap();
+    for (v, correlation) in [(12.0, 0.0), (30.0, 0.6)] {
+        let spectrum = TrackSpectrum::iso8608(&Iso8608Settings {
+            correlation,
+            ..Iso8608Settings::default()
+        });
+        let fast = spectral_response(&car, &SpectralSettings::new(v, spectrum)).unwrap();
+        for (column, response) in [
+            ("a_wz_rms", "a_wz"),
+            ("tyre_load_rms_w3", "tyre_load_3"),
+            ("theta_cx_rms", "theta_cx"),
+        ] {
+            let response = Response::parse(response).unwrap();
+            let slow = slow_variance(&car, response, &spectrum, v, 20_000).sqrt();
+            let got = fast.get(column).unwrap();
+            assert!(
+                (got - slow).abs() <= 1e-5 * slow,
+                "{column} at {v} m/s, ρ = {correlation}: {got} against {slow}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_response_scales_with_the_road_and_its_correlation_acts_on_roll() {
+    // Linearity: a class rougher (G_d × 4) doubles every r.m.s.; and a right track that is the
+    // left one (ρ = 1) leaves roll to the car's own asymmetry (the seat's offset), far less
+    // than with independent tracks.
+    let car = FullCar::new(&Params::default()).unwrap();
+    let settings = |class, correlation| {
+        SpectralSettings::new(
+            20.0,
+            TrackSpectrum::iso8608(&Iso8608Settings {
+                class,
+                correlation,
+                ..Iso8608Settings::default()
+            }),
+        )
+    };
+    use fullcar::road::RoadClass;
+    let c = spectral_response(&car, &settings(RoadClass::C, 0.0)).unwrap();
+    let d = spectral_response(&car, &settings(RoadClass::D, 0.0)).unwrap();
+    for ((name, x), (_, y)) in c.columns.iter().zip(&d.columns) {
+        // The adaptive subdivision is the same for a scaled integrand: rounding only.
+        assert!((y / x - 2.0).abs() < 1e-12, "{name}: {x} → {y}");
+    }
+    let same = spectral_response(&car, &settings(RoadClass::C, 1.0)).unwrap();
+    let roll = |r: &fullcar::analysis::SpectralResponse| r.get("theta_cx_rms").unwrap();
+    assert!(
+        roll(&same) < 0.1 * roll(&c),
+        "{} against {}",
+        roll(&same),
+        roll(&c)
+    );
+}
