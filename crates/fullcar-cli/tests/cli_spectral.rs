@@ -152,3 +152,77 @@ fn cars_and_roads_it_cannot_describe_are_refused_in_one_line() {
     assert!(output.status.success(), "{output:?}");
     assert!(String::from_utf8_lossy(&output.stderr).contains("closed loop"));
 }
+
+#[test]
+fn a_spectral_sweep_is_the_spectral_response_at_each_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let ok = |args: &[&str]| {
+        let output = fullcar(d).args(args).output().unwrap();
+        assert!(output.status.success(), "{args:?}: {output:?}");
+    };
+    // Over speed: the same file as `spectral --speeds`, byte for byte.
+    ok(&[
+        "sweep",
+        "--spectral",
+        "--speeds",
+        "8,16,32",
+        "--out",
+        "a.csv",
+        "--plot",
+        "a",
+    ]);
+    ok(&["spectral", "--speeds", "8,16,32", "--out", "b.csv"]);
+    let a = std::fs::read_to_string(d.join("a.csv")).unwrap();
+    let b = std::fs::read_to_string(d.join("b.csv")).unwrap();
+    assert_eq!(a, b);
+    assert!(d.join("a.png").is_file() && d.join("a.svg").is_file());
+    // Over a parameter: each row is `spectral` of the car with that value set.
+    ok(&[
+        "sweep",
+        "--spectral",
+        "--param",
+        "m_c",
+        "--values",
+        "1200,2400",
+        "--speed",
+        "15",
+        "--out",
+        "m.csv",
+    ]);
+    let (header, rows) = read_csv(&d.join("m.csv"));
+    assert_eq!(header[0], "m_c");
+    for (k, m) in ["1200", "2400"].iter().enumerate() {
+        ok(&[
+            "spectral",
+            "--set",
+            &format!("m_c={m}"),
+            "--speed",
+            "15",
+            "--out",
+            "one.csv",
+        ]);
+        let (h, one) = read_csv(&d.join("one.csv"));
+        assert_eq!(h[1..], header[1..]);
+        assert_eq!(one[0][1..], rows[k][1..], "m_c = {m}");
+    }
+    // What the stationary response has no use for is refused, in one line.
+    for (args, needle) in [
+        (&["--seeds", "3"][..], "--seeds"),
+        (&["--duration", "2"], "--duration"),
+        (&["--contact", "unilateral"], "unilateral"),
+        (&["--road", "bump"], "random road"),
+    ] {
+        let output = fullcar(d)
+            .args(["sweep", "--spectral", "--speeds", "10,20"])
+            .args(args)
+            .args(["--out", "x.csv"])
+            .output()
+            .unwrap();
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+        assert_eq!(message.trim_end().lines().count(), 1, "{args:?}: {message}");
+        assert!(message.contains(needle), "{args:?}: {message}");
+        assert!(!d.join("x.csv").exists());
+    }
+}

@@ -112,6 +112,12 @@ pub struct SweepArgs {
     /// the base car) here as JSON.
     #[arg(long, value_name = "FILE")]
     meta: Option<PathBuf>,
+    /// Instead of time-domain runs: the linear car's exact stationary response on the ISO 8608
+    /// road's PSD (`fullcar spectral`; the road iso8608 unless --road says) at each value, its
+    /// r.m.s. columns (a_wz_rms, a_v, tyre_load_rms_w1..4, deflection_rms_*, <q>_rms,
+    /// <q>_ddot_rms); no seeds.
+    #[arg(long)]
+    spectral: bool,
     /// Draw the sweep to STEM.png and STEM.svg: the seat's and the body's peaks, then comfort
     /// or tyre loads, whichever the sweep has (the mean over seeds); `fullcar plot` draws any
     /// other columns of the CSV.
@@ -134,6 +140,9 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         }
         _ => args.values.clone(),
     };
+    if args.spectral {
+        return spectral(args, param, &values, outputs, (csv, meta_file, plots));
+    }
     let vehicle = args.model.vehicle()?;
     let base = SweepBase {
         params: vehicle.params.clone(),
@@ -356,6 +365,187 @@ fn peaks_by_value(
             quantity(d, unit),
             quantity(a, &format!("{unit}/s²")),
         )?;
+    }
+    Ok(())
+}
+
+/// `sweep --spectral`: the stationary responses, one row per value, the CSV drawn as the
+/// time-domain sweep's is.
+fn spectral(
+    args: &SweepArgs,
+    param: &str,
+    values: &[f64],
+    mut outputs: OutputFiles,
+    (csv, meta_file, plots): (
+        Option<crate::output::Slot>,
+        Option<crate::output::Slot>,
+        Vec<(crate::output::Slot, PathBuf)>,
+    ),
+) -> anyhow::Result<()> {
+    use super::Usage;
+    // What a stationary response has no use for is refused rather than ignored.
+    let time_domain = [
+        ("--seeds", args.seeds != 1),
+        ("--seed", args.road.seed.is_some()),
+        ("--distance", args.distance.is_some()),
+        ("--duration", args.duration != 6.25),
+        ("--dt", args.run.dt != 0.001),
+        (
+            "--method",
+            fullcar::numerics::Method::from(args.run.method) != fullcar::numerics::Method::Exact,
+        ),
+        ("--outputs", args.outputs != ["all"]),
+        ("--window", args.comfort.window.is_some()),
+    ];
+    if let Some((flag, _)) = time_domain.iter().find(|(_, given)| *given) {
+        return Err(Usage(format!(
+            "{flag} is for time-domain runs; --spectral is the stationary response, with no seed, length, step or output groups"
+        ))
+        .into());
+    }
+    // The random road by default: the stationary response is of one.
+    let road = super::RoadArgs {
+        road: args.road.road.clone().or_else(|| {
+            (args.road.road_file.is_none() && args.road.road_csv.is_none())
+                .then(|| "iso8608".to_string())
+        }),
+        road_file: args.road.road_file.clone(),
+        road_csv: args.road.road_csv.clone(),
+        seed: None,
+    };
+    let settings = match road.spec(&args.run.road_set)? {
+        fullcar::road::RoadSpec::Iso8608(settings) => settings,
+        other => {
+            return Err(Usage(format!(
+                "--spectral is for a random road (--road iso8608), not --road {}",
+                other.name()
+            ))
+            .into());
+        }
+    };
+    let vehicle = args.model.vehicle()?;
+    let model = fullcar::analysis::linear_model(&vehicle, args.run.model.into())
+        .map_err(fullcar::Error::from)?;
+    if !model.left_out.is_empty() {
+        return Err(Usage(format!(
+            "--spectral is the linear car's response, and this one has {}: sweep it in the time domain on long roads with --seeds instead",
+            model.left_out.join(", ")
+        ))
+        .into());
+    }
+    let spectral_settings = fullcar::analysis::SpectralSettings {
+        comfort: args.comfort.settings(),
+        ..fullcar::analysis::SpectralSettings::new(
+            args.speed,
+            fullcar::analysis::TrackSpectrum::iso8608(&settings),
+        )
+    };
+    let start = Instant::now();
+    let results = fullcar::analysis::spectral_sweep(
+        &vehicle,
+        args.run.model.into(),
+        param,
+        values,
+        &spectral_settings,
+    )?;
+    let elapsed = start.elapsed().as_secs_f64();
+    let mut header = vec![param.to_string()];
+    header.extend(results[0].columns.iter().map(|(n, _)| n.clone()));
+    let mut table = Vec::new();
+    {
+        let mut writer = csv::Writer::from_writer(&mut table);
+        writer.write_record(&header)?;
+        for (v, r) in values.iter().zip(&results) {
+            let mut row = vec![*v];
+            row.extend(r.columns.iter().map(|(_, x)| *x));
+            writer.serialize(row).map_err(std::io::Error::other)?;
+        }
+        writer.flush()?;
+    }
+    if let Some(slot) = csv {
+        outputs.write(slot, |out| out.write_all(&table))?;
+    }
+    if let Some(slot) = meta_file {
+        let meta = RunMetadata {
+            command: command_line(),
+            road: "iso8608".into(),
+            road_file: fullcar::config::road_to_toml(
+                &fullcar::road::RoadSpec::Iso8608(settings),
+                None,
+            ),
+            speed: args.speed,
+            duration: None,
+            dt: f64::NAN,
+            method: "spectral (the stationary response; adaptive Gauss-Kronrod in ln f)".into(),
+            model: fullcar::model::ModelVariant::from(args.run.model).to_string(),
+            vehicle: vehicle.clone(),
+            columns: header.clone(),
+        };
+        outputs.write(slot, |out| out.write_all(metadata_json(&meta).as_bytes()))?;
+    }
+    if !plots.is_empty() {
+        let text = String::from_utf8_lossy(&table);
+        let table =
+            Table::from_csv(&text).map_err(|e| anyhow::anyhow!("the sweep's table: {e}"))?;
+        let (titles, panels) = sweep_panels(&table.header);
+        let request = PlotRequest {
+            x: Some(param.to_string()),
+            panels,
+            titles,
+            title: format!(
+                "Spectral sweep of {param}: ISO 8608 class {}, tracks correlated {}",
+                settings.class, settings.correlation
+            ),
+            ..PlotRequest::default()
+        };
+        let figure = table_figure(&table, &request)
+            .map_err(|e| anyhow::anyhow!("the sweep's figure: {e}"))?;
+        for (slot, _) in &plots {
+            save_figure(&figure, &mut outputs, *slot)?;
+        }
+    }
+    let mut out = super::report(&outputs);
+    outputs.commit()?;
+    writeln!(
+        out,
+        "fullcar sweep --spectral: {param} over {} values ({} to {}), the stationary response on ISO 8608 class {} (tracks correlated {}), in {:.3} s",
+        values.len(),
+        values[0],
+        values[values.len() - 1],
+        settings.class,
+        settings.correlation,
+        elapsed
+    )?;
+    let worst = results
+        .iter()
+        .flat_map(|r| r.errors.iter().copied())
+        .fold(0.0, f64::max);
+    for name in ["a_wz_rms", "a_v", "tyre_load_rms_w1", "deflection_rms_w1"] {
+        let unit = fullcar::analysis::column_unit(name).unwrap_or("");
+        let (k, largest) = results
+            .iter()
+            .enumerate()
+            .map(|(k, r)| (k, r.get(name).unwrap_or(f64::NAN)))
+            .fold((0, f64::NEG_INFINITY), |best, next| {
+                if next.1 > best.1 { next } else { best }
+            });
+        writeln!(
+            out,
+            "  largest {name} = {} at {param} = {}",
+            crate::output::quantity(largest, unit),
+            values[k]
+        )?;
+    }
+    writeln!(
+        out,
+        "  every variance to a relative error estimate of {}",
+        fullcar::Num(fullcar::significant(worst, 2))
+    )?;
+    if let Some(path) = &args.out {
+        writeln!(out, "results written to {}", super::shown(path))?;
+    }
+    for (_, path) in &plots {
+        writeln!(out, "figure written to {}", super::shown(path))?;
     }
     Ok(())
 }

@@ -314,7 +314,7 @@ pub fn sweep_panels(header: &[String]) -> (Vec<String>, Vec<Vec<String>>) {
             base.to_string()
         }
     };
-    let wanted: [(&str, &[&str]); 5] = [
+    let wanted: [(&str, &[&str]); 8] = [
         (
             "passenger: peak displacements",
             &["max_abs_r_dz", "max_abs_r_dy"],
@@ -339,6 +339,24 @@ pub fn sweep_panels(header: &[String]) -> (Vec<String>, Vec<Vec<String>>) {
                 "tyre_load_peak_w3",
                 "tyre_load_peak_w4",
             ],
+        ),
+        // A spectral sweep has r.m.s. columns alone.
+        (
+            "road holding: dynamic tyre load r.m.s.",
+            &[
+                "tyre_load_rms_w1",
+                "tyre_load_rms_w2",
+                "tyre_load_rms_w3",
+                "tyre_load_rms_w4",
+            ],
+        ),
+        (
+            "working space: suspension deflection r.m.s.",
+            &["deflection_rms_w1", "deflection_rms_w3"],
+        ),
+        (
+            "body and seat: vertical displacement r.m.s.",
+            &["r_cz_rms", "r_dz_rms"],
         ),
     ];
     wanted

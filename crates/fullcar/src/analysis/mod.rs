@@ -53,7 +53,7 @@ pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use run::{AnalysisError, Run, RunWarning, run, sampling_warnings};
 pub use spectral::{
     SpectralError, SpectralResponse, SpectralSettings, TrackSpectrum, response_psds,
-    spectral_response,
+    spectral_response, spectral_sweep,
 };
 pub use studies::{
     ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,

@@ -536,6 +536,63 @@ pub fn spectral_response(
     })
 }
 
+/// The spectral response of `vehicle` (linear: the paper's car, or the closed loop of its
+/// active suspension) as `name` (`speed`, a parameter or a group) takes `values`, the others
+/// at `settings`: one response per value, in parallel.
+pub fn spectral_sweep(
+    vehicle: &crate::model::Vehicle,
+    variant: crate::model::ModelVariant,
+    name: &str,
+    values: &[f64],
+    settings: &SpectralSettings,
+) -> Result<Vec<SpectralResponse>, crate::Error> {
+    use super::SweepError;
+    use rayon::prelude::*;
+    if values.is_empty() {
+        return Err(SweepError::Empty.into());
+    }
+    if values.len() > super::MAX_SWEEP_VALUES {
+        return Err(SweepError::TooManyValues(values.len() as f64).into());
+    }
+    if name != "speed" {
+        vehicle.acts(name).map_err(SweepError::UnknownParam)?;
+    }
+    // Each value's car and speed first, checked in order: the first bad value is the one said.
+    let mut cars = Vec::with_capacity(values.len());
+    for &value in values {
+        let mut at = vehicle.clone();
+        let mut speed = settings.speed;
+        if name == "speed" {
+            speed = value;
+        } else {
+            at.params
+                .set(name, value)
+                .map_err(SweepError::UnknownParam)?;
+            at.params
+                .validate()
+                .map_err(|source| SweepError::InvalidValue {
+                    name: name.to_string(),
+                    value,
+                    source,
+                })?;
+        }
+        let model = super::linear_model(&at, variant)?;
+        cars.push((model.car, speed));
+    }
+    cars.par_iter()
+        .map(|(car, speed)| {
+            spectral_response(
+                car,
+                &SpectralSettings {
+                    speed: *speed,
+                    ..*settings
+                },
+            )
+            .map_err(crate::Error::from)
+        })
+        .collect()
+}
+
 /// The response PSDs `S_y(f)` of every output at the frequencies `f` (Hz), per Hz, in the
 /// order of [`SpectralResponse::columns`] without `a_v`, named `_psd` for `_rms`
 /// (`a_wz_psd`, `tyre_load_w1_psd`, `r_dz_ddot_psd`): outside the road's band the PSD is zero.
