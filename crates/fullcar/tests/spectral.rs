@@ -102,3 +102,73 @@ fn the_response_scales_with_the_road_and_its_correlation_acts_on_roll() {
         roll(&c)
     );
 }
+
+#[test]
+fn designs_on_a_random_road_are_judged_on_its_statistics_when_they_can_be() {
+    use fullcar::analysis::{
+        Constraint, OptimiseSettings, Outputs, Relation, RunLength, SweepBase, Variable,
+        judged_spectrally, optimise,
+    };
+    use fullcar::road::RoadSpec;
+    let settings = |objective: &str, nonlinear: fullcar::model::Nonlinear| OptimiseSettings {
+        base: SweepBase {
+            params: Params::default(),
+            nonlinear,
+            road: RoadSpec::Iso8608(Iso8608Settings::default()),
+            speed: 20.0,
+            length: RunLength::Duration(2.0),
+            dt: 0.001,
+            method: fullcar::numerics::Method::Exact,
+            variant: fullcar::model::ModelVariant::Energy,
+            comfort: Default::default(),
+            outputs: Outputs::default(),
+        },
+        speeds: vec![15.0, 25.0],
+        variables: vec![Variable {
+            name: "c_wz".into(),
+            lo: 500.0,
+            hi: 4000.0,
+        }],
+        objective: objective.into(),
+        constraints: vec![Constraint {
+            column: "deflection_rms_w1".into(),
+            relation: Relation::Below,
+            limit: 0.05,
+        }],
+        particles: 6,
+        iterations: 4,
+        seed: 1,
+    };
+    let linear = settings("a_wz_rms", Default::default());
+    assert!(judged_spectrally(&linear));
+    // A peak column has no stationary response; a unilateral tyre is not linear.
+    assert!(!judged_spectrally(&settings(
+        "max_abs_r_dz_ddot",
+        Default::default()
+    )));
+    let unilateral = fullcar::model::Nonlinear {
+        contact: fullcar::model::Contact::Unilateral,
+        ..Default::default()
+    };
+    assert!(!judged_spectrally(&settings("a_wz_rms", unilateral)));
+    // The objectives the search reports are the spectral responses of its cars, averaged over
+    // the speeds: exactly, as the same code computes them.
+    let optimum = optimise(&linear).unwrap();
+    let spectrum = TrackSpectrum::iso8608(&Iso8608Settings::default());
+    let mean = |params: &Params| {
+        let car = FullCar::new(params).unwrap();
+        [15.0, 25.0]
+            .iter()
+            .map(|&v| {
+                spectral_response(&car, &SpectralSettings::new(v, spectrum))
+                    .unwrap()
+                    .get("a_wz_rms")
+                    .unwrap()
+            })
+            .sum::<f64>()
+            / 2.0
+    };
+    assert_eq!(optimum.base.objective, mean(&Params::default()));
+    assert_eq!(optimum.best.objective, mean(&optimum.params));
+    assert!(optimum.best.objective < optimum.base.objective);
+}

@@ -115,6 +115,27 @@ pub struct OptimiseArgs {
     plot: Option<PathBuf>,
 }
 
+/// How the designs were judged, in one line: on the road's statistics (the stationary
+/// response) or by runs in the time domain, a random road's being one sample of it.
+fn judged_line(settings: &OptimiseSettings) -> Option<String> {
+    use fullcar::road::RoadSpec;
+    match &settings.base.road {
+        RoadSpec::Iso8608(road) if fullcar::analysis::judged_spectrally(settings) => Some(format!(
+            "  designs judged on the road's statistics: the linear car's stationary response on ISO 8608 class {} (exact, no seed)",
+            road.class
+        )),
+        RoadSpec::Iso8608(road) => Some(format!(
+            "  designs judged on one sample of the random road (seed {}, {} s a run): a peak column or a nonlinear car has no stationary response here; longer runs (--duration) sample it better",
+            road.seed,
+            match settings.base.length {
+                fullcar::analysis::RunLength::Duration(d) => d,
+                fullcar::analysis::RunLength::Distance(x) => x / settings.speeds[0],
+            }
+        )),
+        _ => None,
+    }
+}
+
 /// After a search or a front (a refused setting is the one line said), what `simulate` warns of
 /// at the fastest operating speed, for the base car.
 fn warn_if_undersampled(settings: &OptimiseSettings) {
@@ -341,6 +362,9 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         settings.iterations,
         settings.seed
     )?;
+    if let Some(line) = judged_line(&settings) {
+        writeln!(out, "{line}")?;
+    }
     for (v, (x, base)) in settings
         .variables
         .iter()
@@ -780,6 +804,9 @@ fn pareto(
         on_front.len(),
         front.designs.iter().filter(|d| !d.feasible).count()
     )?;
+    if let Some(line) = judged_line(settings) {
+        writeln!(out, "{line}")?;
+    }
     let mut header = String::new();
     for v in &settings.variables {
         header.push_str(&format!("{:>12} ", v.name));

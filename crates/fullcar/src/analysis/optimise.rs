@@ -207,42 +207,106 @@ struct Problem<'a> {
     log: &'a Log,
     road: Option<&'a dyn Road>,
     progress: &'a (dyn Fn(usize) + Sync),
+    /// The designs judged on their spectral response ([`judged_spectrally`]).
+    spectral: bool,
 }
 
-/// The runs of one design: a sweep over the operating speeds, on `road` when the road was
-/// built once for all designs (it is, unless the design varies the wheelbase).
+/// Whether designs are judged on the road's statistics, exactly: on an ISO 8608 road a linear
+/// car (passive, or an active LQR suspension's closed loop) whose objective and constraints
+/// are all columns of the stationary response ([`super::spectral_response`]: r.m.s. values,
+/// not peaks) is judged on its spectral response at each speed, with no seed and no sample.
+/// Otherwise each design runs in the time domain as the base settings say.
+pub fn judged_spectrally(settings: &OptimiseSettings) -> bool {
+    let crate::road::RoadSpec::Iso8608(road) = &settings.base.road else {
+        return false;
+    };
+    let vehicle = crate::model::Vehicle {
+        params: settings.base.params.clone(),
+        nonlinear: settings.base.nonlinear.clone(),
+    };
+    let Ok(model) = super::linear_model(&vehicle, settings.base.variant) else {
+        return false;
+    };
+    if !model.left_out.is_empty() {
+        return false;
+    }
+    let probe = super::SpectralSettings::new(
+        settings.speeds.first().copied().unwrap_or(20.0),
+        super::TrackSpectrum::iso8608(road),
+    );
+    let Ok(response) = super::spectral_response(&model.car, &probe) else {
+        return false;
+    };
+    std::iter::once(&settings.objective)
+        .chain(settings.constraints.iter().map(|c| &c.column))
+        .all(|name| response.get(name).is_some())
+}
+
+/// The columns of one design at each operating speed: its spectral response when
+/// [`judged_spectrally`], else a sweep over the speeds, on `road` when the road was built once
+/// for all designs (it is, unless the design varies the wheelbase).
 fn runs_of(
     settings: &OptimiseSettings,
     x: &[f64],
     road: Option<&dyn Road>,
-) -> Result<Vec<super::RunSummary>, SweepError> {
+    spectral: bool,
+) -> Result<Vec<Vec<(String, f64)>>, SweepError> {
     let mut base = settings.base.clone();
     for (variable, value) in settings.variables.iter().zip(x) {
         base.params.set(&variable.name, *value)?;
+    }
+    if spectral && let crate::road::RoadSpec::Iso8608(road) = &base.road {
+        let vehicle = crate::model::Vehicle {
+            params: base.params.clone(),
+            nonlinear: base.nonlinear.clone(),
+        };
+        let car = super::linear_model(&vehicle, base.variant)
+            .map_err(SweepError::UnknownParam)?
+            .car;
+        let spectrum = super::TrackSpectrum::iso8608(road);
+        return Ok(settings
+            .speeds
+            .iter()
+            .map(|&v| {
+                let mut settings = super::SpectralSettings::new(v, spectrum);
+                settings.comfort = base.comfort;
+                // A design that cannot be judged (its integral does not converge) has no
+                // columns: it is never feasible.
+                super::spectral_response(&car, &settings)
+                    .map(|r| r.columns)
+                    .unwrap_or_default()
+            })
+            .collect());
     }
     let road = road.filter(|_| {
         let wheelbase = |p: &crate::model::Params| p.a + p.b;
         wheelbase(&base.params) == wheelbase(&settings.base.params)
     });
-    sweep_on(&base, "speed", &settings.speeds, &|_| {}, road)
+    Ok(sweep_on(&base, "speed", &settings.speeds, &|_| {}, road)?
+        .iter()
+        .map(|s| s.columns())
+        .collect())
 }
 
-/// A sweep column of one run (NaN if the run has no such column).
-fn column(summary: &super::RunSummary, name: &str) -> f64 {
+/// A column of one speed's results (NaN if there is no such column).
+fn column(summary: &[(String, f64)], name: &str) -> f64 {
     summary
-        .columns()
-        .into_iter()
+        .iter()
         .find(|(n, _)| n == name)
-        .map_or(f64::NAN, |(_, v)| v)
+        .map_or(f64::NAN, |(_, v)| *v)
 }
 
-/// A column averaged over the operating speeds' runs.
-fn averaged(runs: &[super::RunSummary], name: &str) -> f64 {
+/// A column averaged over the operating speeds.
+fn averaged(runs: &[Vec<(String, f64)>], name: &str) -> f64 {
     runs.iter().map(|s| column(s, name)).sum::<f64>() / runs.len() as f64
 }
 
 /// Evaluates one design: its objective averaged over the runs, each constraint at its worst.
-fn evaluate_runs(settings: &OptimiseSettings, x: &[f64], runs: &[super::RunSummary]) -> Evaluation {
+fn evaluate_runs(
+    settings: &OptimiseSettings,
+    x: &[f64],
+    runs: &[Vec<(String, f64)>],
+) -> Evaluation {
     let objective = averaged(runs, &settings.objective);
     let constrained: Vec<f64> = settings
         .constraints
@@ -277,8 +341,9 @@ fn evaluate(
     settings: &OptimiseSettings,
     x: &[f64],
     road: Option<&dyn Road>,
+    spectral: bool,
 ) -> Result<Evaluation, SweepError> {
-    let runs = runs_of(settings, x, road)?;
+    let runs = runs_of(settings, x, road, spectral)?;
     Ok(evaluate_runs(settings, x, &runs))
 }
 
@@ -289,7 +354,7 @@ impl CostFunction for Problem<'_> {
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
         // The swarm keeps to the bounds, which were checked valid at both ends; a design whose
         // run cannot be made (a step too long for it, say) costs infinity.
-        let cost = match evaluate(self.settings, x, self.road) {
+        let cost = match evaluate(self.settings, x, self.road, self.spectral) {
             Ok(e) => penalised(&e, &self.settings.constraints, self.scale),
             Err(_) => f64::INFINITY,
         };
@@ -467,7 +532,8 @@ pub fn optimise_with_progress(
     let base_settings = base_settings(settings);
     let road = build_road(settings)?;
     let road: Option<&dyn Road> = Some(road.as_ref());
-    let base = evaluate(&base_settings, &[], road).map_err(OptimiseError::Sweep)?;
+    let spectral = judged_spectrally(settings);
+    let base = evaluate(&base_settings, &[], road, spectral).map_err(OptimiseError::Sweep)?;
     progress(1);
     let base = Evaluation { x: base_x, ..base };
     let scale = base.objective.abs().max(1e-12);
@@ -478,6 +544,7 @@ pub fn optimise_with_progress(
         log: &log,
         road,
         progress,
+        spectral,
     };
     let lower: Vec<f64> = settings.variables.iter().map(|v| v.lo).collect();
     let upper: Vec<f64> = settings.variables.iter().map(|v| v.hi).collect();
@@ -492,7 +559,7 @@ pub fn optimise_with_progress(
         .get_best_param()
         .map(|p| p.position.clone())
         .ok_or_else(|| OptimiseError::Search("no design was evaluated".into()))?;
-    let found = evaluate(settings, &position, road).map_err(OptimiseError::Sweep)?;
+    let found = evaluate(settings, &position, road, spectral).map_err(OptimiseError::Sweep)?;
     // The base car is a design too: if it lies within the bounds, meets the constraints and is
     // better than what the swarm found, it is the optimum (a search never saves a car worse
     // than the one it started from).
@@ -629,8 +696,9 @@ pub fn pareto_front_with_progress(
         .collect();
     let road = build_road(settings)?;
     let road: Option<&dyn Road> = Some(road.as_ref());
+    let spectral = judged_spectrally(settings);
     let design = |settings: &OptimiseSettings, x: &[f64]| -> Result<Design, SweepError> {
-        let runs = runs_of(settings, x, road)?;
+        let runs = runs_of(settings, x, road, spectral)?;
         let evaluation = evaluate_runs(settings, x, &runs);
         let road_holding = ROAD_HOLDING.iter().map(|c| averaged(&runs, c)).sum::<f64>()
             / ROAD_HOLDING.len() as f64;
