@@ -264,9 +264,10 @@ fn runs_of(
             .map_err(SweepError::UnknownParam)?
             .car;
         let spectrum = super::TrackSpectrum::iso8608(road);
+        use rayon::prelude::*;
         return Ok(settings
             .speeds
-            .iter()
+            .par_iter()
             .map(|&v| {
                 let mut settings = super::SpectralSettings::new(v, spectrum);
                 settings.comfort = base.comfort;

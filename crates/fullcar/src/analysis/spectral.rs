@@ -16,11 +16,11 @@
 //!
 //! The integral is taken in `ln f` by adaptive Gauss–Kronrod (7/15 points), every interval
 //! bisected until each output's summed error estimate `|K₁₅ − G₇|` is below `tolerance` of its
-//! integral: the lightly damped modes' peaks and the rear wheels' ripple in `f` (period `1/τ`)
+//! integral (default 1e-6): the lightly damped modes' peaks and the rear wheels' ripple in `f` (period `1/τ`)
 //! are found by the estimate, not assumed. The estimate of `|K₁₅ − G₇|` bounds the error of
 //! the 7-point rule and so, generously, of the 15-point one the result uses.
 
-use nalgebra::{Complex, DMatrix};
+use nalgebra::{Complex, SMatrix};
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
 use crate::numerics::{SEAT_WEIGHTINGS, Weighting};
@@ -149,18 +149,18 @@ pub struct SpectralSettings {
     pub spectrum: TrackSpectrum,
     /// The comfort factors of the total value `a_v`.
     pub comfort: ComfortSettings,
-    /// Relative tolerance of every output's variance (default 1e-8).
+    /// Relative tolerance of every output's variance (default 1e-6).
     pub tolerance: f64,
 }
 
 impl SpectralSettings {
-    /// At `speed` on `spectrum`, the comfort factors of the seat surface, tolerance 1e-8.
+    /// At `speed` on `spectrum`, the comfort factors of the seat surface, tolerance 1e-6.
     pub fn new(speed: f64, spectrum: TrackSpectrum) -> Self {
         Self {
             speed,
             spectrum,
             comfort: ComfortSettings::default(),
-            tolerance: 1e-8,
+            tolerance: 1e-6,
         }
     }
 }
@@ -230,7 +230,8 @@ impl Responses<'_> {
         out.clear();
         let omega = std::f64::consts::TAU * f;
         let car = self.car;
-        let z = DMatrix::from_fn(N_DOF, N_DOF, |i, j| {
+        // On the stack: a 14 × 14 complex solve at every frequency is the integral's cost.
+        let z = SMatrix::<Complex<f64>, N_DOF, N_DOF>::from_fn(|i, j| {
             let mass = if i == j { car.mass()[i] } else { 0.0 };
             Complex::new(
                 car.stiffness()[(i, j)] - omega * omega * mass,
@@ -242,7 +243,7 @@ impl Responses<'_> {
         let zero = Complex::new(0.0, 0.0);
         // The right track drives wheels 1 and 3 (3 later), the left wheels 2 and 4.
         let heights = [[one, zero, delay, zero], [zero, one, zero, delay]];
-        let rhs = DMatrix::from_fn(N_DOF, 2, |i, t| {
+        let rhs = SMatrix::<Complex<f64>, N_DOF, 2>::from_fn(|i, t| {
             (0..N_WHEELS)
                 .map(|w| heights[t][w] * car.road_input()[(i, w)])
                 .sum::<Complex<f64>>()
@@ -486,8 +487,9 @@ pub fn spectral_response(
     };
     let band = (v * settings.spectrum.n_min, v * settings.spectrum.n_max);
     let (a, b) = (band.0.ln(), band.1.ln());
-    // About 10 pieces a decade to start with: each then spans 26 % in f.
-    let initial = ((b - a) / std::f64::consts::LN_10 * 10.0).ceil() as usize;
+    // Four pieces a decade to start with (each spans 78 % in f); the error estimate splits
+    // those holding a peak or the rear wheels' ripple.
+    let initial = ((b - a) / std::f64::consts::LN_10 * 4.0).ceil() as usize;
     let tolerance = settings.tolerance.clamp(1e-13, 1e-2);
     let mut h = |u: f64, out: &mut Vec<f64>| {
         let f = u.exp();
