@@ -1,5 +1,6 @@
 //! The `fullcar` command. Thin by design: parse, run, report the error and pick the exit code
-//! (0 ok, 1 failure at run time, 2 bad usage or bad input; a closed pipe counts as success).
+//! (0 ok, 1 failure at run time, 2 bad usage or bad input, 3 an optimisation no design of
+//! which meets its constraints; a closed pipe counts as success).
 
 use std::process::ExitCode;
 
@@ -34,6 +35,12 @@ fn main() -> ExitCode {
                 }
                 None => {
                     eprintln!("fullcar: error: {}", one_line(&error.to_string()));
+                    if error
+                        .downcast_ref::<fullcar_cli::cli::Infeasible>()
+                        .is_some()
+                    {
+                        return ExitCode::from(3);
+                    }
                     if error.downcast_ref::<fullcar_cli::cli::Usage>().is_some()
                         || error
                             .downcast_ref::<fullcar_cli::output::SameFile>()

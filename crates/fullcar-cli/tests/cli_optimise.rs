@@ -47,19 +47,18 @@ fn the_optimised_car_runs_again_to_the_reported_objective() {
         .unwrap();
     let history = std::fs::read_to_string(dir.path().join("history.csv")).unwrap();
     assert_eq!(history.lines().count(), 1 + 7, "{history}");
+    // On a random road a linear car's r.m.s. objective is judged on the road's statistics:
+    // the optimum's spectral response, computed again, is what the search reported.
+    assert!(text.contains("judged on the road's statistics"), "{text}");
     let run = fullcar(dir.path())
         .args([
-            "simulate",
+            "spectral",
             "--config",
             "best.toml",
-            "--road",
-            "iso8608",
-            "--seed",
-            "2",
-            "--duration",
-            "2",
-            "--metrics",
-            "m.json",
+            "--speed",
+            "20",
+            "--out",
+            "s.csv",
         ])
         .output()
         .unwrap();
@@ -68,10 +67,9 @@ fn the_optimised_car_runs_again_to_the_reported_objective() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let metrics: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("m.json")).unwrap()).unwrap();
-    let again = metrics["comfort"]["seat_z"]["a_w_rms"].as_f64().unwrap();
-    // The report prints six decimals.
+    let (header, rows) = common::read_csv(&dir.path().join("s.csv"));
+    let again = rows[0][header.iter().position(|h| h == "a_wz_rms").unwrap()];
+    // The report prints six significant digits.
     assert!(
         (again - reported).abs() <= 5e-7,
         "{again} against {reported}"
@@ -424,4 +422,53 @@ fn the_old_and_new_spellings_of_the_outputs() {
         .unwrap();
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("give --out alone"));
+}
+
+#[test]
+fn a_search_no_design_of_which_is_feasible_exits_3_and_writes_no_car() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let output = fullcar(d)
+        .args(["optimise", "--vary", "c_wz=500:4000", "--minimise", "a_v"])
+        .args([
+            "--constraint",
+            "a_v<=0.001",
+            "--particles",
+            "4",
+            "--iterations",
+            "2",
+        ])
+        .args(["--duration", "1", "--out", "best.toml", "--report", "rep"])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(3), "{message}");
+    assert_eq!(message.trim_end().lines().count(), 1, "{message}");
+    assert!(message.contains("no design within the bounds"), "{message}");
+    assert!(!d.join("best.toml").exists() && !d.join("rep").exists());
+    // Its report still says what was found and by how much each constraint is missed; `<=`
+    // is read as `<`.
+    let said = String::from_utf8_lossy(&output.stdout);
+    assert!(said.contains("constraint a_v<0.001"), "{said}");
+    assert!(said.contains("NOT met"), "{said}");
+}
+
+#[test]
+fn an_optimum_on_a_bound_is_flagged() {
+    // On the paper's road the softest spring of the range is best for comfort.
+    let dir = tempfile::tempdir().unwrap();
+    let output = fullcar(dir.path())
+        .args([
+            "optimise",
+            "--vary",
+            "k_wz=15000:40000",
+            "--minimise",
+            "a_wz_rms",
+        ])
+        .args(["--particles", "6", "--iterations", "4", "--duration", "2"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    let said = String::from_utf8_lossy(&output.stdout);
+    assert!(said.contains("on its lower bound"), "{said}");
 }

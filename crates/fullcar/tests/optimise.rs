@@ -13,6 +13,9 @@ fn base() -> SweepBase {
     SweepBase {
         params: Params::default(),
         nonlinear: Default::default(),
+        // One sample of a class C road (seed 1, 2 s): the time-domain path of the search, as a
+        // peak column or a nonlinear car takes it. (`--road iso8608` with an r.m.s. objective
+        // and a linear car is judged spectrally, tested in `spectral.rs`.)
         road: RoadSpec::Iso8608(Iso8608Settings {
             class: RoadClass::C,
             seed: 1,
@@ -45,6 +48,7 @@ fn one_parameter_agrees_with_the_best_of_a_fine_sweep() {
         particles: 8,
         iterations: 15,
         seed: 3,
+        time_domain: true,
     };
     let optimum = optimise(&settings).unwrap();
     let grid: Vec<f64> = (0..=350).map(|k| 500.0 + 10.0 * k as f64).collect();
@@ -103,6 +107,7 @@ fn constraints_hold_at_the_optimum_when_run_again() {
         particles: 8,
         iterations: 10,
         seed: 5,
+        time_domain: true,
     };
     let optimum = optimise(&settings).unwrap();
     assert!(optimum.best.feasible(), "{:?}", optimum.best);
@@ -207,6 +212,7 @@ fn the_front_over_the_damping_is_the_trade_off_between_its_two_minima() {
         particles: 4,
         iterations: 1,
         seed: 1,
+        time_domain: true,
     };
     let front = fullcar::analysis::pareto_front(&settings, 8).unwrap();
     assert_eq!(front.designs.len(), 8);
@@ -291,6 +297,7 @@ fn a_search_never_returns_a_car_worse_than_the_base_within_its_bounds() {
             particles: 4,
             iterations: 1,
             seed,
+            time_domain: true,
         };
         let optimum = optimise(&settings).unwrap();
         assert!(optimum.base_within_bounds);
@@ -350,6 +357,7 @@ fn progress_counts_every_design_once_and_changes_nothing() {
         particles: 4,
         iterations: 3,
         seed: 3,
+        time_domain: true,
     };
     let count = AtomicUsize::new(0);
     let counted = fullcar::analysis::optimise_with_progress(&settings, &|n| {

@@ -6,6 +6,7 @@ mod frf;
 mod matrices;
 mod modes;
 mod optimise;
+pub use optimise::Infeasible;
 mod params;
 mod plot;
 mod progress;

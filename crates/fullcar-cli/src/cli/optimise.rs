@@ -175,14 +175,16 @@ fn variable(text: &str) -> Result<Variable, Usage> {
 fn constraint(text: &str) -> Result<Constraint, Usage> {
     let bad = || {
         Usage(format!(
-            "--constraint `{}` is not COLUMN<LIMIT or COLUMN>LIMIT with a number (--constraint 'unloading_ratio_w3<0.8')",
+            "--constraint `{}` is not COLUMN<LIMIT or COLUMN>LIMIT (or <=, >=) with a number (--constraint 'unloading_ratio_w3<0.8')",
             text.chars().take(40).collect::<String>()
         ))
     };
+    // `<=` and `>=` read as `<` and `>`: a column of continuous values meets its limit
+    // exactly on a set of designs of measure zero.
     let (column, limit, relation) = if let Some((c, l)) = text.split_once('<') {
-        (c, l, Relation::Below)
+        (c, l.strip_prefix('=').unwrap_or(l), Relation::Below)
     } else if let Some((c, l)) = text.split_once('>') {
-        (c, l, Relation::Above)
+        (c, l.strip_prefix('=').unwrap_or(l), Relation::Above)
     } else {
         return Err(bad());
     };
@@ -277,6 +279,7 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         particles: args.particles,
         iterations: args.iterations,
         seed: args.search_seed,
+        time_domain: false,
     };
     if args.pareto {
         let dimensions = settings.variables.len();
@@ -300,6 +303,13 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     let best_vehicle = Vehicle {
         params: optimum.params.clone(),
         nonlinear: vehicle.nonlinear.clone(),
+    };
+    // No car is written as optimised when no design met the constraints: the search says so
+    // and exits with its own code.
+    let feasible = optimum.best.feasible();
+    let (toml, report_files) = match feasible {
+        true => (toml, report_files),
+        false => (None, None),
     };
     if let Some(slot) = toml {
         let mut text = format!(
@@ -370,7 +380,20 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         .iter()
         .zip(optimum.best.x.iter().zip(&optimum.base.x))
     {
-        writeln!(out, "  {:<12} {:>12.6}   (base car {base})", v.name, x)?;
+        // An optimum on a bound may lie beyond it: the bound, not the car, chose it.
+        let near = 1e-6 * (v.hi - v.lo);
+        let bound = if (x - v.lo).abs() <= near {
+            "; on its lower bound: the optimum may lie below it"
+        } else if (v.hi - x).abs() <= near {
+            "; on its upper bound: the optimum may lie above it"
+        } else {
+            ""
+        };
+        writeln!(
+            out,
+            "  {:<12} {:>12.6}   (base car {base}{bound})",
+            v.name, x
+        )?;
     }
     let change = 100.0 * (optimum.best.objective / optimum.base.objective - 1.0);
     // Why an optimum can be worse than the base car, said as it is.
@@ -427,6 +450,14 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         "  best penalised cost by iteration: {}",
         shown.join(" ")
     )?;
+    if !feasible {
+        out.flush()?;
+        return Err(Infeasible(format!(
+            "no design within the bounds meets every constraint (the best breaks the least, by the margins above): no car written{}",
+            if args.out.is_some() || args.report.is_some() { " to --out or --report" } else { "" }
+        ))
+        .into());
+    }
     if let Some(path) = &args.out {
         writeln!(out, "optimised car written to {}", super::shown(path))?;
     }
@@ -439,6 +470,18 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     }
     Ok(())
 }
+
+/// A search whose every design breaks a constraint: exit code 3, no car written.
+#[derive(Debug)]
+pub struct Infeasible(pub String);
+
+impl std::fmt::Display for Infeasible {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Infeasible {}
 
 /// The files of a design report, in its directory.
 const REPORT_FILES: [&str; 5] = [

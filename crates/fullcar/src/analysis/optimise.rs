@@ -66,6 +66,9 @@ pub struct OptimiseSettings {
     pub iterations: u64,
     /// Seed of the swarm's random numbers: the same seed gives the same search.
     pub seed: u64,
+    /// Judge every design by runs in the time domain even where its stationary response would
+    /// do ([`judged_spectrally`]); `false`: on the road's statistics where they can be.
+    pub time_domain: bool,
 }
 
 /// Why an optimisation cannot be set up.
@@ -217,6 +220,9 @@ struct Problem<'a> {
 /// not peaks) is judged on its spectral response at each speed, with no seed and no sample.
 /// Otherwise each design runs in the time domain as the base settings say.
 pub fn judged_spectrally(settings: &OptimiseSettings) -> bool {
+    if settings.time_domain {
+        return false;
+    }
     let crate::road::RoadSpec::Iso8608(road) = &settings.base.road else {
         return false;
     };

@@ -105,6 +105,10 @@ pub enum SpectralError {
         /// What is allowed.
         allowed: &'static str,
     },
+    /// A swept value or name that is not allowed.
+    Sweep(super::SweepError),
+    /// A car whose linear model cannot be made (its LQR regulator, say).
+    Car(crate::model::ParamError),
     /// The adaptive integral did not meet its tolerance within its budget of intervals.
     NoConvergence {
         /// The output whose integral had not converged.
@@ -130,6 +134,8 @@ impl SpectralError {
                 "road setting {what} = {} is not allowed: {allowed}",
                 Num(*value)
             ),
+            SpectralError::Sweep(e) => e.describe(words),
+            SpectralError::Car(e) => e.to_string(),
             SpectralError::NoConvergence { output, error } => format!(
                 "the spectral integral of {output} did not converge (relative error {} after the most intervals allowed); a band this wide at this speed is beyond it",
                 Num(crate::significant(*error, 3))
@@ -139,6 +145,18 @@ impl SpectralError {
 }
 
 display_with_plain_names!(SpectralError);
+
+impl From<super::SweepError> for SpectralError {
+    fn from(error: super::SweepError) -> Self {
+        SpectralError::Sweep(error)
+    }
+}
+
+impl From<crate::model::ParamError> for SpectralError {
+    fn from(error: crate::model::ParamError) -> Self {
+        SpectralError::Car(error)
+    }
+}
 
 /// What is asked of a spectral response.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -224,7 +242,23 @@ struct Responses<'a> {
     speed: f64,
 }
 
-impl Responses<'_> {
+impl<'a> Responses<'a> {
+    /// The responses of `car` at the speed and on the road of `settings`, both checked.
+    fn new(car: &'a FullCar, settings: &SpectralSettings) -> Result<Self, SpectralError> {
+        let v = settings.speed;
+        if !(v > 0.0 && v <= 1e3) {
+            return Err(SpectralError::BadSpeed(v));
+        }
+        settings.spectrum.check()?;
+        Ok(Self {
+            car,
+            outputs: outputs(car),
+            tau: car.wheelbase() / v,
+            spectrum: settings.spectrum,
+            speed: v,
+        })
+    }
+
     /// `S_y(f)` of every output, per Hz (NaN where the system is singular).
     fn psd(&self, f: f64, out: &mut Vec<f64>) {
         out.clear();
@@ -473,18 +507,8 @@ pub fn spectral_response(
     car: &FullCar,
     settings: &SpectralSettings,
 ) -> Result<SpectralResponse, SpectralError> {
+    let responses = Responses::new(car, settings)?;
     let v = settings.speed;
-    if !(v > 0.0 && v <= 1e3) {
-        return Err(SpectralError::BadSpeed(v));
-    }
-    settings.spectrum.check()?;
-    let responses = Responses {
-        car,
-        outputs: outputs(car),
-        tau: car.wheelbase() / v,
-        spectrum: settings.spectrum,
-        speed: v,
-    };
     let band = (v * settings.spectrum.n_min, v * settings.spectrum.n_max);
     let (a, b) = (band.0.ln(), band.1.ln());
     // Four pieces a decade to start with (each spans 78 % in f); the error estimate splits
@@ -547,7 +571,7 @@ pub fn spectral_sweep(
     name: &str,
     values: &[f64],
     settings: &SpectralSettings,
-) -> Result<Vec<SpectralResponse>, crate::Error> {
+) -> Result<Vec<SpectralResponse>, SpectralError> {
     use super::SweepError;
     use rayon::prelude::*;
     if values.is_empty() {
@@ -590,7 +614,6 @@ pub fn spectral_sweep(
                     ..*settings
                 },
             )
-            .map_err(crate::Error::from)
         })
         .collect()
 }
@@ -603,18 +626,8 @@ pub fn response_psds(
     settings: &SpectralSettings,
     frequencies: &[f64],
 ) -> Result<Vec<(String, Vec<f64>)>, SpectralError> {
+    let responses = Responses::new(car, settings)?;
     let v = settings.speed;
-    if !(v > 0.0 && v <= 1e3) {
-        return Err(SpectralError::BadSpeed(v));
-    }
-    settings.spectrum.check()?;
-    let responses = Responses {
-        car,
-        outputs: outputs(car),
-        tau: car.wheelbase() / v,
-        spectrum: settings.spectrum,
-        speed: v,
-    };
     let (lo, hi) = (v * settings.spectrum.n_min, v * settings.spectrum.n_max);
     let mut columns: Vec<(String, Vec<f64>)> = responses
         .outputs
