@@ -548,7 +548,7 @@ fn messages_name_the_value_and_what_is_allowed() {
     ));
     run_case(&case(
         "optimise --minimise a_wz_rms --vary c_wz=500:4000 --constraint a_v>1e300 --iterations 1 --particles 4 --duration 0.5",
-        0,
+        3,
         "constraint a_v>1e300: worst",
     ));
     // A file name with a newline or a terminal escape gives one line, the characters escaped.

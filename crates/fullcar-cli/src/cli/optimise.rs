@@ -18,7 +18,7 @@ pub const EXAMPLES: &str = "Examples:
   fullcar optimise --vary c_wz=500:4000 --minimise a_wz_rms --road iso8608 --out best.toml
   fullcar optimise --vary k_wz=15000:40000 --vary c_wz=500:4000 --vary k_dz=4000:16000 \\
       --minimise a_v --speeds 10,20,30 --constraint 'unloading_ratio_w3<0.8' --out best.toml
-  fullcar optimise --vary c_wz=500:4000 --minimise vdv_z --contact unilateral \\
+  fullcar optimise --vary c_wz=500:4000 --minimise vdv_z --contact unilateral --speed 10 \\
       --constraint 'airborne_w1<0.001' --constraint 'airborne_w3<0.001'
   fullcar simulate --config best.toml        # the optimum, run again
   fullcar optimise --pareto --vary c_wz=500:4000 --vary k_wz=15000:40000 --minimise a_wz_rms \\
