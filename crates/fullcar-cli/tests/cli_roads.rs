@@ -122,6 +122,7 @@ fn a_sweep_over_random_roads_reports_the_mean_and_spread_over_seeds() {
     let (header, all) = read("all.csv");
     assert_eq!(header[1], "max_abs_r_dz_mean");
     assert_eq!(header[2], "max_abs_r_dz_std");
+    assert_eq!(header[3], "max_abs_r_dz_se");
     let singles: Vec<Vec<Vec<f64>>> = ["s4.csv", "s5.csv", "s6.csv"]
         .iter()
         .map(|f| read(f).1)
@@ -140,6 +141,12 @@ fn a_sweep_over_random_roads_reports_the_mean_and_spread_over_seeds() {
             (values[2] - std).abs() <= 1e-9 * mean,
             "std {} vs {std}",
             values[2]
+        );
+        assert!(
+            (values[3] - std / 3f64.sqrt()).abs() <= 1e-9 * mean,
+            "standard error {} vs {}",
+            values[3],
+            std / 3f64.sqrt()
         );
         assert!(std > 0.0, "different roads give different peaks");
     }

@@ -15,7 +15,7 @@ fn column(header: &[String], name: &str) -> usize {
 fn the_stationary_response_agrees_with_an_ensemble_of_long_runs() {
     // Eight 1 km roads at 20 m/s (50 s each) of the generator the spectral response describes,
     // and their mean r.m.s.: the spectral value must lie within two standard errors of the
-    // mean (std / √8) plus the start's transient, which a 50 s run's r.m.s. dilutes to under
+    // mean (the ensemble's `_se`, std / √8) plus the start's transient, which a 50 s run's r.m.s. dilutes to under
     // 2 % (the car starts at rest on the road's first point). Fewer cosines (200) keep the
     // roads quick to synthesise; each carries its band's variance, so the PSD is the same.
     let dir = tempfile::tempdir().unwrap();
@@ -71,13 +71,12 @@ fn the_stationary_response_agrees_with_an_ensemble_of_long_runs() {
         "deflection_rms_w3",
     ] {
         let mean = ens[0][column(&eh, &format!("{name}_mean"))];
-        let std = ens[0][column(&eh, &format!("{name}_std"))];
+        let se = ens[0][column(&eh, &format!("{name}_se"))];
         let exact = spec[0][column(&sh, name)];
-        let allowed = 2.0 * std / 8f64.sqrt() + 0.02 * exact;
+        let allowed = 2.0 * se + 0.02 * exact;
         assert!(
             (mean - exact).abs() <= allowed,
-            "{name}: ensemble {mean} ± {}, spectral {exact}",
-            std / 8f64.sqrt()
+            "{name}: ensemble {mean} ± {se}, spectral {exact}"
         );
     }
 }

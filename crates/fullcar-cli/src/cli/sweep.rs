@@ -7,11 +7,12 @@ use std::time::Instant;
 use crate::output::{
     OutputFiles, PlotRequest, RunMetadata, Table, command_line, describe_nonlinear, metadata_json,
     quantity, road_name, save_figure, sweep_header, sweep_panels, sweep_row, table_figure,
-    write_sweep_csv, write_sweep_spread_csv,
+    write_sweep_csv, write_sweep_ensemble_csv,
 };
 use clap::Args;
 use fullcar::analysis::{
-    Outputs, Peaks, RunLength, SweepBase, mean_and_spread, range, seed_range, sweep_seeds,
+    Outputs, Peaks, RunLength, SweepBase, ensemble_columns, ensemble_statistics, range, seed_range,
+    sweep_seeds,
 };
 use fullcar::model::{Contact, Coordinate, FullCar};
 
@@ -35,7 +36,8 @@ pub struct SweepArgs {
     #[command(flatten)]
     road: RoadArgs,
     /// With --road iso8608: repeat the sweep on this many random roads (seeds --seed, --seed+1,
-    /// …) and report the mean and the standard deviation of every column over them.
+    /// …) and report every column's mean, standard deviation and standard error of the mean
+    /// over them (`<column>_mean`, `_std`, `_se`).
     #[arg(long, default_value_t = 1, value_name = "N", allow_hyphen_values = true, value_parser = super::whole_u64)]
     seeds: u64,
     /// Constant speed v for sweeps of a parameter, m/s.
@@ -191,14 +193,14 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         if seeds.len() == 1 {
             write_sweep_csv(&mut table, &header, &values, summaries)?;
         } else {
-            let (means, spreads): (Vec<_>, Vec<_>) = (0..values.len())
+            let statistics: Vec<Vec<[f64; 3]>> = (0..values.len())
                 .map(|k| {
                     let rows: Vec<Vec<f64>> =
                         per_seed.iter().map(|runs| sweep_row(&runs[k])).collect();
-                    mean_and_spread(&rows)
+                    ensemble_statistics(&rows)
                 })
-                .unzip();
-            write_sweep_spread_csv(&mut table, &header, &values, &means, &spreads)?;
+                .collect();
+            write_sweep_ensemble_csv(&mut table, &header, &values, &statistics)?;
         }
     }
     if let Some(slot) = csv {
@@ -253,13 +255,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
             vehicle: vehicle.clone(),
             columns: match seeds.len() {
                 1 => header.clone(),
-                _ => std::iter::once(header[0].clone())
-                    .chain(
-                        header[1..]
-                            .iter()
-                            .flat_map(|c| [format!("{c}_mean"), format!("{c}_std")]),
-                    )
-                    .collect(),
+                _ => ensemble_columns(&header[0], &header[1..]),
             },
         };
         outputs.write(slot, |out| out.write_all(metadata_json(&meta).as_bytes()))?;
@@ -316,7 +312,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         if seeds.len() > 1 {
             writeln!(
                 out,
-                "(the table is seed {first_seed}'s; mean and standard deviation over {} seeds written to {})",
+                "(the table is seed {first_seed}'s; mean, standard deviation and standard error over {} seeds written to {})",
                 seeds.len(),
                 path
             )?;

@@ -31,26 +31,22 @@ pub fn sweep_row(summary: &RunSummary) -> Vec<f64> {
     summary.columns().into_iter().map(|(_, v)| v).collect()
 }
 
-/// Writes a sweep over several random roads: the swept name, then `<column>_mean` and
-/// `<column>_std` for every column of a single sweep.
-pub fn write_sweep_spread_csv(
+/// Writes a sweep over several random roads: the swept name, then every column's statistics
+/// over the seeds (`fullcar::analysis::ensemble_columns`).
+pub fn write_sweep_ensemble_csv(
     out: &mut dyn Write,
     header: &[String],
     values: &[f64],
-    means: &[Vec<f64>],
-    spreads: &[Vec<f64>],
+    statistics: &[Vec<[f64; 3]>],
 ) -> std::io::Result<()> {
     let mut writer = csv::Writer::from_writer(out);
-    let mut names = header[..1].to_vec();
-    for column in &header[1..] {
-        names.extend([format!("{column}_mean"), format!("{column}_std")]);
-    }
-    writer.write_record(&names)?;
-    for ((value, mean), spread) in values.iter().zip(means).zip(spreads) {
+    writer.write_record(fullcar::analysis::ensemble_columns(
+        &header[0],
+        &header[1..],
+    ))?;
+    for (value, columns) in values.iter().zip(statistics) {
         let mut row = vec![*value];
-        for (m, s) in mean.iter().zip(spread) {
-            row.extend([*m, *s]);
-        }
+        row.extend(columns.iter().flatten());
         writer
             .serialize(row.as_slice())
             .map_err(std::io::Error::other)?;

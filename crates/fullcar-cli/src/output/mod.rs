@@ -20,7 +20,7 @@ mod table;
 
 pub use bars::{BarChart, BarPanel, draw_bars, render_bars};
 pub use csv_out::{
-    sweep_header, sweep_row, write_sweep_csv, write_sweep_spread_csv, write_trajectory_csv,
+    sweep_header, sweep_row, write_sweep_csv, write_sweep_ensemble_csv, write_trajectory_csv,
 };
 pub use equations::{EquationFormat, equation_line, equations_document};
 pub use figure::{

@@ -62,7 +62,7 @@ pub use studies::{
     settling_distance, speed_study, study_car, unilateral_study,
 };
 pub use sweep::{
-    MAX_SWEEP_SAMPLES, MAX_SWEEP_VALUES, RunLength, SweepBase, SweepError, mean_and_spread, range,
-    seed_range, sweep, sweep_seeds,
+    ENSEMBLE_SUFFIXES, MAX_SWEEP_SAMPLES, MAX_SWEEP_VALUES, RunLength, SweepBase, SweepError,
+    ensemble_columns, ensemble_statistics, range, seed_range, sweep, sweep_seeds,
 };
 pub use units::column_unit;

@@ -553,23 +553,38 @@ pub fn sweep_seeds(
         .collect()
 }
 
-/// The mean and the (sample) standard deviation of each column over rows, one row per seed.
-pub fn mean_and_spread(rows: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
+/// What an ensemble over seeds writes of each column, in order: the mean, the sample standard
+/// deviation of one road's value, and the standard error of the mean (`std / √N`).
+pub const ENSEMBLE_SUFFIXES: [&str; 3] = ["_mean", "_std", "_se"];
+
+/// The columns of an ensemble: the swept name, then each of `columns`' statistics
+/// ([`ENSEMBLE_SUFFIXES`]).
+pub fn ensemble_columns(swept: &str, columns: &[String]) -> Vec<String> {
+    std::iter::once(swept.to_string())
+        .chain(
+            columns
+                .iter()
+                .flat_map(|c| ENSEMBLE_SUFFIXES.map(|suffix| format!("{c}{suffix}"))),
+        )
+        .collect()
+}
+
+/// Each column's mean over `rows` (one row per seed), its sample standard deviation (0 for
+/// one row) and the standard error of the mean, in the order of [`ENSEMBLE_SUFFIXES`].
+pub fn ensemble_statistics(rows: &[Vec<f64>]) -> Vec<[f64; 3]> {
     let n = rows.len() as f64;
     let width = rows.first().map_or(0, Vec::len);
-    let mean: Vec<f64> = (0..width)
-        .map(|j| rows.iter().map(|r| r[j]).sum::<f64>() / n)
-        .collect();
-    let spread = (0..width)
+    (0..width)
         .map(|j| {
+            let mean = rows.iter().map(|r| r[j]).sum::<f64>() / n;
             if rows.len() < 2 {
-                return 0.0;
+                return [mean, 0.0, 0.0];
             }
-            let ss: f64 = rows.iter().map(|r| (r[j] - mean[j]).powi(2)).sum();
-            (ss / (n - 1.0)).sqrt()
+            let ss: f64 = rows.iter().map(|r| (r[j] - mean).powi(2)).sum();
+            let std = (ss / (n - 1.0)).sqrt();
+            [mean, std, std / n.sqrt()]
         })
-        .collect();
-    (mean, spread)
+        .collect()
 }
 
 #[cfg(test)]

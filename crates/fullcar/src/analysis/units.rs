@@ -1,5 +1,5 @@
 //! The SI unit of every column the library's results are written under: the time history,
-//! the sweep's columns (with `_mean`/`_std` over seeds), and the parameters. One table for
+//! the sweep's columns (with `_mean`/`_std`/`_se` over seeds), and the parameters. One table for
 //! every face: the units sidecar, axis labels, console tables.
 
 use crate::model::Coordinate;
@@ -16,10 +16,10 @@ use crate::model::Coordinate;
 /// assert_eq!(column_unit("nonsense"), None);
 /// ```
 pub fn column_unit(name: &str) -> Option<&'static str> {
-    // A sweep over seeds writes each column's mean and standard deviation, in its unit.
-    if let Some(base) = name
-        .strip_suffix("_mean")
-        .or_else(|| name.strip_suffix("_std"))
+    // A sweep over seeds writes each column's statistics, in its unit.
+    if let Some(base) = super::ENSEMBLE_SUFFIXES
+        .iter()
+        .find_map(|suffix| name.strip_suffix(suffix))
     {
         return column_unit(base);
     }
