@@ -52,13 +52,32 @@ def pothole(depth=None, length=None, start=None, side=None) -> Road:
     return Road("pothole", _given(depth=depth, length=length, start=start, side=side))
 
 
-def iso8608(cls=None, seed=None, n_min=None, n_max=None, components=None, correlation=None) -> Road:
+def iso8608(
+    cls=None,
+    seed=None,
+    n_min=None,
+    n_max=None,
+    components=None,
+    correlation=None,
+    coherence=None,
+    track_width=None,
+) -> Road:
     """An ISO 8608 random road of class ``cls`` (``"A"``..``"H"``), seeded (the same seed gives
     the same road, bit for bit), over wavenumbers ``n_min``..``n_max`` (cycles/m), the tracks
-    correlated ``correlation`` (0 to 1)."""
+    correlated ``correlation`` (0 to 1) with ``coherence="constant"`` (the default), or as the
+    tracks of an isotropic surface ``track_width`` m apart with ``coherence="isotropic"``."""
     return Road(
         "iso8608",
-        _given(**{"class": cls}, seed=seed, n_min=n_min, n_max=n_max, components=components, correlation=correlation),
+        _given(
+            **{"class": cls},
+            seed=seed,
+            n_min=n_min,
+            n_max=n_max,
+            components=components,
+            correlation=correlation,
+            coherence=coherence,
+            track_width=track_width,
+        ),
     )
 
 

@@ -66,6 +66,18 @@ def test_a_parameter_sweep_over_a_random_road_equals_the_cli(tmp_path, fullcar_b
     np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
 
 
+def test_an_isotropic_road_equals_the_cli(tmp_path, fullcar_bin):
+    out = tmp_path / "iso.csv"
+    subprocess.run([fullcar_bin, "sweep", "--param", "k_wz", "--values", "20000,30000", "--road", "iso8608",
+                    "--road-set", "coherence=isotropic", "--road-set", "track_width=1.5", "--seed", "3",
+                    "--duration", "3", "--out", out],
+                   check=True, capture_output=True)
+    cli = read_csv(out)
+    road = fullcar.roads.iso8608(seed=3, coherence="isotropic", track_width=1.5)
+    py = fullcar.sweep(fullcar.Car(), "k_wz", [20000, 30000], duration=3.0, road=road)
+    np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
+
+
 def test_the_matrices_equal_the_cli_export(tmp_path, fullcar_bin):
     out = tmp_path / "m.csv"
     subprocess.run([fullcar_bin, "matrices", "--set", "c_wz=1500", "--out", out], check=True, capture_output=True)

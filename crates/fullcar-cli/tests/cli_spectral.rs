@@ -18,6 +18,13 @@ fn the_stationary_response_agrees_with_an_ensemble_of_long_runs() {
     // mean (the ensemble's `_se`, std / √8) plus the start's transient, which a 50 s run's r.m.s. dilutes to under
     // 2 % (the car starts at rest on the road's first point). Fewer cosines (200) keep the
     // roads quick to synthesise; each carries its band's variance, so the PSD is the same.
+    // Both coherences: the constant correlation and the isotropic surface's ρ(n).
+    for coherence in ["correlation=0.3", "coherence=isotropic"] {
+        agrees_with_an_ensemble(coherence);
+    }
+}
+
+fn agrees_with_an_ensemble(coherence: &str) {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let road = [
@@ -26,7 +33,7 @@ fn the_stationary_response_agrees_with_an_ensemble_of_long_runs() {
         "--road-set",
         "components=200",
         "--road-set",
-        "correlation=0.3",
+        coherence,
     ];
     let output = fullcar(d)
         .args([
@@ -54,7 +61,7 @@ fn the_stationary_response_agrees_with_an_ensemble_of_long_runs() {
             "--speed",
             "20",
             "--road-set",
-            "correlation=0.3",
+            coherence,
             "--out",
             "s.csv",
         ])
@@ -76,7 +83,7 @@ fn the_stationary_response_agrees_with_an_ensemble_of_long_runs() {
         let allowed = 2.0 * se + 0.02 * exact;
         assert!(
             (mean - exact).abs() <= allowed,
-            "{name}: ensemble {mean} ± {se}, spectral {exact}"
+            "{coherence}: {name}: ensemble {mean} ± {se}, spectral {exact}"
         );
     }
 }

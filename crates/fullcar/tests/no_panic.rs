@@ -15,8 +15,8 @@ use fullcar::config::{RoadRequest, params_from_toml, parse_assignment, road, set
 use fullcar::model::{BumpStop, Contact, FullCar, ModelVariant, Nonlinear, PARAMETERS, Params};
 use fullcar::numerics::{Discrete, Method, RunSettings, Siso, System, simulate};
 use fullcar::road::{
-    BumpSettings, BumpShape, Iso8608, Iso8608Settings, PaperSine, PotholeSettings, Profile,
-    RoadClass, RoadSpec, Side, SineSettings, StepSettings,
+    BumpSettings, BumpShape, Coherence, Iso8608, Iso8608Settings, PaperSine, PotholeSettings,
+    Profile, RoadClass, RoadSpec, Side, SineSettings, StepSettings,
 };
 use proptest::prelude::*;
 
@@ -167,18 +167,28 @@ fn any_road() -> impl Strategy<Value = RoadSpec> {
             any_number(),
             any_number(),
             prop_oneof![Just(0usize), 1..50usize, Just(usize::MAX)],
+            any_number(),
+            any::<bool>(),
             any_number()
         )
-            .prop_map(|(seed, class, n_min, n_max, components, correlation)| {
-                RoadSpec::Iso8608(Iso8608Settings {
-                    class: RoadClass::ALL[class],
-                    seed,
-                    n_min,
-                    n_max,
-                    components,
-                    correlation,
-                })
-            }),
+            .prop_map(
+                |(seed, class, n_min, n_max, components, correlation, isotropic, track_width)| {
+                    RoadSpec::Iso8608(Iso8608Settings {
+                        class: RoadClass::ALL[class],
+                        seed,
+                        n_min,
+                        n_max,
+                        components,
+                        correlation,
+                        coherence: if isotropic {
+                            Coherence::Isotropic
+                        } else {
+                            Coherence::Constant
+                        },
+                        track_width,
+                    })
+                }
+            ),
     ]
 }
 

@@ -179,6 +179,54 @@ fn track_correlation_is_what_was_asked_for() {
 }
 
 #[test]
+fn the_isotropic_coherence_correlates_long_waves_and_not_short_ones() {
+    use fullcar::road::{Coherence, isotropic_correlation};
+    let road = |seed: u64, n_min: f64, n_max: f64, coherence: Coherence| {
+        let settings = Iso8608Settings {
+            seed,
+            n_min,
+            n_max,
+            coherence,
+            components: 400,
+            ..Iso8608Settings::default()
+        };
+        Iso8608::new(settings, 3.1, 5000.0).unwrap()
+    };
+    // The right track is the constant generator's, bit for bit: only the left one is mixed.
+    let (iso, constant) = (
+        road(5, 0.05, 0.2, Coherence::Isotropic),
+        road(5, 0.05, 0.2, Coherence::Constant),
+    );
+    for k in 0..1000 {
+        let x = k as f64 * 0.37;
+        assert_eq!(iso.tracks(x).0, constant.tracks(x).0);
+    }
+    // Over a band the tracks' correlation is ρ(n) weighted by the band's variance,
+    // ∫ ρ(n) n⁻² dn / ∫ n⁻² dn (here by a fine midpoint rule in n). Four seeds of 5 km hold
+    // about 4 × 5000 × 0.15 = 3000 independent wavelengths: their mean sample correlation
+    // scatters by about 1/√3000 ≈ 0.02; tolerance 0.06.
+    for (n_min, n_max) in [(0.05, 0.2), (0.5, 2.0)] {
+        let (mut top, mut bottom) = (0.0, 0.0);
+        let steps = 100_000;
+        for k in 0..steps {
+            let n = n_min + (k as f64 + 0.5) * (n_max - n_min) / steps as f64;
+            top += isotropic_correlation(n, 1.5, 2.0) / (n * n);
+            bottom += 1.0 / (n * n);
+        }
+        let expected = top / bottom;
+        let measured: f64 = (0..4)
+            .map(|seed| track_correlation(&road(seed, n_min, n_max, Coherence::Isotropic), 5000.0))
+            .sum::<f64>()
+            / 4.0;
+        eprintln!("band {n_min}-{n_max}: correlation {measured:.3}, expected {expected:.3}");
+        assert!(
+            (measured - expected).abs() < 0.06,
+            "band {n_min}-{n_max}: measured {measured}, expected {expected}"
+        );
+    }
+}
+
+#[test]
 fn a_measured_profile_reproduces_its_samples_and_interpolates_between() {
     let distance = vec![10.0, 10.5, 11.0, 12.0];
     let right = vec![0.0, 0.02, -0.01, 0.0];

@@ -7,7 +7,7 @@ use fullcar::analysis::{
     Response, RoadInput, SpectralSettings, TrackSpectrum, frequency_response, spectral_response,
 };
 use fullcar::model::{FullCar, Params};
-use fullcar::road::Iso8608Settings;
+use fullcar::road::{Coherence, Iso8608Settings};
 use nalgebra::Complex;
 
 /// `∫ S_y df` by the trapezoidal rule over `points` log-spaced frequencies of the band.
@@ -29,7 +29,7 @@ fn slow_variance(
         let g = spectrum.gd(f / v) / v;
         g * (right.norm_sqr()
             + left.norm_sqr()
-            + 2.0 * spectrum.correlation * (right * left.conj()).re)
+            + 2.0 * spectrum.correlation_at(f / v) * (right * left.conj()).re)
     };
     let step = (hi - lo) / (points - 1) as f64;
     (0..points)
@@ -47,12 +47,25 @@ fn the_spectral_response_is_the_slow_integral_of_each_wheel_s_frf() {
     // width of the least damped mode (ζ = 0.09) and 40 in each of the rear wheels' ripples at
     // 30 m/s: the trapezoid's error is below 1e-6 there, so agreement to 1e-5 tests the
     // adaptive integral and its assembly, not the reference.
+    // The isotropic coherence's ρ(n) is the library's (its closed forms are tested with it).
     let car = FullCar::new(&Params::default()).unwrap();
-    for (v, correlation) in [(12.0, 0.0), (30.0, 0.6)] {
-        let spectrum = TrackSpectrum::iso8608(&Iso8608Settings {
-            correlation,
-            ..Iso8608Settings::default()
-        });
+    let isotropic = Iso8608Settings {
+        coherence: Coherence::Isotropic,
+        ..Iso8608Settings::default()
+    };
+    for (v, settings) in [
+        (12.0, Iso8608Settings::default()),
+        (
+            30.0,
+            Iso8608Settings {
+                correlation: 0.6,
+                ..Iso8608Settings::default()
+            },
+        ),
+        (20.0, isotropic),
+    ] {
+        let correlation = settings.tracks_in_words();
+        let spectrum = TrackSpectrum::iso8608(&settings);
         let fast = spectral_response(&car, &SpectralSettings::new(v, spectrum)).unwrap();
         for (column, response) in [
             ("a_wz_rms", "a_wz"),
@@ -64,7 +77,7 @@ fn the_spectral_response_is_the_slow_integral_of_each_wheel_s_frf() {
             let got = fast.get(column).unwrap();
             assert!(
                 (got - slow).abs() <= 1e-5 * slow,
-                "{column} at {v} m/s, ρ = {correlation}: {got} against {slow}"
+                "{column} at {v} m/s, {correlation}: {got} against {slow}"
             );
         }
     }

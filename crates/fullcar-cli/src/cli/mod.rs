@@ -604,6 +604,17 @@ fn print_warning(warning: &fullcar::analysis::RunWarning) {
     eprintln!("fullcar: warning: {}", warning.describe(&words::Flags));
 }
 
+/// A warning on the track width of an isotropic road (`track_width_warning`), printed once
+/// the command has succeeded.
+fn warn_on_track_width(spec: &RoadSpec, params: &fullcar::model::Params) {
+    if let Some(warning) = fullcar::analysis::track_width_warning(spec, params) {
+        note_later(format!(
+            "fullcar: warning: {}",
+            warning.describe(&words::Flags)
+        ));
+    }
+}
+
 /// The memory the system can give this process now, bytes (`MemAvailable` of
 /// `/proc/meminfo`); `None` where that is not known.
 fn available_memory() -> Option<f64> {

@@ -143,6 +143,7 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
+    super::warn_on_track_width(&RoadSpec::Iso8608(settings), &vehicle.params);
     let car = model.car;
     let speeds = match &args.speeds {
         Some(speeds) => speeds.0.clone(),
@@ -189,11 +190,11 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
     outputs.commit()?;
     writeln!(
         out,
-        "fullcar spectral: the linear car's stationary response on ISO 8608 class {} (n = {} to {} cycles/m, tracks correlated {}), {} speed{}, in {:.3} s",
+        "fullcar spectral: the linear car's stationary response on ISO 8608 class {} (n = {} to {} cycles/m, {}), {} speed{}, in {:.3} s",
         settings.class,
         settings.n_min,
         settings.n_max,
-        settings.correlation,
+        settings.tracks_in_words(),
         speeds.len(),
         if speeds.len() == 1 { "" } else { "s" },
         elapsed
@@ -281,8 +282,10 @@ fn psd_figure(
     let mut drawn = Figure {
         name: "psd".into(),
         title: format!(
-            "Response PSDs at {} m/s on ISO 8608 class {} (tracks correlated {})",
-            settings.speed, road.class, road.correlation
+            "Response PSDs at {} m/s on ISO 8608 class {} ({})",
+            settings.speed,
+            road.class,
+            road.tracks_in_words()
         ),
         x_label: "f (Hz)".into(),
         x_column: "f_hz".into(),

@@ -429,6 +429,7 @@ fn spectral(
         ))
         .into());
     }
+    super::warn_on_track_width(&fullcar::road::RoadSpec::Iso8608(settings), &vehicle.params);
     let spectral_settings = fullcar::analysis::SpectralSettings {
         comfort: args.comfort.settings(),
         ..fullcar::analysis::SpectralSettings::new(
@@ -489,8 +490,9 @@ fn spectral(
             panels,
             titles,
             title: format!(
-                "Spectral sweep of {param}: ISO 8608 class {}, tracks correlated {}",
-                settings.class, settings.correlation
+                "Spectral sweep of {param}: ISO 8608 class {}, {}",
+                settings.class,
+                settings.tracks_in_words()
             ),
             ..PlotRequest::default()
         };
@@ -504,12 +506,12 @@ fn spectral(
     outputs.commit()?;
     writeln!(
         out,
-        "fullcar sweep --spectral: {param} over {} values ({} to {}), the stationary response on ISO 8608 class {} (tracks correlated {}), in {:.3} s",
+        "fullcar sweep --spectral: {param} over {} values ({} to {}), the stationary response on ISO 8608 class {} ({}), in {:.3} s",
         values.len(),
         values[0],
         values[values.len() - 1],
         settings.class,
-        settings.correlation,
+        settings.tracks_in_words(),
         elapsed
     )?;
     let worst = results

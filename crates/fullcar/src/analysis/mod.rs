@@ -51,7 +51,7 @@ pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,
 };
 pub use peaks::{Peak, ResponsePeaks, peaks};
-pub use run::{AnalysisError, Run, RunWarning, run, sampling_warnings};
+pub use run::{AnalysisError, Run, RunWarning, run, sampling_warnings, track_width_warning};
 pub use spectral::{
     SpectralError, SpectralResponse, SpectralSettings, TrackSpectrum, response_psds,
     spectral_response, spectral_sweep,

@@ -100,6 +100,13 @@ pub enum RunWarning {
         /// The profile's length, m.
         length: f64,
     },
+    /// A road of isotropic coherence whose tracks are not as far apart as the car's wheels.
+    TrackWidth {
+        /// The road's `track_width`, m.
+        road: f64,
+        /// The car's `c + d`, m.
+        car: f64,
+    },
 }
 
 impl RunWarning {
@@ -140,6 +147,12 @@ impl RunWarning {
                     words.assignment(Setting::Dt, &short(0.1 / frequency))
                 )
             }
+            RunWarning::TrackWidth { road, car } => format!(
+                "the road's tracks are {} m apart (track_width) but this car's wheels {} m (c + d): the left track's correlation with the right is for the road's; set track_width={} for the car's",
+                short(road),
+                short(car),
+                short(car)
+            ),
             RunWarning::PastProfileEnd { covered, length } => format!(
                 "the run covers {} m but the profile is {} m long: beyond its end the wheels see its last heights held",
                 short(covered),
@@ -190,7 +203,23 @@ pub fn sampling_warnings(
             source,
         });
     }
+    warnings.extend(track_width_warning(spec, car.params()));
     warnings
+}
+
+/// A warning when `spec` is a random road of isotropic coherence whose `track_width` is not the
+/// car's `c + d` (to 1 mm).
+pub fn track_width_warning(spec: &RoadSpec, params: &crate::model::Params) -> Option<RunWarning> {
+    let RoadSpec::Iso8608(settings) = spec else {
+        return None;
+    };
+    let car = params.c + params.d;
+    (settings.coherence == crate::road::Coherence::Isotropic
+        && (settings.track_width - car).abs() > 1e-3)
+        .then_some(RunWarning::TrackWidth {
+            road: settings.track_width,
+            car,
+        })
 }
 
 /// One run and all it reports.

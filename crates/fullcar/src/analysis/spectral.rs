@@ -3,12 +3,13 @@
 //!
 //! The road is two tracks of one-sided displacement PSD `G_d(n) = G_d(n₀) (n/n₀)^(−w)` on the
 //! band `n_min … n_max` (ISO 8608; `n₀ = 0.1` cycles/m), the left track correlated with the
-//! right by a constant `ρ`, as the generator builds it (cross-spectrum `ρ G_d`). At speed `v`
+//! right by a constant `ρ` or by the isotropic surface's `ρ(n)`, as the generator builds it
+//! (cross-spectrum `ρ(n) G_d`). At speed `v`
 //! a wavenumber `n` is the frequency `f = v n`, and the PSD in time is `G(f) = G_d(f/v) / v`.
 //! The rear wheels meet the front track `τ = L / v` later (`L` the wheelbase), so a response
 //! `y` sees each track through `T(ω) = H_front(ω) + H_rear(ω) e^(−iωτ)`, and its PSD is
 //!
-//! `S_y(f) = G(f) (|T_R|² + |T_L|² + 2ρ Re(T_R T̄_L))`,
+//! `S_y(f) = G(f) (|T_R|² + |T_L|² + 2ρ(f/v) Re(T_R T̄_L))`,
 //!
 //! its variance `σ² = ∫ S_y df` over the band. `H` comes from the second-order form
 //! `(K − ω²M + iωC) q = F r` (the closed loop of an active suspension included), the seat's
@@ -24,7 +25,7 @@ use nalgebra::{Complex, SMatrix};
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
 use crate::numerics::{SEAT_WEIGHTINGS, Weighting};
-use crate::road::{Iso8608Settings, N0};
+use crate::road::{Coherence, Iso8608Settings, N0, isotropic_correlation};
 use crate::words::{Num, Setting, Vocabulary, display_with_plain_names};
 
 use super::ComfortSettings;
@@ -41,8 +42,14 @@ pub struct TrackSpectrum {
     pub n_min: f64,
     /// The band's highest wavenumber, cycles/m.
     pub n_max: f64,
-    /// The constant correlation `ρ` of the left track with the right, 0 to 1.
+    /// The constant correlation `ρ` of the left track with the right, 0 to 1 (with the
+    /// constant coherence).
     pub correlation: f64,
+    /// How the left track follows the right: a constant `ρ`, or the isotropic surface's
+    /// `ρ(n)` ([`crate::road::isotropic_correlation`]).
+    pub coherence: Coherence,
+    /// The distance between the tracks, m (the isotropic coherence's `B`).
+    pub track_width: f64,
 }
 
 impl TrackSpectrum {
@@ -55,6 +62,17 @@ impl TrackSpectrum {
             n_min: settings.n_min,
             n_max: settings.n_max,
             correlation: settings.correlation,
+            coherence: settings.coherence,
+            track_width: settings.track_width,
+        }
+    }
+
+    /// The correlation `ρ(n)` of the left track with the right at wavenumber `n`, cycles/m:
+    /// the cross-spectrum is `ρ(n) G_d(n)`.
+    pub fn correlation_at(&self, n: f64) -> f64 {
+        match self.coherence {
+            Coherence::Constant => self.correlation,
+            Coherence::Isotropic => isotropic_correlation(n, self.track_width, self.waviness),
         }
     }
 
@@ -86,6 +104,29 @@ impl TrackSpectrum {
         }
         if !(0.0..=1.0).contains(&self.correlation) {
             return bad("correlation", self.correlation, "a correlation from 0 to 1");
+        }
+        if self.coherence == Coherence::Isotropic {
+            if !(self.track_width > 0.0 && self.track_width <= 100.0) {
+                return bad(
+                    "track_width",
+                    self.track_width,
+                    "a distance between the tracks above 0 and at most 100 m",
+                );
+            }
+            if self.waviness <= 0.0 {
+                return bad(
+                    "waviness",
+                    self.waviness,
+                    "a waviness above 0 with the isotropic coherence",
+                );
+            }
+            if self.correlation != 0.0 {
+                return bad(
+                    "correlation",
+                    self.correlation,
+                    "no constant correlation with the isotropic coherence, which sets its own",
+                );
+            }
         }
         Ok(())
     }
@@ -288,7 +329,7 @@ impl<'a> Responses<'a> {
         };
         let iw = Complex::new(0.0, omega);
         let g = self.spectrum.gd(f / self.speed) / self.speed;
-        let rho = self.spectrum.correlation;
+        let rho = self.spectrum.correlation_at(f / self.speed);
         for (_, output) in &self.outputs {
             let phasor = |t: usize| -> Complex<f64> {
                 match *output {

@@ -5,6 +5,7 @@ use std::f64::consts::TAU;
 
 use serde::{Deserialize, Serialize};
 
+use super::coherence::{Coherence, isotropic_correlation};
 use super::{Road, RoadError};
 
 /// The reference wavenumber of ISO 8608, cycles/m.
@@ -166,8 +167,15 @@ pub struct Iso8608Settings {
     pub n_max: f64,
     /// Number of cosines, log-spaced over the band (default 1000).
     pub components: usize,
-    /// Correlation of the left track with the right, 0 to 1 (default 0: independent).
+    /// Correlation of the left track with the right, 0 to 1 (default 0: independent), with
+    /// the constant coherence.
     pub correlation: f64,
+    /// How the left track follows the right: `constant` (`correlation` at every wavenumber,
+    /// the default) or `isotropic` (Dodds and Robson's surface, [`super::isotropic_correlation`]).
+    pub coherence: Coherence,
+    /// The distance between the right and the left wheels' tracks, m, for the isotropic
+    /// coherence (default 1.5, Table 1's `c + d`).
+    pub track_width: f64,
 }
 
 impl Default for Iso8608Settings {
@@ -179,6 +187,22 @@ impl Default for Iso8608Settings {
             n_max: 10.0,
             components: 1000,
             correlation: 0.0,
+            coherence: Coherence::Constant,
+            track_width: 1.5,
+        }
+    }
+}
+
+impl Iso8608Settings {
+    /// How its tracks follow each other, in words: `tracks correlated 0.5`, or `tracks of an
+    /// isotropic surface 1.5 m apart`.
+    pub fn tracks_in_words(&self) -> String {
+        match self.coherence {
+            Coherence::Constant => format!("tracks correlated {}", crate::Num(self.correlation)),
+            Coherence::Isotropic => format!(
+                "tracks of an isotropic surface {} m apart",
+                crate::Num(self.track_width)
+            ),
         }
     }
 }
@@ -274,6 +298,20 @@ impl Iso8608 {
                 "a correlation between 0 and 1",
             ));
         }
+        if !(settings.track_width > 0.0 && settings.track_width <= 100.0) {
+            return Err(invalid(
+                "track_width",
+                settings.track_width,
+                "the distance between the tracks must be above 0 and at most 100 m",
+            ));
+        }
+        if settings.coherence == Coherence::Isotropic && settings.correlation != 0.0 {
+            return Err(invalid(
+                "correlation",
+                settings.correlation,
+                "the isotropic coherence sets the tracks' correlation itself (from track_width): leave correlation unset",
+            ));
+        }
         if !(0.0..=1e12).contains(&extent) {
             return Err(invalid(
                 "extent",
@@ -291,28 +329,53 @@ impl Iso8608 {
                 limit: MAX_GRID_POINTS as f64,
             });
         }
-        let work = points * settings.components as f64 * 2.0;
+        let tracks = match settings.coherence {
+            Coherence::Constant => 2.0,
+            Coherence::Isotropic => 3.0,
+        };
+        let work = points * settings.components as f64 * tracks;
         if work > MAX_SYNTHESIS_TERMS {
             return Err(RoadError::TooLarge {
-                what: "cosine evaluations to synthesise a random road (grid points × components × 2 tracks)",
+                what: "cosine evaluations to synthesise a random road (grid points × components × 2 tracks, 3 with the isotropic coherence)",
                 needed: work,
                 limit: MAX_SYNTHESIS_TERMS,
             });
         }
         let points = points as usize;
         let mut rng = SplitMix64(settings.seed);
-        let right = sample(&track(&settings, &mut rng), dx, points);
-        let independent = sample(&track(&settings, &mut rng), dx, points);
-        // Mixing keeps the PSD and gives the left track correlation ρ with the right.
-        let (rho, rest) = (
-            settings.correlation,
-            (1.0 - settings.correlation.powi(2)).sqrt(),
-        );
-        let mut left: Vec<f64> = right
-            .iter()
-            .zip(&independent)
-            .map(|(r, i)| rho * r + rest * i)
-            .collect();
+        let right_cosines = track(&settings, &mut rng);
+        let independent = track(&settings, &mut rng);
+        let right = sample(&right_cosines, dx, points);
+        let mut left: Vec<f64> = match settings.coherence {
+            Coherence::Constant => {
+                // Mixing keeps the PSD and gives the left track correlation ρ with the right.
+                let (rho, rest) = (
+                    settings.correlation,
+                    (1.0 - settings.correlation.powi(2)).sqrt(),
+                );
+                right
+                    .iter()
+                    .zip(sample(&independent, dx, points))
+                    .map(|(r, i)| rho * r + rest * i)
+                    .collect()
+            }
+            Coherence::Isotropic => {
+                // Each band mixed by its own ρ(n): the right track's cosine scaled by ρ, the
+                // independent one's by √(1 − ρ²), which keeps the band's variance.
+                let mixed: Vec<(f64, f64, f64)> = right_cosines
+                    .iter()
+                    .zip(&independent)
+                    .flat_map(|(&(a, n, phase), &(b, _, other))| {
+                        let rho = isotropic_correlation(n, settings.track_width, 2.0);
+                        [
+                            (rho * a, n, phase),
+                            ((1.0 - rho * rho).sqrt() * b, n, other),
+                        ]
+                    })
+                    .collect();
+                sample(&mixed, dx, points)
+            }
+        };
         let mut right = right;
         // Each track starts at zero height, so the car, at rest at zero, starts in equilibrium
         // (a constant shift of a track changes nothing else).

@@ -5,6 +5,7 @@
 //! and measured profiles implement the same trait. A [`RoadSpec`] chooses one by kind and
 //! typed settings.
 
+mod coherence;
 mod iso8608;
 mod measured;
 mod paper_sine;
@@ -12,6 +13,7 @@ mod profiles;
 mod spec;
 mod spectrum;
 
+pub use coherence::{Coherence, isotropic_correlation};
 pub use iso8608::{Iso8608, Iso8608Settings, MAX_GRID_POINTS, MAX_SYNTHESIS_TERMS, N0, RoadClass};
 pub use measured::{Measured, Profile};
 pub use paper_sine::{PaperSine, SineSettings};
