@@ -163,7 +163,7 @@ fn a_sweep_over_random_roads_reports_the_mean_and_spread_over_seeds() {
 #[test]
 fn road_psd_lies_on_the_class_the_road_was_drawn_from() {
     let dir = tempfile::tempdir().unwrap();
-    common::fullcar(dir.path())
+    let output = common::fullcar(dir.path())
         .args([
             "road",
             "--road",
@@ -177,6 +177,24 @@ fn road_psd_lies_on_the_class_the_road_was_drawn_from() {
             "--psd",
             "p",
         ])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    // The road file printed grades both tracks as class E, and still loads back as the road.
+    let text = String::from_utf8(output.stdout).unwrap();
+    for track in ["right track (r_1)", "left track (r_2)"] {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("# {track}: ISO 8608 class ")))
+            .unwrap_or_else(|| panic!("{track} graded in {text}"));
+        assert!(
+            line.contains("class E (") && line.contains("m/km"),
+            "{line}"
+        );
+    }
+    std::fs::write(dir.path().join("graded.toml"), &text).unwrap();
+    common::fullcar(dir.path())
+        .args(["road", "--road-file", "graded.toml", "--distance", "5"])
         .assert()
         .success();
     for extension in ["png", "svg"] {

@@ -296,3 +296,57 @@ fn a_bump_s_peak_response_is_linear_in_its_height() {
             < small.displacement[Coordinate::theta_cx.index()]
     );
 }
+
+#[test]
+fn a_class_c_road_grades_as_class_c_with_the_iri_its_psd_gives() {
+    use fullcar::road::{displacement_psd, fit_class, iri};
+    // On a road of slope PSD G_s = (2π n)² G_d (white for ISO 8608's w = 2), the golden car's
+    // suspension rate is Gaussian with σ² = ∫ G_s |H(2π v n)|² sinc²(π n B) dn (H its
+    // suspension's response to the road, written out here from its two equations; B the
+    // 250 mm moving average), and the IRI is its mean rectified value √(2/π) σ over v (m/m).
+    // Four 2 km roads: each mean scatters by a few per cent (a few hundred of the golden car's
+    // correlation lengths), the mean of four by about 2 %: tolerance 6 %.
+    let (k1, k2, c, mu) = (653.0, 63.3, 6.0, 0.15);
+    let v = 80.0 / 3.6;
+    let h = |omega: f64| {
+        use nalgebra::Complex;
+        let iw = Complex::new(0.0, omega);
+        let spring = k2 + c * iw;
+        let a11 = iw * iw + spring;
+        let a22 = mu * iw * iw + spring + k1;
+        let det = a11 * a22 - spring * spring;
+        ((spring - a11) * k1 / det).norm()
+    };
+    let gd0 = RoadClass::C.gd_n0();
+    let (lo, hi) = (0.01f64.ln(), 10f64.ln());
+    let steps = 100_000;
+    let variance: f64 = (0..steps)
+        .map(|i| {
+            let n = (lo + (i as f64 + 0.5) * (hi - lo) / steps as f64).exp();
+            let x = PI * n * 0.25;
+            let slope_psd = (2.0 * PI * N0).powi(2) * gd0;
+            slope_psd * (h(2.0 * PI * v * n) * x.sin() / x).powi(2) * n * (hi - lo) / steps as f64
+        })
+        .sum();
+    let expected = 1000.0 * (2.0 / PI).sqrt() * variance.sqrt();
+    let dx = 0.01;
+    let mut total = 0.0;
+    for seed in 0..4 {
+        let settings = Iso8608Settings {
+            seed,
+            components: 200,
+            ..Iso8608Settings::default()
+        };
+        let road = Iso8608::new(settings, 3.1, 2000.0).unwrap();
+        let heights: Vec<f64> = (0..200_000).map(|k| road.tracks(k as f64 * dx).0).collect();
+        total += iri(&heights, dx).unwrap() / 4.0;
+        let fit = fit_class(&displacement_psd(&heights, dx, 1 << 14), 0.0, 10.0).unwrap();
+        assert_eq!(fit.class, RoadClass::C, "seed {seed}: {fit:?}");
+        assert!((fit.waviness - 2.0).abs() < 0.15, "seed {seed}: {fit:?}");
+    }
+    eprintln!("IRI of class C: {total:.3} m/km, from its PSD {expected:.3}");
+    assert!(
+        (total / expected - 1.0).abs() < 0.06,
+        "{total} against {expected}"
+    );
+}

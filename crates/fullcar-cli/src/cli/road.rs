@@ -17,7 +17,7 @@ pub const EXAMPLES: &str = "Examples:
   fullcar road --road bump > bump.toml              # the settings of a bump, as a road file
   fullcar road --road iso8608 --road-set class=D --seed 3 --plot road_d
   fullcar road --road-file bump.toml --distance 20 --out profile.csv
-  fullcar road --road iso8608 --distance 2000 --psd psd  # its PSD against the ISO 8608 classes";
+  fullcar road --road iso8608 --distance 2000 --psd psd  # its PSD, ISO 8608 class and IRI";
 
 #[derive(Debug, Args)]
 pub struct RoadCommandArgs {
@@ -43,7 +43,8 @@ pub struct RoadCommandArgs {
     plot: Option<PathBuf>,
     /// Draw the displacement PSD of both tracks of the --distance of road (Welch, Hann
     /// segments) against the class lines of ISO 8608 to STEM.png and STEM.svg, with the data
-    /// as STEM.csv.
+    /// as STEM.csv, and grade each track: its ISO 8608 class and its IRI (as comments after
+    /// the road file printed).
     #[arg(long, value_name = "STEM")]
     psd: Option<PathBuf>,
 }
@@ -151,7 +152,10 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
         save_figure(&figure, &mut outputs, slot)?;
     }
     if args.psd.is_some() {
-        let psd = psd_figure(&spec, &heights, length)?;
+        let (psd, grades) = psd_figure(&spec, &heights, length)?;
+        for line in grades {
+            let _ = writeln!(text, "# {line}");
+        }
         if let Some(slot) = psd_csv {
             outputs.write(slot, |w| write_figure_csv(w, &psd))?;
         }
@@ -169,7 +173,15 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
 /// of an eighth of the road (at most 2¹⁶ samples, 655 m), averaged over 60 log-spaced bands
 /// from four segments' resolution to 10 cycles/m (where ISO 8608 stops; the 1 cm sampling
 /// reaches 50).
-fn psd_figure(spec: &RoadSpec, heights: &[[f64; 4]], length: f64) -> anyhow::Result<Figure> {
+///
+/// With it, each track's grade in words: the ISO 8608 class its PSD falls in (the `w = 2` line
+/// fitted over third octaves of the band ISO 8608 grades, 0.011 to 2.83 cycles/m, as far as
+/// the road's length resolves) and its International Roughness Index.
+fn psd_figure(
+    spec: &RoadSpec,
+    heights: &[[f64; 4]],
+    length: f64,
+) -> anyhow::Result<(Figure, Vec<String>)> {
     const DX: f64 = 0.01;
     if length < 2.0 {
         return Err(super::Usage(format!(
@@ -188,8 +200,30 @@ fn psd_figure(spec: &RoadSpec, heights: &[[f64; 4]], length: f64) -> anyhow::Res
         .collect();
     let n: Vec<f64> = edges.windows(2).map(|e| (e[0] * e[1]).sqrt()).collect();
     let track = |w: usize| -> Vec<f64> { heights.iter().map(|h| h[w]).collect() };
-    let right = fullcar::road::displacement_psd(&track(0), DX, segment).band_average(&edges);
-    let left = fullcar::road::displacement_psd(&track(1), DX, segment).band_average(&edges);
+    let welch = [0, 1].map(|w| fullcar::road::displacement_psd(&track(w), DX, segment));
+    let grades = [(0, "right track (r_1)"), (1, "left track (r_2)")]
+        .iter()
+        .map(|&(w, name)| {
+            let iri = fullcar::road::iri(&track(w), DX)
+                .map_or("–".to_string(), |i| format!("{} m/km", fullcar::significant(i, 3)));
+            match fullcar::road::fit_class(&welch[w], lowest, highest) {
+                Some(fit) => format!(
+                    "{name}: ISO 8608 class {} (Gd(n0) = {:.3e} m³ on the w = 2 line over {}-{} cycles/m; its own line w = {:.2}, Gd(n0) = {:.3e} m³), IRI {iri}",
+                    fit.class,
+                    fit.gd_n0,
+                    fullcar::significant(fit.band.0, 3),
+                    fullcar::significant(fit.band.1, 3),
+                    fit.waviness,
+                    fit.fitted_gd_n0,
+                ),
+                None => format!(
+                    "{name}: too short a road to grade by ISO 8608 (fewer than three third octaves of 0.011-2.83 cycles/m resolved), IRI {iri}"
+                ),
+            }
+        })
+        .collect();
+    let right = welch[0].band_average(&edges);
+    let left = welch[1].band_average(&edges);
     // The lowest bands may hold no wavenumber of the grid: left out.
     let kept: Vec<usize> = (0..n.len())
         .filter(|&i| right[i].is_finite() && left[i].is_finite())
@@ -207,38 +241,41 @@ fn psd_figure(spec: &RoadSpec, heights: &[[f64; 4]], length: f64) -> anyhow::Res
             )
         })
         .collect();
-    Ok(Figure {
-        name: "psd".into(),
-        title: format!(
-            "Road: {}: displacement PSD over {} m",
-            road_name(spec),
-            clean(length)
-        ),
-        x_label: "wavenumber n (cycles/m)".into(),
-        x_column: "n".into(),
-        x: n,
-        panels: vec![Panel {
-            guides,
-            log_y: true,
-            ..Panel::new(
-                "both tracks (Welch, Hann, averaged in bands) against the ISO 8608 class lines \
+    Ok((
+        Figure {
+            name: "psd".into(),
+            title: format!(
+                "Road: {}: displacement PSD over {} m",
+                road_name(spec),
+                clean(length)
+            ),
+            x_label: "wavenumber n (cycles/m)".into(),
+            x_column: "n".into(),
+            x: n,
+            panels: vec![Panel {
+                guides,
+                log_y: true,
+                ..Panel::new(
+                    "both tracks (Welch, Hann, averaged in bands) against the ISO 8608 class lines \
                  A-H, Gd(n0)(n/n0)^-2",
-                "displacement PSD Gd(n) (m³)",
-                vec![
-                    Series {
-                        label: "right track (r_1)".into(),
-                        column: "gd_right".into(),
-                        y: right,
-                    },
-                    Series {
-                        label: "left track (r_2)".into(),
-                        column: "gd_left".into(),
-                        y: left,
-                    },
-                ],
-            )
-        }],
-        log_x: true,
-        x2: None,
-    })
+                    "displacement PSD Gd(n) (m³)",
+                    vec![
+                        Series {
+                            label: "right track (r_1)".into(),
+                            column: "gd_right".into(),
+                            y: right,
+                        },
+                        Series {
+                            label: "left track (r_2)".into(),
+                            column: "gd_left".into(),
+                            y: left,
+                        },
+                    ],
+                )
+            }],
+            log_x: true,
+            x2: None,
+        },
+        grades,
+    ))
 }

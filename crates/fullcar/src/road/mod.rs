@@ -10,6 +10,7 @@ mod iso8608;
 mod measured;
 mod paper_sine;
 mod profiles;
+mod roughness;
 mod spec;
 mod spectrum;
 
@@ -20,6 +21,7 @@ pub use paper_sine::{PaperSine, SineSettings};
 pub use profiles::{
     BumpSettings, BumpShape, Obstacle, ObstacleKind, PotholeSettings, Side, StepSettings,
 };
+pub use roughness::{CLASS_BAND, ClassFit, IRI_BASE_LENGTH, IRI_SPEED, class_of, fit_class, iri};
 pub use spec::RoadSpec;
 pub use spectrum::{Welch, class_psd, displacement_psd};
 
