@@ -232,3 +232,122 @@ fn a_spectral_sweep_is_the_spectral_response_at_each_value() {
         assert!(!d.join("x.csv").exists());
     }
 }
+
+#[test]
+fn a_measured_profile_s_own_psd_gives_what_a_run_over_it_gives() {
+    // A 2 km profile (the generator's class C road with correlated tracks, written by `fullcar
+    // road` every 1 cm) as a measured CSV. The spectral response from its Welch estimate
+    // and one run over the same profile describe the same sample: they differ by how Welch
+    // smooths its periodogram over third octaves (the lightly damped modes read a few
+    // periodogram values in the run), measured at 1 % here; tolerance 5 %.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    fullcar(d)
+        .args([
+            "road",
+            "--road",
+            "iso8608",
+            "--road-set",
+            "components=300",
+            "--road-set",
+            "correlation=0.5",
+            "--distance",
+            "2000",
+            "--out",
+            "r.csv",
+        ])
+        .assert()
+        .success();
+    let (_, rows) = read_csv(&d.join("r.csv"));
+    let mut profile = String::from("distance,right,left\n");
+    for row in &rows {
+        profile.push_str(&format!("{},{},{}\n", row[0], row[1], row[2]));
+    }
+    std::fs::write(d.join("p.csv"), profile).unwrap();
+    // What `fullcar road --out` wrote reads back as the same profile (its front wheels').
+    let direct = fullcar(d)
+        .args([
+            "spectral",
+            "--road-csv",
+            "r.csv",
+            "--speed",
+            "10",
+            "--out",
+            "direct.csv",
+        ])
+        .output()
+        .unwrap();
+    assert!(direct.status.success(), "{direct:?}");
+    let output = fullcar(d)
+        .args([
+            "spectral",
+            "--road-csv",
+            "p.csv",
+            "--speed",
+            "10",
+            "--out",
+            "s.csv",
+        ])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    for track in ["right", "left"] {
+        assert!(
+            stderr.contains(&format!("the profile's {track} track: ISO 8608 class C (")),
+            "{stderr}"
+        );
+    }
+    fullcar(d)
+        .args([
+            "simulate",
+            "--road-csv",
+            "p.csv",
+            "--speed",
+            "10",
+            "--duration",
+            "190",
+            "--metrics",
+            "m.json",
+        ])
+        .assert()
+        .success();
+    let (sh, spec) = read_csv(&d.join("s.csv"));
+    assert_eq!(read_csv(&d.join("direct.csv")), (sh.clone(), spec.clone()));
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("m.json")).unwrap()).unwrap();
+    let run = [
+        ("a_wz_rms", metrics["comfort"]["seat_z"]["a_w_rms"].as_f64()),
+        ("a_wy_rms", metrics["comfort"]["seat_y"]["a_w_rms"].as_f64()),
+        (
+            "tyre_load_rms_w1",
+            metrics["road_holding"]["rms_dynamic_load_n"][0].as_f64(),
+        ),
+        (
+            "tyre_load_rms_w4",
+            metrics["road_holding"]["rms_dynamic_load_n"][3].as_f64(),
+        ),
+    ];
+    for (name, value) in run {
+        let value = value.unwrap();
+        let own = spec[0][column(&sh, name)];
+        assert!(
+            (own / value - 1.0).abs() < 0.05,
+            "{name}: spectral {own}, the run {value}"
+        );
+    }
+    // A profile too short for a PSD: one line, exit 2.
+    std::fs::write(
+        d.join("short.csv"),
+        "distance,right,left\n0,0,0\n1,0.01,0\n2,0,0\n",
+    )
+    .unwrap();
+    let output = fullcar(d)
+        .args(["spectral", "--road-csv", "short.csv"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2), "{output:?}");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("too short for its PSD"), "{stderr}");
+}

@@ -169,6 +169,36 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// A track graded in words: the ISO 8608 class of its PSD `welch` fitted over `lowest ..
+/// highest` (cycles/m, within the band the standard grades) and the IRI of its `heights`
+/// sampled every `dx` m.
+pub(super) fn grade(
+    name: &str,
+    heights: &[f64],
+    dx: f64,
+    welch: &fullcar::road::Welch,
+    lowest: f64,
+    highest: f64,
+) -> String {
+    let iri = fullcar::road::iri(heights, dx).map_or("–".to_string(), |i| {
+        format!("{} m/km", fullcar::significant(i, 3))
+    });
+    match fullcar::road::fit_class(welch, lowest, highest) {
+        Some(fit) => format!(
+            "{name}: ISO 8608 class {} (Gd(n0) = {:.3e} m³ on the w = 2 line over {}-{} cycles/m; its own line w = {:.2}, Gd(n0) = {:.3e} m³), IRI {iri}",
+            fit.class,
+            fit.gd_n0,
+            fullcar::significant(fit.band.0, 3),
+            fullcar::significant(fit.band.1, 3),
+            fit.waviness,
+            fit.fitted_gd_n0,
+        ),
+        None => format!(
+            "{name}: too short a road to grade by ISO 8608 (fewer than three third octaves of 0.011-2.83 cycles/m resolved), IRI {iri}"
+        ),
+    }
+}
+
 /// The displacement PSD of both tracks against the ISO 8608 class lines: Welch over segments
 /// of an eighth of the road (at most 2¹⁶ samples, 655 m), averaged over 60 log-spaced bands
 /// from four segments' resolution to 10 cycles/m (where ISO 8608 stops; the 1 cm sampling
@@ -203,24 +233,7 @@ fn psd_figure(
     let welch = [0, 1].map(|w| fullcar::road::displacement_psd(&track(w), DX, segment));
     let grades = [(0, "right track (r_1)"), (1, "left track (r_2)")]
         .iter()
-        .map(|&(w, name)| {
-            let iri = fullcar::road::iri(&track(w), DX)
-                .map_or("–".to_string(), |i| format!("{} m/km", fullcar::significant(i, 3)));
-            match fullcar::road::fit_class(&welch[w], lowest, highest) {
-                Some(fit) => format!(
-                    "{name}: ISO 8608 class {} (Gd(n0) = {:.3e} m³ on the w = 2 line over {}-{} cycles/m; its own line w = {:.2}, Gd(n0) = {:.3e} m³), IRI {iri}",
-                    fit.class,
-                    fit.gd_n0,
-                    fullcar::significant(fit.band.0, 3),
-                    fullcar::significant(fit.band.1, 3),
-                    fit.waviness,
-                    fit.fitted_gd_n0,
-                ),
-                None => format!(
-                    "{name}: too short a road to grade by ISO 8608 (fewer than three third octaves of 0.011-2.83 cycles/m resolved), IRI {iri}"
-                ),
-            }
-        })
+        .map(|&(w, name)| grade(name, &track(w), DX, &welch[w], lowest, highest))
         .collect();
     let right = welch[0].band_average(&edges);
     let left = welch[1].band_average(&edges);

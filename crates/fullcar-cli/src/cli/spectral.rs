@@ -7,9 +7,10 @@ use std::time::Instant;
 
 use clap::Args;
 use fullcar::analysis::{
-    SpectralResponse, SpectralSettings, TrackSpectrum, response_psds, spectral_response,
+    RoadSpectrum, SpectralResponse, SpectralSettings, TrackSpectrum, response_psds,
+    spectral_response,
 };
-use fullcar::road::RoadSpec;
+use fullcar::road::{BandSpectrum, RoadSpec};
 
 use super::{ModelArg, ModelArgs, RoadArgs, Usage};
 use crate::output::{Figure, OutputFiles, Panel, Series, quantity, save_figure, write_figure_csv};
@@ -18,7 +19,8 @@ pub const EXAMPLES: &str = "Examples:
   fullcar spectral                                          # Table 1 on ISO 8608 class C at 20 m/s
   fullcar spectral --road-set class=D --road-set correlation=0.5 --speed 25 --psd psd_d
   fullcar spectral --speeds 5:40:5 --out spectral.csv       # every r.m.s. against speed
-  fullcar spectral --control lqr --speeds 10,20,30          # the active suspension's closed loop";
+  fullcar spectral --control lqr --speeds 10,20,30          # the active suspension's closed loop
+  fullcar spectral --road-csv profile.csv --speeds 10,20    # a measured profile's own PSD";
 
 #[derive(Debug, Args)]
 pub struct SpectralArgs {
@@ -27,8 +29,9 @@ pub struct SpectralArgs {
     /// Which equations: the energy-consistent model, or the paper's as printed.
     #[arg(long = "model", value_name = "MODEL", value_enum, default_value_t = ModelArg::Energy)]
     model_variant: ModelArg,
-    /// The road: iso8608 (the only random road; its settings by --road-set: class, n_min,
-    /// n_max, correlation) [default: iso8608].
+    /// The road: iso8608 (its settings by --road-set: class, n_min, n_max, correlation,
+    /// coherence, track_width), or measured with --road-csv (its own PSD) [default: iso8608,
+    /// or measured with --road-csv].
     #[arg(long, value_name = "NAME")]
     road: Option<String>,
     /// A TOML road file instead (`type = "iso8608"`).
@@ -38,6 +41,11 @@ pub struct SpectralArgs {
     /// seed and components do not matter here.
     #[arg(long = "road-set", value_name = "KEY=VALUE")]
     road_set: Vec<String>,
+    /// The profile of a measured road: CSV with a header and columns distance, right, left
+    /// (m); the response is on its own PSD (Welch, in third octaves), graded by ISO 8608 and
+    /// its IRI.
+    #[arg(long, value_name = "FILE")]
+    road_csv: Option<PathBuf>,
     /// Speed v, m/s.
     #[arg(
         long,
@@ -98,12 +106,11 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
     let mut outputs = OutputFiles::new();
     args.model.declare_inputs(&mut outputs);
     let road = RoadArgs {
-        road: args
-            .road
-            .clone()
-            .or_else(|| args.road_file.is_none().then(|| "iso8608".to_string())),
+        road: args.road.clone().or_else(|| {
+            (args.road_file.is_none() && args.road_csv.is_none()).then(|| "iso8608".to_string())
+        }),
         road_file: args.road_file.clone(),
-        road_csv: None,
+        road_csv: args.road_csv.clone(),
         seed: None,
     };
     road.declare_inputs(&args.road_set, &mut outputs);
@@ -120,11 +127,36 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
-    let settings = match road.spec(&args.road_set)? {
-        RoadSpec::Iso8608(settings) => settings,
+    let spec = road.spec(&args.road_set)?;
+    let (spectrum, road_words): (RoadSpectrum, String) = match &spec {
+        RoadSpec::Iso8608(settings) => (
+            TrackSpectrum::iso8608(settings).into(),
+            format!(
+                "ISO 8608 class {} (n = {} to {} cycles/m, {})",
+                settings.class,
+                settings.n_min,
+                settings.n_max,
+                settings.tracks_in_words()
+            ),
+        ),
+        RoadSpec::Measured(profile) => {
+            let bands = BandSpectrum::of_profile(profile).map_err(fullcar::Error::from)?;
+            let (lo, hi) = bands.band();
+            let words = format!(
+                "the measured profile's own PSD ({} m, Welch in {} third octaves of n = {} to {} cycles/m)",
+                fullcar::significant(profile.length(), 4),
+                bands.edges.len() - 1,
+                fullcar::significant(lo, 3),
+                fullcar::significant(hi, 3)
+            );
+            for line in grades(profile, &bands) {
+                super::note_later(format!("fullcar spectral: {line}"));
+            }
+            (RoadSpectrum::Measured(std::sync::Arc::new(bands)), words)
+        }
         other => {
             return Err(Usage(format!(
-                "--road {} is not a random road: the spectral response is of ISO 8608 roads (--road iso8608); `fullcar simulate` runs any road",
+                "--road {} is not a random road: the spectral response is of ISO 8608 roads (--road iso8608) and measured profiles (--road-csv); `fullcar simulate` runs any road",
                 other.name()
             ))
             .into());
@@ -143,20 +175,19 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
-    super::warn_on_track_width(&RoadSpec::Iso8608(settings), &vehicle.params);
+    super::warn_on_track_width(&spec, &vehicle.params);
     let car = model.car;
     let speeds = match &args.speeds {
         Some(speeds) => speeds.0.clone(),
         None => vec![args.speed],
     };
-    let spectrum = TrackSpectrum::iso8608(&settings);
     let settings_at = |speed: f64| SpectralSettings {
         comfort: fullcar::analysis::ComfortSettings {
             k_z: args.k_z,
             k_y: args.k_y,
             window: None,
         },
-        ..SpectralSettings::new(speed, spectrum)
+        ..SpectralSettings::new(speed, spectrum.clone())
     };
     let start = Instant::now();
     let results: Vec<SpectralResponse> = speeds
@@ -180,7 +211,7 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
         })?;
     }
     if let Some((slot, _)) = &psd_csv {
-        let figure = psd_figure(&car, &settings_at(speeds[0]), &settings)?;
+        let figure = psd_figure(&car, &settings_at(speeds[0]), &road_words)?;
         outputs.write(*slot, |w| write_figure_csv(w, &figure.0))?;
         for (slot, _) in &psd_plots {
             save_figure(&figure.1, &mut outputs, *slot)?;
@@ -190,11 +221,7 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
     outputs.commit()?;
     writeln!(
         out,
-        "fullcar spectral: the linear car's stationary response on ISO 8608 class {} (n = {} to {} cycles/m, {}), {} speed{}, in {:.3} s",
-        settings.class,
-        settings.n_min,
-        settings.n_max,
-        settings.tracks_in_words(),
+        "fullcar spectral: the linear car's stationary response on {road_words}, {} speed{}, in {:.3} s",
         speeds.len(),
         if speeds.len() == 1 { "" } else { "s" },
         elapsed
@@ -245,14 +272,36 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Each track of a measured profile graded: its ISO 8608 class and its IRI, in words.
+fn grades(profile: &fullcar::road::Profile, bands: &BandSpectrum) -> Vec<String> {
+    let dx = bands.spacing;
+    let count = (profile.length() / dx).floor() as usize + 1;
+    let start = profile.distance()[0];
+    let (right, left): (Vec<f64>, Vec<f64>) = (0..count)
+        .map(|k| profile.tracks(start + k as f64 * dx))
+        .unzip();
+    let segment = (count / 8).clamp(256, 1 << 16);
+    // Graded from four segments' resolution, as `fullcar road --psd` grades.
+    let lowest = 4.0 / (segment as f64 * dx);
+    [("right track", right), ("left track", left)]
+        .into_iter()
+        .map(|(name, heights)| {
+            let welch = fullcar::road::displacement_psd(&heights, dx, segment);
+            let name = format!("the profile's {name}");
+            super::road::grade(&name, &heights, dx, &welch, lowest, f64::INFINITY)
+        })
+        .collect()
+}
+
 /// The PSDs at 400 log-spaced frequencies over the road's band: every output's (for the CSV)
 /// and the figure of the seat's accelerations and the tyres' loads.
 fn psd_figure(
     car: &fullcar::model::FullCar,
     settings: &SpectralSettings,
-    road: &fullcar::road::Iso8608Settings,
+    road_words: &str,
 ) -> anyhow::Result<(Figure, Figure)> {
-    let (lo, hi) = (settings.speed * road.n_min, settings.speed * road.n_max);
+    let (n_min, n_max) = settings.spectrum.band();
+    let (lo, hi) = (settings.speed * n_min, settings.speed * n_max);
     let frequencies =
         fullcar::analysis::log_frequencies(lo, hi, 400).map_err(fullcar::Error::from)?;
     let columns = response_psds(car, settings, &frequencies).map_err(fullcar::Error::from)?;
@@ -281,12 +330,7 @@ fn psd_figure(
     };
     let mut drawn = Figure {
         name: "psd".into(),
-        title: format!(
-            "Response PSDs at {} m/s on ISO 8608 class {} ({})",
-            settings.speed,
-            road.class,
-            road.tracks_in_words()
-        ),
+        title: format!("Response PSDs at {} m/s on {road_words}", settings.speed),
         x_label: "f (Hz)".into(),
         x_column: "f_hz".into(),
         x: frequencies,

@@ -53,7 +53,7 @@ pub use outputs::{
 pub use peaks::{Peak, ResponsePeaks, peaks};
 pub use run::{AnalysisError, Run, RunWarning, run, sampling_warnings, track_width_warning};
 pub use spectral::{
-    SpectralError, SpectralResponse, SpectralSettings, TrackSpectrum, response_psds,
+    RoadSpectrum, SpectralError, SpectralResponse, SpectralSettings, TrackSpectrum, response_psds,
     spectral_response, spectral_sweep,
 };
 pub use studies::{

@@ -25,7 +25,9 @@ use nalgebra::{Complex, SMatrix};
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
 use crate::numerics::{SEAT_WEIGHTINGS, Weighting};
-use crate::road::{Coherence, Iso8608Settings, N0, isotropic_correlation};
+use std::sync::Arc;
+
+use crate::road::{BandSpectrum, Coherence, Iso8608Settings, N0, isotropic_correlation};
 use crate::words::{Num, Setting, Vocabulary, display_with_plain_names};
 
 use super::ComfortSettings;
@@ -199,13 +201,105 @@ impl From<crate::model::ParamError> for SpectralError {
     }
 }
 
+/// A road as a spectrum: ISO 8608's model, or a measured profile's own estimate.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RoadSpectrum {
+    /// Two tracks of the ISO 8608 model's PSD and a coherence between them.
+    Iso8608(TrackSpectrum),
+    /// A measured profile's Welch estimates in third-octave bands
+    /// ([`crate::road::BandSpectrum::of_profile`]).
+    Measured(Arc<BandSpectrum>),
+}
+
+impl From<TrackSpectrum> for RoadSpectrum {
+    fn from(spectrum: TrackSpectrum) -> Self {
+        RoadSpectrum::Iso8608(spectrum)
+    }
+}
+
+impl RoadSpectrum {
+    /// The band of wavenumbers the road has, cycles/m.
+    pub fn band(&self) -> (f64, f64) {
+        match self {
+            RoadSpectrum::Iso8608(s) => (s.n_min, s.n_max),
+            RoadSpectrum::Measured(m) => m.band(),
+        }
+    }
+
+    /// `(G_RR, G_LL, G_RL)` at wavenumber `n`, m³.
+    fn at(&self, n: f64) -> (f64, f64, Complex<f64>) {
+        match self {
+            RoadSpectrum::Iso8608(s) => {
+                let g = s.gd(n);
+                (g, g, Complex::new(s.correlation_at(n) * g, 0.0))
+            }
+            RoadSpectrum::Measured(m) => m.at(n),
+        }
+    }
+
+    /// The edges of the pieces the integral starts from, in `ln f` at `speed`: four a decade
+    /// for the model's smooth PSD (each spans 78 % in f; the error estimate splits those
+    /// holding a peak or the rear wheels' ripple), the bands' own edges for a measured one
+    /// (its PSD is constant within a band and jumps between).
+    fn initial_pieces(&self, speed: f64) -> Vec<f64> {
+        match self {
+            RoadSpectrum::Iso8608(s) => {
+                let (a, b) = ((speed * s.n_min).ln(), (speed * s.n_max).ln());
+                let count = ((b - a) / std::f64::consts::LN_10 * 4.0).ceil().max(1.0) as usize;
+                even_edges(a, b, count)
+            }
+            RoadSpectrum::Measured(m) => m.edges.iter().map(|n| (speed * n).ln()).collect(),
+        }
+    }
+
+    fn check(&self) -> Result<(), SpectralError> {
+        match self {
+            RoadSpectrum::Iso8608(s) => s.check(),
+            RoadSpectrum::Measured(m) => {
+                let finite = m
+                    .right
+                    .iter()
+                    .chain(&m.left)
+                    .all(|g| g.is_finite() && *g >= 0.0)
+                    && m.cross.iter().all(|g| g.re.is_finite() && g.im.is_finite());
+                let increasing = m.edges.len() >= 2
+                    && m.edges
+                        .windows(2)
+                        .all(|e| e[0] > 0.0 && e[1] > e[0] && e[1].is_finite());
+                if finite && increasing {
+                    Ok(())
+                } else {
+                    Err(SpectralError::BadSpectrum {
+                        what: "measured spectrum",
+                        value: f64::NAN,
+                        allowed: "bands of increasing positive wavenumbers and finite, non-negative PSDs",
+                    })
+                }
+            }
+        }
+    }
+}
+
+/// `count` equal pieces' edges from `a` to `b` (`b` exactly).
+fn even_edges(a: f64, b: f64, count: usize) -> Vec<f64> {
+    (0..=count)
+        .map(|k| {
+            if k == count {
+                b
+            } else {
+                a + k as f64 * (b - a) / count as f64
+            }
+        })
+        .collect()
+}
+
 /// What is asked of a spectral response.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SpectralSettings {
     /// Speed, m/s.
     pub speed: f64,
     /// The road.
-    pub spectrum: TrackSpectrum,
+    pub spectrum: RoadSpectrum,
     /// The comfort factors of the total value `a_v`.
     pub comfort: ComfortSettings,
     /// Relative tolerance of every output's variance (default 1e-6).
@@ -214,10 +308,10 @@ pub struct SpectralSettings {
 
 impl SpectralSettings {
     /// At `speed` on `spectrum`, the comfort factors of the seat surface, tolerance 1e-6.
-    pub fn new(speed: f64, spectrum: TrackSpectrum) -> Self {
+    pub fn new(speed: f64, spectrum: impl Into<RoadSpectrum>) -> Self {
         Self {
             speed,
-            spectrum,
+            spectrum: spectrum.into(),
             comfort: ComfortSettings::default(),
             tolerance: 1e-6,
         }
@@ -279,13 +373,13 @@ struct Responses<'a> {
     car: &'a FullCar,
     outputs: Vec<(String, Output)>,
     tau: f64,
-    spectrum: TrackSpectrum,
+    spectrum: &'a RoadSpectrum,
     speed: f64,
 }
 
 impl<'a> Responses<'a> {
     /// The responses of `car` at the speed and on the road of `settings`, both checked.
-    fn new(car: &'a FullCar, settings: &SpectralSettings) -> Result<Self, SpectralError> {
+    fn new(car: &'a FullCar, settings: &'a SpectralSettings) -> Result<Self, SpectralError> {
         let v = settings.speed;
         if !(v > 0.0 && v <= 1e3) {
             return Err(SpectralError::BadSpeed(v));
@@ -295,7 +389,7 @@ impl<'a> Responses<'a> {
             car,
             outputs: outputs(car),
             tau: car.wheelbase() / v,
-            spectrum: settings.spectrum,
+            spectrum: &settings.spectrum,
             speed: v,
         })
     }
@@ -328,8 +422,9 @@ impl<'a> Responses<'a> {
             return;
         };
         let iw = Complex::new(0.0, omega);
-        let g = self.spectrum.gd(f / self.speed) / self.speed;
-        let rho = self.spectrum.correlation_at(f / self.speed);
+        // The road's spectra in time: G(f) = G_d(f/v) / v.
+        let (g_rr, g_ll, g_rl) = self.spectrum.at(f / self.speed);
+        let (g_rr, g_ll, g_rl) = (g_rr / self.speed, g_ll / self.speed, g_rl / self.speed);
         for (_, output) in &self.outputs {
             let phasor = |t: usize| -> Complex<f64> {
                 match *output {
@@ -351,7 +446,9 @@ impl<'a> Responses<'a> {
             };
             let (right, left) = (phasor(0), phasor(1));
             out.push(
-                g * (right.norm_sqr() + left.norm_sqr() + 2.0 * rho * (right * left.conj()).re),
+                g_rr * right.norm_sqr()
+                    + g_ll * left.norm_sqr()
+                    + 2.0 * (right * left.conj() * g_rl).re,
             );
         }
     }
@@ -428,14 +525,13 @@ pub(crate) struct Integral {
 /// The most intervals the adaptive integral may split the band into.
 const MAX_PIECES: usize = 20_000;
 
-/// Integrates `h(u)` (a vector per `u`) over `[a, b]` adaptively: each output's summed error
-/// estimate below `tolerance` of its integral (or of `floor`). Returns the integrals, their
+/// Integrates `h(u)` (a vector per `u`) adaptively from `edges[0]` to its last, starting from
+/// the pieces between consecutive `edges` (at least two, increasing): each output's summed
+/// error estimate below `tolerance` of its integral. Returns the integrals, their
 /// error estimates and the number of evaluations, or the worst output's index and relative
 /// error when `MAX_PIECES` is reached.
 pub(crate) fn integrate(
-    a: f64,
-    b: f64,
-    initial: usize,
+    edges: &[f64],
     tolerance: f64,
     h: &mut dyn FnMut(f64, &mut Vec<f64>),
 ) -> Result<Integral, (usize, f64)> {
@@ -478,18 +574,13 @@ pub(crate) fn integrate(
             error,
         }
     };
-    let step = (b - a) / initial.max(1) as f64;
-    let mut pieces: Vec<Piece> = (0..initial.max(1))
-        .map(|k| {
-            let lo = a + k as f64 * step;
-            let hi = if k + 1 == initial.max(1) {
-                b
-            } else {
-                lo + step
-            };
-            rule(lo, hi, &mut evaluations)
-        })
+    let mut pieces: Vec<Piece> = edges
+        .windows(2)
+        .map(|e| rule(e[0], e[1], &mut evaluations))
         .collect();
+    if pieces.is_empty() {
+        return Err((0, f64::NAN));
+    }
     loop {
         let outputs = pieces[0].value.len();
         let total: Vec<f64> = (0..outputs)
@@ -550,11 +641,9 @@ pub fn spectral_response(
 ) -> Result<SpectralResponse, SpectralError> {
     let responses = Responses::new(car, settings)?;
     let v = settings.speed;
-    let band = (v * settings.spectrum.n_min, v * settings.spectrum.n_max);
-    let (a, b) = (band.0.ln(), band.1.ln());
-    // Four pieces a decade to start with (each spans 78 % in f); the error estimate splits
-    // those holding a peak or the rear wheels' ripple.
-    let initial = ((b - a) / std::f64::consts::LN_10 * 4.0).ceil() as usize;
+    let (n_min, n_max) = settings.spectrum.band();
+    let band = (v * n_min, v * n_max);
+    let initial = settings.spectrum.initial_pieces(v);
     let tolerance = settings.tolerance.clamp(1e-13, 1e-2);
     let mut h = |u: f64, out: &mut Vec<f64>| {
         let f = u.exp();
@@ -565,7 +654,7 @@ pub fn spectral_response(
         values: variances,
         errors,
         evaluations,
-    } = integrate(a, b, initial, tolerance, &mut h).map_err(|(worst, error)| {
+    } = integrate(&initial, tolerance, &mut h).map_err(|(worst, error)| {
         SpectralError::NoConvergence {
             output: responses.outputs[worst].0.clone(),
             error,
@@ -652,7 +741,7 @@ pub fn spectral_sweep(
                 car,
                 &SpectralSettings {
                     speed: *speed,
-                    ..*settings
+                    ..settings.clone()
                 },
             )
         })
@@ -669,7 +758,8 @@ pub fn response_psds(
 ) -> Result<Vec<(String, Vec<f64>)>, SpectralError> {
     let responses = Responses::new(car, settings)?;
     let v = settings.speed;
-    let (lo, hi) = (v * settings.spectrum.n_min, v * settings.spectrum.n_max);
+    let (n_min, n_max) = settings.spectrum.band();
+    let (lo, hi) = (v * n_min, v * n_max);
     let mut columns: Vec<(String, Vec<f64>)> = responses
         .outputs
         .iter()
@@ -713,7 +803,7 @@ mod tests {
             values,
             evaluations,
             ..
-        } = integrate(0.0, 1.0, 8, 1e-10, &mut h).unwrap();
+        } = integrate(&even_edges(0.0, 1.0, 8), 1e-10, &mut h).unwrap();
         let lorentz = ((1.0 - x0) / g).atan() + (x0 / g).atan();
         let ripple = (40.0f64).sin() / 40.0 + 1.0;
         assert!(
@@ -753,9 +843,13 @@ mod tests {
             out.clear();
             out.push(2.0 * s0 * gain(omega) * omega);
         };
-        let values = integrate((1e-4f64).ln(), (1e5f64).ln(), 90, 1e-10, &mut h)
-            .unwrap()
-            .values;
+        let values = integrate(
+            &even_edges((1e-4f64).ln(), (1e5f64).ln(), 90),
+            1e-10,
+            &mut h,
+        )
+        .unwrap()
+        .values;
         let closed = std::f64::consts::PI * s0 * (ks * ks * (ms + mu) / cs + cs * kt) / (ms * ms);
         assert!(
             (values[0] - closed).abs() < 1e-8 * closed,
@@ -770,6 +864,6 @@ mod tests {
             out.clear();
             out.push(f64::NAN);
         };
-        assert!(integrate(0.0, 1.0, 4, 1e-8, &mut h).is_err());
+        assert!(integrate(&even_edges(0.0, 1.0, 4), 1e-8, &mut h).is_err());
     }
 }

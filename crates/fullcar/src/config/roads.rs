@@ -285,8 +285,13 @@ pub fn road_to_toml(spec: &RoadSpec, profile: Option<&Path>) -> String {
     text
 }
 
+/// The header of the heights `fullcar road --out` writes, which a profile may have instead of
+/// three columns.
+pub const ROAD_COLUMNS: [&str; 5] = ["x", "r_1", "r_2", "r_3", "r_4"];
+
 /// Reads a measured profile: a CSV with a header and three columns, distance (m), right track
-/// height (m), left track height (m). Errors name the file and line.
+/// height (m), left track height (m), or the five `fullcar road --out` writes
+/// ([`ROAD_COLUMNS`]: the front wheels' are the tracks). Errors name the file and line.
 pub fn read_profile_csv(path: &Path) -> Result<Profile, ConfigError> {
     let origin = path.display().to_string();
     let line_error = |line: usize, message: String| ConfigError::ProfileLine {
@@ -298,17 +303,35 @@ pub fn read_profile_csv(path: &Path) -> Result<Profile, ConfigError> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_reader(text.as_bytes());
+    // The heights `fullcar road --out` writes under the four wheels read back as the front
+    // wheels' two tracks (the rear ones are the same tracks a wheelbase later).
+    let written_by_road = reader
+        .headers()
+        .is_ok_and(|h| h.iter().eq(ROAD_COLUMNS.iter().copied()));
+    let columns = if written_by_road {
+        ROAD_COLUMNS.len()
+    } else {
+        3
+    };
     let (mut distance, mut right, mut left) = (Vec::new(), Vec::new(), Vec::new());
     for (row, record) in reader.records().enumerate() {
         let line = row + 2;
         let record = record.map_err(|e| line_error(line, e.to_string()))?;
-        if record.len() != 3 {
+        if record.len() != columns {
             return Err(line_error(
                 line,
-                format!(
-                    "expected 3 columns (distance, right, left), found {}",
-                    record.len()
-                ),
+                if written_by_road {
+                    format!(
+                        "expected the {} columns of its header, found {}",
+                        columns,
+                        record.len()
+                    )
+                } else {
+                    format!(
+                        "expected 3 columns (distance, right, left), found {}",
+                        record.len()
+                    )
+                },
             ));
         }
         let mut values = [0.0; 3];

@@ -23,7 +23,10 @@ pub use profiles::{
 };
 pub use roughness::{CLASS_BAND, ClassFit, IRI_BASE_LENGTH, IRI_SPEED, class_of, fit_class, iri};
 pub use spec::RoadSpec;
-pub use spectrum::{Welch, class_psd, displacement_psd};
+pub use spectrum::{
+    BandSpectrum, MIN_SPECTRUM_SAMPLES, TrackSpectra, Welch, class_psd, displacement_psd,
+    track_spectra,
+};
 
 /// The largest road height or amplitude a road may have, m: far beyond any road, small enough
 /// that the responses stay finite.
@@ -95,6 +98,16 @@ pub enum RoadError {
     /// Fewer than two samples.
     #[error("a measured profile needs at least two rows, found {0}")]
     ProfileTooShort(usize),
+    /// A measured profile too short, or too coarse, for its PSD.
+    #[error(
+        "a measured profile of {samples} samples {spacing} m apart is too short for its PSD: it needs at least {MIN_SPECTRUM_SAMPLES} samples at most 1 m apart"
+    )]
+    ProfileTooShortForSpectrum {
+        /// Its samples at its mean spacing.
+        samples: usize,
+        /// Its mean spacing, m.
+        spacing: crate::Num,
+    },
     /// A sample that is not a number within bounds.
     #[error("sample {sample}: distances must be within ±1e6 m and heights within ±10 m")]
     ProfileNotFinite {
