@@ -49,6 +49,7 @@ fn one_parameter_agrees_with_the_best_of_a_fine_sweep() {
         iterations: 15,
         seed: 3,
         time_domain: true,
+        seeds: Vec::new(),
     };
     let optimum = optimise(&settings).unwrap();
     let grid: Vec<f64> = (0..=350).map(|k| 500.0 + 10.0 * k as f64).collect();
@@ -108,6 +109,7 @@ fn constraints_hold_at_the_optimum_when_run_again() {
         iterations: 10,
         seed: 5,
         time_domain: true,
+        seeds: Vec::new(),
     };
     let optimum = optimise(&settings).unwrap();
     assert!(optimum.best.feasible(), "{:?}", optimum.best);
@@ -213,6 +215,7 @@ fn the_front_over_the_damping_is_the_trade_off_between_its_two_minima() {
         iterations: 1,
         seed: 1,
         time_domain: true,
+        seeds: Vec::new(),
     };
     let front = fullcar::analysis::pareto_front(&settings, 8).unwrap();
     assert_eq!(front.designs.len(), 8);
@@ -298,6 +301,7 @@ fn a_search_never_returns_a_car_worse_than_the_base_within_its_bounds() {
             iterations: 1,
             seed,
             time_domain: true,
+            seeds: Vec::new(),
         };
         let optimum = optimise(&settings).unwrap();
         assert!(optimum.base_within_bounds);
@@ -358,6 +362,7 @@ fn progress_counts_every_design_once_and_changes_nothing() {
         iterations: 3,
         seed: 3,
         time_domain: true,
+        seeds: Vec::new(),
     };
     let count = AtomicUsize::new(0);
     let counted = fullcar::analysis::optimise_with_progress(&settings, &|n| {
@@ -380,4 +385,41 @@ fn progress_counts_every_design_once_and_changes_nothing() {
         6,
         "the grid's designs and the base car"
     );
+}
+
+#[test]
+fn over_several_roads_a_design_is_judged_on_their_mean() {
+    // Judged on seeds 1 and 2, a design's objective is the mean of its objective on each road
+    // alone (`check_on_seeds` runs them one by one); rounding only.
+    use fullcar::analysis::check_on_seeds;
+    let settings = OptimiseSettings {
+        base: base(),
+        speeds: vec![20.0],
+        variables: vec![Variable {
+            name: "c_wz".into(),
+            lo: 500.0,
+            hi: 4000.0,
+        }],
+        objective: "max_abs_r_dz_ddot".into(),
+        constraints: vec![],
+        particles: 4,
+        iterations: 1,
+        seed: 3,
+        time_domain: true,
+        seeds: vec![1, 2],
+    };
+    let optimum = optimise(&settings).unwrap();
+    let check = check_on_seeds(&settings, &optimum.best.x, &[1, 2]).unwrap();
+    assert!(
+        (check.best.0 - optimum.best.objective).abs() <= 1e-12 * optimum.best.objective,
+        "{check:?} against {}",
+        optimum.best.objective
+    );
+    assert!(
+        (check.base.0 - optimum.base.objective).abs() <= 1e-12 * optimum.base.objective,
+        "{check:?} against {}",
+        optimum.base.objective
+    );
+    // Two roads differ: the standard error is not zero.
+    assert!(check.best.1 > 0.0, "{check:?}");
 }

@@ -152,6 +152,7 @@ fn designs_on_a_random_road_are_judged_on_its_statistics_when_they_can_be() {
         iterations: 4,
         seed: 1,
         time_domain: false,
+        seeds: Vec::new(),
     };
     let linear = settings("a_wz_rms", Default::default());
     assert!(judged_spectrally(&linear));

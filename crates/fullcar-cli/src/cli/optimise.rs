@@ -70,6 +70,20 @@ pub struct OptimiseArgs {
         allow_hyphen_values = true
     )]
     duration: f64,
+    /// Length of road for each run instead of --duration, m: each run lasts distance / v.
+    #[arg(
+        long,
+        value_name = "M",
+        conflicts_with = "duration",
+        allow_hyphen_values = true
+    )]
+    distance: Option<f64>,
+    /// With --road iso8608, for designs judged in the time domain (a nonlinear car, a peak
+    /// column): judge each on this many random roads (seeds --seed, --seed+1, …), every column
+    /// their mean; the optimum is then checked on as many roads (at least 4) it was not tuned
+    /// on.
+    #[arg(long, default_value_t = 1, value_name = "N", allow_hyphen_values = true, value_parser = super::whole_u64)]
+    seeds: u64,
     /// Particles of the swarm.
     #[arg(long, default_value_t = 16, value_name = "N", value_parser = super::whole_usize_parser, conflicts_with = "pareto")]
     particles: usize,
@@ -124,14 +138,24 @@ fn judged_line(settings: &OptimiseSettings) -> Option<String> {
             "  designs judged on the road's statistics: the linear car's stationary response on ISO 8608 class {} (exact, no seed)",
             road.class
         )),
-        RoadSpec::Iso8608(road) => Some(format!(
-            "  designs judged on one sample of the random road (seed {}, {} s a run): a peak column or a nonlinear car has no stationary response here; longer runs (--duration) sample it better",
-            road.seed,
-            match settings.base.length {
-                fullcar::analysis::RunLength::Duration(d) => d,
-                fullcar::analysis::RunLength::Distance(x) => x / settings.speeds[0],
-            }
-        )),
+        RoadSpec::Iso8608(road) => {
+            let length = match settings.base.length {
+                fullcar::analysis::RunLength::Duration(d) => format!("{} s", fullcar::Num(d)),
+                fullcar::analysis::RunLength::Distance(x) => format!("{} m", fullcar::Num(x)),
+            };
+            Some(match settings.seeds.as_slice() {
+                [] | [_] => format!(
+                    "  designs judged on one sample of the random road (seed {}, {length} a run): a peak column or a nonlinear car has no stationary response here; more roads (--seeds) and longer ones (--distance) sample it better",
+                    settings.seeds.first().copied().unwrap_or(road.seed),
+                ),
+                seeds => format!(
+                    "  designs judged in the time domain on the mean over {} random roads (seeds {} to {}, {length} a run)",
+                    seeds.len(),
+                    seeds[0],
+                    seeds[seeds.len() - 1]
+                ),
+            })
+        }
         _ => None,
     }
 }
@@ -265,7 +289,10 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
             nonlinear: vehicle.nonlinear.clone(),
             road: args.road.spec(&args.run.road_set)?,
             speed: speeds[0],
-            length: RunLength::Duration(args.duration),
+            length: match args.distance {
+                Some(distance) => RunLength::Distance(distance),
+                None => RunLength::Duration(args.duration),
+            },
             dt: args.run.dt,
             method: args.run.method.into(),
             variant: args.run.model.into(),
@@ -280,6 +307,21 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         iterations: args.iterations,
         seed: args.search_seed,
         time_domain: false,
+        seeds: Vec::new(),
+    };
+    let road_seed = settings.base.road.seed();
+    let settings = match (road_seed, args.seeds) {
+        (_, 1) => settings,
+        (None, _) => {
+            return Err(Usage(
+                "--seeds needs a random road (--road iso8608): other roads have no seed".into(),
+            )
+            .into());
+        }
+        (Some(first), n) => OptimiseSettings {
+            seeds: fullcar::analysis::seed_range(first, n).map_err(fullcar::Error::from)?,
+            ..settings
+        },
     };
     if args.pareto {
         let dimensions = settings.variables.len();
@@ -299,6 +341,23 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     progress.finish();
     let elapsed = start.elapsed().as_secs_f64();
     warn_if_undersampled(&settings);
+    // A search judged in the time domain on a random road, checked on roads it did not see.
+    let unseen = match settings.base.road.seed() {
+        Some(first) if !fullcar::analysis::judged_spectrally(&settings) => {
+            let tuned = settings.seeds.len().max(1) as u64;
+            let seeds = first
+                .checked_add(tuned)
+                .and_then(|start| fullcar::analysis::seed_range(start, tuned.max(4)).ok());
+            match seeds {
+                Some(seeds) => Some(
+                    fullcar::analysis::check_on_seeds(&settings, &optimum.best.x, &seeds)
+                        .map_err(worded)?,
+                ),
+                None => None,
+            }
+        }
+        _ => None,
+    };
 
     let best_vehicle = Vehicle {
         params: optimum.params.clone(),
@@ -374,6 +433,25 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     )?;
     if let Some(line) = judged_line(&settings) {
         writeln!(out, "{line}")?;
+    }
+    if let Some(check) = &unseen {
+        let shown = |(mean, se): (f64, f64)| {
+            format!(
+                "{} ± {}",
+                fullcar::Num(fullcar::significant(mean, 4)),
+                fullcar::Num(fullcar::significant(se, 2))
+            )
+        };
+        writeln!(
+            out,
+            "  on {} roads it was not tuned on (seeds {} to {}): {} = {} (the base car {}; mean ± standard error)",
+            check.seeds.len(),
+            check.seeds[0],
+            check.seeds[check.seeds.len() - 1],
+            settings.objective,
+            shown(check.best),
+            shown(check.base)
+        )?;
     }
     for (v, (x, base)) in settings
         .variables

@@ -69,6 +69,9 @@ pub struct OptimiseSettings {
     /// Judge every design by runs in the time domain even where its stationary response would
     /// do ([`judged_spectrally`]); `false`: on the road's statistics where they can be.
     pub time_domain: bool,
+    /// The random road's seeds a design judged in the time domain runs on: every column is
+    /// its mean over them (empty: the road's own seed alone).
+    pub seeds: Vec<u64>,
 }
 
 /// Why an optimisation cannot be set up.
@@ -208,7 +211,7 @@ struct Problem<'a> {
     settings: &'a OptimiseSettings,
     scale: f64,
     log: &'a Log,
-    road: Option<&'a dyn Road>,
+    roads: Option<&'a [Box<dyn Road>]>,
     progress: &'a (dyn Fn(usize) + Sync),
     /// The designs judged on their spectral response ([`judged_spectrally`]).
     spectral: bool,
@@ -249,12 +252,13 @@ pub fn judged_spectrally(settings: &OptimiseSettings) -> bool {
 }
 
 /// The columns of one design at each operating speed: its spectral response when
-/// [`judged_spectrally`], else a sweep over the speeds, on `road` when the road was built once
-/// for all designs (it is, unless the design varies the wheelbase).
+/// [`judged_spectrally`], else a sweep over the speeds on each seed's road, averaged over the
+/// seeds, on `roads` (one a seed) when they were built once for all designs (they are, unless
+/// the design varies the wheelbase).
 fn runs_of(
     settings: &OptimiseSettings,
     x: &[f64],
-    road: Option<&dyn Road>,
+    roads: Option<&[Box<dyn Road>]>,
     spectral: bool,
 ) -> Result<Vec<Vec<(String, f64)>>, SweepError> {
     let mut base = settings.base.clone();
@@ -285,14 +289,60 @@ fn runs_of(
             })
             .collect());
     }
-    let road = road.filter(|_| {
+    let same_wheelbase = {
         let wheelbase = |p: &crate::model::Params| p.a + p.b;
         wheelbase(&base.params) == wheelbase(&settings.base.params)
-    });
-    Ok(sweep_on(&base, "speed", &settings.speeds, &|_| {}, road)?
+    };
+    let seeds = seeds_of(settings);
+    let mut per_seed = Vec::with_capacity(seeds.len());
+    for (k, seed) in seeds.iter().enumerate() {
+        let mut on = base.clone();
+        if let Some(seed) = seed {
+            on.road = on.road.with_seed(*seed)?;
+        }
+        let road = roads
+            .filter(|_| same_wheelbase)
+            .map(|roads| roads[k].as_ref());
+        let runs: Vec<Vec<(String, f64)>> =
+            sweep_on(&on, "speed", &settings.speeds, &|_| {}, road)?
+                .iter()
+                .map(|s| s.columns())
+                .collect();
+        per_seed.push(runs);
+    }
+    Ok(mean_over_seeds(per_seed))
+}
+
+/// The seeds a design runs on: each of [`OptimiseSettings::seeds`], or the road's own.
+fn seeds_of(settings: &OptimiseSettings) -> Vec<Option<u64>> {
+    if settings.seeds.is_empty() {
+        vec![None]
+    } else {
+        settings.seeds.iter().copied().map(Some).collect()
+    }
+}
+
+/// Each speed's columns averaged over the seeds' runs (one seed: its own).
+fn mean_over_seeds(mut per_seed: Vec<Vec<Vec<(String, f64)>>>) -> Vec<Vec<(String, f64)>> {
+    if per_seed.len() == 1 {
+        return per_seed.pop().unwrap_or_default();
+    }
+    let n = per_seed.len() as f64;
+    let first = &per_seed[0];
+    first
         .iter()
-        .map(|s| s.columns())
-        .collect())
+        .enumerate()
+        .map(|(speed, columns)| {
+            columns
+                .iter()
+                .enumerate()
+                .map(|(c, (name, _))| {
+                    let sum: f64 = per_seed.iter().map(|runs| runs[speed][c].1).sum();
+                    (name.clone(), sum / n)
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// A column of one speed's results (NaN if there is no such column).
@@ -347,10 +397,10 @@ fn evaluate_runs(
 fn evaluate(
     settings: &OptimiseSettings,
     x: &[f64],
-    road: Option<&dyn Road>,
+    roads: Option<&[Box<dyn Road>]>,
     spectral: bool,
 ) -> Result<Evaluation, SweepError> {
-    let runs = runs_of(settings, x, road, spectral)?;
+    let runs = runs_of(settings, x, roads, spectral)?;
     Ok(evaluate_runs(settings, x, &runs))
 }
 
@@ -361,7 +411,7 @@ impl CostFunction for Problem<'_> {
     fn cost(&self, x: &Vec<f64>) -> Result<f64, argmin::core::Error> {
         // The swarm keeps to the bounds, which were checked valid at both ends; a design whose
         // run cannot be made (a step too long for it, say) costs infinity.
-        let cost = match evaluate(self.settings, x, self.road, self.spectral) {
+        let cost = match evaluate(self.settings, x, self.roads, self.spectral) {
             Ok(e) => penalised(&e, &self.settings.constraints, self.scale),
             Err(_) => f64::INFINITY,
         };
@@ -397,7 +447,8 @@ fn check_work(settings: &OptimiseSettings, evaluations: f64) -> Result<(), Optim
         super::sweep::RunLength::Duration(d) => d / dt + 1.0,
         super::sweep::RunLength::Distance(x) => x / speed.abs().max(1e-3) / dt + 1.0,
     };
-    let per_evaluation: f64 = settings.speeds.iter().map(|&v| per_run(v)).sum();
+    let per_evaluation: f64 =
+        settings.speeds.iter().map(|&v| per_run(v)).sum::<f64>() * seeds_of(settings).len() as f64;
     let work = per_evaluation * evaluations;
     if work.is_nan() || work > MAX_SEARCH_SAMPLES {
         return Err(OptimiseError::TooMuchWork {
@@ -488,8 +539,9 @@ fn base_values(settings: &OptimiseSettings) -> Vec<f64> {
     settings.variables.iter().map(|v| value(&v.name)).collect()
 }
 
-/// The road, built once for the base car's wheelbase and the longest run.
-fn build_road(settings: &OptimiseSettings) -> Result<Box<dyn Road>, OptimiseError> {
+/// The roads, one a seed ([`seeds_of`]), built once for the base car's wheelbase and the
+/// longest run.
+fn build_roads(settings: &OptimiseSettings) -> Result<Vec<Box<dyn Road>>, OptimiseError> {
     let extent = match settings.base.length {
         super::RunLength::Duration(d) => {
             settings.speeds.iter().fold(0.0, |m: f64, v| m.max(*v)) * d
@@ -497,11 +549,60 @@ fn build_road(settings: &OptimiseSettings) -> Result<Box<dyn Road>, OptimiseErro
         super::RunLength::Distance(d) => d,
     };
     let wheelbase = settings.base.params.a + settings.base.params.b;
-    settings
-        .base
-        .road
-        .build(wheelbase, extent)
-        .map_err(|e| OptimiseError::Sweep(e.into()))
+    let failed = |e: crate::road::RoadError| OptimiseError::Sweep(e.into());
+    seeds_of(settings)
+        .iter()
+        .map(|seed| {
+            let spec = match seed {
+                Some(seed) => settings.base.road.with_seed(*seed).map_err(failed)?,
+                None => settings.base.road.clone(),
+            };
+            spec.build(wheelbase, extent).map_err(failed)
+        })
+        .collect()
+}
+
+/// The optimum and the base car on random roads a search did not see.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeedCheck {
+    /// The roads' seeds.
+    pub seeds: Vec<u64>,
+    /// The optimum's objective on each road: mean and standard error of the mean.
+    pub best: (f64, f64),
+    /// The base car's.
+    pub base: (f64, f64),
+}
+
+/// Runs the design `x` (the optimum's values of `settings`' variables) and the base car on
+/// each of `seeds`' roads alone, in parallel: their objective's mean and standard error over
+/// the roads. For a search judged in the time domain on a random road, roads it was not tuned
+/// on tell whether the optimum is the road's or the sample's.
+pub fn check_on_seeds(
+    settings: &OptimiseSettings,
+    x: &[f64],
+    seeds: &[u64],
+) -> Result<SeedCheck, OptimiseError> {
+    use rayon::prelude::*;
+    let objective = |settings: &OptimiseSettings, x: &[f64], seed: u64| {
+        let on = OptimiseSettings {
+            seeds: vec![seed],
+            ..settings.clone()
+        };
+        evaluate(&on, x, None, false).map(|e| e.objective)
+    };
+    let base = base_settings(settings);
+    let values: Vec<(f64, f64)> = seeds
+        .par_iter()
+        .map(|&seed| Ok((objective(settings, x, seed)?, objective(&base, &[], seed)?)))
+        .collect::<Result<_, SweepError>>()
+        .map_err(OptimiseError::Sweep)?;
+    let rows: Vec<Vec<f64>> = values.iter().map(|(b, a)| vec![*b, *a]).collect();
+    let stats = super::ensemble_statistics(&rows);
+    Ok(SeedCheck {
+        seeds: seeds.to_vec(),
+        best: (stats[0][0], stats[0][2]),
+        base: (stats[1][0], stats[1][2]),
+    })
 }
 
 /// The base car as given, with no variable set.
@@ -537,10 +638,15 @@ pub fn optimise_with_progress(
     check_work(settings, evaluations)?;
     let base_x = base_values(settings);
     let base_settings = base_settings(settings);
-    let road = build_road(settings)?;
-    let road: Option<&dyn Road> = Some(road.as_ref());
     let spectral = judged_spectrally(settings);
-    let base = evaluate(&base_settings, &[], road, spectral).map_err(OptimiseError::Sweep)?;
+    // Seedless and exact, the spectral objective needs no road.
+    let built = if spectral {
+        Vec::new()
+    } else {
+        build_roads(settings)?
+    };
+    let roads = (!spectral).then_some(built.as_slice());
+    let base = evaluate(&base_settings, &[], roads, spectral).map_err(OptimiseError::Sweep)?;
     progress(1);
     let base = Evaluation { x: base_x, ..base };
     let scale = base.objective.abs().max(1e-12);
@@ -549,7 +655,7 @@ pub fn optimise_with_progress(
         settings,
         scale,
         log: &log,
-        road,
+        roads,
         progress,
         spectral,
     };
@@ -566,7 +672,7 @@ pub fn optimise_with_progress(
         .get_best_param()
         .map(|p| p.position.clone())
         .ok_or_else(|| OptimiseError::Search("no design was evaluated".into()))?;
-    let found = evaluate(settings, &position, road, spectral).map_err(OptimiseError::Sweep)?;
+    let found = evaluate(settings, &position, roads, spectral).map_err(OptimiseError::Sweep)?;
     // The base car is a design too: if it lies within the bounds, meets the constraints and is
     // better than what the swarm found, it is the optimum (a search never saves a car worse
     // than the one it started from).
@@ -701,11 +807,15 @@ pub fn pareto_front_with_progress(
             x
         })
         .collect();
-    let road = build_road(settings)?;
-    let road: Option<&dyn Road> = Some(road.as_ref());
     let spectral = judged_spectrally(settings);
+    let built = if spectral {
+        Vec::new()
+    } else {
+        build_roads(settings)?
+    };
+    let roads = (!spectral).then_some(built.as_slice());
     let design = |settings: &OptimiseSettings, x: &[f64]| -> Result<Design, SweepError> {
-        let runs = runs_of(settings, x, road, spectral)?;
+        let runs = runs_of(settings, x, roads, spectral)?;
         let evaluation = evaluate_runs(settings, x, &runs);
         let road_holding = ROAD_HOLDING.iter().map(|c| averaged(&runs, c)).sum::<f64>()
             / ROAD_HOLDING.len() as f64;
