@@ -396,11 +396,11 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
         })?;
     }
     if let (Some(slots), Some(dir)) = (&report_files, &args.report) {
-        let rows = design_rows(args, &vehicle, &best_vehicle)?;
+        let (comparison, rows) = design_rows(args, &vehicle, &best_vehicle)?;
         write_report(
             &mut outputs,
             slots,
-            &rows,
+            (&comparison, &rows),
             &settings,
             &optimum,
             &best_vehicle,
@@ -576,15 +576,51 @@ fn design_rows(
     args: &OptimiseArgs,
     base: &Vehicle,
     best: &Vehicle,
-) -> anyhow::Result<Vec<DesignRow>> {
+) -> anyhow::Result<(fullcar::analysis::DesignComparison, Vec<DesignRow>)> {
+    // The roads after those the search ran on: none of them tuned the optimum.
+    let first = args
+        .road
+        .seed
+        .unwrap_or(0)
+        .saturating_add(args.seeds.max(1));
     let settings = fullcar::analysis::DesignComparison {
         variant: args.run.model.into(),
-        seed: args.road.seed.unwrap_or(0),
+        seeds: fullcar::analysis::seed_range(first, fullcar::analysis::REPORT_SEEDS)
+            .map_err(fullcar::Error::from)?,
+        distance: fullcar::analysis::REPORT_DISTANCE,
         duration: args.duration,
         dt: args.run.dt,
         comfort: args.comfort.settings(),
     };
-    Ok(fullcar::analysis::compare_designs(base, best, &settings).map_err(fullcar::Error::from)?)
+    let rows =
+        fullcar::analysis::compare_designs(base, best, &settings).map_err(fullcar::Error::from)?;
+    Ok((settings, rows))
+}
+
+/// The metrics of the report's CSV, in order (each with its `_se`).
+const REPORT_METRICS: [&str; 8] = [
+    "a_wz_rms",
+    "a_v",
+    "vdv_z",
+    "tyre_load_rms",
+    "worst_unloading",
+    "peak_travel",
+    "actuator_force_rms",
+    "actuator_power_mean",
+];
+
+/// An estimate for the report's table: its mean, and `± se` (two digits) when it is over
+/// several runs.
+fn estimated(value: fullcar::analysis::Estimate, scale: f64) -> String {
+    if value.se > 0.0 {
+        format!(
+            "{} ± {}",
+            cell(value.mean, scale),
+            fullcar::Num(fullcar::significant(value.se * scale, 2))
+        )
+    } else {
+        cell(value.mean, scale)
+    }
 }
 
 /// A number for the report's table: six significant digits, `–` for none.
@@ -600,7 +636,7 @@ fn cell(value: f64, scale: f64) -> String {
 fn write_report(
     outputs: &mut OutputFiles,
     slots: &[crate::output::Slot],
-    rows: &[DesignRow],
+    (comparison, rows): (&fullcar::analysis::DesignComparison, &[DesignRow]),
     settings: &OptimiseSettings,
     optimum: &fullcar::analysis::Optimum,
     best: &Vehicle,
@@ -612,7 +648,8 @@ fn write_report(
         r
     };
     let base_of = |road: &str| rows.iter().find(|r| r.road == road);
-    let change = |value: f64, base: f64| {
+    let change = |value: fullcar::analysis::Estimate, base: fullcar::analysis::Estimate| {
+        let (value, base) = (value.mean, base.mean);
         if base > 0.0 && value.is_finite() {
             format!(" ({:+.0} %)", 100.0 * (value / base - 1.0))
         } else {
@@ -627,8 +664,11 @@ fn write_report(
          Its file is `best.toml` (`fullcar simulate --config best.toml`). Skyhook is the base car \
          with clipped skyhook dampers (300 to 3000 N·s/m, gain 3000 N·s/m), LQR the base car with \
          an active suspension at the default weights (`fullcar params --list`). Every car runs \
-         6.25 s or `--duration` at 20 m/s with the exact method; the base car is Table 1 and any \
-         `--config`/`--set` given.\n\n",
+         at 20 m/s with the exact method: on the sine one run of {} s (`--duration`); on class C \
+         {} roads of {} m each (seeds {} to {}, which the search did not run on; {} cosines), \
+         the mean ± its standard error, and for the linear designs the exact stationary r.m.s. \
+         (`fullcar spectral`) in brackets. The base car is Table 1 and any `--config`/`--set` \
+         given.\n\n",
         settings.objective,
         settings
             .speeds
@@ -642,7 +682,13 @@ fn write_report(
             .map(|v| format!("`{}` in [{}, {}]", v.name, v.lo, v.hi))
             .collect::<Vec<_>>()
             .join(", "),
-        optimum.evaluations
+        optimum.evaluations,
+        fullcar::Num(comparison.duration),
+        comparison.seeds.len(),
+        fullcar::Num(comparison.distance),
+        comparison.seeds[0],
+        comparison.seeds[comparison.seeds.len() - 1],
+        fullcar::analysis::REPORT_COMPONENTS,
     ));
     for v in settings.variables.iter().zip(&optimum.best.x) {
         md.push_str(&format!("- `{}` = {}\n", v.0.name, cell(*v.1, 1.0)));
@@ -655,27 +701,36 @@ fn write_report(
         md.push_str("| design | seat a_w r.m.s. (m/s²) | a_v (m/s²) | VDV_z (m/s^1.75) | tyre load r.m.s. (N) | worst unloading | peak travel (mm) | actuator force r.m.s. (N) | actuator power (W) |\n");
         md.push_str("|---|---|---|---|---|---|---|---|---|\n");
         for r in rows.iter().filter(|r| r.road == *road) {
-            let change = |value: f64, base: f64| {
+            let change = |value: fullcar::analysis::Estimate, base: fullcar::analysis::Estimate| {
                 if std::ptr::eq(r, base_row) {
                     String::new()
                 } else {
                     change(value, base)
                 }
             };
+            let exact = |value: f64| {
+                if value.is_finite() {
+                    format!(" [{}]", cell(value, 1.0))
+                } else {
+                    String::new()
+                }
+            };
             md.push_str(&format!(
-                "| {} | {}{} | {} | {} | {}{} | {} | {}{} | {} | {} |\n",
+                "| {} | {}{}{} | {} | {} | {}{}{} | {} | {}{} | {} | {} |\n",
                 r.design,
-                cell(r.comfort(), 1.0),
+                estimated(r.comfort(), 1.0),
+                exact(r.exact_comfort()),
                 change(r.comfort(), base.comfort()),
-                cell(r.a_v(), 1.0),
-                cell(r.vdv(), 1.0),
-                cell(r.road_holding(), 1.0),
+                estimated(r.a_v(), 1.0),
+                estimated(r.vdv(), 1.0),
+                estimated(r.road_holding(), 1.0),
+                exact(r.exact_road_holding()),
                 change(r.road_holding(), base.road_holding()),
-                cell(r.unloading(), 1.0),
-                cell(r.travel(), 1000.0),
+                estimated(r.unloading(), 1.0),
+                estimated(r.travel(), 1000.0),
                 change(r.travel(), base.travel()),
-                cell(r.force_rms(), 1.0),
-                cell(r.power_mean(), 1.0),
+                estimated(r.force_rms(), 1.0),
+                estimated(r.power_mean(), 1.0),
             ));
         }
         md.push('\n');
@@ -685,16 +740,18 @@ fn write_report(
     md.push_str("`report.csv` holds these numbers in SI units.\n");
     outputs.write(slots[0], |w| w.write_all(md.as_bytes()))?;
     outputs.write(slots[1], |w| {
-        writeln!(
-            w,
-            "road,design,a_wz_rms,a_v,vdv_z,tyre_load_rms,worst_unloading,peak_travel,actuator_force_rms,actuator_power_mean"
-        )?;
+        let metrics = REPORT_METRICS
+            .iter()
+            .flat_map(|m| [m.to_string(), format!("{m}_se")]);
+        let header: Vec<String> = ["road", "design", "runs"]
+            .into_iter()
+            .map(String::from)
+            .chain(metrics)
+            .chain(["a_wz_rms_exact".into(), "tyre_load_rms_exact".into()])
+            .collect();
+        writeln!(w, "{}", header.join(","))?;
         for r in rows {
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{},{},{}",
-                r.road.replace(',', " "),
-                r.design.replace(',', ";"),
+            let values = [
                 r.comfort(),
                 r.a_v(),
                 r.vdv(),
@@ -702,8 +759,23 @@ fn write_report(
                 r.unloading(),
                 r.travel(),
                 r.force_rms(),
-                r.power_mean()
-            )?;
+                r.power_mean(),
+            ];
+            let mut line = format!(
+                "{},{},{}",
+                r.road.replace(',', " "),
+                r.design.replace(',', ";"),
+                r.runs.len()
+            );
+            for e in values {
+                line.push_str(&format!(",{},{}", e.mean, e.se));
+            }
+            line.push_str(&format!(
+                ",{},{}",
+                r.exact_comfort(),
+                r.exact_road_holding()
+            ));
+            writeln!(w, "{line}")?;
         }
         Ok(())
     })?;
@@ -718,15 +790,22 @@ fn write_report(
                     (
                         r.design.to_string(),
                         vec![
-                            r.comfort() / base.comfort(),
-                            r.road_holding() / base.road_holding(),
-                            r.travel() / base.travel(),
+                            r.comfort().mean / base.comfort().mean,
+                            r.road_holding().mean / base.road_holding().mean,
+                            r.travel().mean / base.travel().mean,
                         ],
                     )
                 })
                 .collect();
+            let title = match base.runs.len() {
+                1 => format!("{road}, 20 m/s"),
+                n => format!(
+                    "{road}, 20 m/s: the mean over {n} roads of {} m",
+                    fullcar::Num(comparison.distance)
+                ),
+            };
             Some(crate::output::BarPanel {
-                title: format!("{road}, 20 m/s"),
+                title,
                 groups: vec![
                     "comfort: seat a_w r.m.s.".into(),
                     "road holding: tyre load r.m.s.".into(),

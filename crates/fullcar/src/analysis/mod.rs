@@ -26,7 +26,10 @@ pub use control::{
     ActuatorMetrics, CornerForces, LinearModel, LqrDesign, actuator_metrics, closed_loop,
     linear_model, lqr_design,
 };
-pub use designs::{DesignComparison, DesignRow, compare_designs};
+pub use designs::{
+    DesignComparison, DesignRow, Estimate, REPORT_COMPONENTS, REPORT_DISTANCE, REPORT_SEEDS,
+    compare_designs,
+};
 pub use frf::{
     Derivative, FrfError, MAX_FREQUENCIES, Response, RoadInput, frequency_response,
     log_frequencies, steady_state_against_speed, unwrapped_phase_deg,

@@ -291,7 +291,7 @@ pub const ROAD_COLUMNS: [&str; 5] = ["x", "r_1", "r_2", "r_3", "r_4"];
 
 /// Reads a measured profile: a CSV with a header and three columns, distance (m), right track
 /// height (m), left track height (m), or the five `fullcar road --out` writes
-/// ([`ROAD_COLUMNS`]: the front wheels' are the tracks). Errors name the file and line.
+/// (`x, r_1, r_2, r_3, r_4`: the front wheels' are the tracks). Errors name the file and line.
 pub fn read_profile_csv(path: &Path) -> Result<Profile, ConfigError> {
     let origin = path.display().to_string();
     let line_error = |line: usize, message: String| ConfigError::ProfileLine {
