@@ -279,9 +279,9 @@ fn the_front_file_marks_the_designs_no_feasible_design_betters() {
 
 #[test]
 fn the_design_report_compares_the_four_cars_as_separate_runs_do() {
-    // optimise --report: five files; the CSV's base-car row on the class C road equals a
-    // separate `simulate` of the same road (the same run, so to the digit), the LQR's actuators
-    // work and the passive cars have none, and the optimised car's file loads.
+    // optimise --report: five files; the CSV's base-car rows equal separate `simulate` runs
+    // (on the sine one, on class C the mean of eight), the LQR's actuators work and the
+    // passive cars have none, and the optimised car's file loads.
     let dir = tempfile::tempdir().unwrap();
     let output = fullcar(dir.path())
         .args([
@@ -316,39 +316,67 @@ fn the_design_report_compares_the_four_cars_as_separate_runs_do() {
         assert!(dir.path().join("design").join(name).exists(), "{name}");
     }
     let csv = std::fs::read_to_string(dir.path().join("design/report.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let rows: Vec<Vec<&str>> = csv
         .lines()
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
     assert_eq!(rows.len(), 8, "{csv}");
-    let base = rows
-        .iter()
-        .find(|r| r[0] == "ISO 8608 class C" && r[1] == "passive; base car")
-        .expect("the base car on the ISO road");
-    let lqr = rows
-        .iter()
-        .find(|r| r[0] == "ISO 8608 class C" && r[1] == "LQR")
-        .unwrap();
-    assert_eq!(base[8], "NaN", "a passive car has no actuator");
-    assert!(lqr[8].parse::<f64>().unwrap() > 0.0);
-    let run = fullcar(dir.path())
-        .args([
-            "simulate",
-            "--road",
-            "iso8608",
-            "--duration",
-            "2",
-            "--metrics",
-            "m.json",
-        ])
-        .output()
-        .unwrap();
-    assert!(run.status.success());
-    let metrics: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("m.json")).unwrap()).unwrap();
-    let expected = metrics["comfort"]["seat_z"]["a_w_rms"].as_f64().unwrap();
-    assert_eq!(base[2].parse::<f64>().unwrap(), expected);
+    let row = |road: &str, design: &str| {
+        rows.iter()
+            .find(|r| r[0] == road && r[1] == design)
+            .unwrap_or_else(|| panic!("{design} on {road} in {csv}"))
+    };
+    let number = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().unwrap();
+    let base = row("ISO 8608 class C", "passive; base car");
+    let lqr = row("ISO 8608 class C", "LQR");
+    assert_eq!(base[col("actuator_force_rms")], "NaN", "a passive car has no actuator");
+    assert!(number(lqr, "actuator_force_rms") > 0.0);
+    // On the sine, one run: what `simulate` gives for the same car and duration.
+    let seat = |args: &[&str]| {
+        let run = fullcar(dir.path())
+            .args(["simulate", "--metrics", "m.json"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{run:?}");
+        let metrics: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("m.json")).unwrap())
+                .unwrap();
+        metrics["comfort"]["seat_z"]["a_w_rms"].as_f64().unwrap()
+    };
+    let sine = row("the paper's sine", "passive; base car");
+    assert_eq!(number(sine, "a_wz_rms"), seat(&["--duration", "2"]));
+    assert_eq!(number(sine, "runs"), 1.0);
+    // On class C: the mean and standard error over eight 500 m roads (25 s at 20 m/s) of
+    // seeds 1 to 8 (after seed 0, the search's road) of 200 cosines, each run as `simulate`
+    // runs it.
+    let values: Vec<f64> = (1..=8)
+        .map(|seed| {
+            seat(&[
+                "--road",
+                "iso8608",
+                "--road-set",
+                "components=200",
+                "--seed",
+                &seed.to_string(),
+                "--duration",
+                "25",
+            ])
+        })
+        .collect();
+    let mean = values.iter().sum::<f64>() / 8.0;
+    let se = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 7.0).sqrt() / 8f64.sqrt();
+    assert_eq!(number(base, "runs"), 8.0);
+    assert!((number(base, "a_wz_rms") - mean).abs() <= 1e-12 * mean);
+    assert!((number(base, "a_wz_rms_se") - se).abs() <= 1e-9 * mean);
+    // And its exact stationary value (the spectral response) lies within three standard
+    // errors of that mean (a 0.3 % chance of failing by chance for a normal mean; this one is
+    // fixed by its seeds, so it either holds or does not).
+    let exact = number(base, "a_wz_rms_exact");
+    assert!((exact - mean).abs() <= 3.0 * se, "{exact} against {mean} ± {se}");
     let again = fullcar(dir.path())
         .args([
             "simulate",

@@ -845,29 +845,6 @@ fn worded(e: fullcar::analysis::OptimiseError) -> anyhow::Error {
     }
 }
 
-/// The unit of a sweep column, for axis labels and tables.
-fn column_unit(column: &str) -> &'static str {
-    if column.starts_with("tyre_load") || column.starts_with("stop_force") {
-        "N"
-    } else if column.starts_with("vdv") {
-        "m/s^1.75"
-    } else if column.starts_with("a_w") || column.starts_with("mtvv") || column == "a_v" {
-        "m/s²"
-    } else if column.starts_with("deflection") {
-        "m"
-    } else if let Some(rest) = column.strip_prefix("max_abs_") {
-        let angle = rest.starts_with("theta");
-        match (angle, rest.ends_with("_ddot")) {
-            (false, false) => "m",
-            (false, true) => "m/s²",
-            (true, false) => "rad",
-            (true, true) => "rad/s²",
-        }
-    } else {
-        "–"
-    }
-}
-
 /// `optimise --pareto`: the grid's designs, the front, the base car on it.
 fn pareto(
     settings: &OptimiseSettings,
@@ -887,7 +864,7 @@ fn pareto(
     warn_if_undersampled(settings);
     let elapsed = start.elapsed().as_secs_f64();
     let comfort = &settings.objective;
-    let unit = column_unit(comfort);
+    let unit = fullcar::analysis::column_unit(comfort).unwrap_or("–");
     let mut on_front: Vec<&fullcar::analysis::Design> =
         front.designs.iter().filter(|d| d.on_front).collect();
     on_front.sort_by(|a, b| a.comfort.total_cmp(&b.comfort));

@@ -20,7 +20,8 @@ pub const EXAMPLES: &str = "Examples:
   fullcar spectral --road-set class=D --road-set correlation=0.5 --speed 25 --psd psd_d
   fullcar spectral --speeds 5:40:5 --out spectral.csv       # every r.m.s. against speed
   fullcar spectral --control lqr --speeds 10,20,30          # the active suspension's closed loop
-  fullcar spectral --road-csv profile.csv --speeds 10,20    # a measured profile's own PSD";
+  fullcar road --road iso8608 --distance 1000 --out road.csv
+  fullcar spectral --road-csv road.csv --speeds 10,20       # a measured profile's own PSD";
 
 #[derive(Debug, Args)]
 pub struct SpectralArgs {
