@@ -332,7 +332,11 @@ fn the_design_report_compares_the_four_cars_as_separate_runs_do() {
     let number = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().unwrap();
     let base = row("ISO 8608 class C", "passive; base car");
     let lqr = row("ISO 8608 class C", "LQR");
-    assert_eq!(base[col("actuator_force_rms")], "NaN", "a passive car has no actuator");
+    assert_eq!(
+        base[col("actuator_force_rms")],
+        "NaN",
+        "a passive car has no actuator"
+    );
     assert!(number(lqr, "actuator_force_rms") > 0.0);
     // On the sine, one run: what `simulate` gives for the same car and duration.
     let seat = |args: &[&str]| {
@@ -376,7 +380,10 @@ fn the_design_report_compares_the_four_cars_as_separate_runs_do() {
     // errors of that mean (a 0.3 % chance of failing by chance for a normal mean; this one is
     // fixed by its seeds, so it either holds or does not).
     let exact = number(base, "a_wz_rms_exact");
-    assert!((exact - mean).abs() <= 3.0 * se, "{exact} against {mean} ± {se}");
+    assert!(
+        (exact - mean).abs() <= 3.0 * se,
+        "{exact} against {mean} ± {se}"
+    );
     let again = fullcar(dir.path())
         .args([
             "simulate",
@@ -499,4 +506,43 @@ fn an_optimum_on_a_bound_is_flagged() {
     assert!(output.status.success(), "{output:?}");
     let said = String::from_utf8_lossy(&output.stdout);
     assert!(said.contains("on its lower bound"), "{said}");
+}
+
+#[test]
+fn an_optimum_whose_linear_tyres_let_go_of_the_road_is_warned_of() {
+    // Class E at 30 m/s: the tyres' dynamic load r.m.s. is about half their static load, so
+    // the linear model's tyres pull on the road; class C at 20 m/s: under a third, no warning.
+    let dir = tempfile::tempdir().unwrap();
+    let run = |class: &str, speed: &str| {
+        let output = fullcar(dir.path())
+            .args([
+                "optimise",
+                "--vary",
+                "c_wz=500:4000",
+                "--minimise",
+                "a_wz_rms",
+                "--road",
+                "iso8608",
+                "--road-set",
+                class,
+                "--speed",
+                speed,
+                "--particles",
+                "4",
+                "--iterations",
+                "1",
+            ])
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{output:?}");
+        String::from_utf8_lossy(&output.stderr).to_string()
+    };
+    let rough = run("class=E", "30");
+    assert!(
+        rough
+            .contains("warning: at 30 m/s the optimum's wheels 1, 2, 3, 4 have dynamic tyre loads"),
+        "{rough}"
+    );
+    let smooth = run("class=C", "20");
+    assert!(!smooth.contains("warning"), "{smooth}");
 }

@@ -341,6 +341,38 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
     progress.finish();
     let elapsed = start.elapsed().as_secs_f64();
     warn_if_undersampled(&settings);
+    // Where the optimum's linear tyres let go of the design road, the linear model does not
+    // hold there: said after the results.
+    let lifts = fullcar::analysis::lifts(&settings, &optimum.best.x).map_err(worded)?;
+    for &speed in &speeds {
+        let here: Vec<_> = lifts.iter().filter(|l| l.speed == speed).collect();
+        if here.is_empty() {
+            continue;
+        }
+        let wheels = here
+            .iter()
+            .map(|l| (l.wheel + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let ratios: Vec<f64> = here.iter().filter_map(|l| l.sigma_over_static).collect();
+        let how = if ratios.is_empty() {
+            "leaves the road in its run (the first to)".to_string()
+        } else {
+            let (lo, hi) = ratios
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(*r), b.max(*r)));
+            format!(
+                "have dynamic tyre loads of r.m.s. {}-{} % of their static loads (over a third: 3σ reaches zero), so they leave the road now and then",
+                (100.0 * lo).round(),
+                (100.0 * hi).round()
+            )
+        };
+        super::note_later(format!(
+            "fullcar: warning: at {} m/s the optimum's wheel{} {wheels} {how}: there the linear model does not hold (--contact unilateral lets the wheels leave the road)",
+            fullcar::Num(speed),
+            if here.len() > 1 { "s" } else { "" }
+        ));
+    }
     // A search judged in the time domain on a random road, checked on roads it did not see.
     let unseen = match settings.base.road.seed() {
         Some(first) if !fullcar::analysis::judged_spectrally(&settings) => {

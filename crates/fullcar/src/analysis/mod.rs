@@ -45,10 +45,10 @@ pub use modes::{
     resonant_speed, undamped_modes, wheel_pattern,
 };
 pub use optimise::{
-    Constraint, Design, Evaluation, Front, MAX_FRONT_DESIGNS, MAX_SEARCH_SAMPLES, OptimiseError,
-    OptimiseSettings, Optimum, ROAD_HOLDING, Relation, SeedCheck, Variable, check_on_seeds,
-    judged_spectrally, minimise_bounded, non_dominated, optimise, optimise_with_progress,
-    pareto_front, pareto_front_with_progress, search_evaluations,
+    Constraint, Design, Evaluation, Front, Lift, MAX_FRONT_DESIGNS, MAX_SEARCH_SAMPLES,
+    OptimiseError, OptimiseSettings, Optimum, ROAD_HOLDING, Relation, SeedCheck, Variable,
+    check_on_seeds, judged_spectrally, lifts, minimise_bounded, non_dominated, optimise,
+    optimise_with_progress, pareto_front, pareto_front_with_progress, search_evaluations,
 };
 pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,

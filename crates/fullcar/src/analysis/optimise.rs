@@ -605,6 +605,79 @@ pub fn check_on_seeds(
     })
 }
 
+/// Where the linear model's tyre of a design lets go of the road on the design road: its
+/// speed, its wheel (0-based), and how. Judged spectrally, a tyre whose dynamic load's r.m.s.
+/// σ exceeds a third of its static load (a Gaussian load then falls below zero more than
+/// 0.13 % of the time); judged by runs, a tyre whose load fell below zero in one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lift {
+    /// The operating speed, m/s.
+    pub speed: f64,
+    /// The wheel, 0-based.
+    pub wheel: usize,
+    /// σ over the static load, judged spectrally; `None`, judged by runs (it left the road).
+    pub sigma_over_static: Option<f64>,
+}
+
+/// The design `x`'s tyres that let go of the design road in the linear model ([`Lift`]), at
+/// each operating speed: none for a car whose tyres may leave the road (it models the lift).
+pub fn lifts(settings: &OptimiseSettings, x: &[f64]) -> Result<Vec<Lift>, OptimiseError> {
+    if settings.base.nonlinear.contact != crate::model::Contact::Linear {
+        return Ok(Vec::new());
+    }
+    let mut base = settings.base.clone();
+    for (variable, value) in settings.variables.iter().zip(x) {
+        base.params
+            .set(&variable.name, *value)
+            .map_err(|e| OptimiseError::Sweep(e.into()))?;
+    }
+    let mut found = Vec::new();
+    if judged_spectrally(settings)
+        && let crate::road::RoadSpec::Iso8608(road) = &base.road
+    {
+        let vehicle = crate::model::Vehicle {
+            params: base.params.clone(),
+            nonlinear: base.nonlinear.clone(),
+        };
+        let car = super::linear_model(&vehicle, base.variant)
+            .map_err(|e| OptimiseError::Sweep(e.into()))?
+            .car;
+        let loads = car.static_tyre_loads();
+        for &speed in &settings.speeds {
+            let mut on = super::SpectralSettings::new(speed, super::TrackSpectrum::iso8608(road));
+            on.comfort = base.comfort;
+            let Ok(response) = super::spectral_response(&car, &on) else {
+                continue;
+            };
+            for (wheel, load) in loads.iter().enumerate() {
+                let sigma = response
+                    .get(&format!("tyre_load_rms_w{}", wheel + 1))
+                    .unwrap_or(0.0);
+                if sigma > load / 3.0 {
+                    found.push(Lift {
+                        speed,
+                        wheel,
+                        sigma_over_static: Some(sigma / load),
+                    });
+                }
+            }
+        }
+        return Ok(found);
+    }
+    let runs =
+        sweep_on(&base, "speed", &settings.speeds, &|_| {}, None).map_err(OptimiseError::Sweep)?;
+    for (speed, summary) in settings.speeds.iter().zip(&runs) {
+        if let Some((wheel, _)) = summary.road_holding.and_then(|r| r.leaves_road) {
+            found.push(Lift {
+                speed: *speed,
+                wheel,
+                sigma_over_static: None,
+            });
+        }
+    }
+    Ok(found)
+}
+
 /// The base car as given, with no variable set.
 fn base_settings(settings: &OptimiseSettings) -> OptimiseSettings {
     let mut base = settings.clone();
