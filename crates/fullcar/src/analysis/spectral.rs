@@ -375,6 +375,68 @@ struct Responses<'a> {
     tau: f64,
     spectrum: &'a RoadSpectrum,
     speed: f64,
+    /// Whether the wheels' coordinates couple to nothing but the body's and themselves (the
+    /// passive car's do; an active suspension's closed loop couples everything), so that the
+    /// solve can eliminate them first ([`solve_by_wheels`]).
+    wheels_apart: bool,
+}
+
+/// The first coordinate of the wheels': those after it are the eight wheel coordinates.
+const FIRST_WHEEL: usize = 6;
+
+/// Whether no wheel coordinate couples to another (their stiffness and damping, off the
+/// diagonal, zero; the mass is diagonal).
+fn wheels_apart(car: &FullCar) -> bool {
+    (FIRST_WHEEL..N_DOF).all(|i| {
+        (FIRST_WHEEL..N_DOF)
+            .all(|j| i == j || (car.stiffness()[(i, j)] == 0.0 && car.damping()[(i, j)] == 0.0))
+    })
+}
+
+/// Solves `Z q = b` for a `Z` whose wheel block (coordinates [`FIRST_WHEEL`] on) is diagonal:
+/// the wheels eliminated first (`S = A − B D⁻¹ C`, 6 × 6, and its right-hand side), then the
+/// body and seat solved, then each wheel back-substituted; a seventh of the full LU's work.
+/// `None` where a wheel's own diagonal is near zero against its terms (undamped and at its
+/// resonance), which the full LU handles instead.
+fn solve_by_wheels(
+    z: &SMatrix<Complex<f64>, N_DOF, N_DOF>,
+    rhs: &SMatrix<Complex<f64>, N_DOF, 2>,
+    scale: &[f64; N_DOF],
+) -> Option<SMatrix<Complex<f64>, N_DOF, 2>> {
+    const B: usize = FIRST_WHEEL;
+    let mut inverse = [Complex::new(0.0, 0.0); N_DOF];
+    for j in B..N_DOF {
+        let d = z[(j, j)];
+        if d.norm().is_nan() || d.norm() <= 1e-9 * scale[j] {
+            return None;
+        }
+        inverse[j] = d.inv();
+    }
+    let mut s = SMatrix::<Complex<f64>, B, B>::from_fn(|i, k| z[(i, k)]);
+    let mut top = SMatrix::<Complex<f64>, B, 2>::from_fn(|i, t| rhs[(i, t)]);
+    for j in B..N_DOF {
+        for i in 0..B {
+            let factor = z[(i, j)] * inverse[j];
+            if factor == Complex::new(0.0, 0.0) {
+                continue;
+            }
+            for k in 0..B {
+                s[(i, k)] -= factor * z[(j, k)];
+            }
+            for t in 0..2 {
+                top[(i, t)] -= factor * rhs[(j, t)];
+            }
+        }
+    }
+    let body = s.lu().solve(&top)?;
+    Some(SMatrix::<Complex<f64>, N_DOF, 2>::from_fn(|i, t| {
+        if i < B {
+            body[(i, t)]
+        } else {
+            let coupled: Complex<f64> = (0..B).map(|k| z[(i, k)] * body[(k, t)]).sum();
+            (rhs[(i, t)] - coupled) * inverse[i]
+        }
+    }))
 }
 
 impl<'a> Responses<'a> {
@@ -391,6 +453,7 @@ impl<'a> Responses<'a> {
             tau: car.wheelbase() / v,
             spectrum: &settings.spectrum,
             speed: v,
+            wheels_apart: wheels_apart(car),
         })
     }
 
@@ -417,7 +480,18 @@ impl<'a> Responses<'a> {
                 .map(|w| heights[t][w] * car.road_input()[(i, w)])
                 .sum::<Complex<f64>>()
         });
-        let Some(q) = z.lu().solve(&rhs) else {
+        // Each wheel's own terms' size, against which its diagonal is judged.
+        let scale: [f64; N_DOF] = std::array::from_fn(|i| {
+            car.stiffness()[(i, i)].abs()
+                + omega * omega * car.mass()[i]
+                + omega * car.damping()[(i, i)].abs()
+        });
+        let solved = if self.wheels_apart {
+            solve_by_wheels(&z, &rhs, &scale).or_else(|| z.lu().solve(&rhs))
+        } else {
+            z.lu().solve(&rhs)
+        };
+        let Some(q) = solved else {
             out.resize(self.outputs.len(), f64::NAN);
             return;
         };
@@ -425,11 +499,22 @@ impl<'a> Responses<'a> {
         // The road's spectra in time: G(f) = G_d(f/v) / v.
         let (g_rr, g_ll, g_rl) = self.spectrum.at(f / self.speed);
         let (g_rr, g_ll, g_rl) = (g_rr / self.speed, g_ll / self.speed, g_rl / self.speed);
+        // Each seat weighting's response once a frequency, for both tracks.
+        let weights: Vec<(Weighting, Complex<f64>)> = SEAT_WEIGHTINGS
+            .iter()
+            .map(|&(_, w)| (w, w.response(f)))
+            .collect();
         for (_, output) in &self.outputs {
             let phasor = |t: usize| -> Complex<f64> {
                 match *output {
                     Output::Coordinate(i, order) => q[(i, t)] * iw.powu(order),
-                    Output::Weighted(i, weighting) => q[(i, t)] * iw * iw * weighting.response(f),
+                    Output::Weighted(i, weighting) => {
+                        let weight = weights
+                            .iter()
+                            .find(|(w, _)| *w == weighting)
+                            .map_or_else(|| weighting.response(f), |(_, r)| *r);
+                        q[(i, t)] * iw * iw * weight
+                    }
                     Output::TyreLoad(w) => {
                         let wheel = Coordinate::r_w1z.index() + w;
                         (heights[t][w] - q[(wheel, t)]) * car.params().k_r()[w]
@@ -788,6 +873,7 @@ pub fn response_psds(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::ModelVariant;
 
     #[test]
     fn the_adaptive_integral_meets_closed_forms_with_sharp_peaks() {
@@ -856,6 +942,40 @@ mod tests {
             "{} against {closed}",
             values[0]
         );
+    }
+
+    #[test]
+    fn eliminating_the_wheels_first_is_the_full_solve() {
+        // The passive car's wheels couple only to the body: the Schur-complement solve equals
+        // nalgebra's LU of the whole 14 × 14 system to rounding (1e-11 of the largest
+        // response, over four decades of frequency and both model variants).
+        for variant in [ModelVariant::Energy, ModelVariant::PaperPrinted] {
+            let car = FullCar::with_variant(&crate::model::Params::default(), variant).unwrap();
+            assert!(wheels_apart(&car));
+            for k in 0..200 {
+                let f = 0.01 * 1.05f64.powi(k);
+                let omega = std::f64::consts::TAU * f;
+                let z = SMatrix::<Complex<f64>, N_DOF, N_DOF>::from_fn(|i, j| {
+                    let mass = if i == j { car.mass()[i] } else { 0.0 };
+                    Complex::new(
+                        car.stiffness()[(i, j)] - omega * omega * mass,
+                        omega * car.damping()[(i, j)],
+                    )
+                });
+                let rhs = SMatrix::<Complex<f64>, N_DOF, 2>::from_fn(|i, t| {
+                    Complex::new(car.road_input()[(i, t)], car.road_input()[(i, t + 2)])
+                });
+                let scale = [1.0; N_DOF];
+                let fast = solve_by_wheels(&z, &rhs, &scale).unwrap();
+                let full = z.lu().solve(&rhs).unwrap();
+                let size = full.iter().map(|x| x.norm()).fold(0.0, f64::max);
+                let worst = (fast - full).iter().map(|x| x.norm()).fold(0.0, f64::max);
+                assert!(
+                    worst <= 1e-11 * size,
+                    "{variant:?} at {f} Hz: {worst} of {size}"
+                );
+            }
+        }
     }
 
     #[test]
