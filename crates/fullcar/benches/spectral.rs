@@ -1,7 +1,7 @@
 //! Benchmarks of the spectral response (Table 1 on ISO 8608 class C): every output at one
 //! speed (target ≤ 2 ms), the same on the isotropic coherence, and the 471-speed spectral sweep
-//! (target ≤ 0.2 s, not met: 0.34 s on the 2-core development machine; the solve at each
-//! frequency, the outputs' phasors and the weighting filters' responses share the time).
+//! (target ≤ 0.2 s, not met: 0.24 to 0.41 s on the 2-core development machine; the solve at
+//! each frequency, the outputs' phasors and the weighting filters' responses share the time).
 
 use fullcar::analysis::{
     SpectralSettings, TrackSpectrum, range, spectral_response, spectral_sweep,

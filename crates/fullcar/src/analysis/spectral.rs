@@ -24,7 +24,7 @@
 use nalgebra::{Complex, SMatrix};
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
-use crate::numerics::{SEAT_WEIGHTINGS, Weighting};
+use crate::numerics::{Responder, SEAT_WEIGHTINGS, Weighting};
 use std::sync::Arc;
 
 use crate::road::{BandSpectrum, Coherence, Iso8608Settings, N0, isotropic_correlation};
@@ -375,10 +375,47 @@ struct Responses<'a> {
     tau: f64,
     spectrum: &'a RoadSpectrum,
     speed: f64,
-    /// Whether the wheels' coordinates couple to nothing but the body's and themselves (the
-    /// passive car's do; an active suspension's closed loop couples everything), so that the
-    /// solve can eliminate them first ([`solve_by_wheels`]).
-    wheels_apart: bool,
+    /// Where the wheels' coordinates couple to nothing but the body's and themselves (the
+    /// passive car's do; an active suspension's closed loop couples everything), their
+    /// couplings, so that the solve can eliminate them first ([`solve_by_wheels`]).
+    wheels: Option<WheelCouplings>,
+    /// The seat weightings' factors.
+    weights: Vec<(Weighting, Responder)>,
+}
+
+/// Each wheel coordinate's nonzero couplings to the body's and seat's (the first
+/// [`FIRST_WHEEL`] coordinates): `(body coordinate, stiffness, damping)` in its column of the
+/// matrices (`above`) and in its row (`beside`).
+struct WheelCouplings {
+    above: Vec<Vec<(usize, f64, f64)>>,
+    beside: Vec<Vec<(usize, f64, f64)>>,
+}
+
+impl WheelCouplings {
+    fn of(car: &FullCar) -> Option<Self> {
+        if !wheels_apart(car) {
+            return None;
+        }
+        let (k, c) = (car.stiffness(), car.damping());
+        let nonzero = |i: usize, j: usize| k[(i, j)] != 0.0 || c[(i, j)] != 0.0;
+        let above = (FIRST_WHEEL..N_DOF)
+            .map(|j| {
+                (0..FIRST_WHEEL)
+                    .filter(|&i| nonzero(i, j))
+                    .map(|i| (i, k[(i, j)], c[(i, j)]))
+                    .collect()
+            })
+            .collect();
+        let beside = (FIRST_WHEEL..N_DOF)
+            .map(|j| {
+                (0..FIRST_WHEEL)
+                    .filter(|&i| nonzero(j, i))
+                    .map(|i| (i, k[(j, i)], c[(j, i)]))
+                    .collect()
+            })
+            .collect();
+        Some(Self { above, beside })
+    }
 }
 
 /// The first coordinate of the wheels': those after it are the eight wheel coordinates.
@@ -393,35 +430,38 @@ fn wheels_apart(car: &FullCar) -> bool {
     })
 }
 
-/// Solves `Z q = b` for a `Z` whose wheel block (coordinates [`FIRST_WHEEL`] on) is diagonal:
-/// the wheels eliminated first (`S = A − B D⁻¹ C`, 6 × 6, and its right-hand side), then the
-/// body and seat solved, then each wheel back-substituted; a seventh of the full LU's work.
-/// `None` where a wheel's own diagonal is near zero against its terms (undamped and at its
-/// resonance), which the full LU handles instead.
+/// Solves `Z(ω) q = b`, `Z = K − ω²M + iωC`, for a car whose wheel coordinates
+/// ([`FIRST_WHEEL`] on) couple only to the body's ([`WheelCouplings`]): the wheels eliminated
+/// first (`S = A − B D⁻¹ C`, 6 × 6, and its right-hand side), the body and seat solved, then
+/// each wheel back-substituted; a seventh of the full LU's work. `None` where a wheel's own
+/// diagonal is near zero against its terms (undamped at its resonance), which the full LU
+/// handles instead.
 fn solve_by_wheels(
-    z: &SMatrix<Complex<f64>, N_DOF, N_DOF>,
+    car: &FullCar,
+    wheels: &WheelCouplings,
+    omega: f64,
     rhs: &SMatrix<Complex<f64>, N_DOF, 2>,
-    scale: &[f64; N_DOF],
 ) -> Option<SMatrix<Complex<f64>, N_DOF, 2>> {
     const B: usize = FIRST_WHEEL;
+    let (k, c, m) = (car.stiffness(), car.damping(), car.mass());
+    let entry = |i: usize, j: usize| {
+        let mass = if i == j { m[i] } else { 0.0 };
+        Complex::new(k[(i, j)] - omega * omega * mass, omega * c[(i, j)])
+    };
+    let mut s = SMatrix::<Complex<f64>, B, B>::from_fn(entry);
+    let mut top = SMatrix::<Complex<f64>, B, 2>::from_fn(|i, t| rhs[(i, t)]);
     let mut inverse = [Complex::new(0.0, 0.0); N_DOF];
-    for j in B..N_DOF {
-        let d = z[(j, j)];
-        if d.norm().is_nan() || d.norm() <= 1e-9 * scale[j] {
+    for (w, j) in (B..N_DOF).enumerate() {
+        let d = entry(j, j);
+        let size = k[(j, j)].abs() + omega * omega * m[j] + omega * c[(j, j)].abs();
+        if d.norm_sqr().is_nan() || d.norm_sqr() <= (1e-9 * size).powi(2) {
             return None;
         }
         inverse[j] = d.inv();
-    }
-    let mut s = SMatrix::<Complex<f64>, B, B>::from_fn(|i, k| z[(i, k)]);
-    let mut top = SMatrix::<Complex<f64>, B, 2>::from_fn(|i, t| rhs[(i, t)]);
-    for j in B..N_DOF {
-        for i in 0..B {
-            let factor = z[(i, j)] * inverse[j];
-            if factor == Complex::new(0.0, 0.0) {
-                continue;
-            }
-            for k in 0..B {
-                s[(i, k)] -= factor * z[(j, k)];
+        for &(i, ki, ci) in &wheels.above[w] {
+            let factor = Complex::new(ki, omega * ci) * inverse[j];
+            for &(l, kl, cl) in &wheels.beside[w] {
+                s[(i, l)] -= factor * Complex::new(kl, omega * cl);
             }
             for t in 0..2 {
                 top[(i, t)] -= factor * rhs[(j, t)];
@@ -429,14 +469,31 @@ fn solve_by_wheels(
         }
     }
     let body = s.lu().solve(&top)?;
-    Some(SMatrix::<Complex<f64>, N_DOF, 2>::from_fn(|i, t| {
-        if i < B {
-            body[(i, t)]
-        } else {
-            let coupled: Complex<f64> = (0..B).map(|k| z[(i, k)] * body[(k, t)]).sum();
-            (rhs[(i, t)] - coupled) * inverse[i]
+    let mut q = SMatrix::<Complex<f64>, N_DOF, 2>::zeros();
+    for t in 0..2 {
+        for i in 0..B {
+            q[(i, t)] = body[(i, t)];
         }
-    }))
+        for (w, j) in (B..N_DOF).enumerate() {
+            let coupled: Complex<f64> = wheels.beside[w]
+                .iter()
+                .map(|&(l, kl, cl)| Complex::new(kl, omega * cl) * body[(l, t)])
+                .sum();
+            q[(j, t)] = (rhs[(j, t)] - coupled) * inverse[j];
+        }
+    }
+    Some(q)
+}
+
+/// `Z(ω) = K − ω²M + iωC`, all of it.
+fn impedance(car: &FullCar, omega: f64) -> SMatrix<Complex<f64>, N_DOF, N_DOF> {
+    SMatrix::<Complex<f64>, N_DOF, N_DOF>::from_fn(|i, j| {
+        let mass = if i == j { car.mass()[i] } else { 0.0 };
+        Complex::new(
+            car.stiffness()[(i, j)] - omega * omega * mass,
+            omega * car.damping()[(i, j)],
+        )
+    })
 }
 
 impl<'a> Responses<'a> {
@@ -453,7 +510,11 @@ impl<'a> Responses<'a> {
             tau: car.wheelbase() / v,
             spectrum: &settings.spectrum,
             speed: v,
-            wheels_apart: wheels_apart(car),
+            wheels: WheelCouplings::of(car),
+            weights: SEAT_WEIGHTINGS
+                .iter()
+                .map(|&(_, w)| (w, w.responder()))
+                .collect(),
         })
     }
 
@@ -462,14 +523,6 @@ impl<'a> Responses<'a> {
         out.clear();
         let omega = std::f64::consts::TAU * f;
         let car = self.car;
-        // On the stack: a 14 × 14 complex solve at every frequency is the integral's cost.
-        let z = SMatrix::<Complex<f64>, N_DOF, N_DOF>::from_fn(|i, j| {
-            let mass = if i == j { car.mass()[i] } else { 0.0 };
-            Complex::new(
-                car.stiffness()[(i, j)] - omega * omega * mass,
-                omega * car.damping()[(i, j)],
-            )
-        });
         let delay = Complex::from_polar(1.0, -omega * self.tau);
         let one = Complex::new(1.0, 0.0);
         let zero = Complex::new(0.0, 0.0);
@@ -480,17 +533,11 @@ impl<'a> Responses<'a> {
                 .map(|w| heights[t][w] * car.road_input()[(i, w)])
                 .sum::<Complex<f64>>()
         });
-        // Each wheel's own terms' size, against which its diagonal is judged.
-        let scale: [f64; N_DOF] = std::array::from_fn(|i| {
-            car.stiffness()[(i, i)].abs()
-                + omega * omega * car.mass()[i]
-                + omega * car.damping()[(i, i)].abs()
-        });
-        let solved = if self.wheels_apart {
-            solve_by_wheels(&z, &rhs, &scale).or_else(|| z.lu().solve(&rhs))
-        } else {
-            z.lu().solve(&rhs)
-        };
+        let solved = self
+            .wheels
+            .as_ref()
+            .and_then(|wheels| solve_by_wheels(car, wheels, omega, &rhs))
+            .or_else(|| impedance(car, omega).lu().solve(&rhs));
         let Some(q) = solved else {
             out.resize(self.outputs.len(), f64::NAN);
             return;
@@ -500,10 +547,8 @@ impl<'a> Responses<'a> {
         let (g_rr, g_ll, g_rl) = self.spectrum.at(f / self.speed);
         let (g_rr, g_ll, g_rl) = (g_rr / self.speed, g_ll / self.speed, g_rl / self.speed);
         // Each seat weighting's response once a frequency, for both tracks.
-        let weights: Vec<(Weighting, Complex<f64>)> = SEAT_WEIGHTINGS
-            .iter()
-            .map(|&(_, w)| (w, w.response(f)))
-            .collect();
+        let weights: [(Weighting, Complex<f64>); 2] =
+            std::array::from_fn(|k| (self.weights[k].0, self.weights[k].1.at(f)));
         for (_, output) in &self.outputs {
             let phasor = |t: usize| -> Complex<f64> {
                 match *output {
@@ -951,22 +996,15 @@ mod tests {
         // response, over four decades of frequency and both model variants).
         for variant in [ModelVariant::Energy, ModelVariant::PaperPrinted] {
             let car = FullCar::with_variant(&crate::model::Params::default(), variant).unwrap();
-            assert!(wheels_apart(&car));
+            let wheels = WheelCouplings::of(&car).expect("the wheels couple only to the body");
             for k in 0..200 {
                 let f = 0.01 * 1.05f64.powi(k);
                 let omega = std::f64::consts::TAU * f;
-                let z = SMatrix::<Complex<f64>, N_DOF, N_DOF>::from_fn(|i, j| {
-                    let mass = if i == j { car.mass()[i] } else { 0.0 };
-                    Complex::new(
-                        car.stiffness()[(i, j)] - omega * omega * mass,
-                        omega * car.damping()[(i, j)],
-                    )
-                });
+                let z = impedance(&car, omega);
                 let rhs = SMatrix::<Complex<f64>, N_DOF, 2>::from_fn(|i, t| {
                     Complex::new(car.road_input()[(i, t)], car.road_input()[(i, t + 2)])
                 });
-                let scale = [1.0; N_DOF];
-                let fast = solve_by_wheels(&z, &rhs, &scale).unwrap();
+                let fast = solve_by_wheels(&car, &wheels, omega, &rhs).unwrap();
                 let full = z.lu().solve(&rhs).unwrap();
                 let size = full.iter().map(|x| x.norm()).fold(0.0, f64::max);
                 let worst = (fast - full).iter().map(|x| x.norm()).fold(0.0, f64::max);

@@ -37,4 +37,4 @@ pub use simulate::{
 pub use state_space::{Input, N_STATE, State, StateSpace};
 pub use stepper::{LinearStepper, Stepper};
 pub use system::{ElementRows, Row, Sample, Signal, System, TyreForce, Var};
-pub use weighting::{Weighting, WeightingParameters};
+pub use weighting::{Responder, Weighting, WeightingParameters};

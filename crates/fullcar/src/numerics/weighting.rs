@@ -94,21 +94,42 @@ impl Weighting {
 
     /// `W(i 2π f)`, from the factors.
     pub fn response(self, f: f64) -> Complex<f64> {
+        self.responder().at(f)
+    }
+
+    /// Its factors held, to evaluate `W(i 2π f)` at many frequencies without building them
+    /// each time.
+    pub fn responder(self) -> Responder {
+        Responder {
+            factors: self.factors(),
+        }
+    }
+
+    /// `|W(f)|`, from the factors.
+    pub fn magnitude(self, f: f64) -> f64 {
+        self.response(f).norm()
+    }
+}
+
+/// A weighting's factors, held for [`Responder::at`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Responder {
+    factors: Vec<(Vec<f64>, Vec<f64>)>,
+}
+
+impl Responder {
+    /// `W(i 2π f)`.
+    pub fn at(&self, f: f64) -> Complex<f64> {
         let s = Complex::new(0.0, TAU * f);
         let eval = |coefficients: &[f64]| {
             coefficients
                 .iter()
                 .fold(Complex::new(0.0, 0.0), |acc, c| acc * s + c)
         };
-        self.factors()
+        self.factors
             .iter()
             .map(|(num, den)| eval(num) / eval(den))
             .product::<Complex<f64>>()
-    }
-
-    /// `|W(f)|`, from the factors.
-    pub fn magnitude(self, f: f64) -> f64 {
-        self.response(f).norm()
     }
 }
 
