@@ -361,11 +361,22 @@ pub fn run(args: &OptimiseArgs) -> anyhow::Result<()> {
             let (lo, hi) = ratios
                 .iter()
                 .fold((f64::INFINITY, 0.0f64), |(a, b), r| (a.min(*r), b.max(*r)));
-            format!(
-                "have dynamic tyre loads of r.m.s. {}-{} % of their static loads (over a third: 3σ reaches zero), so they leave the road now and then",
-                (100.0 * lo).round(),
-                (100.0 * hi).round()
-            )
+            if ratios.len() == 1 {
+                format!(
+                    "has a dynamic tyre load of r.m.s. {} % of its static load (over a third: 3σ reaches zero), so it leaves the road now and then",
+                    (100.0 * lo).round()
+                )
+            } else {
+                let (lo, hi) = ((100.0 * lo).round(), (100.0 * hi).round());
+                let range = if lo == hi {
+                    format!("{lo}")
+                } else {
+                    format!("{lo}-{hi}")
+                };
+                format!(
+                    "have dynamic tyre loads of r.m.s. {range} % of their static loads (over a third: 3σ reaches zero), so they leave the road now and then"
+                )
+            }
         };
         super::note_later(format!(
             "fullcar: warning: at {} m/s the optimum's wheel{} {wheels} {how}: there the linear model does not hold (--contact unilateral lets the wheels leave the road)",
