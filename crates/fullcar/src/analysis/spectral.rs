@@ -397,23 +397,20 @@ impl WheelCouplings {
             return None;
         }
         let (k, c) = (car.stiffness(), car.damping());
-        let nonzero = |i: usize, j: usize| k[(i, j)] != 0.0 || c[(i, j)] != 0.0;
-        let above = (FIRST_WHEEL..N_DOF)
-            .map(|j| {
-                (0..FIRST_WHEEL)
-                    .filter(|&i| nonzero(i, j))
-                    .map(|i| (i, k[(i, j)], c[(i, j)]))
-                    .collect()
-            })
-            .collect();
-        let beside = (FIRST_WHEEL..N_DOF)
-            .map(|j| {
-                (0..FIRST_WHEEL)
-                    .filter(|&i| nonzero(j, i))
-                    .map(|i| (i, k[(j, i)], c[(j, i)]))
-                    .collect()
-            })
-            .collect();
+        // Wheel j's nonzero terms with each body coordinate i, at (row, column) of `at(i, j)`.
+        let couplings = |at: fn(usize, usize) -> (usize, usize)| -> Vec<Vec<(usize, f64, f64)>> {
+            (FIRST_WHEEL..N_DOF)
+                .map(|j| {
+                    (0..FIRST_WHEEL)
+                        .map(|i| (i, at(i, j)))
+                        .filter(|&(_, e)| k[e] != 0.0 || c[e] != 0.0)
+                        .map(|(i, e)| (i, k[e], c[e]))
+                        .collect()
+                })
+                .collect()
+        };
+        let above = couplings(|i, j| (i, j));
+        let beside = couplings(|i, j| (j, i));
         Some(Self { above, beside })
     }
 }
