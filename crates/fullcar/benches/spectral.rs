@@ -1,7 +1,7 @@
 //! Benchmarks of the spectral response (Table 1 on ISO 8608 class C): every output at one
 //! speed (target ≤ 2 ms), the same on the isotropic coherence, and the 471-speed spectral sweep
-//! (target ≤ 0.2 s, not met: 0.24 to 0.41 s on the 2-core development machine; the solve at
-//! each frequency, the outputs' phasors and the weighting filters' responses share the time).
+//! (target ≤ 0.2 s: median 0.14 s on the 2-core development machine, 0.50 ms for one speed;
+//! the 6 × 6 solve at each frequency and the outputs' complex arithmetic share the time).
 
 use fullcar::analysis::{
     SpectralSettings, TrackSpectrum, range, spectral_response, spectral_sweep,
@@ -39,7 +39,7 @@ fn one_speed_isotropic(bencher: divan::Bencher) {
     bencher.bench(|| spectral_response(divan::black_box(&car), &on).unwrap());
 }
 
-/// The 471 speeds of the paper's sweep, in parallel. Target: ≤ 0.2 s (not met).
+/// The 471 speeds of the paper's sweep, in parallel. Target: ≤ 0.2 s.
 #[divan::bench(sample_count = 10)]
 fn speed_sweep_471(bencher: divan::Bencher) {
     let vehicle = Vehicle::default();

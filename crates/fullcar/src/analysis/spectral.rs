@@ -319,7 +319,7 @@ impl SpectralSettings {
 }
 
 /// One linear output of the car: how its phasor follows from the coordinates' and the road's.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 enum Output {
     /// A coordinate (0), its rate (1) or its acceleration (2).
     Coordinate(usize, u32),
@@ -327,8 +327,12 @@ enum Output {
     Weighted(usize, Weighting),
     /// A tyre's dynamic load `k_r (r − r_wz)`.
     TyreLoad(usize),
-    /// A force element's deflection `gᵀq` (the suspension's and the seat's).
-    Deflection(usize),
+    /// A force element's deflection `gᵀq − r` (the suspension's and the seat's): `g`'s
+    /// nonzero entries and the wheel whose road height enters, if any.
+    Deflection {
+        g: Vec<(usize, f64)>,
+        road: Option<usize>,
+    },
 }
 
 /// The outputs and their column names, in order: the sweep's r.m.s. columns of comfort, road
@@ -347,12 +351,19 @@ fn outputs(car: &FullCar) -> Vec<(String, Output)> {
     }
     let names = ["w1", "w2", "w3", "w4", "seat_z", "seat_y"];
     for (name, element) in names.iter().zip(DEFLECTION_ELEMENTS) {
-        if let Some(k) = car
+        if let Some(e) = car
             .elements()
             .iter()
-            .position(|e| e.stiffness_name() == element)
+            .find(|e| e.stiffness_name() == element)
         {
-            out.push((format!("deflection_rms_{name}"), Output::Deflection(k)));
+            let g = (0..N_DOF)
+                .filter(|&i| e.g()[i] != 0.0)
+                .map(|i| (i, e.g()[i]))
+                .collect();
+            out.push((
+                format!("deflection_rms_{name}"),
+                Output::Deflection { g, road: e.road() },
+            ));
         }
     }
     for q in Coordinate::ALL {
@@ -465,7 +476,7 @@ fn solve_by_wheels(
             }
         }
     }
-    let body = s.lu().solve(&top)?;
+    let body = gauss_solve(s, top)?;
     let mut q = SMatrix::<Complex<f64>, N_DOF, 2>::zeros();
     for t in 0..2 {
         for i in 0..B {
@@ -480,6 +491,48 @@ fn solve_by_wheels(
         }
     }
     Some(q)
+}
+
+/// Solves `a x = b` by Gaussian elimination with partial pivoting on the small dense system,
+/// both right-hand sides at once (nalgebra's general LU, factor then two triangular solves,
+/// took three times as long at this size); `None` where a pivot is zero or not finite.
+fn gauss_solve<const B: usize>(
+    mut a: SMatrix<Complex<f64>, B, B>,
+    mut b: SMatrix<Complex<f64>, B, 2>,
+) -> Option<SMatrix<Complex<f64>, B, 2>> {
+    for col in 0..B {
+        let pivot =
+            (col..B).max_by(|&i, &j| a[(i, col)].norm_sqr().total_cmp(&a[(j, col)].norm_sqr()))?;
+        let size = a[(pivot, col)].norm_sqr();
+        if !(size > 0.0 && size.is_finite()) {
+            return None;
+        }
+        a.swap_rows(col, pivot);
+        b.swap_rows(col, pivot);
+        let inverse = a[(col, col)].inv();
+        for row in col + 1..B {
+            let factor = a[(row, col)] * inverse;
+            for k in col + 1..B {
+                let above = a[(col, k)];
+                a[(row, k)] -= factor * above;
+            }
+            for t in 0..2 {
+                let above = b[(col, t)];
+                b[(row, t)] -= factor * above;
+            }
+        }
+    }
+    for col in (0..B).rev() {
+        let inverse = a[(col, col)].inv();
+        for t in 0..2 {
+            let mut x = b[(col, t)];
+            for k in col + 1..B {
+                x -= a[(col, k)] * b[(k, t)];
+            }
+            b[(col, t)] = x * inverse;
+        }
+    }
+    Some(b)
 }
 
 /// `Z(ω) = K − ω²M + iωC`, all of it.
@@ -525,11 +578,9 @@ impl<'a> Responses<'a> {
         let zero = Complex::new(0.0, 0.0);
         // The right track drives wheels 1 and 3 (3 later), the left wheels 2 and 4.
         let heights = [[one, zero, delay, zero], [zero, one, zero, delay]];
-        let rhs = SMatrix::<Complex<f64>, N_DOF, 2>::from_fn(|i, t| {
-            (0..N_WHEELS)
-                .map(|w| heights[t][w] * car.road_input()[(i, w)])
-                .sum::<Complex<f64>>()
-        });
+        let r = car.road_input();
+        let rhs =
+            SMatrix::<Complex<f64>, N_DOF, 2>::from_fn(|i, t| delay * r[(i, t + 2)] + r[(i, t)]);
         let solved = self
             .wheels
             .as_ref()
@@ -539,44 +590,44 @@ impl<'a> Responses<'a> {
             out.resize(self.outputs.len(), f64::NAN);
             return;
         };
-        let iw = Complex::new(0.0, omega);
         // The road's spectra in time: G(f) = G_d(f/v) / v.
         let (g_rr, g_ll, g_rl) = self.spectrum.at(f / self.speed);
         let (g_rr, g_ll, g_rl) = (g_rr / self.speed, g_ll / self.speed, g_rl / self.speed);
-        // Each seat weighting's response once a frequency, for both tracks.
-        let weights: [(Weighting, Complex<f64>); 2] =
-            std::array::from_fn(|k| (self.weights[k].0, self.weights[k].1.at(f)));
+        let psd = |right: Complex<f64>, left: Complex<f64>| {
+            g_rr * right.norm_sqr() + g_ll * left.norm_sqr() + 2.0 * (right * left.conj() * g_rl).re
+        };
+        // Each coordinate's PSD once: its acceleration's is ω⁴ times it, a weighted
+        // acceleration's |W|² ω⁴ times it.
+        let coordinates: [f64; N_DOF] = std::array::from_fn(|i| psd(q[(i, 0)], q[(i, 1)]));
+        let powers = [1.0, omega * omega, omega.powi(4)];
+        let weights: [(Weighting, f64); 2] =
+            std::array::from_fn(|k| (self.weights[k].0, self.weights[k].1.gain_squared(f)));
         for (_, output) in &self.outputs {
-            let phasor = |t: usize| -> Complex<f64> {
-                match *output {
-                    Output::Coordinate(i, order) => q[(i, t)] * iw.powu(order),
-                    Output::Weighted(i, weighting) => {
-                        let weight = weights
-                            .iter()
-                            .find(|(w, _)| *w == weighting)
-                            .map_or_else(|| weighting.response(f), |(_, r)| *r);
-                        q[(i, t)] * iw * iw * weight
-                    }
-                    Output::TyreLoad(w) => {
-                        let wheel = Coordinate::r_w1z.index() + w;
-                        (heights[t][w] - q[(wheel, t)]) * car.params().k_r()[w]
-                    }
-                    Output::Deflection(k) => {
-                        let e = &car.elements()[k];
-                        let mut sum: Complex<f64> = (0..N_DOF).map(|i| q[(i, t)] * e.g()[i]).sum();
-                        if let Some(w) = e.road() {
-                            sum -= heights[t][w];
-                        }
-                        sum
-                    }
+            out.push(match output {
+                Output::Coordinate(i, order) => coordinates[*i] * powers[*order as usize],
+                Output::Weighted(i, weighting) => {
+                    let weight = weights
+                        .iter()
+                        .find(|(w, _)| w == weighting)
+                        .map_or_else(|| weighting.response(f).norm_sqr(), |(_, r)| *r);
+                    coordinates[*i] * powers[2] * weight
                 }
-            };
-            let (right, left) = (phasor(0), phasor(1));
-            out.push(
-                g_rr * right.norm_sqr()
-                    + g_ll * left.norm_sqr()
-                    + 2.0 * (right * left.conj() * g_rl).re,
-            );
+                Output::TyreLoad(w) => {
+                    let wheel = Coordinate::r_w1z.index() + w;
+                    let k_r = car.params().k_r()[*w];
+                    psd(
+                        (heights[0][*w] - q[(wheel, 0)]) * k_r,
+                        (heights[1][*w] - q[(wheel, 1)]) * k_r,
+                    )
+                }
+                Output::Deflection { g, road } => {
+                    let phasor = |t: usize| {
+                        let sum: Complex<f64> = g.iter().map(|&(i, gi)| q[(i, t)] * gi).sum();
+                        road.map_or(sum, |w| sum - heights[t][w])
+                    };
+                    psd(phasor(0), phasor(1))
+                }
+            });
         }
     }
 }
@@ -1011,6 +1062,39 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_small_solve_pivots_and_refuses_a_singular_matrix() {
+        // A zero first pivot needs the row swap; the answer checked by its residual (rounding
+        // of a well-conditioned 3 × 3, so 1e-14) and against nalgebra's LU.
+        let c = |re: f64, im: f64| Complex::new(re, im);
+        let a = SMatrix::<Complex<f64>, 3, 3>::new(
+            c(0.0, 0.0),
+            c(2.0, 1.0),
+            c(1.0, 0.0),
+            c(3.0, -1.0),
+            c(1.0, 0.0),
+            c(0.0, 2.0),
+            c(1.0, 1.0),
+            c(0.0, 0.0),
+            c(4.0, 0.0),
+        );
+        let b = SMatrix::<Complex<f64>, 3, 2>::new(
+            c(1.0, 0.0),
+            c(0.0, 1.0),
+            c(2.0, 0.0),
+            c(1.0, -1.0),
+            c(0.0, 3.0),
+            c(5.0, 0.0),
+        );
+        let x = gauss_solve(a, b).unwrap();
+        assert!((a * x - b).norm() <= 1e-14 * b.norm());
+        assert!((x - a.lu().solve(&b).unwrap()).norm() <= 1e-14 * x.norm());
+        let mut singular = a;
+        let first = singular.row(0).into_owned();
+        singular.set_row(2, &(first * c(2.0, 0.0)));
+        assert_eq!(gauss_solve(singular, b), None);
     }
 
     #[test]

@@ -131,11 +131,46 @@ impl Responder {
             .map(|(num, den)| eval(num) / eval(den))
             .product::<Complex<f64>>()
     }
+
+    /// `|W(i 2π f)|²`, in real arithmetic: each factor's polynomials at `s = iω` by Horner
+    /// (`(a + ib) iω = −bω + iaω`), the squared magnitudes multiplied and divided once; a
+    /// third of [`Responder::at`]'s work where only the gain is needed (a PSD).
+    pub fn gain_squared(&self, f: f64) -> f64 {
+        let omega = TAU * f;
+        let magnitude_squared = |coefficients: &[f64]| {
+            let (re, im) = coefficients
+                .iter()
+                .fold((0.0, 0.0), |(a, b), c| (c - b * omega, a * omega));
+            re * re + im * im
+        };
+        let (num, den) = self.factors.iter().fold((1.0, 1.0), |(n, d), (num, den)| {
+            (n * magnitude_squared(num), d * magnitude_squared(den))
+        });
+        num / den
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_gain_squared_is_the_responses_magnitude_squared() {
+        // Two evaluations of one rational function, in complex and in real arithmetic: equal
+        // to rounding (1e-13 relative covers the few dozen operations of each).
+        for weighting in [Weighting::Wk, Weighting::Wd] {
+            let responder = weighting.responder();
+            for k in 0..200 {
+                let f = 0.01 * 1.06_f64.powi(k);
+                let complex = responder.at(f).norm_sqr();
+                let real = responder.gain_squared(f);
+                assert!(
+                    (real - complex).abs() <= 1e-13 * complex,
+                    "{weighting:?} at {f} Hz: {real} against {complex}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn every_factor_is_a_proper_finite_transfer_function() {
