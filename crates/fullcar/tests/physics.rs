@@ -267,10 +267,14 @@ fn a_run_that_goes_non_finite_is_an_error_not_a_table_of_zeros() {
     )
     .unwrap();
     let discrete = fullcar::numerics::Discrete::new(plan.system(), 0.001, Method::Exact).unwrap();
-    let runs = [0.0, 20.0].map(|speed| fullcar::numerics::BatchRun { speed, steps: 1000 });
+    let runs = [0.0, 20.0].map(|speed| fullcar::numerics::BatchRun {
+        speed,
+        steps: 1000,
+        road: 0,
+    });
     let outcome = fullcar::numerics::batch_reduce(
         fullcar::numerics::Stepping::Linear(&discrete),
-        &Broken,
+        &[&Broken],
         &runs,
         plan.probes(),
         &|_| {},

@@ -346,6 +346,35 @@ pub fn sweep_on(
     progress: &(dyn Fn(usize) + Sync),
     built: Option<&dyn Road>,
 ) -> Result<Vec<RunSummary>, SweepError> {
+    let roads = match built {
+        Some(road) => Roads::Built(road),
+        None => Roads::Own,
+    };
+    let mut each = sweep_over(base, name, values, progress, roads)?;
+    Ok(each.pop().unwrap_or_default())
+}
+
+/// The roads a sweep drives on.
+#[derive(Clone, Copy)]
+enum Roads<'a> {
+    /// `base.road`, built for the sweep.
+    Own,
+    /// A road already built.
+    Built(&'a dyn Road),
+    /// `base.road` with each of these seeds: one sweep per seed.
+    Seeds(&'a [u64]),
+}
+
+/// The sweep of `name` over `values` on each of `roads`: one list of summaries per road. A
+/// speed sweep steps every run on every road together in the batched kernel; a parameter
+/// sweep runs each value on its own, in parallel.
+fn sweep_over(
+    base: &SweepBase,
+    name: &str,
+    values: &[f64],
+    progress: &(dyn Fn(usize) + Sync),
+    roads: Roads,
+) -> Result<Vec<Vec<RunSummary>>, SweepError> {
     if values.is_empty() {
         return Err(SweepError::Empty);
     }
@@ -353,6 +382,18 @@ pub fn sweep_on(
         return Err(SweepError::TooManyValues(values.len() as f64));
     }
     if name != "speed" {
+        if let Roads::Seeds(seeds) = roads {
+            // Each seed's sweep on its own road, the seeds in parallel as well as the values.
+            return seeds
+                .par_iter()
+                .map(|seed| {
+                    let mut seeded = base.clone();
+                    seeded.road = base.road.with_seed(*seed)?;
+                    sweep_over(&seeded, name, values, progress, Roads::Own)
+                        .map(|mut each| each.pop().unwrap_or_default())
+                })
+                .collect();
+        }
         // What does not act on the car (a damper's coefficient under a semi-active control or
         // a table) is not swept as if it did.
         let vehicle = crate::model::Vehicle {
@@ -399,13 +440,18 @@ pub fn sweep_on(
         .fold(0.0, f64::max);
     if name == "speed" {
         let car = FullCar::with_variant(&base.params, base.variant)?;
-        let owned;
-        let road: &dyn Road = match built {
-            Some(road) => road,
-            None => {
-                owned = base.road.build(car.wheelbase(), extent)?;
-                owned.as_ref()
-            }
+        let owned: Vec<Box<dyn Road>> = match roads {
+            Roads::Own => vec![base.road.build(car.wheelbase(), extent)?],
+            Roads::Built(_) => Vec::new(),
+            // Each seed's road synthesised in parallel.
+            Roads::Seeds(seeds) => seeds
+                .par_iter()
+                .map(|seed| Ok(base.road.with_seed(*seed)?.build(car.wheelbase(), extent)?))
+                .collect::<Result<_, SweepError>>()?,
+        };
+        let on: Vec<&dyn Road> = match roads {
+            Roads::Built(road) => vec![road],
+            _ => owned.iter().map(|r| r.as_ref()).collect(),
         };
         let shortest = cars.iter().map(|c| c.2).min().unwrap_or(0) as f64 * base.dt;
         let plan = Plan::new(
@@ -416,16 +462,18 @@ pub fn sweep_on(
             shortest,
             base.dt,
         )?;
-        let runs: Vec<BatchRun> = cars
-            .iter()
-            .map(|&(_, speed, steps)| BatchRun { speed, steps })
+        let runs: Vec<BatchRun> = (0..on.len())
+            .flat_map(|road| {
+                cars.iter()
+                    .map(move |&(_, speed, steps)| BatchRun { speed, steps, road })
+            })
             .collect();
         let outcome = if plan.system().nonlinear().is_empty() {
             let discrete = Discrete::new(plan.system(), base.dt, base.method)
                 .map_err(|e| run_error(values[0], e.into()))?;
             batch_reduce(
                 Stepping::Linear(&discrete),
-                road,
+                &on,
                 &runs,
                 plan.probes(),
                 progress,
@@ -439,16 +487,16 @@ pub fn sweep_on(
                 .map_err(|e| run_error(values[0], e.into()))?;
             batch_reduce(
                 Stepping::Piecewise(&model),
-                road,
+                &on,
                 &runs,
                 plan.probes(),
                 progress,
             )
         };
         if let Some(r) = outcome.finite.iter().position(|f| !f) {
-            return Err(run_error(values[r], RunError::NotFinite));
+            return Err(run_error(values[r % values.len()], RunError::NotFinite));
         }
-        return Ok(outcome
+        let summaries: Vec<RunSummary> = outcome
             .reduced
             .iter()
             .zip(&outcome.events)
@@ -458,21 +506,24 @@ pub fn sweep_on(
                 plan.apply_events(&mut summary, events, run.steps as f64 * base.dt);
                 summary
             })
+            .collect();
+        return Ok(summaries
+            .chunks(values.len())
+            .map(|chunk| chunk.to_vec())
             .collect());
     }
-
     // Roads and plans first (they may depend on the swept values), so that a bad one stops the
     // sweep before any run; one road per wheelbase.
-    let mut roads: HashMap<u64, Arc<dyn Road>> = HashMap::new();
+    let mut by_wheelbase: HashMap<u64, Arc<dyn Road>> = HashMap::new();
     let mut jobs = Vec::with_capacity(cars.len());
     for ((params, speed, steps), &value) in cars.iter().zip(values) {
         let car = FullCar::with_variant(params, base.variant)?;
         let wheelbase = car.wheelbase();
-        let road = match roads.get(&wheelbase.to_bits()) {
+        let road = match by_wheelbase.get(&wheelbase.to_bits()) {
             Some(road) => road.clone(),
             None => {
                 let road: Arc<dyn Road> = Arc::from(base.road.build(wheelbase, extent)?);
-                roads.insert(wheelbase.to_bits(), road.clone());
+                by_wheelbase.insert(wheelbase.to_bits(), road.clone());
                 road
             }
         };
@@ -501,7 +552,8 @@ pub fn sweep_on(
             progress(1);
             Ok(summary)
         })
-        .collect()
+        .collect::<Result<Vec<_>, _>>()
+        .map(|summaries| vec![summaries])
 }
 
 /// The seeds `first, first + 1, …`, `count` of them: at least one, at most
@@ -520,7 +572,7 @@ pub fn seed_range(first: u64, count: u64) -> Result<Vec<u64>, SweepError> {
 }
 
 /// The same sweep on one random road per seed (the road's `seed` setting replaced by each):
-/// one list of summaries per seed.
+/// one list of summaries per seed, in the seeds' order.
 pub fn sweep_seeds(
     base: &SweepBase,
     name: &str,
@@ -541,16 +593,12 @@ pub fn sweep_seeds(
             base.road.name().to_string(),
         ));
     }
-    seeds
-        .iter()
-        .map(|seed| {
-            let mut seeded = base.clone();
-            if base.road.seed().is_some() {
-                seeded.road = base.road.with_seed(*seed)?;
-            }
-            sweep(&seeded, name, values, progress)
-        })
-        .collect()
+    if base.road.seed().is_none() {
+        return sweep_over(base, name, values, progress, Roads::Own);
+    }
+    // A speed sweep steps every seed's runs together in the batched kernel; a parameter
+    // sweep runs the seeds in parallel as well as the values.
+    sweep_over(base, name, values, progress, Roads::Seeds(seeds))
 }
 
 /// What an ensemble over seeds writes of each column, in order: the mean, the sample standard

@@ -15,13 +15,15 @@ use super::system::Var;
 use crate::model::N_WHEELS;
 use crate::road::Road;
 
-/// One run of a batch: its speed and its number of steps (samples − 1).
+/// One run of a batch: its speed, its number of steps (samples − 1) and its road.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BatchRun {
     /// Speed, m/s.
     pub speed: f64,
     /// Steps of `dt`; the run has `steps + 1` samples.
     pub steps: usize,
+    /// Which of the batch's roads it drives on (an ensemble's seeds are several roads).
+    pub road: usize,
 }
 
 /// How a batch steps: one linear discretisation, or the piecewise-linear car.
@@ -88,8 +90,9 @@ impl Layout {
 /// A probe's row as `(column, coefficient)` terms over the kernel's variables.
 type Sparse = Vec<(usize, f64)>;
 
-/// What the probes of many runs from rest over one road keep, all runs with the same model and
-/// step, as [`super::Accumulator`] gives for one run.
+/// What the probes of many runs from rest keep, each over its own one of `roads`
+/// ([`BatchRun::road`]), all runs with the same model and step, as [`super::Accumulator`]
+/// gives for one run.
 ///
 /// Variables are stored runs-by-columns: column `j` holds variable `j` of every run, so that
 /// each step is two matrix products, `X' = Z[x, u] [Φ Γ0 Γ1]ᵀ` and
@@ -98,7 +101,7 @@ type Sparse = Vec<(usize, f64)>;
 /// each group held.
 pub fn batch_reduce(
     stepping: Stepping,
-    road: &dyn Road,
+    roads: &[&dyn Road],
     runs: &[BatchRun],
     probes: &[Probe],
     progress: &(dyn Fn(usize) + Sync),
@@ -248,7 +251,7 @@ pub fn batch_reduce(
         .par_iter()
         .map(|group| {
             let chunk: Vec<BatchRun> = group.iter().map(|&i| runs[i]).collect();
-            let outcome = kernel.run(road, &chunk);
+            let outcome = kernel.run(roads, &chunk);
             progress(chunk.len());
             outcome
         })
@@ -411,7 +414,7 @@ fn evaluate(out: &mut [f64], z: &[f64], n: usize, terms: &Sparse, rows: std::ops
 }
 
 impl Kernel<'_> {
-    fn run(&self, road: &dyn Road, runs: &[BatchRun]) -> GroupOutcome {
+    fn run(&self, roads: &[&dyn Road], runs: &[BatchRun]) -> GroupOutcome {
         // The product's micro-kernel takes runs eight at a time: pad with runs standing still
         // (speed 0, as long as the longest) so that no ragged edge is left, and drop them after.
         let wanted = runs.len();
@@ -422,6 +425,7 @@ impl Kernel<'_> {
             BatchRun {
                 speed: 0.0,
                 steps: longest,
+                road: runs.first().map_or(0, |r| r.road),
             },
         );
         let runs = &padded[..];
@@ -440,19 +444,25 @@ impl Kernel<'_> {
         z_next.column_mut(self.layout.one).fill(1.0);
         // One column for a probe's values, two for the rows a reducer between samples reads.
         let mut buffer = vec![0.0; 3 * n];
-        // Every run starts at x = 0, so all see the same first road heights.
-        let u0 = road.heights(0.0);
-        for (wheel, height) in u0.iter().enumerate() {
-            z.column_mut(U0 + wheel).fill(*height);
+        // Every run starts at x = 0 of its road.
+        let starts: Vec<[f64; N_WHEELS]> =
+            runs.iter().map(|r| roads[r.road].heights(0.0)).collect();
+        for (r, u0) in starts.iter().enumerate() {
+            for (wheel, height) in u0.iter().enumerate() {
+                z[(r, U0 + wheel)] = *height;
+            }
         }
         let mut state = self.piecewise.as_ref().map(|p| PiecewiseState::new(p, n));
         if let (Some(p), Some(st)) = (&self.piecewise, &mut state) {
             st.start(p, z.as_slice(), n);
             st.write_corrections(p, z.as_mut_slice(), n, self.layout);
         }
-        let end = road.zero_beyond();
+        let ends: Vec<Option<f64>> = runs.iter().map(|r| roads[r.road].zero_beyond()).collect();
         // Whether each run's road heights are non-zero at the start and the end of the step.
-        let mut at_start = vec![u0.iter().any(|&h| h != 0.0); n];
+        let mut at_start: Vec<bool> = starts
+            .iter()
+            .map(|u0| u0.iter().any(|&h| h != 0.0))
+            .collect();
         let mut at_end = vec![false; n];
         for k in 0..=longest {
             self.accumulate(k, runs, z.as_slice(), &mut slots, &mut buffer);
@@ -463,14 +473,14 @@ impl Kernel<'_> {
             let inputs = &mut z.as_mut_slice()[U1 * n..X * n];
             for (r, run) in runs.iter().enumerate() {
                 let x = run.speed * t_next;
-                if end.is_some_and(|end| x > end) {
+                if ends[r].is_some_and(|end| x > end) {
                     for wheel in 0..N_WHEELS {
                         inputs[wheel * n + r] = 0.0;
                     }
                     at_end[r] = false;
                     continue;
                 }
-                let u1 = road.heights(x);
+                let u1 = roads[run.road].heights(x);
                 for (wheel, height) in u1.into_iter().enumerate() {
                     inputs[wheel * n + r] = height;
                 }
