@@ -61,11 +61,15 @@ def iso8608(
     correlation=None,
     coherence=None,
     track_width=None,
+    synthesis=None,
 ) -> Road:
     """An ISO 8608 random road of class ``cls`` (``"A"``..``"H"``), seeded (the same seed gives
     the same road, bit for bit), over wavenumbers ``n_min``..``n_max`` (cycles/m), the tracks
     correlated ``correlation`` (0 to 1) with ``coherence="constant"`` (the default), or as the
-    tracks of an isotropic surface ``track_width`` m apart with ``coherence="isotropic"``."""
+    tracks of an isotropic surface ``track_width`` m apart with ``coherence="isotropic"``;
+    synthesised by one inverse FFT (``synthesis="fft"``, the default) or as ``components``
+    log-spaced cosines summed point by point (``synthesis="cosines"``, earlier versions' roads
+    bit for bit)."""
     return Road(
         "iso8608",
         _given(
@@ -77,6 +81,7 @@ def iso8608(
             correlation=correlation,
             coherence=coherence,
             track_width=track_width,
+            synthesis=synthesis,
         ),
     )
 

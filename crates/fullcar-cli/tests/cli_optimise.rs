@@ -362,8 +362,6 @@ fn the_design_report_compares_the_four_cars_as_separate_runs_do() {
             seat(&[
                 "--road",
                 "iso8608",
-                "--road-set",
-                "components=200",
                 "--seed",
                 &seed.to_string(),
                 "--duration",

@@ -27,14 +27,7 @@ fn the_stationary_response_agrees_with_an_ensemble_of_long_runs() {
 fn agrees_with_an_ensemble(coherence: &str) {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let road = [
-        "--road",
-        "iso8608",
-        "--road-set",
-        "components=200",
-        "--road-set",
-        coherence,
-    ];
+    let road = ["--road", "iso8608", "--road-set", coherence];
     let output = fullcar(d)
         .args([
             "sweep",
@@ -247,8 +240,6 @@ fn a_measured_profile_s_own_psd_gives_what_a_run_over_it_gives() {
             "road",
             "--road",
             "iso8608",
-            "--road-set",
-            "components=300",
             "--road-set",
             "correlation=0.5",
             "--distance",

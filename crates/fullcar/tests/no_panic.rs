@@ -15,8 +15,8 @@ use fullcar::config::{RoadRequest, params_from_toml, parse_assignment, road, set
 use fullcar::model::{BumpStop, Contact, FullCar, ModelVariant, Nonlinear, PARAMETERS, Params};
 use fullcar::numerics::{Discrete, Method, RunSettings, Siso, System, simulate};
 use fullcar::road::{
-    BumpSettings, BumpShape, Coherence, Iso8608, Iso8608Settings, PaperSine, PotholeSettings,
-    Profile, RoadClass, RoadSpec, Side, SineSettings, StepSettings,
+    BumpSettings, BumpShape, Coherence, FFT_LONGEST_WAVES, Iso8608, Iso8608Settings, PaperSine,
+    PotholeSettings, Profile, RoadClass, RoadSpec, Side, SineSettings, StepSettings, Synthesis,
 };
 use proptest::prelude::*;
 
@@ -169,10 +169,21 @@ fn any_road() -> impl Strategy<Value = RoadSpec> {
             prop_oneof![Just(0usize), 1..50usize, Just(usize::MAX)],
             any_number(),
             any::<bool>(),
-            any_number()
+            any_number(),
+            any::<bool>()
         )
             .prop_map(
-                |(seed, class, n_min, n_max, components, correlation, isotropic, track_width)| {
+                |(
+                    seed,
+                    class,
+                    n_min,
+                    n_max,
+                    components,
+                    correlation,
+                    isotropic,
+                    track_width,
+                    fft,
+                )| {
                     RoadSpec::Iso8608(Iso8608Settings {
                         class: RoadClass::ALL[class],
                         seed,
@@ -186,6 +197,11 @@ fn any_road() -> impl Strategy<Value = RoadSpec> {
                             Coherence::Constant
                         },
                         track_width,
+                        synthesis: if fft {
+                            Synthesis::Fft
+                        } else {
+                            Synthesis::Cosines
+                        },
                     })
                 }
             ),
@@ -203,7 +219,16 @@ fn small_enough(spec: &RoadSpec, extent: f64) -> bool {
     match spec {
         RoadSpec::Iso8608(s) => {
             let points = extent.max(0.0) * 20.0 * s.n_max;
-            s.components <= 50 && points.is_finite() && points * (s.components as f64) < 2e6
+            match s.synthesis {
+                Synthesis::Cosines => {
+                    s.components <= 50 && points.is_finite() && points * (s.components as f64) < 2e6
+                }
+                // The FFT's grid: the road's points or 20 longest wavelengths, whichever is more.
+                Synthesis::Fft => {
+                    let grid = points.max(FFT_LONGEST_WAVES / s.n_min * 20.0 * s.n_max);
+                    grid.is_finite() && grid < 1e6
+                }
+            }
         }
         _ => true,
     }
@@ -319,7 +344,7 @@ proptest! {
             let _ = road.max_wavenumber();
         }
         let _ = spec.with_seed(7);
-        let _ = Iso8608::new(Iso8608Settings { components: 2, ..Iso8608Settings::default() }, wheelbase, x.min(1e5));
+        let _ = Iso8608::new(Iso8608Settings { components: 2, synthesis: Synthesis::Cosines, ..Iso8608Settings::default() }, wheelbase, x.min(1e5));
         let _ = PaperSine::new(&SineSettings::default(), wheelbase);
     }
 

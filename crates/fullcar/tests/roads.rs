@@ -12,6 +12,7 @@ use std::sync::Arc;
 
 use fullcar::road::{
     BumpSettings, Iso8608, Iso8608Settings, Measured, N0, Profile, Road, RoadClass, RoadSpec, Side,
+    Synthesis,
 };
 
 /// In-place radix-2 FFT of `(re, im)`; the length must be a power of two.
@@ -89,16 +90,11 @@ fn random_band(seed: u64, correlation: f64, n_min: f64, n_max: f64, extent: f64)
     Iso8608::new(settings, 3.1, extent).unwrap()
 }
 
-#[test]
-fn a_long_iso8608_profile_lies_on_its_class_line() {
-    // Class C, 0.01-10 cycles/m, 1.6 km sampled every 2.5 cm. Each octave from 0.05 to 5
-    // cycles/m averages ~100-10 000 periodogram values over 61 segments, so its estimate
-    // scatters by a few per cent; Hann leakage on the n⁻² slope adds a bias of the same size.
-    // 15 % bounds both.
-    let road = random_road(11, 0.0, 0.01, 1600.0);
-    let dx = 0.025;
-    let samples: Vec<f64> = (0..64_000).map(|k| road.tracks(k as f64 * dx).0).collect();
-    let psd = welch(&samples, dx, 2048);
+/// Welch's PSD of the right track of `road`, `samples` of it `dx` apart, against the class C
+/// line octave by octave from 0.05 to 5 cycles/m: each octave's mean ratio within `tolerance`.
+fn lies_on_the_class_line(road: &Iso8608, samples: usize, dx: f64, segment: usize, tolerance: f64) {
+    let samples: Vec<f64> = (0..samples).map(|k| road.tracks(k as f64 * dx).0).collect();
+    let psd = welch(&samples, dx, segment);
     let gd0 = RoadClass::C.gd_n0();
     let mut n = 0.05;
     while n < 5.0 {
@@ -115,11 +111,34 @@ fn a_long_iso8608_profile_lies_on_its_class_line() {
         let ratio = measured / line;
         eprintln!("octave from {n} cycles/m: PSD / class line = {ratio:.3}");
         assert!(
-            (ratio - 1.0).abs() < 0.15,
+            (ratio - 1.0).abs() < tolerance,
             "octave from {n} cycles/m: PSD / class line = {ratio}"
         );
         n *= 2.0;
     }
+}
+
+#[test]
+fn a_long_iso8608_profile_lies_on_its_class_line() {
+    // The FFT road (the default): class C, 0.01-10 cycles/m, 6.4 km sampled every 2.5 cm in
+    // 62 Welch segments of 205 m. The lowest octave (0.05-0.1) holds 10 periodogram values
+    // of 62 segments each, so it scatters by about 1/√(10 × 62 / 2) ≈ 6 % (Hann segments half
+    // overlapped), the others less; Hann leakage down the n⁻² slope biases the lowest octave
+    // by under 1 % at this resolution (8 seeds measured: 0.96-1.03). 10 % bounds both.
+    let fft = random_road(11, 0.0, 0.01, 6400.0);
+    lies_on_the_class_line(&fft, 256_000, 0.025, 8192, 0.10);
+    // The cosine synthesis, on the shorter road this test has always used (its synthesis is
+    // O(points × cosines)): 1.6 km in 61 segments of 51 m; each octave averages ~100-10 000
+    // periodogram values and scatters by a few per cent, and at this resolution Hann leakage
+    // biases the lowest octave up by about 10 % (both syntheses, 8 seeds: 0.98-1.21). 15 %
+    // bounds the seed this test runs.
+    let settings = Iso8608Settings {
+        seed: 11,
+        synthesis: Synthesis::Cosines,
+        ..Iso8608Settings::default()
+    };
+    let cosines = Iso8608::new(settings, 3.1, 1600.0).unwrap();
+    lies_on_the_class_line(&cosines, 64_000, 0.025, 2048, 0.15);
 }
 
 #[test]
@@ -187,7 +206,6 @@ fn the_isotropic_coherence_correlates_long_waves_and_not_short_ones() {
             n_min,
             n_max,
             coherence,
-            components: 400,
             ..Iso8608Settings::default()
         };
         Iso8608::new(settings, 3.1, 5000.0).unwrap()
@@ -334,7 +352,6 @@ fn a_class_c_road_grades_as_class_c_with_the_iri_its_psd_gives() {
     for seed in 0..4 {
         let settings = Iso8608Settings {
             seed,
-            components: 200,
             ..Iso8608Settings::default()
         };
         let road = Iso8608::new(settings, 3.1, 2000.0).unwrap();

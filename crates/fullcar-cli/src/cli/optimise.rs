@@ -708,7 +708,7 @@ fn write_report(
          with clipped skyhook dampers (300 to 3000 N·s/m, gain 3000 N·s/m), LQR the base car with \
          an active suspension at the default weights (`fullcar params --list`). Every car runs \
          at 20 m/s with the exact method: on the sine one run of {} s (`--duration`); on class C \
-         {} roads of {} m each (seeds {} to {}, which the search did not run on; {} cosines), \
+         {} roads of {} m each (seeds {} to {}, which the search did not run on), \
          the mean ± its standard error, and for the linear designs the exact stationary r.m.s. \
          (`fullcar spectral`) in brackets. The base car is Table 1 and any `--config`/`--set` \
          given.\n\n",
@@ -731,7 +731,6 @@ fn write_report(
         fullcar::Num(comparison.distance),
         comparison.seeds[0],
         comparison.seeds[comparison.seeds.len() - 1],
-        fullcar::analysis::REPORT_COMPONENTS,
     ));
     for v in settings.variables.iter().zip(&optimum.best.x) {
         md.push_str(&format!("- `{}` = {}\n", v.0.name, cell(*v.1, 1.0)));

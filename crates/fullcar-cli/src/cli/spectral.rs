@@ -39,7 +39,7 @@ pub struct SpectralArgs {
     #[arg(long, value_name = "FILE", conflicts_with = "road")]
     road_file: Option<PathBuf>,
     /// Change a setting of the road, KEY=VALUE, repeatable (class=D, correlation=0.5, …); its
-    /// seed and components do not matter here.
+    /// seed, synthesis and components do not matter here.
     #[arg(long = "road-set", value_name = "KEY=VALUE")]
     road_set: Vec<String>,
     /// The profile of a measured road: CSV with a header and columns distance, right, left

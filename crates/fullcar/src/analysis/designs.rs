@@ -134,9 +134,6 @@ impl DesignRow {
     }
 }
 
-/// The random road of the report: ISO 8608 class C of 200 cosines (each carries its band's
-/// variance, so the PSD is the default road's; fewer make the ensemble quick to synthesise).
-pub const REPORT_COMPONENTS: usize = 200;
 /// How many random roads the report runs each design on.
 pub const REPORT_SEEDS: u64 = 8;
 /// How long each of them is, m (25 s at 20 m/s).
@@ -178,7 +175,6 @@ pub fn compare_designs(
     let random = |seed: u64| {
         RoadSpec::Iso8608(Iso8608Settings {
             seed,
-            components: REPORT_COMPONENTS,
             ..Default::default()
         })
     };

@@ -27,8 +27,7 @@ pub use control::{
     linear_model, lqr_design,
 };
 pub use designs::{
-    DesignComparison, DesignRow, Estimate, REPORT_COMPONENTS, REPORT_DISTANCE, REPORT_SEEDS,
-    compare_designs,
+    DesignComparison, DesignRow, Estimate, REPORT_DISTANCE, REPORT_SEEDS, compare_designs,
 };
 pub use frf::{
     Derivative, FrfError, MAX_FREQUENCIES, Response, RoadInput, frequency_response,

@@ -1,5 +1,7 @@
 //! Random roads of ISO 8608: a displacement PSD `Gd(n) = Gd(n0) (n/n0)^-2`, `n0 = 0.1
-//! cycles/m`, synthesised as a sum of cosines with random phases.
+//! cycles/m`, synthesised as a sum of cosines with random phases: on a uniform wavenumber grid
+//! by one inverse FFT (the default), or log-spaced and summed point by point (`cosines`, the
+//! generator of earlier versions, kept bit for bit).
 
 use std::f64::consts::TAU;
 
@@ -10,6 +12,37 @@ use super::{Road, RoadError};
 
 /// The reference wavenumber of ISO 8608, cycles/m.
 pub const N0: f64 = 0.1;
+
+/// How a random road's cosines are laid out and summed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Synthesis {
+    /// One cosine at every wavenumber `k/P` of the band (`P` the road's period, at least its
+    /// length and [`FFT_LONGEST_WAVES`] of its longest wavelength), all summed by one inverse
+    /// FFT: O(N log N) in the grid's `N` points.
+    #[default]
+    Fft,
+    /// `components` cosines log-spaced over the band, each summed at every grid point:
+    /// O(N × components); the roads of earlier versions, bit for bit.
+    Cosines,
+}
+
+impl Synthesis {
+    /// Every synthesis, in the order the docs list them.
+    pub const ALL: [Synthesis; 2] = [Synthesis::Fft, Synthesis::Cosines];
+
+    /// Its name in settings (`fft`, `cosines`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Synthesis::Fft => "fft",
+            Synthesis::Cosines => "cosines",
+        }
+    }
+}
+
+/// The fewest of the band's longest wavelengths the FFT road's period holds: its lowest
+/// octave then has at least this many cosines.
+pub const FFT_LONGEST_WAVES: f64 = 20.0;
 
 /// A road class of ISO 8608, A (best) to H.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -165,7 +198,10 @@ pub struct Iso8608Settings {
     pub n_min: f64,
     /// Highest wavenumber, cycles/m (default 10).
     pub n_max: f64,
-    /// Number of cosines, log-spaced over the band (default 1000).
+    /// How the cosines are laid out and summed: `fft` (default) or `cosines`.
+    pub synthesis: Synthesis,
+    /// Number of cosines, log-spaced over the band, with `synthesis = cosines` (default 1000;
+    /// the FFT's are its grid's).
     pub components: usize,
     /// Correlation of the left track with the right, 0 to 1 (default 0: independent), with
     /// the constant coherence.
@@ -185,6 +221,7 @@ impl Default for Iso8608Settings {
             seed: 0,
             n_min: 0.01,
             n_max: 10.0,
+            synthesis: Synthesis::Fft,
             components: 1000,
             correlation: 0.0,
             coherence: Coherence::Constant,
@@ -259,6 +296,162 @@ fn sample(cosines: &[(f64, f64, f64)], dx: f64, points: usize) -> Vec<f64> {
     values
 }
 
+/// Both tracks as sums of log-spaced cosines, each summed at every one of `points` grid
+/// points `dx` apart: the generator of earlier versions, bit for bit.
+fn cosine_tracks(settings: &Iso8608Settings, dx: f64, points: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut rng = SplitMix64(settings.seed);
+    let right_cosines = track(settings, &mut rng);
+    let independent = track(settings, &mut rng);
+    let right = sample(&right_cosines, dx, points);
+    let left: Vec<f64> = match settings.coherence {
+        Coherence::Constant => {
+            // Mixing keeps the PSD and gives the left track correlation ρ with the right.
+            let (rho, rest) = (
+                settings.correlation,
+                (1.0 - settings.correlation.powi(2)).sqrt(),
+            );
+            right
+                .iter()
+                .zip(sample(&independent, dx, points))
+                .map(|(r, i)| rho * r + rest * i)
+                .collect()
+        }
+        Coherence::Isotropic => {
+            // Each band mixed by its own ρ(n): the right track's cosine scaled by ρ, the
+            // independent one's by √(1 − ρ²), which keeps the band's variance.
+            let mixed: Vec<(f64, f64, f64)> = right_cosines
+                .iter()
+                .zip(&independent)
+                .flat_map(|(&(a, n, phase), &(b, _, other))| {
+                    let rho = isotropic_correlation(n, settings.track_width, 2.0);
+                    [
+                        (rho * a, n, phase),
+                        ((1.0 - rho * rho).sqrt() * b, n, other),
+                    ]
+                })
+                .collect();
+            sample(&mixed, dx, points)
+        }
+    };
+    (right, left)
+}
+
+/// The FFT road's grid length: at least `points` and [`FFT_LONGEST_WAVES`] of the band's
+/// longest wavelength, rounded up to a product of 2s, 3s and 5s (which the FFT transforms
+/// fastest; within a few per cent of the length asked for).
+fn fft_length(settings: &Iso8608Settings, dx: f64, points: usize) -> f64 {
+    let least = (points as f64).max((FFT_LONGEST_WAVES / settings.n_min / dx).ceil());
+    if least > MAX_GRID_POINTS as f64 {
+        return least;
+    }
+    let least = least as u64;
+    let mut best = u64::MAX;
+    let mut two = 1u64;
+    while two < 2 * least {
+        let mut three = two;
+        while three < 2 * least {
+            let mut five = three;
+            while five < least {
+                five *= 5;
+            }
+            best = best.min(five);
+            three *= 3;
+        }
+        two *= 2;
+    }
+    best as f64
+}
+
+/// Both tracks, `points` samples `dx` apart, from inverse FFTs of `length` points: a cosine
+/// at each wavenumber `n_k = k / P` of the band (`P = length dx`, the road's period), carrying
+/// `A² / 2 = G_d(n_k) Δn` (`Δn = 1/P`), its phases φ (right) and ψ (independent) drawn in
+/// order of `k`. One complex transform gives the right and the independent track together
+/// (the right's Hermitian spectrum plus `i` times the independent's). With the constant
+/// coherence the left track is `ρ · right + √(1 − ρ²) · independent`, point by point, as the
+/// cosine generator mixes them; with the isotropic one each wavenumber's cosine is mixed by
+/// its own `ρ(n_k)` and the left track is a second transform. Either way the right track is
+/// the same bits for every coherence and correlation.
+///
+/// The transform is rustfft's scalar one (no run-time choice of SIMD code), so every CPU does
+/// the same arithmetic; only its twiddle factors' `sin`/`cos` come from the platform's maths
+/// library, which may round an ulp apart: a seed gives the same road on every machine to
+/// rounding (a test bounds the transform against the direct sum at 1e-12 of the r.m.s.).
+fn fft_tracks(
+    settings: &Iso8608Settings,
+    dx: f64,
+    length: usize,
+    points: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let fft = rustfft::FftPlannerScalar::new().plan_fft_inverse(length);
+    let (mut both, mixed) = fft_spectra(settings, dx, length);
+    fft.process(&mut both);
+    let right: Vec<f64> = both[..points].iter().map(|c| c.re).collect();
+    let left = match mixed {
+        None => {
+            let rho = settings.correlation;
+            let rest = (1.0 - rho * rho).sqrt();
+            right
+                .iter()
+                .zip(&both[..points])
+                .map(|(r, c)| rho * r + rest * c.im)
+                .collect()
+        }
+        Some(mut left) => {
+            drop(both);
+            fft.process(&mut left);
+            left[..points].iter().map(|c| c.re).collect()
+        }
+    };
+    (right, left)
+}
+
+/// The packed spectra [`fft_tracks`] transforms: `Z_k = (R_k + i I_k) / 2`,
+/// `Z_(N−k) = (R̄_k + i Ī_k) / 2` for the band's `k` (zero elsewhere), so that
+/// `Σ_k Z_k e^(2πi kj/N)` is `right_j + i independent_j`; and for the isotropic coherence the
+/// left track's own, `L_k = ρ(n_k) R_k + √(1 − ρ²) I_k` packed alone.
+pub(crate) fn fft_spectra(
+    settings: &Iso8608Settings,
+    dx: f64,
+    length: usize,
+) -> (
+    Vec<rustfft::num_complex::Complex<f64>>,
+    Option<Vec<rustfft::num_complex::Complex<f64>>>,
+) {
+    use rustfft::num_complex::Complex;
+    let period = length as f64 * dx;
+    let dn = 1.0 / period;
+    let gd0 = settings.class.gd_n0();
+    let mut rng = SplitMix64(settings.seed);
+    let zero = Complex::new(0.0, 0.0);
+    let mut both = vec![zero; length];
+    let mut left = match settings.coherence {
+        Coherence::Constant => None,
+        Coherence::Isotropic => Some(vec![zero; length]),
+    };
+    let lowest = (settings.n_min * period).ceil().max(1.0) as usize;
+    let highest = ((settings.n_max * period).floor() as usize).min((length - 1) / 2);
+    let i = Complex::new(0.0, 1.0);
+    for k in lowest..=highest {
+        let n = k as f64 * dn;
+        let relative = n / N0;
+        let amplitude = (2.0 * gd0 / (relative * relative) * dn).sqrt();
+        let (phi, psi) = (TAU * rng.uniform(), TAU * rng.uniform());
+        let (sin_phi, cos_phi) = libm::sincos(phi);
+        let (sin_psi, cos_psi) = libm::sincos(psi);
+        let right = Complex::new(cos_phi, sin_phi) * amplitude;
+        let independent = Complex::new(cos_psi, sin_psi) * amplitude;
+        both[k] = (right + i * independent) * 0.5;
+        both[length - k] = (right.conj() + i * independent.conj()) * 0.5;
+        if let Some(left) = &mut left {
+            let rho = isotropic_correlation(n, settings.track_width, 2.0);
+            let mixed = right * rho + independent * (1.0 - rho * rho).sqrt();
+            left[k] = mixed * 0.5;
+            left[length - k] = mixed.conj() * 0.5;
+        }
+    }
+    (both, left)
+}
+
 impl Iso8608 {
     /// Synthesises the road over `extent` metres (the run's distance plus the wheelbase).
     pub fn new(settings: Iso8608Settings, wheelbase: f64, extent: f64) -> Result<Self, RoadError> {
@@ -329,51 +522,40 @@ impl Iso8608 {
                 limit: MAX_GRID_POINTS as f64,
             });
         }
-        let tracks = match settings.coherence {
-            Coherence::Constant => 2.0,
-            Coherence::Isotropic => 3.0,
-        };
-        let work = points * settings.components as f64 * tracks;
-        if work > MAX_SYNTHESIS_TERMS {
-            return Err(RoadError::TooLarge {
-                what: "cosine evaluations to synthesise a random road (grid points × components × 2 tracks, 3 with the isotropic coherence)",
-                needed: work,
-                limit: MAX_SYNTHESIS_TERMS,
-            });
-        }
         let points = points as usize;
-        let mut rng = SplitMix64(settings.seed);
-        let right_cosines = track(&settings, &mut rng);
-        let independent = track(&settings, &mut rng);
-        let right = sample(&right_cosines, dx, points);
-        let mut left: Vec<f64> = match settings.coherence {
-            Coherence::Constant => {
-                // Mixing keeps the PSD and gives the left track correlation ρ with the right.
-                let (rho, rest) = (
-                    settings.correlation,
-                    (1.0 - settings.correlation.powi(2)).sqrt(),
-                );
-                right
-                    .iter()
-                    .zip(sample(&independent, dx, points))
-                    .map(|(r, i)| rho * r + rest * i)
-                    .collect()
+        let (right, mut left) = match settings.synthesis {
+            Synthesis::Fft => {
+                if settings.components != Iso8608Settings::default().components {
+                    return Err(invalid(
+                        "components",
+                        settings.components as f64,
+                        "components counts the cosines of synthesis = cosines; the FFT's are one per wavenumber of its grid: leave components unset, or set synthesis = cosines",
+                    ));
+                }
+                let length = fft_length(&settings, dx, points);
+                if length > MAX_GRID_POINTS as f64 {
+                    return Err(RoadError::TooLarge {
+                        what: "grid points of a random road's FFT period (the longer of its length and 20 of its longest wavelengths, times 20 n_max)",
+                        needed: length,
+                        limit: MAX_GRID_POINTS as f64,
+                    });
+                }
+                fft_tracks(&settings, dx, length as usize, points)
             }
-            Coherence::Isotropic => {
-                // Each band mixed by its own ρ(n): the right track's cosine scaled by ρ, the
-                // independent one's by √(1 − ρ²), which keeps the band's variance.
-                let mixed: Vec<(f64, f64, f64)> = right_cosines
-                    .iter()
-                    .zip(&independent)
-                    .flat_map(|(&(a, n, phase), &(b, _, other))| {
-                        let rho = isotropic_correlation(n, settings.track_width, 2.0);
-                        [
-                            (rho * a, n, phase),
-                            ((1.0 - rho * rho).sqrt() * b, n, other),
-                        ]
-                    })
-                    .collect();
-                sample(&mixed, dx, points)
+            Synthesis::Cosines => {
+                let tracks = match settings.coherence {
+                    Coherence::Constant => 2.0,
+                    Coherence::Isotropic => 3.0,
+                };
+                let work = points as f64 * settings.components as f64 * tracks;
+                if work > MAX_SYNTHESIS_TERMS {
+                    return Err(RoadError::TooLarge {
+                        what: "cosine evaluations to synthesise a random road (grid points × components × 2 tracks, 3 with the isotropic coherence)",
+                        needed: work,
+                        limit: MAX_SYNTHESIS_TERMS,
+                    });
+                }
+                cosine_tracks(&settings, dx, points)
             }
         };
         let mut right = right;
@@ -453,8 +635,10 @@ mod tests {
         // this implementation synthesised them when the test was written, bit for bit. A change
         // that moves any of them changes every seeded road a user has run: it must be a
         // deliberate, announced one, never an accident of a dependency or a platform.
+        // The cosine synthesis: the FFT's roads are pinned by `the_fft_is_the_direct_sum`.
         let settings = Iso8608Settings {
             seed: 7,
+            synthesis: Synthesis::Cosines,
             ..Iso8608Settings::default()
         };
         let road = Iso8608::new(settings, 3.1, 100.0).unwrap();
@@ -463,6 +647,90 @@ mod tests {
             .map(|&x| road.heights(x).map(f64::to_bits))
             .collect();
         assert_eq!(heights, GOLDEN);
+    }
+
+    #[test]
+    fn the_fft_is_the_direct_sum_of_its_cosines() {
+        // The transform against the sum it stands for, `Σ_k Z_k e^(2πi kj/N)` term by term at
+        // 300 grid points (the angle reduced exactly, `kj mod N`), for both coherences: equal
+        // within 1e-12 of the track's r.m.s. (the FFT's rounding grows as log N ulps of the
+        // sum's terms; the direct sum's as √(terms) ulps; both far under it).
+        for coherence in Coherence::ALL {
+            let settings = Iso8608Settings {
+                seed: 11,
+                n_min: 0.1,
+                n_max: 2.0,
+                coherence,
+                correlation: if coherence == Coherence::Constant {
+                    0.4
+                } else {
+                    0.0
+                },
+                ..Iso8608Settings::default()
+            };
+            let dx = 1.0 / (20.0 * settings.n_max);
+            let length = fft_length(&settings, dx, 1000) as usize;
+            assert!(length as f64 * dx >= FFT_LONGEST_WAVES / settings.n_min);
+            let (both, mixed) = fft_spectra(&settings, dx, length);
+            let (right, left) = fft_tracks(&settings, dx, length, length);
+            let rms = (right.iter().map(|h| h * h).sum::<f64>() / length as f64).sqrt();
+            let terms = |spectrum: &[rustfft::num_complex::Complex<f64>]| -> Vec<(usize, _)> {
+                spectrum
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, z)| z.norm_sqr() > 0.0)
+                    .map(|(k, z)| (k, *z))
+                    .collect()
+            };
+            let (both, mixed) = (terms(&both), mixed.map(|m| terms(&m)));
+            assert!(both.len() >= 2 * 381, "{} cosines", both.len() / 2);
+            let sum = |terms: &[(usize, rustfft::num_complex::Complex<f64>)], j: usize| {
+                let (mut re, mut im) = (0.0, 0.0);
+                for &(k, z) in terms {
+                    let turn = ((k as u64 * j as u64) % length as u64) as f64 / length as f64;
+                    let (sin, cos) = libm::sincos(TAU * turn);
+                    re += z.re * cos - z.im * sin;
+                    im += z.re * sin + z.im * cos;
+                }
+                (re, im)
+            };
+            let rho = settings.correlation;
+            for j in (0..length).step_by(length / 300) {
+                let (re, independent) = sum(&both, j);
+                let im = match &mixed {
+                    None => rho * re + (1.0 - rho * rho).sqrt() * independent,
+                    Some(mixed) => sum(mixed, j).0,
+                };
+                assert!(
+                    (right[j] - re).abs() <= 1e-12 * rms && (left[j] - im).abs() <= 1e-12 * rms,
+                    "{coherence:?} at {j}: ({}, {}) against ({re}, {im})",
+                    right[j],
+                    left[j]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_fft_grid_is_a_product_of_small_primes_just_above_what_is_asked() {
+        let settings = Iso8608Settings::default();
+        let dx = 1.0 / (20.0 * settings.n_max);
+        for points in [1, 7, 400_000, 400_001, 2_000_003, 19_999_999] {
+            let length = fft_length(&settings, dx, points) as u64;
+            let least = (points as f64).max(FFT_LONGEST_WAVES / settings.n_min / dx) as u64;
+            let mut rest = length;
+            for p in [2, 3, 5] {
+                while rest.is_multiple_of(p) {
+                    rest /= p;
+                }
+            }
+            assert_eq!(rest, 1, "{length}");
+            // 5-smooth numbers lie within 8 % of each other from 400 000 up.
+            assert!(
+                length >= least && (length as f64) <= 1.08 * least as f64,
+                "{points}: {length}"
+            );
+        }
     }
 
     /// The stored heights of `a_seeded_road_is_pinned_to_its_stored_heights`.

@@ -15,7 +15,10 @@ mod spec;
 mod spectrum;
 
 pub use coherence::{Coherence, isotropic_correlation};
-pub use iso8608::{Iso8608, Iso8608Settings, MAX_GRID_POINTS, MAX_SYNTHESIS_TERMS, N0, RoadClass};
+pub use iso8608::{
+    FFT_LONGEST_WAVES, Iso8608, Iso8608Settings, MAX_GRID_POINTS, MAX_SYNTHESIS_TERMS, N0,
+    RoadClass, Synthesis,
+};
 pub use measured::{Measured, Profile};
 pub use paper_sine::{PaperSine, SineSettings};
 pub use profiles::{
