@@ -78,6 +78,20 @@ def test_an_isotropic_road_equals_the_cli(tmp_path, fullcar_bin):
     np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
 
 
+def test_the_cosine_synthesis_equals_the_cli_and_differs_from_the_fft(tmp_path, fullcar_bin):
+    out = tmp_path / "cosines.csv"
+    subprocess.run([fullcar_bin, "sweep", "--speeds", "10,20", "--road", "iso8608",
+                    "--road-set", "synthesis=cosines", "--road-set", "components=300", "--seed", "4",
+                    "--duration", "2", "--out", out],
+                   check=True, capture_output=True)
+    cli = read_csv(out)
+    cosines = fullcar.roads.iso8608(seed=4, synthesis="cosines", components=300)
+    py = fullcar.sweep(fullcar.Car(), "speed", [10, 20], duration=2.0, road=cosines)
+    np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
+    fft = fullcar.sweep(fullcar.Car(), "speed", [10, 20], duration=2.0, road=fullcar.roads.iso8608(seed=4))
+    assert not np.array_equal(fft.to_numpy(), py.to_numpy())
+
+
 def test_the_matrices_equal_the_cli_export(tmp_path, fullcar_bin):
     out = tmp_path / "m.csv"
     subprocess.run([fullcar_bin, "matrices", "--set", "c_wz=1500", "--out", out], check=True, capture_output=True)

@@ -5,7 +5,7 @@
 mod common;
 
 use fullcar::analysis::{
-    ComfortSettings, Outputs, RunLength, RunSummary, SweepBase, SweepError, sweep,
+    ComfortSettings, Outputs, RunLength, RunSummary, SweepBase, SweepError, sweep, sweep_seeds,
 };
 use fullcar::model::{FullCar, ModelVariant, Params};
 use fullcar::numerics::{Method, RunSettings, simulate};
@@ -75,6 +75,35 @@ fn a_batched_speed_sweep_equals_separate_runs() {
             let what = format!("{method} at {speed} m/s");
             assert_same(run, &single(&params, *speed, 6.25, method, 1.0), &what);
         }
+    }
+}
+
+#[test]
+fn an_ensemble_steps_its_seeds_together_and_gives_each_seeds_own_sweep() {
+    // Every seed's runs in one batch (speed) or the seeds in parallel (a parameter), against
+    // each seed's sweep run alone: the same arithmetic, grouped differently in the products,
+    // so 1e-12 as above.
+    let mut ensemble = base(common::lopsided_params());
+    ensemble.road = RoadSpec::Iso8608(fullcar::road::Iso8608Settings::default());
+    ensemble.length = RunLength::Duration(2.0);
+    let seeds = [3, 4, 5];
+    for (name, values) in [
+        ("speed", vec![5.0, 12.0, 20.0]),
+        ("c_wz", vec![800.0, 1500.0]),
+    ] {
+        let together = sweep_seeds(&ensemble, name, &values, &seeds, &|_| {}).unwrap();
+        assert_eq!(together.len(), seeds.len());
+        for (seed, runs) in seeds.iter().zip(&together) {
+            let mut alone = ensemble.clone();
+            alone.road = ensemble.road.with_seed(*seed).unwrap();
+            let expected = sweep(&alone, name, &values, &|_| {}).unwrap();
+            assert_eq!(runs.len(), expected.len());
+            for ((value, run), expected) in values.iter().zip(runs).zip(&expected) {
+                assert_same(run, expected, &format!("seed {seed}, {name} = {value}"));
+            }
+        }
+        // And the seeds' roads differ: the ensemble is not one road three times.
+        assert_ne!(together[0][0], together[1][0], "{name}");
     }
 }
 
