@@ -5,6 +5,8 @@
 
 use std::f64::consts::TAU;
 
+use rustfft::num_complex::Complex;
+
 use serde::{Deserialize, Serialize};
 
 use super::coherence::{Coherence, isotropic_correlation};
@@ -160,8 +162,9 @@ mod seed_format {
     }
 }
 
-/// The most grid points a synthesised track may have (three tracks of them are held: 480 MB).
-pub const MAX_GRID_POINTS: usize = 20_000_000;
+/// The most grid points a synthesised road may have, its FFT's period included (both tracks
+/// are held, 16 bytes a point: 400 MB; 125 km at the default band).
+pub const MAX_GRID_POINTS: usize = 25_000_000;
 
 /// The most cosine evaluations a synthesis may take (about 10 s on one core).
 pub const MAX_SYNTHESIS_TERMS: f64 = 5e9;
@@ -250,8 +253,9 @@ pub struct Iso8608 {
     settings: Iso8608Settings,
     wheelbase: f64,
     dx: f64,
-    right: Vec<f64>,
-    left: Vec<f64>,
+    /// The tracks' heights at `0, dx, 2dx, …`: the right track's as the real part, the left's
+    /// as the imaginary (the FFT's own buffer, kept: 16 bytes a grid point in all).
+    heights: Vec<Complex<f64>>,
 }
 
 /// One track as `(amplitude, wavenumber, phase)` cosines.
@@ -298,7 +302,7 @@ fn sample(cosines: &[(f64, f64, f64)], dx: f64, points: usize) -> Vec<f64> {
 
 /// Both tracks as sums of log-spaced cosines, each summed at every one of `points` grid
 /// points `dx` apart: the generator of earlier versions, bit for bit.
-fn cosine_tracks(settings: &Iso8608Settings, dx: f64, points: usize) -> (Vec<f64>, Vec<f64>) {
+fn cosine_tracks(settings: &Iso8608Settings, dx: f64, points: usize) -> Vec<Complex<f64>> {
     let mut rng = SplitMix64(settings.seed);
     let right_cosines = track(settings, &mut rng);
     let independent = track(settings, &mut rng);
@@ -333,7 +337,11 @@ fn cosine_tracks(settings: &Iso8608Settings, dx: f64, points: usize) -> (Vec<f64
             sample(&mixed, dx, points)
         }
     };
-    (right, left)
+    right
+        .into_iter()
+        .zip(left)
+        .map(|(r, l)| Complex::new(r, l))
+        .collect()
 }
 
 /// The FFT road's grid length: at least `points` and [`FFT_LONGEST_WAVES`] of the band's
@@ -381,28 +389,31 @@ fn fft_tracks(
     dx: f64,
     length: usize,
     points: usize,
-) -> (Vec<f64>, Vec<f64>) {
+) -> Vec<Complex<f64>> {
     let fft = rustfft::FftPlannerScalar::new().plan_fft_inverse(length);
-    let (mut both, mixed) = fft_spectra(settings, dx, length);
-    fft.process(&mut both);
-    let right: Vec<f64> = both[..points].iter().map(|c| c.re).collect();
-    let left = match mixed {
+    let (mut heights, mixed) = fft_spectra(settings, dx, length);
+    fft.process(&mut heights);
+    heights.truncate(points);
+    match mixed {
         None => {
             let rho = settings.correlation;
             let rest = (1.0 - rho * rho).sqrt();
-            right
-                .iter()
-                .zip(&both[..points])
-                .map(|(r, c)| rho * r + rest * c.im)
-                .collect()
+            for h in &mut heights {
+                h.im = rho * h.re + rest * h.im;
+            }
         }
         Some(mut left) => {
-            drop(both);
             fft.process(&mut left);
-            left[..points].iter().map(|c| c.re).collect()
+            for (h, l) in heights.iter_mut().zip(&left) {
+                h.im = l.re;
+            }
         }
-    };
-    (right, left)
+    }
+    // A short road's period is far longer than the road: its buffer is given back.
+    if heights.capacity() > points + points / 8 {
+        heights.shrink_to_fit();
+    }
+    heights
 }
 
 /// The packed spectra [`fft_tracks`] transforms: `Z_k = (R_k + i I_k) / 2`,
@@ -413,11 +424,7 @@ pub(crate) fn fft_spectra(
     settings: &Iso8608Settings,
     dx: f64,
     length: usize,
-) -> (
-    Vec<rustfft::num_complex::Complex<f64>>,
-    Option<Vec<rustfft::num_complex::Complex<f64>>>,
-) {
-    use rustfft::num_complex::Complex;
+) -> (Vec<Complex<f64>>, Option<Vec<Complex<f64>>>) {
     let period = length as f64 * dx;
     let dn = 1.0 / period;
     let gd0 = settings.class.gd_n0();
@@ -523,7 +530,7 @@ impl Iso8608 {
             });
         }
         let points = points as usize;
-        let (right, mut left) = match settings.synthesis {
+        let mut heights = match settings.synthesis {
             Synthesis::Fft => {
                 if settings.components != Iso8608Settings::default().components {
                     return Err(invalid(
@@ -558,19 +565,15 @@ impl Iso8608 {
                 cosine_tracks(&settings, dx, points)
             }
         };
-        let mut right = right;
         // Each track starts at zero height, so the car, at rest at zero, starts in equilibrium
         // (a constant shift of a track changes nothing else).
-        for track in [&mut right, &mut left] {
-            let first = track[0];
-            track.iter_mut().for_each(|h| *h -= first);
-        }
+        let first = heights[0];
+        heights.iter_mut().for_each(|h| *h -= first);
         Ok(Self {
             settings,
             wheelbase,
             dx,
-            right,
-            left,
+            heights,
         })
     }
 
@@ -580,10 +583,10 @@ impl Iso8608 {
             return (0.0, 0.0);
         }
         let position = s / self.dx;
-        let j = (position.floor() as usize).min(self.right.len() - 2);
+        let j = (position.floor() as usize).min(self.heights.len() - 2);
         let t = position - j as f64;
-        let at = |v: &[f64]| v[j] + t * (v[j + 1] - v[j]);
-        (at(&self.right), at(&self.left))
+        let (a, b) = (self.heights[j], self.heights[j + 1]);
+        (a.re + t * (b.re - a.re), a.im + t * (b.im - a.im))
     }
 
     /// Its settings.
@@ -672,7 +675,8 @@ mod tests {
             let length = fft_length(&settings, dx, 1000) as usize;
             assert!(length as f64 * dx >= FFT_LONGEST_WAVES / settings.n_min);
             let (both, mixed) = fft_spectra(&settings, dx, length);
-            let (right, left) = fft_tracks(&settings, dx, length, length);
+            let heights = fft_tracks(&settings, dx, length, length);
+            let (right, left): (Vec<f64>, Vec<f64>) = heights.iter().map(|h| (h.re, h.im)).unzip();
             let rms = (right.iter().map(|h| h * h).sum::<f64>() / length as f64).sqrt();
             let terms = |spectrum: &[rustfft::num_complex::Complex<f64>]| -> Vec<(usize, _)> {
                 spectrum
