@@ -24,7 +24,7 @@
 use nalgebra::{Complex, SMatrix};
 
 use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
-use crate::numerics::{Responder, SEAT_WEIGHTINGS, Weighting};
+use crate::numerics::{Responder, SEAT_WEIGHTINGS};
 use std::sync::Arc;
 
 use crate::road::{BandSpectrum, Coherence, Iso8608Settings, N0, isotropic_correlation};
@@ -323,8 +323,9 @@ impl SpectralSettings {
 enum Output {
     /// A coordinate (0), its rate (1) or its acceleration (2).
     Coordinate(usize, u32),
-    /// A seat acceleration through its ISO 2631-1 weighting.
-    Weighted(usize, Weighting),
+    /// A seat acceleration through its ISO 2631-1 weighting: the coordinate, and the index of
+    /// its weighting in [`SEAT_WEIGHTINGS`].
+    Weighted(usize, usize),
     /// A tyre's dynamic load `k_r (r − r_wz)`.
     TyreLoad(usize),
     /// A force element's deflection `gᵀq − r` (the suspension's and the seat's): `g`'s
@@ -339,12 +340,9 @@ enum Output {
 /// holding and working space, then every coordinate's and acceleration's r.m.s.
 fn outputs(car: &FullCar) -> Vec<(String, Output)> {
     let mut out = Vec::new();
-    for &(q, weighting) in SEAT_WEIGHTINGS.iter() {
+    for (k, &(q, _)) in SEAT_WEIGHTINGS.iter().enumerate() {
         let axis = if q == Coordinate::r_dz { "z" } else { "y" };
-        out.push((
-            format!("a_w{axis}_rms"),
-            Output::Weighted(q.index(), weighting),
-        ));
+        out.push((format!("a_w{axis}_rms"), Output::Weighted(q.index(), k)));
     }
     for w in 0..N_WHEELS {
         out.push((format!("tyre_load_rms_w{}", w + 1), Output::TyreLoad(w)));
@@ -390,8 +388,8 @@ struct Responses<'a> {
     /// passive car's do; an active suspension's closed loop couples everything), their
     /// couplings, so that the solve can eliminate them first ([`solve_by_wheels`]).
     wheels: Option<WheelCouplings>,
-    /// The seat weightings' factors.
-    weights: Vec<(Weighting, Responder)>,
+    /// The seat weightings' factors, in the order of [`SEAT_WEIGHTINGS`].
+    weights: [Responder; SEAT_WEIGHTINGS.len()],
 }
 
 /// Each wheel coordinate's nonzero couplings to the body's and seat's (the first
@@ -561,10 +559,7 @@ impl<'a> Responses<'a> {
             spectrum: &settings.spectrum,
             speed: v,
             wheels: WheelCouplings::of(car),
-            weights: SEAT_WEIGHTINGS
-                .iter()
-                .map(|&(_, w)| (w, w.responder()))
-                .collect(),
+            weights: SEAT_WEIGHTINGS.map(|(_, w)| w.responder()),
         })
     }
 
@@ -600,18 +595,11 @@ impl<'a> Responses<'a> {
         // acceleration's |W|² ω⁴ times it.
         let coordinates: [f64; N_DOF] = std::array::from_fn(|i| psd(q[(i, 0)], q[(i, 1)]));
         let powers = [1.0, omega * omega, omega.powi(4)];
-        let weights: [(Weighting, f64); 2] =
-            std::array::from_fn(|k| (self.weights[k].0, self.weights[k].1.gain_squared(f)));
+        let gains = self.weights.each_ref().map(|w| w.gain_squared(f));
         for (_, output) in &self.outputs {
             out.push(match output {
                 Output::Coordinate(i, order) => coordinates[*i] * powers[*order as usize],
-                Output::Weighted(i, weighting) => {
-                    let weight = weights
-                        .iter()
-                        .find(|(w, _)| w == weighting)
-                        .map_or_else(|| weighting.response(f).norm_sqr(), |(_, r)| *r);
-                    coordinates[*i] * powers[2] * weight
-                }
+                Output::Weighted(i, k) => coordinates[*i] * powers[2] * gains[*k],
                 Output::TyreLoad(w) => {
                     let wheel = Coordinate::r_w1z.index() + w;
                     let k_r = car.params().k_r()[*w];

@@ -29,19 +29,6 @@ pub enum Synthesis {
     Cosines,
 }
 
-impl Synthesis {
-    /// Every synthesis, in the order the docs list them.
-    pub const ALL: [Synthesis; 2] = [Synthesis::Fft, Synthesis::Cosines];
-
-    /// Its name in settings (`fft`, `cosines`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Synthesis::Fft => "fft",
-            Synthesis::Cosines => "cosines",
-        }
-    }
-}
-
 /// The fewest of the band's longest wavelengths the FFT road's period holds: its lowest
 /// octave then has at least this many cosines.
 pub const FFT_LONGEST_WAVES: f64 = 20.0;
@@ -638,7 +625,8 @@ mod tests {
         // this implementation synthesised them when the test was written, bit for bit. A change
         // that moves any of them changes every seeded road a user has run: it must be a
         // deliberate, announced one, never an accident of a dependency or a platform.
-        // The cosine synthesis: the FFT's roads are pinned by `the_fft_is_the_direct_sum`.
+        // The cosine synthesis only: the FFT's roads are the same to rounding, not bit for bit,
+        // and `the_fft_is_the_direct_sum_of_its_cosines` holds them to their definition.
         let settings = Iso8608Settings {
             seed: 7,
             synthesis: Synthesis::Cosines,
@@ -678,7 +666,7 @@ mod tests {
             let heights = fft_tracks(&settings, dx, length, length);
             let (right, left): (Vec<f64>, Vec<f64>) = heights.iter().map(|h| (h.re, h.im)).unzip();
             let rms = (right.iter().map(|h| h * h).sum::<f64>() / length as f64).sqrt();
-            let terms = |spectrum: &[rustfft::num_complex::Complex<f64>]| -> Vec<(usize, _)> {
+            let terms = |spectrum: &[Complex<f64>]| -> Vec<(usize, _)> {
                 spectrum
                     .iter()
                     .enumerate()
@@ -688,7 +676,7 @@ mod tests {
             };
             let (both, mixed) = (terms(&both), mixed.map(|m| terms(&m)));
             assert!(both.len() >= 2 * 381, "{} cosines", both.len() / 2);
-            let sum = |terms: &[(usize, rustfft::num_complex::Complex<f64>)], j: usize| {
+            let sum = |terms: &[(usize, Complex<f64>)], j: usize| {
                 let (mut re, mut im) = (0.0, 0.0);
                 for &(k, z) in terms {
                     let turn = ((k as u64 * j as u64) % length as u64) as f64 / length as f64;
