@@ -1,10 +1,11 @@
 //! Benchmarks of sweeps, all on the 2-core development machine's defaults: the paper's
 //! 471-speed sweep (6.25 s at dt = 1 ms, `exact`) with every output and with the 28 peaks only,
-//! the same with unilateral tyres (and with stops and rebound damping as well), and sweeps over
+//! the same with unilateral tyres (and with stops and rebound damping as well) and with skyhook
+//! dampers, and sweeps over
 //! a random ISO 8608 road, of 11 speeds and of 11 values of `k_wz`.
 
 use fullcar::analysis::{ComfortSettings, Outputs, RunLength, SweepBase, range, sweep};
-use fullcar::model::{Contact, ModelVariant, Nonlinear, Params};
+use fullcar::model::{Contact, Control, ModelVariant, Nonlinear, Params};
 use fullcar::numerics::Method;
 use fullcar::road::{Iso8608Settings, RoadSpec};
 
@@ -74,6 +75,23 @@ fn speed_sweep_471_unilateral_stops_rebound(bencher: divan::Bencher) {
     let mut nonlinear = unilateral();
     nonlinear.set("k_wz_stop", 2e5).unwrap();
     nonlinear.set("c_wz_rebound", 2000.0).unwrap();
+    let base = SweepBase {
+        nonlinear,
+        ..base(RoadSpec::default(), Outputs::default())
+    };
+    let speeds = range(3.0, 50.0, 0.1).unwrap();
+    bencher.bench(|| sweep(divan::black_box(&base), "speed", &speeds, &|_| {}).unwrap());
+}
+
+/// The paper's sweep with every output and clipped skyhook dampers at every corner (their
+/// default settings): every run's dampers switch at almost every sample. Judged against
+/// `speed_sweep_471_everything` in the same run (issue 25: ≤ 3×).
+#[divan::bench(sample_count = 10)]
+fn speed_sweep_471_skyhook(bencher: divan::Bencher) {
+    let nonlinear = Nonlinear {
+        control: Control::Skyhook,
+        ..Nonlinear::default()
+    };
     let base = SweepBase {
         nonlinear,
         ..base(RoadSpec::default(), Outputs::default())

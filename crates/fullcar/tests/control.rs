@@ -395,6 +395,43 @@ fn a_batched_semi_active_speed_sweep_equals_separate_runs() {
     }
 }
 
+#[test]
+fn modes_that_follow_the_same_laws_share_one_map_equal_to_their_own() {
+    // A semi-active damper's three switches make eight modes of a corner out of three valve
+    // settings: the cache builds one map for modes whose elements follow the same laws. Every
+    // mode met equals, bit for bit, the map built for it alone.
+    use fullcar::numerics::{Input, ModeCache, PwlModel, PwlStepper, Stepper, System};
+    let car = FullCar::new(&Params::default()).unwrap();
+    let nonlinear = semi_active(300.0, 3000.0, 1.0);
+    let loads = car.static_tyre_loads();
+    let elements = nonlinear.elements(&car, &loads);
+    let system = System::with_nonlinear(&car, &elements, &loads, &[]);
+    let (dt, speed) = (0.001, 20.0);
+    let model = PwlModel::new(&system, dt).unwrap();
+    let mut stepper = PwlStepper::new(model.clone());
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let mut x = vec![0.0; model.order()];
+    for k in 0..3000 {
+        let u = |k: usize| Input::from(road.heights(speed * k as f64 * dt));
+        stepper.step(&mut x, &u(k), &u(k + 1));
+    }
+    let cache = stepper.modes();
+    let maps = cache.maps_built();
+    assert!(
+        maps > 1 && 2 * maps < cache.len(),
+        "{} modes met, {maps} maps",
+        cache.len()
+    );
+    let mut shared = cache.clone();
+    for mode in cache.modes() {
+        let kept = model.map(&mut shared, mode);
+        let alone = model.map(&mut ModeCache::default(), mode);
+        assert_eq!(kept.phi, alone.phi, "{mode:?}");
+        assert_eq!((&kept.gamma0, &kept.gamma1), (&alone.gamma0, &alone.gamma1));
+        assert_eq!((&kept.a, &kept.e, &kept.d), (&alone.a, &alone.e, &alone.d));
+    }
+}
+
 fn lqr_weights(acceleration: f64, travel: f64, tyre: f64, force: f64) -> fullcar::model::Lqr {
     fullcar::model::Lqr {
         acceleration,

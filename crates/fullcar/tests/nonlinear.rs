@@ -605,6 +605,45 @@ fn a_batched_unilateral_speed_sweep_equals_separate_runs() {
 }
 
 #[test]
+fn runs_sharing_a_mode_stepped_by_one_product_equal_separate_runs() {
+    // 64 runs at nearly the same speed, with stops and rebound damping on every corner: most
+    // of the time dozens of them are in the same mode off the linear one, and the batch steps
+    // them by one matrix product of their rows (its runs on the same map, 16 or more, at
+    // once); the rest one by one. Every run equals its own event-driven run to 1e-12, and its
+    // switches are the same.
+    let mut nonlinear = unilateral();
+    nonlinear.set("k_wz_stop", 2e5).unwrap();
+    nonlinear.set("c_wz_rebound", 3000.0).unwrap();
+    let speeds: Vec<f64> = (0..64).map(|i| 12.0 + 0.01 * i as f64).collect();
+    let base = SweepBase {
+        length: RunLength::Duration(1.5),
+        ..sweep_base(nonlinear.clone())
+    };
+    let runs = sweep(&base, "speed", &speeds, &|_| {}).unwrap();
+    let car = FullCar::new(&base.params).unwrap();
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    for (speed, batched) in speeds.iter().zip(&runs) {
+        let settings = RunSettings {
+            speed: *speed,
+            duration: 1.5,
+            dt: 0.001,
+            method: Method::Exact,
+        };
+        let run = run_nonlinear(&car, &nonlinear, &road, &settings);
+        let single = common::reference_summary_with(
+            &car,
+            &run,
+            &ComfortSettings::default(),
+            1000,
+            Contact::Unilateral,
+        );
+        common::assert_same_summary(batched, &single, 1e-12, &format!("{speed} m/s"));
+        assert_eq!(batched.events, run.events, "{speed} m/s: switches");
+        assert!(run.events > 10, "{speed} m/s: the dampers turn");
+    }
+}
+
+#[test]
 fn bad_nonlinear_settings_are_refused() {
     let car = FullCar::new(&Params::default()).unwrap();
     let mut nonlinear = Nonlinear::default();

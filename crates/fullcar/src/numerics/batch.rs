@@ -8,7 +8,9 @@ use nalgebra::{DMatrix, SMatrix};
 use rayon::prelude::*;
 
 use super::discretise::Discrete;
-use super::pwl::{Event, Mode, ModeCache, PwlModel};
+use std::sync::Arc;
+
+use super::pwl::{Event, Mode, ModeCache, ModeMap, PwlModel};
 use super::reduce::{Excursions, Probe, Reduced, Reducer};
 use super::state_space::{Input, N_STATE};
 use super::system::Var;
@@ -453,6 +455,11 @@ impl Kernel<'_> {
             }
         }
         let mut state = self.piecewise.as_ref().map(|p| PiecewiseState::new(p, n));
+        // A car with semi-active dampers steps every run by its own mode's map.
+        let gated = self
+            .piecewise
+            .as_ref()
+            .is_some_and(|p| p.model.system().has_gates());
         if let (Some(p), Some(st)) = (&self.piecewise, &mut state) {
             st.start(p, z.as_slice(), n);
             st.write_corrections(p, z.as_mut_slice(), n, self.layout);
@@ -492,7 +499,7 @@ impl Kernel<'_> {
             let behind = (0..n).position(|r| at_start[r] || at_end[r]).unwrap_or(n) / 8 * 8;
             std::mem::swap(&mut at_start, &mut at_end);
             for (rows, first) in [(0..behind, X), (behind..n, U0)] {
-                if rows.is_empty() {
+                if rows.is_empty() || gated {
                     continue;
                 }
                 let m = rows.len();
@@ -668,9 +675,15 @@ impl Kernel<'_> {
     }
 }
 
+/// The fewest runs in one mode stepped by one matrix product of their rows rather than run by
+/// run (measured: below it the product's packing costs more than it saves).
+const GROUPED: usize = 16;
+
 /// Each run's mode, events and element variables in a piecewise-linear batch.
 struct PiecewiseState {
     modes: Vec<Mode>,
+    /// The map of each run's mode, once looked up (cleared when the mode changes).
+    maps: Vec<Option<Arc<ModeMap>>>,
     linear: Mode,
     events: Vec<Vec<Event>>,
     cache: ModeCache,
@@ -693,6 +706,7 @@ impl PiecewiseState {
             .collect();
         Self {
             modes: vec![linear.clone(); n],
+            maps: vec![None; n],
             linear,
             events: vec![Vec::new(); n],
             cache: ModeCache::default(),
@@ -732,8 +746,10 @@ impl PiecewiseState {
         }
     }
 
-    /// After the products have stepped every run on the linear mode: the runs off it, or that
-    /// may have left it during the step, are stepped again on their own, exactly; then the new
+    /// After the products have stepped every run on the linear mode (or none, with
+    /// semi-active dampers): every run off it is stepped on its own mode's map, the runs in one
+    /// mode by one product of their rows; then every run that may have left its segments during
+    /// the step is stepped again on its own, exactly, its switches located; then the new
     /// sample's variables and corrections. `z` holds the step's start (road heights at both
     /// ends), `z_next` its end (`u[k+1]` already in its `u[k]` columns).
     #[allow(clippy::too_many_arguments)]
@@ -748,15 +764,76 @@ impl PiecewiseState {
         layout: Layout,
         buffer: &mut [f64],
     ) {
+        let gated = p.model.system().has_gates();
+        let states = N_STATE + order;
+        // The runs off the linear mode (with semi-active dampers, all), by their mode's map.
+        let mut groups: Vec<(Arc<ModeMap>, Vec<usize>)> = Vec::new();
+        for r in 0..n {
+            if !gated && self.modes[r] == self.linear {
+                continue;
+            }
+            let map = match &self.maps[r] {
+                Some(map) => map.clone(),
+                None => {
+                    let map = p.model.map(&mut self.cache, &self.modes[r]);
+                    self.maps[r] = Some(map.clone());
+                    map
+                }
+            };
+            match groups.iter_mut().find(|(m, _)| Arc::ptr_eq(m, &map)) {
+                Some((_, runs)) => runs.push(r),
+                None => groups.push((map, vec![r])),
+            }
+        }
+        // Their ends on their maps: `[u[k] u[k+1] x 1]` rows times `[Γ0 Γ1 Φ d]ᵀ`, as one
+        // product for the runs of a mode that many share, else run by run.
+        let inputs = 2 * N_WHEELS + states;
+        let (mut x, mut end) = (vec![0.0; states], vec![0.0; states]);
+        let (mut u0, mut u1) = ([0.0; N_WHEELS], [0.0; N_WHEELS]);
+        for (map, runs) in &groups {
+            if runs.len() >= GROUPED {
+                let m = runs.len();
+                let mut rows = DMatrix::<f64>::zeros(m, inputs + 1);
+                for (i, &r) in runs.iter().enumerate() {
+                    for c in 0..inputs {
+                        rows[(i, c)] = z[(r, c)];
+                    }
+                    rows[(i, inputs)] = 1.0;
+                }
+                let mut ends = DMatrix::<f64>::zeros(m, states);
+                ends.gemm(1.0, &rows, map.step_transposed(), 0.0);
+                for (i, &r) in runs.iter().enumerate() {
+                    for j in 0..states {
+                        z_next[(r, X + j)] = ends[(i, j)];
+                    }
+                }
+                continue;
+            }
+            for &r in runs {
+                for (j, value) in x.iter_mut().enumerate() {
+                    *value = z[(r, X + j)];
+                }
+                for w in 0..N_WHEELS {
+                    (u0[w], u1[w]) = (z[(r, U0 + w)], z[(r, U1 + w)]);
+                }
+                map.step_into(&x, &u0, &u1, &mut end);
+                for (j, value) in end.iter().enumerate() {
+                    z_next[(r, X + j)] = *value;
+                }
+            }
+        }
+        // Which runs may have left a segment of their mode during the step.
         Self::values_at(p, z_next.as_slice(), n, &mut self.ends);
         let mut restep = vec![false; n];
-        // With a semi-active damper no mode is the linear one: every run is stepped on its own.
-        let gated = p.model.system().has_gates();
-        for (r, mode) in self.modes.iter().enumerate() {
-            restep[r] = gated || *mode != self.linear;
-        }
         for (e, (_, rate, road)) in p.variables.iter().enumerate() {
-            let (lo, hi) = self.bounds[e];
+            let linear = self.bounds[e];
+            let bounds = |mode: &Mode| {
+                if gated || mode[e] != self.linear[e] {
+                    p.model.segment_bounds(e, usize::from(mode[e]))
+                } else {
+                    linear
+                }
+            };
             match rate {
                 Some(rate) => {
                     // ṡ = g·q̇ + (road coefficients)·(u[k+1] − u[k]) / dt at both ends.
@@ -773,20 +850,20 @@ impl PiecewiseState {
                             (self.rates[0][r] + road_rate) * dt,
                             (self.rates[1][r] + road_rate) * dt,
                         );
+                        let (lo, hi) = bounds(&self.modes[r]);
                         let (s0, s1) = (self.values[e][r], self.ends[e][r]);
                         restep[r] |= super::pwl::may_leave(lo, hi, s0, s1, Some((m0, m1)));
                     }
                 }
                 None => {
-                    for (r, again) in restep.iter_mut().enumerate().take(n) {
+                    for (r, again) in restep.iter_mut().enumerate() {
+                        let (lo, hi) = bounds(&self.modes[r]);
                         let (s0, s1) = (self.values[e][r], self.ends[e][r]);
                         *again |= super::pwl::may_leave(lo, hi, s0, s1, None);
                     }
                 }
             }
         }
-        let states = N_STATE + order;
-        let mut x = vec![0.0; states];
         let mut any = false;
         for r in (0..n).filter(|&r| restep[r]) {
             any = true;
@@ -796,6 +873,7 @@ impl PiecewiseState {
             let u0 = Input::from_fn(|w, _| z[(r, U0 + w)]);
             let u1 = Input::from_fn(|w, _| z[(r, U1 + w)]);
             let mut mode = std::mem::take(&mut self.modes[r]);
+            let before = self.events[r].len();
             p.model.step(
                 &mut self.cache,
                 &mut mode,
@@ -805,6 +883,9 @@ impl PiecewiseState {
                 t0,
                 &mut self.events[r],
             );
+            if self.events[r].len() != before {
+                self.maps[r] = None;
+            }
             self.modes[r] = mode;
             for (j, value) in x.iter().enumerate() {
                 z_next[(r, X + j)] = *value;

@@ -12,7 +12,7 @@
 //! switch changes the force's slope, never its value: no chattering, no Zeno.
 
 use std::collections::HashMap;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use nalgebra::{DMatrix, DVector, SVector};
 
@@ -56,18 +56,122 @@ pub struct ModeMap {
     pub gamma1: DMatrix<f64>,
     /// The step's constant term `d = ∫₀^dt e^{A(dt−s)} ds · e`.
     pub d: DVector<f64>,
+    /// `[Φ Γ0 Γ1 d]`, column-major: the step as one product with `[x; u[k]; u[k+1]; 1]`.
+    step: Vec<f64>,
+    /// `[A B e]` by its nonzero entries: the rate as one product with `[x; u; 1]`.
+    rate: Sparse,
+    /// `[Γ0 Γ1 Φ d]ᵀ`: the steps of many runs in this mode as one matrix product, their
+    /// `[u[k] u[k+1] x 1]` as rows.
+    step_t: DMatrix<f64>,
 }
 
-/// The modes met so far and their maps: a mode met once is not paid for twice.
+impl ModeMap {
+    /// The end of a step without a switch, `Φ x + Γ0 u[k] + Γ1 u[k+1] + d`, into `end`.
+    pub fn step_into(&self, x: &[f64], u0: &[f64], u1: &[f64], end: &mut [f64]) {
+        let z = x.iter().chain(u0).chain(u1).copied().chain([1.0]);
+        product(&self.step, z, end);
+    }
+
+    /// `[Γ0 Γ1 Φ d]ᵀ`, `(2·4 + n + 1) × n`: [`PwlModel::step_from`]'s end for many runs at once
+    /// is the product of their `[u[k] u[k+1] x 1]` rows with it.
+    pub fn step_transposed(&self) -> &DMatrix<f64> {
+        &self.step_t
+    }
+}
+
+/// A matrix by its nonzero entries, row by row: `(column, value)` of row `i` at
+/// `entries[starts[i]..starts[i + 1]]`, in column order. The car's `A` is mostly zeros (its
+/// upper half is `[0 I]`, a filter reads one acceleration), so its products cost a tenth of a
+/// dense one's.
+#[derive(Clone, Debug, Default)]
+struct Sparse {
+    starts: Vec<usize>,
+    entries: Vec<(usize, f64)>,
+}
+
+impl Sparse {
+    /// The nonzero entries of the column-major `m` of `rows` rows.
+    fn new(m: &[f64], rows: usize) -> Self {
+        let columns = m.len() / rows.max(1);
+        let mut starts = vec![0];
+        let mut entries = Vec::new();
+        for i in 0..rows {
+            entries.extend(
+                (0..columns)
+                    .map(|j| (j, m[j * rows + i]))
+                    .filter(|(_, v)| *v != 0.0),
+            );
+            starts.push(entries.len());
+        }
+        Self { starts, entries }
+    }
+
+    /// `y = M z`, `z` one entry per column: each row's terms summed in four interleaved
+    /// partial sums (term `k` into sum `k mod 4`), added as `(s0 + s1) + (s2 + s3)`, so that four
+    /// additions are in flight at once and the result is the same on every machine.
+    #[inline]
+    fn product(&self, z: &[f64], y: &mut [f64]) {
+        for (i, yi) in y.iter_mut().enumerate() {
+            let row = &self.entries[self.starts[i]..self.starts[i + 1]];
+            let mut sums = [0.0; 4];
+            let mut quads = row.chunks_exact(4);
+            for quad in &mut quads {
+                for (sum, &(j, v)) in sums.iter_mut().zip(quad) {
+                    *sum += v * z[j];
+                }
+            }
+            for (sum, &(j, v)) in sums.iter_mut().zip(quads.remainder()) {
+                *sum += v * z[j];
+            }
+            *yi = (sums[0] + sums[1]) + (sums[2] + sums[3]);
+        }
+    }
+}
+
+/// `y = M z`, `M` column-major with `y.len()` rows and one column per entry of `z`: each entry
+/// of `y` summed over the columns in order, so that the result does not depend on the vector
+/// width the loop compiles to.
+#[inline]
+fn product(m: &[f64], z: impl IntoIterator<Item = f64>, y: &mut [f64]) {
+    y.fill(0.0);
+    let n = y.len();
+    for (column, zj) in m.chunks_exact(n).zip(z) {
+        for (yi, mij) in y.iter_mut().zip(column) {
+            *yi += mij * zj;
+        }
+    }
+}
+
+/// The modes met so far and their maps: a mode met once is not paid for twice, and modes whose
+/// elements follow the same laws (a semi-active damper's switches choosing the same valve
+/// setting) share one map. Caches made by [`ModeCache::sharing`] share their maps, so that the
+/// threads of one batch build each map once.
 #[derive(Clone, Debug, Default)]
 pub struct ModeCache {
     maps: HashMap<Mode, Arc<ModeMap>>,
+    shared: Arc<Mutex<HashMap<Vec<u64>, Arc<ModeMap>>>>,
+    scratch: Scratch,
 }
 
 impl ModeCache {
+    /// An empty cache of its own modes that shares this one's maps (for the same model).
+    pub fn sharing(&self) -> Self {
+        Self {
+            maps: HashMap::new(),
+            shared: self.shared.clone(),
+            scratch: Scratch::default(),
+        }
+    }
+
     /// Number of distinct modes met.
     pub fn len(&self) -> usize {
         self.maps.len()
+    }
+
+    /// Number of distinct maps built, in this cache and those sharing its maps: modes whose
+    /// elements follow the same laws share one.
+    pub fn maps_built(&self) -> usize {
+        self.shared.lock().map_or(0, |maps| maps.len())
     }
 
     /// `true` before any mode was met.
@@ -84,10 +188,47 @@ impl ModeCache {
         if let Some(map) = self.maps.get(mode) {
             return map.clone();
         }
-        let map = Arc::new(model.build(mode));
+        // A map depends on a mode through each element's (slope, intercept) only.
+        let laws: Vec<u64> = model
+            .system
+            .nonlinear()
+            .iter()
+            .zip(mode)
+            .flat_map(|(element, &segment)| {
+                let (slope, intercept) = element.law_in(mode).affine(usize::from(segment));
+                [slope.to_bits(), intercept.to_bits()]
+            })
+            .collect();
+        let known = self
+            .shared
+            .lock()
+            .ok()
+            .and_then(|maps| maps.get(&laws).cloned());
+        let map = match known {
+            Some(map) => map,
+            None => {
+                let map = Arc::new(model.build(mode));
+                match self.shared.lock() {
+                    Ok(mut maps) => maps.entry(laws).or_insert(map).clone(),
+                    Err(_) => map,
+                }
+            }
+        };
         self.maps.insert(mode.clone(), map.clone());
         map
     }
+}
+
+/// What a step reuses from the last: buffers, so that a step allocates nothing.
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    state: Vec<f64>,
+    end: Vec<f64>,
+    start_values: Vec<f64>,
+    end_values: Vec<f64>,
+    candidates: Vec<usize>,
+    flow: Flow,
+    polynomial: Vec<f64>,
 }
 
 /// The most events one step may hold; past it the step ends in its last mode (only a
@@ -264,7 +405,27 @@ impl<'a> PwlModel<'a> {
         b_ext.column_mut(N_WHEELS).copy_from(&e);
         let (phi, g0, g1) = first_order_hold(&a, &b_ext, self.dt);
         let d = g0.column(N_WHEELS) + g1.column(N_WHEELS);
+        let step = [
+            phi.as_slice(),
+            g0.columns(0, N_WHEELS).into_owned().as_slice(),
+            g1.columns(0, N_WHEELS).into_owned().as_slice(),
+            d.as_slice(),
+        ]
+        .concat();
+        let rate = Sparse::new(&[a.as_slice(), b.as_slice(), e.as_slice()].concat(), n);
+        let mut step_t = DMatrix::<f64>::zeros(2 * N_WHEELS + n + 1, n);
+        step_t
+            .rows_mut(0, N_WHEELS)
+            .copy_from(&g0.columns(0, N_WHEELS).transpose());
+        step_t
+            .rows_mut(N_WHEELS, N_WHEELS)
+            .copy_from(&g1.columns(0, N_WHEELS).transpose());
+        step_t.rows_mut(2 * N_WHEELS, n).copy_from(&phi.transpose());
+        step_t.row_mut(2 * N_WHEELS + n).copy_from(&d.transpose());
         ModeMap {
+            step_t,
+            step,
+            rate,
             gamma0: g0.columns(0, N_WHEELS).into_owned(),
             gamma1: g1.columns(0, N_WHEELS).into_owned(),
             phi,
@@ -273,6 +434,11 @@ impl<'a> PwlModel<'a> {
             b,
             e,
         }
+    }
+
+    /// The map of `mode`, built once and kept in `cache`.
+    pub fn map(&self, cache: &mut ModeCache, mode: &Mode) -> Arc<ModeMap> {
+        cache.get(self, mode)
     }
 
     /// The linear mode's map: what a batch of runs steps with before the runs that left it are
@@ -302,39 +468,84 @@ impl<'a> PwlModel<'a> {
         t0: f64,
         events: &mut Vec<Event>,
     ) {
+        self.step_from(cache, mode, x, None, u0, u1, t0, events);
+    }
+
+    /// [`PwlModel::step`], given the end of the step on the mode's map if it is known already
+    /// (the product of many runs' steps at once, [`ModeMap::step_transposed`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_from(
+        &self,
+        cache: &mut ModeCache,
+        mode: &mut Mode,
+        x: &mut [f64],
+        mapped: Option<&[f64]>,
+        u0: &Input,
+        u1: &Input,
+        t0: f64,
+        events: &mut Vec<Event>,
+    ) {
         let dt = self.dt;
         let slope: Input = (u1 - u0) / dt;
         let mut t = 0.0;
-        let mut state = DVector::from_column_slice(x);
+        let mut scratch = std::mem::take(&mut cache.scratch);
+        let Scratch {
+            state,
+            end,
+            start_values,
+            end_values,
+            candidates,
+            flow,
+            polynomial,
+        } = &mut scratch;
+        state.clear();
+        state.extend_from_slice(x);
+        end.resize(self.n, 0.0);
+        // The end given holds for the mode the step starts in only.
+        let mut mapped = mapped;
         for _ in 0..=MAX_EVENTS_PER_STEP {
-            let map = cache.get(self, mode);
             let remaining = dt - t;
             let u_t: Input = u0 + slope * t;
-            let flow = (t > 0.0).then(|| Flow::new(&map, &state, &u_t, &slope, remaining));
-            let end = match &flow {
-                None => &map.phi * &state + &map.gamma0 * u0 + &map.gamma1 * u1 + &map.d,
-                Some(flow) => flow.at(remaining),
-            };
-            let start_values = self.values(&u_t, &state);
-            let end_values = self.values(u1, &end);
-            let candidates: Vec<usize> = (0..mode.len())
-                .filter(|&e| {
-                    let (lo, hi) = self.segment_bounds(e, usize::from(mode[e]));
-                    let rates = self
-                        .rates(e, &state, &slope)
-                        .zip(self.rates(e, &end, &slope))
-                        .map(|(a, b)| (a * remaining, b * remaining));
-                    may_leave(lo, hi, start_values[e], end_values[e], rates)
-                })
-                .collect();
+            // After a switch the rest of the step is the new mode's flow; a whole step is its map.
+            let flowing = t > 0.0;
+            let mut map = None;
+            if flowing {
+                let map = map.insert(cache.get(self, mode));
+                flow.follow(map, state, &u_t, &slope, remaining);
+                flow.at(remaining, end);
+            } else if let Some(mapped) = mapped.take() {
+                end.copy_from_slice(mapped);
+            } else {
+                let map = map.insert(cache.get(self, mode));
+                let z = state.iter().chain(u0.iter()).chain(u1.iter());
+                product(&map.step, z.copied().chain([1.0]), end);
+            }
+            self.values(&u_t, state, start_values);
+            self.values(u1, end, end_values);
+            candidates.clear();
+            candidates.extend((0..mode.len()).filter(|&e| {
+                let (lo, hi) = self.segment_bounds(e, usize::from(mode[e]));
+                let rates = self
+                    .rates(e, state, &slope)
+                    .zip(self.rates(e, end, &slope))
+                    .map(|(a, b)| (a * remaining, b * remaining));
+                may_leave(lo, hi, start_values[e], end_values[e], rates)
+            }));
             if candidates.is_empty() {
-                state = end;
+                std::mem::swap(state, end);
                 break;
             }
-            let flow = flow.unwrap_or_else(|| Flow::new(&map, &state, &u_t, &slope, remaining));
-            match self.earliest(&flow, mode, &candidates, &u_t, &slope, remaining) {
+            if !flowing {
+                let map = match map {
+                    Some(map) => map,
+                    None => cache.get(self, mode),
+                };
+                flow.follow(&map, state, &u_t, &slope, remaining);
+            }
+            mapped = None;
+            match self.earliest(flow, mode, candidates, &u_t, &slope, remaining, polynomial) {
                 Some((h, element, segment)) => {
-                    state = flow.at(h);
+                    flow.at(h, state);
                     t += h;
                     events.push(Event {
                         time: t0 + t,
@@ -348,35 +559,38 @@ impl<'a> PwlModel<'a> {
                     }
                 }
                 None => {
-                    state = end;
+                    std::mem::swap(state, end);
                     break;
                 }
             }
         }
-        x.copy_from_slice(state.as_slice());
+        x.copy_from_slice(state);
+        cache.scratch = scratch;
     }
 
-    /// Each element's variable at a sample.
-    fn values(&self, u: &Input, x: &DVector<f64>) -> Vec<f64> {
+    /// Each element's variable at a sample, into `out`.
+    fn values(&self, u: &Input, x: &[f64], out: &mut Vec<f64>) {
         let sample = Sample {
             u: u.as_slice(),
-            x: &x.as_slice()[..N_STATE],
+            x: &x[..N_STATE],
             ..Sample::default()
         };
-        self.system
-            .nonlinear()
-            .iter()
-            .map(|e| e.variable.eval(&sample))
-            .collect()
+        out.clear();
+        out.extend(
+            self.system
+                .nonlinear()
+                .iter()
+                .map(|e| e.variable.eval(&sample)),
+        );
     }
 
     /// A deflection's rate at a sample (the road moving at `slope`); `None` for a rate.
-    fn rates(&self, element: usize, x: &DVector<f64>, slope: &Input) -> Option<f64> {
+    fn rates(&self, element: usize, x: &[f64], slope: &Input) -> Option<f64> {
         let rows = self.system.nonlinear().get(element)?;
         let rate = rows.rate.as_ref()?;
         let sample = Sample {
             u: slope.as_slice(),
-            x: &x.as_slice()[..N_STATE],
+            x: &x[..N_STATE],
             ..Sample::default()
         };
         // The road's part of a deflection is −r, its rate −ṙ.
@@ -393,6 +607,9 @@ impl<'a> PwlModel<'a> {
     }
 
     /// The first crossing among the candidates over the flow: `(h, element, new segment)`.
+    /// Each candidate's variable is a polynomial in time on each piece of the flow (the row
+    /// applied to the state's series) plus the road's ramp, so it is searched as a scalar.
+    #[allow(clippy::too_many_arguments)]
     fn earliest(
         &self,
         flow: &Flow,
@@ -401,22 +618,26 @@ impl<'a> PwlModel<'a> {
         u_t: &Input,
         slope: &Input,
         remaining: f64,
+        polynomial: &mut Vec<f64>,
     ) -> Option<(f64, usize, u16)> {
         let mut best: Option<(f64, usize, u16)> = None;
         for &e in candidates {
             let rows = &self.system.nonlinear()[e];
             let segment = usize::from(mode[e]);
             let (lo, hi) = bounds(rows, segment);
-            let s = |h: f64| {
-                let x = flow.at(h);
-                let u: Input = u_t + slope * h;
-                let sample = Sample {
-                    u: u.as_slice(),
-                    x: &x.as_slice()[..N_STATE],
-                    ..Sample::default()
-                };
-                rows.variable.eval(&sample)
-            };
+            flow.project(rows.variable.terms(), polynomial);
+            let (mut constant, mut ramp) = (0.0, 0.0);
+            for &(var, c) in rows.variable.terms() {
+                match var {
+                    Var::Road(w) => {
+                        constant += c * u_t[w];
+                        ramp += c * slope[w];
+                    }
+                    Var::One => constant += c,
+                    _ => {}
+                }
+            }
+            let s = |h: f64| flow.scalar_at(polynomial, h) + (constant + ramp * h);
             let limit = best.map_or(remaining, |b| b.0);
             if let Some((h, upward)) = first_exit(&s, lo, hi, limit) {
                 let next = if upward {
@@ -556,18 +777,29 @@ fn illinois(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
 /// `|A| dt` beyond about 1e5) is followed with its leading terms past that point.
 const MAX_PIECES: usize = 1 << 13;
 
+/// The most terms of a piece's series.
+const MAX_TERMS: usize = 60;
+
 /// The exact flow of one mode from a state over part of a step, as pieces of its Taylor
 /// series: `x(h) = Σ c_n (h − h_p)^n` on each piece.
+#[derive(Clone, Debug, Default)]
 struct Flow {
-    pieces: Vec<(f64, f64, Vec<DVector<f64>>)>,
+    /// Each piece's start and the range of its coefficients in `coefficients`, `n` each.
+    pieces: Vec<(f64, std::ops::Range<usize>)>,
+    coefficients: Vec<f64>,
+    n: usize,
+    /// The derivative the next is the rate of, with the inputs' columns, and the next.
+    derivative: Vec<f64>,
+    next: Vec<f64>,
 }
 
 impl Flow {
-    /// The flow over `[0, length]` from `x0`, the road at `u` and moving at `slope`.
-    fn new(map: &ModeMap, x0: &DVector<f64>, u: &Input, slope: &Input, length: f64) -> Self {
-        let mut pieces = Vec::new();
-        Self::cover(map, x0.clone(), *u, slope, 0.0, length, 0, &mut pieces);
-        Self { pieces }
+    /// Follows the flow over `[0, length]` from `x0`, the road at `u` and moving at `slope`.
+    fn follow(&mut self, map: &ModeMap, x0: &[f64], u: &Input, slope: &Input, length: f64) {
+        self.pieces.clear();
+        self.coefficients.clear();
+        self.n = x0.len();
+        self.cover(map, x0.to_vec(), *u, slope, 0.0, length, 0);
     }
 
     /// Adds the pieces of `[start, start + length]`, split in halves until each piece's series
@@ -575,125 +807,174 @@ impl Flow {
     /// state).
     #[allow(clippy::too_many_arguments)]
     fn cover(
+        &mut self,
         map: &ModeMap,
-        x0: DVector<f64>,
+        x0: Vec<f64>,
         u: Input,
         slope: &Input,
         start: f64,
         length: f64,
         depth: usize,
-        pieces: &mut Vec<(f64, f64, Vec<DVector<f64>>)>,
     ) {
-        let coefficients = match taylor(map, &x0, &u, slope, length) {
-            Some(coefficients) => coefficients,
+        let first = self.coefficients.len();
+        if !self.taylor(map, &x0, &u, slope, Some(length)) {
+            self.coefficients.truncate(first);
             // A piece a trillionth of the step long, or a state no series converges from (a run
             // that has overflowed), or as many pieces as a step can reasonably need: its first
             // terms are all there is.
-            None if depth >= 40
-                || pieces.len() >= MAX_PIECES
-                || !x0.iter().all(|x| x.is_finite()) =>
-            {
-                taylor_forced(map, &x0, &u, slope)
-            }
-            None => {
+            if depth >= 40 || self.pieces.len() >= MAX_PIECES || !x0.iter().all(|x| x.is_finite()) {
+                self.taylor(map, &x0, &u, slope, None);
+            } else {
                 let half = 0.5 * length;
-                Self::cover(map, x0, u, slope, start, half, depth + 1, pieces);
-                let middle = match pieces.last() {
-                    Some((s, _, c)) => horner(c, start + half - s),
+                self.cover(map, x0, u, slope, start, half, depth + 1);
+                let mut middle = vec![0.0; self.n];
+                match self.pieces.last() {
+                    Some((s, range)) => horner(
+                        &self.coefficients[range.clone()],
+                        start + half - s,
+                        &mut middle,
+                    ),
                     None => return,
-                };
+                }
                 let u_mid: Input = u + slope * half;
-                Self::cover(
-                    map,
-                    middle,
-                    u_mid,
-                    slope,
-                    start + half,
-                    half,
-                    depth + 1,
-                    pieces,
-                );
+                self.cover(map, middle, u_mid, slope, start + half, half, depth + 1);
                 return;
             }
-        };
-        pieces.push((start, length, coefficients));
+        }
+        self.pieces.push((start, first..self.coefficients.len()));
     }
 
-    /// The state at `h` into the flow.
-    fn at(&self, h: f64) -> DVector<f64> {
-        let piece = self
-            .pieces
+    /// Appends the Taylor coefficients `c_n = x^{(n)}(0) / n!` of the flow from `x0`: over a
+    /// piece of `length`, if the series converges well there (`false` if not); without a
+    /// length, its first nine terms as they are, when halving has gone as far as it
+    /// reasonably can.
+    fn taylor(
+        &mut self,
+        map: &ModeMap,
+        x0: &[f64],
+        u: &Input,
+        slope: &Input,
+        length: Option<f64>,
+    ) -> bool {
+        let n = self.n;
+        let amax = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let first = self.coefficients.len();
+        self.coefficients.extend_from_slice(x0);
+        // x' = A x + B u + e; x'' = A x' + B u̇; x⁽ⁿ⁾ = A x⁽ⁿ⁻¹⁾: each a product of `[A B e]`
+        // with the last derivative and the inputs' columns `[u; 1]`, `[u̇; 0]`, then zeros.
+        let (mut derivative, mut next) = (
+            std::mem::take(&mut self.derivative),
+            std::mem::take(&mut self.next),
+        );
+        derivative.clear();
+        derivative.extend(x0.iter().chain(u.iter()).copied().chain([1.0]));
+        next.resize(n + N_WHEELS + 1, 0.0);
+        map.rate.product(&derivative, &mut next[..n]);
+        std::mem::swap(&mut derivative, &mut next);
+        derivative[n..n + N_WHEELS].copy_from_slice(slope.as_slice());
+        derivative[n + N_WHEELS] = 0.0;
+        fn head(d: &[f64], n: usize) -> &[f64] {
+            &d[..n]
+        }
+        let mut factorial = 1.0;
+        let mut power = 1.0;
+        let mut largest = 0.0_f64;
+        let scale = amax(x0).max(1e-300);
+        let scale = scale.max(amax(head(&derivative, n)) * length.unwrap_or(0.0));
+        let terms = if length.is_some() { MAX_TERMS } else { 8 };
+        let mut converged = length.is_none();
+        for k in 1..=terms {
+            factorial *= k as f64;
+            self.coefficients
+                .extend(head(&derivative, n).iter().map(|d| d / factorial));
+            if let Some(length) = length {
+                power *= length;
+                let size = amax(head(&derivative, n)) * power / factorial;
+                largest = largest.max(size);
+                // Converged when a term is below rounding of the state, or of the largest term
+                // (a flow from rest, its state and rate zero, starts with its higher terms);
+                // good when no term is much larger than the state or its end (else the sum
+                // cancels and loses digits).
+                if size <= 1e-18 * scale.max(largest) && k >= 3 {
+                    horner(&self.coefficients[first..], length, &mut next[..n]);
+                    converged = largest <= 1e4 * scale.max(amax(&next[..n]));
+                    break;
+                }
+            }
+            if k == terms {
+                break;
+            }
+            map.rate.product(&derivative, &mut next[..n]);
+            // From the third derivative on the inputs' columns are zero.
+            next[n..].fill(0.0);
+            std::mem::swap(&mut derivative, &mut next);
+        }
+        (self.derivative, self.next) = (derivative, next);
+        converged
+    }
+
+    /// The piece holding `h`: the last that starts at or before it, else the first.
+    fn piece(&self, h: f64) -> Option<&(f64, std::ops::Range<usize>)> {
+        self.pieces
             .iter()
             .rev()
-            .find(|(start, _, _)| *start <= h)
-            .or(self.pieces.first());
-        match piece {
-            Some((start, _, c)) => horner(c, h - start),
-            None => DVector::zeros(0),
+            .find(|(start, _)| *start <= h)
+            .or(self.pieces.first())
+    }
+
+    /// The state at `h` into the flow, into `out`.
+    fn at(&self, h: f64, out: &mut Vec<f64>) {
+        out.resize(self.n, 0.0);
+        match self.piece(h) {
+            Some((start, range)) => horner(&self.coefficients[range.clone()], h - start, out),
+            None => out.fill(0.0),
         }
     }
-}
 
-/// `Σ c_n h^n`.
-fn horner(c: &[DVector<f64>], h: f64) -> DVector<f64> {
-    let mut x = c.last().cloned().unwrap_or_else(|| DVector::zeros(0));
-    for coefficient in c.iter().rev().skip(1) {
-        x *= h;
-        x += coefficient;
-    }
-    x
-}
-
-/// The Taylor coefficients `c_n = x^{(n)}(0) / n!` of the flow over a piece of `length`, if
-/// the series converges well there.
-fn taylor(
-    map: &ModeMap,
-    x0: &DVector<f64>,
-    u: &Input,
-    slope: &Input,
-    length: f64,
-) -> Option<Vec<DVector<f64>>> {
-    let scale = x0.amax().max(1e-300);
-    let mut coefficients = vec![x0.clone()];
-    // x' = A x + B u + e; x'' = A x' + B u̇; x⁽ⁿ⁾ = A x⁽ⁿ⁻¹⁾.
-    let mut derivative = &map.a * x0 + &map.b * u + &map.e;
-    let mut factorial = 1.0;
-    let mut power = 1.0;
-    let mut largest = 0.0_f64;
-    let scale = scale.max(derivative.amax() * length);
-    for n in 1..=60 {
-        factorial *= n as f64;
-        power *= length;
-        let size = derivative.amax() * power / factorial;
-        largest = largest.max(size);
-        coefficients.push(&derivative / factorial);
-        if size <= 1e-18 * scale && n >= 3 {
-            return (largest <= 1e4 * scale).then_some(coefficients);
+    /// A row's terms on the states applied to every piece's coefficients: `out` holds, piece
+    /// by piece, the scalar series of the row (one coefficient per term of the piece's).
+    fn project(&self, terms: &[(Var, f64)], out: &mut Vec<f64>) {
+        out.clear();
+        for (_, range) in &self.pieces {
+            for coefficient in self.coefficients[range.clone()].chunks_exact(self.n) {
+                let mut y = 0.0;
+                for &(var, c) in terms {
+                    if let Var::State(j) = var
+                        && j < N_STATE
+                    {
+                        y += c * coefficient[j];
+                    }
+                }
+                out.push(y);
+            }
         }
-        derivative = if n == 1 {
-            &map.a * &derivative + &map.b * slope
-        } else {
-            &map.a * &derivative
-        };
     }
-    None
+
+    /// A projected row ([`Flow::project`]) at `h` into the flow.
+    fn scalar_at(&self, projected: &[f64], h: f64) -> f64 {
+        let Some((start, range)) = self.piece(h) else {
+            return 0.0;
+        };
+        let n = self.n.max(1);
+        let series = &projected[range.start / n..range.end / n];
+        let h = h - start;
+        series.iter().rev().fold(0.0, |y, c| y * h + c)
+    }
 }
 
-/// The series taken as it is, when halving has gone as far as it reasonably can.
-fn taylor_forced(map: &ModeMap, x0: &DVector<f64>, u: &Input, slope: &Input) -> Vec<DVector<f64>> {
-    let mut coefficients = vec![x0.clone()];
-    let mut derivative = &map.a * x0 + &map.b * u + &map.e;
-    let mut factorial = 1.0;
-    for n in 1..=8 {
-        factorial *= n as f64;
-        coefficients.push(&derivative / factorial);
-        derivative = if n == 1 {
-            &map.a * &derivative + &map.b * slope
-        } else {
-            &map.a * &derivative
-        };
+/// `out = Σ c_n h^n`, the coefficients `c` stored one after another, `out.len()` each.
+fn horner(c: &[f64], h: f64, out: &mut [f64]) {
+    let n = out.len();
+    let mut terms = c.chunks_exact(n).rev();
+    match terms.next() {
+        Some(last) => out.copy_from_slice(last),
+        None => return out.fill(0.0),
     }
-    coefficients
+    for coefficient in terms {
+        for (x, c) in out.iter_mut().zip(coefficient) {
+            *x = *x * h + c;
+        }
+    }
 }
 
 /// One run's exact event-driven stepping, as a [`Stepper`].
