@@ -349,7 +349,7 @@ fn a_batched_semi_active_speed_sweep_equals_separate_runs() {
     // The batched kernel steps every run of a semi-active car on its own (no mode is the
     // linear one): the sweep's rows equal separate runs' summaries to 1e-12, as for the other
     // nonlinear laws, with the hybrid law on unilateral tyres.
-    use fullcar::analysis::{ComfortSettings, Outputs, RunLength, SweepBase, sweep};
+    use fullcar::analysis::{ComfortSettings, Outputs, RunLength, SweepBase};
     use fullcar::model::{Contact, ModelVariant};
     use fullcar::numerics::Method;
     use fullcar::road::RoadSpec;
@@ -371,27 +371,11 @@ fn a_batched_semi_active_speed_sweep_equals_separate_runs() {
         },
     };
     let speeds: Vec<f64> = (0..10).map(|i| 5.0 + 3.1 * i as f64).collect();
-    let runs = sweep(&base, "speed", &speeds, &|_| {}).unwrap();
-    let car = FullCar::new(&base.params).unwrap();
-    let road = PaperSine::paper(car.wheelbase()).unwrap();
-    for (speed, batched) in speeds.iter().zip(&runs) {
-        let settings = RunSettings {
-            speed: *speed,
-            duration: 2.0,
-            dt: 0.001,
-            method: Method::Exact,
-        };
-        let single_run = run(&car, &nonlinear, &road, &settings);
-        let single = common::reference_summary_with(
-            &car,
-            &single_run,
-            &ComfortSettings::default(),
-            1000,
-            Contact::Unilateral,
-        );
-        common::assert_same_summary(batched, &single, 1e-12, &format!("{speed} m/s"));
-        assert_eq!(batched.events, single_run.events, "{speed} m/s: switches");
-        assert!(batched.events > 0);
+    for (speed, (_, events)) in speeds
+        .iter()
+        .zip(common::assert_batched_equals_separate(&base, &speeds))
+    {
+        assert!(events > 0, "{speed} m/s: the dampers switch");
     }
 }
 

@@ -10,7 +10,7 @@
 
 mod common;
 
-use fullcar::analysis::{ComfortSettings, Outputs, RunLength, SweepBase, TimeHistory, sweep};
+use fullcar::analysis::{ComfortSettings, Outputs, RunLength, SweepBase, TimeHistory};
 use fullcar::model::{
     Contact, Coordinate, DamperLaw, FullCar, ModelVariant, N_DOF, Nonlinear, Params,
 };
@@ -570,37 +570,11 @@ fn a_batched_unilateral_speed_sweep_equals_separate_runs() {
     let mut nonlinear = unilateral();
     nonlinear.set("c_w1z_rebound", 1500.0).unwrap();
     let speeds: Vec<f64> = (0..17).map(|i| 4.0 + 2.7 * i as f64).collect();
-    let base = sweep_base(nonlinear.clone());
-    let runs = sweep(&base, "speed", &speeds, &|_| {}).unwrap();
-    let car = FullCar::new(&base.params).unwrap();
-    let road = PaperSine::paper(car.wheelbase()).unwrap();
-    let mut lifted = 0;
-    for (speed, batched) in speeds.iter().zip(&runs) {
-        let settings = RunSettings {
-            speed: *speed,
-            duration: 3.0,
-            dt: 0.001,
-            method: Method::Exact,
-        };
-        let run = run_nonlinear(&car, &nonlinear, &road, &settings);
-        let single = common::reference_summary_with(
-            &car,
-            &run,
-            &ComfortSettings::default(),
-            1000,
-            Contact::Unilateral,
-        );
-        common::assert_same_summary(batched, &single, 1e-12, &format!("{speed} m/s"));
-        assert_eq!(batched.events, run.events, "{speed} m/s: switches");
-        lifted += usize::from(
-            batched
-                .road_holding
-                .unwrap()
-                .airborne
-                .iter()
-                .any(|&a| a > 0.0),
-        );
-    }
+    let runs = common::assert_batched_equals_separate(&sweep_base(nonlinear), &speeds);
+    let lifted = runs
+        .iter()
+        .filter(|(run, _)| run.road_holding.unwrap().airborne.iter().any(|&a| a > 0.0))
+        .count();
     assert!(lifted >= 3, "several runs lift a wheel: {lifted}");
 }
 
@@ -617,29 +591,13 @@ fn runs_sharing_a_mode_stepped_by_one_product_equal_separate_runs() {
     let speeds: Vec<f64> = (0..64).map(|i| 12.0 + 0.01 * i as f64).collect();
     let base = SweepBase {
         length: RunLength::Duration(1.5),
-        ..sweep_base(nonlinear.clone())
+        ..sweep_base(nonlinear)
     };
-    let runs = sweep(&base, "speed", &speeds, &|_| {}).unwrap();
-    let car = FullCar::new(&base.params).unwrap();
-    let road = PaperSine::paper(car.wheelbase()).unwrap();
-    for (speed, batched) in speeds.iter().zip(&runs) {
-        let settings = RunSettings {
-            speed: *speed,
-            duration: 1.5,
-            dt: 0.001,
-            method: Method::Exact,
-        };
-        let run = run_nonlinear(&car, &nonlinear, &road, &settings);
-        let single = common::reference_summary_with(
-            &car,
-            &run,
-            &ComfortSettings::default(),
-            1000,
-            Contact::Unilateral,
-        );
-        common::assert_same_summary(batched, &single, 1e-12, &format!("{speed} m/s"));
-        assert_eq!(batched.events, run.events, "{speed} m/s: switches");
-        assert!(run.events > 10, "{speed} m/s: the dampers turn");
+    for (speed, (_, events)) in speeds
+        .iter()
+        .zip(common::assert_batched_equals_separate(&base, &speeds))
+    {
+        assert!(events > 10, "{speed} m/s: the dampers turn");
     }
 }
 

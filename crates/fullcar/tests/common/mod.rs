@@ -121,6 +121,45 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
+/// Each run of a speed sweep of `base` (its road the paper's sine, its length a duration)
+/// against its own event-driven run, summarised by [`reference_summary_with`]: every summary
+/// equal to 1e-12 (as for the linear kernel) and the same switches. Returns each run's
+/// summary and switches, for what a test asks beyond that.
+pub fn assert_batched_equals_separate(
+    base: &fullcar::analysis::SweepBase,
+    speeds: &[f64],
+) -> Vec<(fullcar::analysis::RunSummary, usize)> {
+    use fullcar::analysis::{RunLength, sweep};
+    use fullcar::model::FullCar;
+    use fullcar::numerics::{Method, RunSettings, simulate_nonlinear};
+    use fullcar::road::PaperSine;
+    let RunLength::Duration(duration) = base.length else {
+        panic!("a sweep of a duration")
+    };
+    let runs = sweep(base, "speed", speeds, &|_| {}).unwrap();
+    let car = FullCar::new(&base.params).unwrap();
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let elements = base.nonlinear.elements(&car, &car.static_tyre_loads());
+    speeds
+        .iter()
+        .zip(runs)
+        .map(|(speed, batched)| {
+            let settings = RunSettings {
+                speed: *speed,
+                duration,
+                dt: base.dt,
+                method: Method::Exact,
+            };
+            let run = simulate_nonlinear(&car, &elements, &road, &settings).unwrap();
+            let single =
+                reference_summary_with(&car, &run, &base.comfort, 1000, base.nonlinear.contact);
+            assert_same_summary(&batched, &single, 1e-12, &format!("{speed} m/s"));
+            assert_eq!(batched.events, run.events, "{speed} m/s: switches");
+            (batched, run.events)
+        })
+        .collect()
+}
+
 /// The summary of a recorded run computed sample by sample from its definitions: the slow,
 /// obviously-right path the library's reducers (single-run and batched) are tested against.
 /// It shares nothing with them but the recorded trajectory and the static loads.
