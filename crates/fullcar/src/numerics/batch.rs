@@ -4,12 +4,12 @@
 //!
 //! The kernel knows rows and reducers, not what they mean: the analysis layer asks for them.
 
+use std::sync::Arc;
+
 use nalgebra::{DMatrix, SMatrix};
 use rayon::prelude::*;
 
 use super::discretise::Discrete;
-use std::sync::Arc;
-
 use super::pwl::{Event, Mode, ModeCache, ModeMap, PwlModel};
 use super::reduce::{Excursions, Probe, Reduced, Reducer};
 use super::state_space::{Input, N_STATE};
@@ -676,7 +676,8 @@ impl Kernel<'_> {
 }
 
 /// The fewest runs in one mode stepped by one matrix product of their rows rather than run by
-/// run (measured: below it the product's packing costs more than it saves).
+/// run: a product packs its operands, which for a few rows costs more than it saves (chosen,
+/// not tuned).
 const GROUPED: usize = 16;
 
 /// Each run's mode, events and element variables in a piecewise-linear batch.

@@ -68,8 +68,7 @@ pub struct ModeMap {
 impl ModeMap {
     /// The end of a step without a switch, `Φ x + Γ0 u[k] + Γ1 u[k+1] + d`, into `end`.
     pub fn step_into(&self, x: &[f64], u0: &[f64], u1: &[f64], end: &mut [f64]) {
-        let z = x.iter().chain(u0).chain(u1).copied().chain([1.0]);
-        product(&self.step, z, end);
+        product(&self.step, [x, u0, u1, &[1.0]], end);
     }
 
     /// `[Γ0 Γ1 Φ d]ᵀ`, `(2·4 + n + 1) × n`: [`PwlModel::step_from`]'s end for many runs at once
@@ -128,14 +127,33 @@ impl Sparse {
     }
 }
 
-/// `y = M z`, `M` column-major with `y.len()` rows and one column per entry of `z`: each entry
-/// of `y` summed over the columns in order, so that the result does not depend on the vector
-/// width the loop compiles to.
+/// `y = M z`, `M` column-major with `y.len()` rows and one column per entry of `z` (the
+/// entries of `parts` one after another): each entry of `y` summed over the columns in order,
+/// so that the result does not depend on the vector width the loop compiles to (on x86-64 it
+/// takes AVX2's four lanes where the CPU has them, the same arithmetic as SSE2's two).
 #[inline]
-fn product(m: &[f64], z: impl IntoIterator<Item = f64>, y: &mut [f64]) {
+fn product(m: &[f64], parts: [&[f64]; 4], y: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the feature the copy was compiled for was just detected.
+        unsafe { product_avx2(m, parts, y) };
+        return;
+    }
+    product_body(m, parts, y);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn product_avx2(m: &[f64], parts: [&[f64]; 4], y: &mut [f64]) {
+    product_body(m, parts, y);
+}
+
+#[inline(always)]
+fn product_body(m: &[f64], parts: [&[f64]; 4], y: &mut [f64]) {
     y.fill(0.0);
     let n = y.len();
-    for (column, zj) in m.chunks_exact(n).zip(z) {
+    let z = parts.into_iter().flatten();
+    for (column, &zj) in m.chunks_exact(n).zip(z) {
         for (yi, mij) in y.iter_mut().zip(column) {
             *yi += mij * zj;
         }
@@ -517,8 +535,8 @@ impl<'a> PwlModel<'a> {
                 end.copy_from_slice(mapped);
             } else {
                 let map = map.insert(cache.get(self, mode));
-                let z = state.iter().chain(u0.iter()).chain(u1.iter());
-                product(&map.step, z.copied().chain([1.0]), end);
+                let parts = [&state[..], u0.as_slice(), u1.as_slice(), &[1.0]];
+                product(&map.step, parts, end);
             }
             self.values(&u_t, state, start_values);
             self.values(u1, end, end_values);

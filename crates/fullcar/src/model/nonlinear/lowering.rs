@@ -44,6 +44,9 @@ pub struct PiecewiseLinear {
     breakpoints: Vec<f64>,
     slopes: Vec<f64>,
     values: Vec<f64>,
+    /// Each segment's intercept, as [`PiecewiseLinear::affine`] gives it (computed once: the
+    /// laws are evaluated for every run at every sample).
+    intercepts: Vec<f64>,
 }
 
 impl PiecewiseLinear {
@@ -68,10 +71,21 @@ impl PiecewiseLinear {
             }
             values.push(value);
         }
+        let intercepts = (0..slopes.len())
+            .map(|k| {
+                // Anchored at the segment's upper breakpoint, or its lower one for the last.
+                let anchor = k.min(breakpoints.len().saturating_sub(1));
+                match (breakpoints.get(anchor), values.get(anchor)) {
+                    (Some(b), Some(v)) => v - slopes[k] * b,
+                    _ => first_value,
+                }
+            })
+            .collect();
         Some(Self {
             breakpoints,
             slopes,
             values,
+            intercepts,
         })
     }
 
@@ -94,15 +108,7 @@ impl PiecewiseLinear {
     /// The law on segment `k` as `(slope, intercept)`: `ψ = slope·s + intercept`.
     pub fn affine(&self, k: usize) -> (f64, f64) {
         let k = k.min(self.slopes.len() - 1);
-        let slope = self.slopes[k];
-        // Anchored at the segment's upper breakpoint, or its lower one for the last segment.
-        let (b, v) = if k < self.breakpoints.len() {
-            (self.breakpoints[k], self.values[k])
-        } else {
-            let last = self.breakpoints.len() - 1;
-            (self.breakpoints[last], self.values[last])
-        };
-        (slope, v - slope * b)
+        (self.slopes[k], self.intercepts[k])
     }
 
     /// `ψ(s)`.
