@@ -56,8 +56,6 @@ pub struct ModeMap {
     pub gamma1: DMatrix<f64>,
     /// The step's constant term `d = ∫₀^dt e^{A(dt−s)} ds · e`.
     pub d: DVector<f64>,
-    /// `[Φ Γ0 Γ1 d]`, column-major: the step as one product with `[x; u[k]; u[k+1]; 1]`.
-    step: Vec<f64>,
     /// `[A B e]` by its nonzero entries: the rate as one product with `[x; u; 1]`.
     rate: Sparse,
     /// `[Γ0 Γ1 Φ d]ᵀ`: the steps of many runs in this mode as one matrix product, their
@@ -68,7 +66,18 @@ pub struct ModeMap {
 impl ModeMap {
     /// The end of a step without a switch, `Φ x + Γ0 u[k] + Γ1 u[k+1] + d`, into `end`.
     pub fn step_into(&self, x: &[f64], u0: &[f64], u1: &[f64], end: &mut [f64]) {
-        product(&self.step, [x, u0, u1, &[1.0]], end);
+        self.step_of([x, u0, u1, &[1.0]], end);
+    }
+
+    /// `[Φ Γ0 Γ1 d] [x; u[k]; u[k+1]; 1]` into `end`, the four parts of the vector given.
+    fn step_of(&self, parts: [&[f64]; 4], end: &mut [f64]) {
+        let matrices = [
+            self.phi.as_slice(),
+            self.gamma0.as_slice(),
+            self.gamma1.as_slice(),
+            self.d.as_slice(),
+        ];
+        product(matrices, parts, end);
     }
 
     /// `[Γ0 Γ1 Φ d]ᵀ`, `(2·4 + n + 1) × n`: [`PwlModel::step_from`]'s end for many runs at once
@@ -127,35 +136,36 @@ impl Sparse {
     }
 }
 
-/// `y = M z`, `M` column-major with `y.len()` rows and one column per entry of `z` (the
-/// entries of `parts` one after another): each entry of `y` summed over the columns in order,
-/// so that the result does not depend on the vector width the loop compiles to (on x86-64 it
-/// takes AVX2's four lanes where the CPU has them, the same arithmetic as SSE2's two).
+/// `y = Σ M_i z_i`, each `M_i` column-major with `y.len()` rows and one column per entry of its
+/// `z_i`: each entry of `y` summed over the columns in order, so that the result does not
+/// depend on the vector width the loop compiles to (on x86-64 it takes AVX2's four lanes where
+/// the CPU has them, the same arithmetic as SSE2's two).
 #[inline]
-fn product(m: &[f64], parts: [&[f64]; 4], y: &mut [f64]) {
+fn product(m: [&[f64]; 4], z: [&[f64]; 4], y: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the feature the copy was compiled for was just detected.
-        unsafe { product_avx2(m, parts, y) };
+        unsafe { product_avx2(m, z, y) };
         return;
     }
-    product_body(m, parts, y);
+    product_body(m, z, y);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn product_avx2(m: &[f64], parts: [&[f64]; 4], y: &mut [f64]) {
-    product_body(m, parts, y);
+fn product_avx2(m: [&[f64]; 4], z: [&[f64]; 4], y: &mut [f64]) {
+    product_body(m, z, y);
 }
 
 #[inline(always)]
-fn product_body(m: &[f64], parts: [&[f64]; 4], y: &mut [f64]) {
+fn product_body(m: [&[f64]; 4], z: [&[f64]; 4], y: &mut [f64]) {
     y.fill(0.0);
     let n = y.len();
-    let z = parts.into_iter().flatten();
-    for (column, &zj) in m.chunks_exact(n).zip(z) {
-        for (yi, mij) in y.iter_mut().zip(column) {
-            *yi += mij * zj;
+    for (m, z) in m.into_iter().zip(z) {
+        for (column, &zj) in m.chunks_exact(n).zip(z) {
+            for (yi, mij) in y.iter_mut().zip(column) {
+                *yi += mij * zj;
+            }
         }
     }
 }
@@ -423,13 +433,6 @@ impl<'a> PwlModel<'a> {
         b_ext.column_mut(N_WHEELS).copy_from(&e);
         let (phi, g0, g1) = first_order_hold(&a, &b_ext, self.dt);
         let d = g0.column(N_WHEELS) + g1.column(N_WHEELS);
-        let step = [
-            phi.as_slice(),
-            g0.columns(0, N_WHEELS).into_owned().as_slice(),
-            g1.columns(0, N_WHEELS).into_owned().as_slice(),
-            d.as_slice(),
-        ]
-        .concat();
         let rate = Sparse::new(&[a.as_slice(), b.as_slice(), e.as_slice()].concat(), n);
         let mut step_t = DMatrix::<f64>::zeros(2 * N_WHEELS + n + 1, n);
         step_t
@@ -442,7 +445,6 @@ impl<'a> PwlModel<'a> {
         step_t.row_mut(2 * N_WHEELS + n).copy_from(&d.transpose());
         ModeMap {
             step_t,
-            step,
             rate,
             gamma0: g0.columns(0, N_WHEELS).into_owned(),
             gamma1: g1.columns(0, N_WHEELS).into_owned(),
@@ -536,7 +538,7 @@ impl<'a> PwlModel<'a> {
             } else {
                 let map = map.insert(cache.get(self, mode));
                 let parts = [&state[..], u0.as_slice(), u1.as_slice(), &[1.0]];
-                product(&map.step, parts, end);
+                map.step_of(parts, end);
             }
             self.values(&u_t, state, start_values);
             self.values(u1, end, end_values);

@@ -43,7 +43,6 @@ pub enum LawVariable {
 pub struct PiecewiseLinear {
     breakpoints: Vec<f64>,
     slopes: Vec<f64>,
-    values: Vec<f64>,
     /// Each segment's intercept, as [`PiecewiseLinear::affine`] gives it (computed once: the
     /// laws are evaluated for every run at every sample).
     intercepts: Vec<f64>,
@@ -84,7 +83,6 @@ impl PiecewiseLinear {
         Some(Self {
             breakpoints,
             slopes,
-            values,
             intercepts,
         })
     }
