@@ -10,6 +10,7 @@ use nalgebra::{DMatrix, SMatrix};
 use rayon::prelude::*;
 
 use super::discretise::Discrete;
+use super::product::Operand;
 use super::pwl::{Event, Mode, ModeCache, ModeMap, PwlModel};
 use super::reduce::{Excursions, Probe, Reduced, Reducer};
 use super::state_space::{Input, N_STATE};
@@ -228,8 +229,8 @@ pub fn batch_reduce(
         Stepping::Linear(_) => None,
     };
     let kernel = Kernel {
-        step_t,
-        filter_t,
+        step_t: Operand::new(step_t),
+        filter_t: Operand::new(filter_t),
         probes,
         dt,
         layout,
@@ -290,9 +291,9 @@ type Columns = (Sparse, Option<Sparse>, Vec<(usize, f64)>);
 
 struct Kernel<'a> {
     /// `[Φ Γ0 Γ1]ᵀ`, 36 × 28.
-    step_t: DMatrix<f64>,
+    step_t: Operand,
     /// `[Φ_x Γ0_f Γ1_f Φ_f]ᵀ`, (36 + F) × F.
-    filter_t: DMatrix<f64>,
+    filter_t: Operand,
     probes: Vec<Probed>,
     dt: f64,
     layout: Layout,
@@ -432,7 +433,7 @@ impl Kernel<'_> {
         );
         let runs = &padded[..];
         let n = runs.len();
-        let order = self.filter_t.ncols();
+        let order = self.filter_t.matrix().ncols();
         let columns = XF + order;
         let mut slots: Vec<Vec<Slots>> = self
             .probes
@@ -502,20 +503,10 @@ impl Kernel<'_> {
                 if rows.is_empty() || gated {
                     continue;
                 }
-                let m = rows.len();
-                z_next.view_mut((rows.start, X), (m, N_STATE)).gemm(
-                    1.0,
-                    &z.view((rows.start, first), (m, XF - first)),
-                    &self.step_t.rows(first, XF - first),
-                    0.0,
-                );
+                let (to, from) = (z_next.as_mut_slice(), z.as_slice());
+                self.step_t.product(to, X, from, n, first, rows.clone());
                 if order > 0 {
-                    z_next.view_mut((rows.start, XF), (m, order)).gemm(
-                        1.0,
-                        &z.view((rows.start, first), (m, columns - first)),
-                        &self.filter_t.rows(first, columns - first),
-                        0.0,
-                    );
+                    self.filter_t.product(to, XF, from, n, first, rows);
                 }
             }
             // u[k+1] becomes the next step's u[k].
@@ -696,6 +687,9 @@ struct PiecewiseState {
     rates: [Vec<f64>; 2],
     /// The bounds of each element's linear segment.
     bounds: Vec<(f64, f64)>,
+    /// A group's `[u[k] u[k+1] x 1]` rows and the ends of their step, kept between steps.
+    rows: Vec<f64>,
+    products: Vec<f64>,
 }
 
 impl PiecewiseState {
@@ -715,6 +709,8 @@ impl PiecewiseState {
             ends: vec![vec![0.0; n]; elements],
             rates: [vec![0.0; n], vec![0.0; n]],
             bounds,
+            rows: Vec::new(),
+            products: Vec::new(),
         }
     }
 
@@ -793,19 +789,26 @@ impl PiecewiseState {
         let (mut u0, mut u1) = ([0.0; N_WHEELS], [0.0; N_WHEELS]);
         for (map, runs) in &groups {
             if runs.len() >= GROUPED {
-                let m = runs.len();
-                let mut rows = DMatrix::<f64>::zeros(m, inputs + 1);
-                for (i, &r) in runs.iter().enumerate() {
-                    for c in 0..inputs {
-                        rows[(i, c)] = z[(r, c)];
+                // The group's rows, padded with zero rows to the micro-kernel's eight.
+                let m = runs.len().div_ceil(8) * 8;
+                let (rows, ends) = (&mut self.rows, &mut self.products);
+                rows.clear();
+                rows.resize(m * (inputs + 1), 0.0);
+                ends.resize(m * states, 0.0);
+                let zs = z.as_slice();
+                for c in 0..inputs {
+                    let column = &mut rows[c * m..(c + 1) * m];
+                    for (value, &r) in column.iter_mut().zip(runs) {
+                        *value = zs[c * n + r];
                     }
-                    rows[(i, inputs)] = 1.0;
                 }
-                let mut ends = DMatrix::<f64>::zeros(m, states);
-                ends.gemm(1.0, &rows, map.step_transposed(), 0.0);
-                for (i, &r) in runs.iter().enumerate() {
-                    for j in 0..states {
-                        z_next[(r, X + j)] = ends[(i, j)];
+                rows[inputs * m..].fill(1.0);
+                map.step_operand().product(ends, 0, rows, m, 0, 0..m);
+                let next = z_next.as_mut_slice();
+                for j in 0..states {
+                    let column = &ends[j * m..(j + 1) * m];
+                    for (&value, &r) in column.iter().zip(runs) {
+                        next[(X + j) * n + r] = value;
                     }
                 }
                 continue;

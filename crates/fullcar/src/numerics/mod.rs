@@ -12,6 +12,7 @@
 mod batch;
 mod discretise;
 mod lti;
+mod product;
 mod pwl;
 mod reduce;
 mod riccati;

@@ -17,6 +17,7 @@ use std::sync::{Arc, Mutex};
 use nalgebra::{DMatrix, DVector, SVector};
 
 use super::discretise::{DiscretiseError, MAX_EVENT_RATE, MAX_SCALE, first_order_hold};
+use super::product::Operand;
 use super::state_space::{Input, N_STATE};
 use super::stepper::Stepper;
 use super::system::{ElementRows, Sample, System, Var};
@@ -60,7 +61,7 @@ pub struct ModeMap {
     rate: Sparse,
     /// `[Γ0 Γ1 Φ d]ᵀ`: the steps of many runs in this mode as one matrix product, their
     /// `[u[k] u[k+1] x 1]` as rows.
-    step_t: DMatrix<f64>,
+    step_t: Operand,
 }
 
 impl ModeMap {
@@ -83,6 +84,11 @@ impl ModeMap {
     /// `[Γ0 Γ1 Φ d]ᵀ`, `(2·4 + n + 1) × n`: [`PwlModel::step_from`]'s end for many runs at once
     /// is the product of their `[u[k] u[k+1] x 1]` rows with it.
     pub fn step_transposed(&self) -> &DMatrix<f64> {
+        self.step_t.matrix()
+    }
+
+    /// [`Self::step_transposed`] as the batched kernel's product takes it.
+    pub(crate) fn step_operand(&self) -> &Operand {
         &self.step_t
     }
 }
@@ -444,7 +450,7 @@ impl<'a> PwlModel<'a> {
         step_t.rows_mut(2 * N_WHEELS, n).copy_from(&phi.transpose());
         step_t.row_mut(2 * N_WHEELS + n).copy_from(&d.transpose());
         ModeMap {
-            step_t,
+            step_t: Operand::new(step_t),
             rate,
             gamma0: g0.columns(0, N_WHEELS).into_owned(),
             gamma1: g1.columns(0, N_WHEELS).into_owned(),
