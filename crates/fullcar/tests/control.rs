@@ -416,6 +416,44 @@ fn modes_that_follow_the_same_laws_share_one_map_equal_to_their_own() {
     }
 }
 
+#[test]
+fn a_tallying_stepper_keeps_what_the_log_of_its_switches_gives_and_not_the_log() {
+    // A sweep keeps each run's switches as a tally (memory fixed however many there are):
+    // over the same run of a switching car it equals the tally of every switch kept, and it
+    // holds no more than the last step's switches (several, when all four valves turn).
+    use fullcar::numerics::{EventTally, Input, PwlModel, PwlStepper, Stepper, System};
+    let car = FullCar::new(&Params::default()).unwrap();
+    let nonlinear = semi_active(300.0, 3000.0, 1.0);
+    let loads = car.static_tyre_loads();
+    let elements = nonlinear.elements(&car, &loads);
+    let system = System::with_nonlinear(&car, &elements, &loads, &[]);
+    let (dt, speed, steps) = (0.001, 20.0, 3000);
+    let model = PwlModel::new(&system, dt).unwrap();
+    let end = steps as f64 * dt;
+    let mut logging = PwlStepper::new(model.clone());
+    let mut tallying = PwlStepper::tallying(model.clone(), end);
+    let road = PaperSine::paper(car.wheelbase()).unwrap();
+    let (mut x, mut y) = (vec![0.0; model.order()], vec![0.0; model.order()]);
+    let mut most = 0;
+    for k in 0..steps {
+        let u = |k: usize| Input::from(road.heights(speed * k as f64 * dt));
+        logging.step(&mut x, &u(k), &u(k + 1));
+        tallying.step(&mut y, &u(k), &u(k + 1));
+        most = most.max(tallying.events().len());
+    }
+    assert_eq!(x, y, "the same stepping");
+    let log = logging.events();
+    assert!(log.len() > 100, "the dampers switch: {}", log.len());
+    assert_eq!(tallying.tally(), &EventTally::of(log, end));
+    assert_eq!(tallying.tally().count(), log.len());
+    // One step holds at most 64 switches (the stepper's limit); here a dozen at most.
+    assert!(
+        most <= 64 && 10 * most < log.len(),
+        "one step's switches held, {most}, not the run's {}",
+        log.len()
+    );
+}
+
 fn lqr_weights(acceleration: f64, travel: f64, tyre: f64, force: f64) -> fullcar::model::Lqr {
     fullcar::model::Lqr {
         acceleration,

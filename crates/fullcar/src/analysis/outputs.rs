@@ -13,7 +13,7 @@ use crate::model::{
     Contact, Coordinate, ElementKind, FullCar, N_DOF, N_WHEELS, Nonlinear, ParamError,
 };
 use crate::numerics::{
-    Accumulator, Event, Excursions, N_STATE, Probe, Reduced, Reducer, RunError, RunSettings,
+    Accumulator, EventTally, Excursions, N_STATE, Probe, Reduced, Reducer, RunError, RunSettings,
     SEAT_WEIGHTINGS, Sample, Signal, System, Trajectory, run_system,
 };
 use crate::road::Road;
@@ -399,46 +399,30 @@ impl Plan {
             };
             accumulator.observe(k, &sample);
         };
-        let (events, _) = run_system(system, road, settings, steps, &mut observe)?;
+        let (events, _) = run_system(system, road, settings, steps, false, &mut observe)?;
         if !finite {
             return Err(RunError::NotFinite);
         }
         let mut summary = self.summary(&accumulator.finish(), steps + 1);
-        self.apply_events(&mut summary, &events, steps as f64 * settings.dt);
+        self.apply_events(&mut summary, &events.tally);
         Ok(summary)
     }
 
     /// What the run's located events give exactly (not read off samples): each wheel's
     /// lift-offs, first lift-off, airborne time and the first to leave the road for unilateral
-    /// tyres; each corner's stop contacts and its first. `duration` is the run's, s (a wheel
-    /// airborne at the end counts to it); events after it are not the run's.
-    pub fn apply_events(&self, summary: &mut RunSummary, events: &[Event], duration: f64) {
-        let events: Vec<&Event> = events.iter().filter(|e| e.time <= duration).collect();
-        summary.events = events.len();
+    /// tyres; each corner's stop contacts and its first. The tally ends at the run's end (a
+    /// wheel airborne then counts to it; events after it are not the run's).
+    pub fn apply_events(&self, summary: &mut RunSummary, events: &EventTally) {
+        summary.events = events.count();
         if let Some(road) = &mut summary.road_holding {
             for (w, tyre) in self.tyres.iter().enumerate() {
                 let Some((e, on_road)) = *tyre else {
                     continue;
                 };
-                let (mut airborne, mut count, mut first) = (0.0, 0usize, None);
-                let mut since: Option<f64> = None;
-                for ev in events.iter().filter(|ev| ev.element == e) {
-                    if ev.from == on_road && ev.to != on_road {
-                        since = Some(ev.time);
-                        count += 1;
-                        first.get_or_insert(ev.time);
-                    } else if ev.to == on_road
-                        && let Some(t) = since.take()
-                    {
-                        airborne += ev.time - t;
-                    }
-                }
-                if let Some(t) = since {
-                    airborne += duration - t;
-                }
-                road.airborne[w] = airborne;
-                road.lift_offs[w] = count as f64;
-                road.first_lift_off[w] = first;
+                let off = events.away(e, on_road);
+                road.airborne[w] = off.time;
+                road.lift_offs[w] = off.departures as f64;
+                road.first_lift_off[w] = off.first;
             }
             if self.tyres.iter().any(Option::is_some) {
                 road.leaves_road = road
@@ -454,14 +438,9 @@ impl Plan {
                 let Some(e) = *stop else {
                     continue;
                 };
-                let free = self.free[corner];
-                let contacts: Vec<f64> = events
-                    .iter()
-                    .filter(|ev| ev.element == e && ev.from == free && ev.to != free)
-                    .map(|ev| ev.time)
-                    .collect();
-                space.stop_contacts[corner] = contacts.len() as f64;
-                space.first_stop_contact[corner] = contacts.first().copied();
+                let contact = events.away(e, self.free[corner]);
+                space.stop_contacts[corner] = contact.departures as f64;
+                space.first_stop_contact[corner] = contact.first;
             }
         }
     }
@@ -512,7 +491,10 @@ impl Plan {
         }
         let mut summary = self.summary(&accumulator.finish(), trajectory.len());
         let duration = trajectory.len().saturating_sub(1) as f64 * trajectory.dt;
-        self.apply_events(&mut summary, &trajectory.event_log, duration);
+        self.apply_events(
+            &mut summary,
+            &EventTally::of(&trajectory.event_log, duration),
+        );
         summary
     }
 

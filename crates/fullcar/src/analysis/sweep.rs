@@ -503,7 +503,7 @@ fn sweep_over(
             .zip(&runs)
             .map(|((r, events), run)| {
                 let mut summary = plan.summary(r, run.steps + 1);
-                plan.apply_events(&mut summary, events, run.steps as f64 * base.dt);
+                plan.apply_events(&mut summary, events);
                 summary
             })
             .collect();

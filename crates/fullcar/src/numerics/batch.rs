@@ -11,7 +11,7 @@ use rayon::prelude::*;
 
 use super::discretise::Discrete;
 use super::product::Operand;
-use super::pwl::{Event, Mode, ModeCache, ModeMap, PwlModel};
+use super::pwl::{Event, EventTally, Mode, ModeCache, ModeMap, PwlModel};
 use super::reduce::{Excursions, Probe, Reduced, Reducer};
 use super::state_space::{Input, N_STATE};
 use super::system::Var;
@@ -39,14 +39,14 @@ pub enum Stepping<'a> {
     Piecewise(&'a PwlModel<'a>),
 }
 
-/// What a batch gives: the reductions of every run, and for a piecewise-linear car the events
-/// of each run and the distinct modes all runs met.
+/// What a batch gives: the reductions of every run, and for a piecewise-linear car the tally
+/// of each run's events and the distinct modes all runs met.
 #[derive(Clone, Debug, Default)]
 pub struct BatchOutcome {
     /// One list of [`Reduced`] per run, in the order of the probes and their reducers.
     pub reduced: Vec<Vec<Reduced>>,
-    /// The switches of each run, located on the exact flow, in time order.
-    pub events: Vec<Vec<Event>>,
+    /// The switches of each run, located on the exact flow, tallied up to the run's end.
+    pub events: Vec<EventTally>,
     /// Distinct modes met over the batch.
     pub modes: usize,
     /// Whether each run's state stayed finite (a run that overflows stays non-finite to its end).
@@ -55,7 +55,7 @@ pub struct BatchOutcome {
 
 /// What one group of runs gives: per run its reductions, its events and whether it stayed
 /// finite; and the modes the group met.
-type GroupOutcome = (Vec<Vec<Reduced>>, Vec<Vec<Event>>, ModeCache, Vec<bool>);
+type GroupOutcome = (Vec<Vec<Reduced>>, Vec<EventTally>, ModeCache, Vec<bool>);
 
 /// Columns of the kernel's per-run variables: `[u[k] (4) | u[k+1] (4) | x (28) | x_f | ψ | 1]`.
 /// The inputs come first so that, once the road is behind a run, the products can skip them by
@@ -261,7 +261,7 @@ pub fn batch_reduce(
         .collect();
     let mut out = BatchOutcome {
         reduced: vec![Vec::new(); runs.len()],
-        events: vec![Vec::new(); runs.len()],
+        events: vec![EventTally::until(0.0); runs.len()],
         modes: 0,
         finite: vec![true; runs.len()],
     };
@@ -455,7 +455,10 @@ impl Kernel<'_> {
                 z[(r, U0 + wheel)] = *height;
             }
         }
-        let mut state = self.piecewise.as_ref().map(|p| PiecewiseState::new(p, n));
+        let mut state = self
+            .piecewise
+            .as_ref()
+            .map(|p| PiecewiseState::new(p, runs, self.dt));
         // A car with semi-active dampers steps every run by its own mode's map.
         let gated = self
             .piecewise
@@ -529,7 +532,12 @@ impl Kernel<'_> {
         }
         let (events, cache) = match state {
             Some(st) => (st.events, st.cache),
-            None => (vec![Vec::new(); n], ModeCache::default()),
+            None => (
+                runs.iter()
+                    .map(|r| EventTally::until(r.steps as f64 * self.dt))
+                    .collect(),
+                ModeCache::default(),
+            ),
         };
         let reduced = (0..wanted)
             .map(|r| {
@@ -677,7 +685,10 @@ struct PiecewiseState {
     /// The map of each run's mode, once looked up (cleared when the mode changes).
     maps: Vec<Option<Arc<ModeMap>>>,
     linear: Mode,
-    events: Vec<Vec<Event>>,
+    /// Each run's switches, tallied up to its end.
+    events: Vec<EventTally>,
+    /// The switches of the step being taken again.
+    step_events: Vec<Event>,
     cache: ModeCache,
     /// Each element's variable at the current sample, one value per run.
     values: Vec<Vec<f64>>,
@@ -693,7 +704,8 @@ struct PiecewiseState {
 }
 
 impl PiecewiseState {
-    fn new(p: &Piecewise, n: usize) -> Self {
+    fn new(p: &Piecewise, runs: &[BatchRun], dt: f64) -> Self {
+        let n = runs.len();
         let elements = p.variables.len();
         let linear = p.model.linear_mode();
         let bounds = (0..elements)
@@ -703,7 +715,11 @@ impl PiecewiseState {
             modes: vec![linear.clone(); n],
             maps: vec![None; n],
             linear,
-            events: vec![Vec::new(); n],
+            events: runs
+                .iter()
+                .map(|r| EventTally::until(r.steps as f64 * dt))
+                .collect(),
+            step_events: Vec::new(),
             cache: ModeCache::default(),
             values: vec![vec![0.0; n]; elements],
             ends: vec![vec![0.0; n]; elements],
@@ -877,7 +893,7 @@ impl PiecewiseState {
             let u0 = Input::from_fn(|w, _| z[(r, U0 + w)]);
             let u1 = Input::from_fn(|w, _| z[(r, U1 + w)]);
             let mut mode = std::mem::take(&mut self.modes[r]);
-            let before = self.events[r].len();
+            self.step_events.clear();
             p.model.step(
                 &mut self.cache,
                 &mut mode,
@@ -885,10 +901,13 @@ impl PiecewiseState {
                 &u0,
                 &u1,
                 t0,
-                &mut self.events[r],
+                &mut self.step_events,
             );
-            if self.events[r].len() != before {
+            if !self.step_events.is_empty() {
                 self.maps[r] = None;
+            }
+            for event in &self.step_events {
+                self.events[r].add(event);
             }
             self.modes[r] = mode;
             for (j, value) in x.iter().enumerate() {

@@ -28,12 +28,12 @@ pub use discretise::{
     euler_stability_limit, first_order_hold, rk4_stability_limit,
 };
 pub use lti::{Siso, TransferError};
-pub use pwl::{Event, Mode, ModeCache, ModeMap, PwlModel, PwlStepper};
+pub use pwl::{Away, Event, EventTally, Mode, ModeCache, ModeMap, PwlModel, PwlStepper};
 pub use reduce::{Accumulator, Excursions, Probe, Reduced, Reducer};
 pub use riccati::{RiccatiError, RiccatiSolution, care, lyapunov, riccati_residual};
 pub use simulate::{
-    MAX_SAMPLES, MAX_SPEED, RunError, RunSettings, Trajectory, run_from_rest, run_system,
-    sample_road, simulate, simulate_nonlinear, step, trajectory_bytes,
+    MAX_SAMPLES, MAX_SPEED, RunError, RunEvents, RunSettings, Trajectory, run_from_rest,
+    run_system, sample_road, simulate, simulate_nonlinear, step, trajectory_bytes,
 };
 pub use state_space::{Input, N_STATE, State, StateSpace};
 pub use stepper::{LinearStepper, Stepper};

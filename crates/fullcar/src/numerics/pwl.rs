@@ -39,6 +39,94 @@ pub struct Event {
     pub to: u16,
 }
 
+/// A run's switches folded as they are located, in memory fixed by the model however many
+/// there are: for each element and each of its segments, how often the element left it, when
+/// it first did, and how long it was away. Switches after the run's end are not the run's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EventTally {
+    end: f64,
+    count: usize,
+    /// Indexed by element, then by segment; grown as they are first met.
+    away: Vec<Vec<Away>>,
+}
+
+/// An element's absences from one segment over a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Away {
+    /// How many times it left the segment.
+    pub departures: usize,
+    /// When it first left, s.
+    pub first: Option<f64>,
+    /// Time spent off the segment, s (an absence still open at the end counts to the end).
+    pub time: f64,
+    /// When the open absence began.
+    since: Option<f64>,
+}
+
+impl EventTally {
+    /// A tally of a run that ends at `end`, s.
+    pub fn until(end: f64) -> Self {
+        EventTally {
+            end,
+            count: 0,
+            away: Vec::new(),
+        }
+    }
+
+    /// The tally of `events` (in time order) up to `end`.
+    pub fn of(events: &[Event], end: f64) -> Self {
+        let mut tally = Self::until(end);
+        events.iter().for_each(|e| tally.add(e));
+        tally
+    }
+
+    /// Adds the next switch, in time order.
+    pub fn add(&mut self, event: &Event) {
+        if event.time > self.end {
+            return;
+        }
+        self.count += 1;
+        if event.from == event.to {
+            return;
+        }
+        if self.away.len() <= event.element {
+            self.away.resize(event.element + 1, Vec::new());
+        }
+        let segments = &mut self.away[event.element];
+        let needed = usize::from(event.from.max(event.to)) + 1;
+        if segments.len() < needed {
+            segments.resize(needed, Away::default());
+        }
+        let left = &mut segments[usize::from(event.from)];
+        left.departures += 1;
+        left.first.get_or_insert(event.time);
+        left.since = Some(event.time);
+        let entered = &mut segments[usize::from(event.to)];
+        if let Some(t) = entered.since.take() {
+            entered.time += event.time - t;
+        }
+    }
+
+    /// Switches counted.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// `element`'s absences from `segment`, an open one counted to the run's end.
+    pub fn away(&self, element: usize, segment: u16) -> Away {
+        let mut away = self
+            .away
+            .get(element)
+            .and_then(|s| s.get(usize::from(segment)))
+            .copied()
+            .unwrap_or_default();
+        if let Some(t) = away.since.take() {
+            away.time += self.end - t;
+        }
+        away
+    }
+}
+
 /// One mode of the car: `ẋ = A x + B u + e` over the car and its filters, and its exact step
 /// `x[k+1] = Φ x[k] + Γ0 u[k] + Γ1 u[k+1] + d`.
 #[derive(Clone, Debug)]
@@ -1003,28 +1091,45 @@ fn horner(c: &[f64], h: f64, out: &mut [f64]) {
     }
 }
 
-/// One run's exact event-driven stepping, as a [`Stepper`].
+/// One run's exact event-driven stepping, as a [`Stepper`]: its switches tallied, and kept
+/// one by one as well unless it was made [`PwlStepper::tallying`].
 pub struct PwlStepper<'a> {
     model: PwlModel<'a>,
     cache: ModeCache,
     mode: Option<Mode>,
+    /// Every switch (or, tallying only, the last step's).
     events: Vec<Event>,
+    keep: bool,
+    tally: EventTally,
     steps: usize,
 }
 
 impl<'a> PwlStepper<'a> {
-    /// Steps `model`, its modes cached as they are met.
+    /// Steps `model`, its modes cached as they are met, every switch kept.
     pub fn new(model: PwlModel<'a>) -> Self {
         Self {
             model,
             cache: ModeCache::default(),
             mode: None,
             events: Vec::new(),
+            keep: true,
+            tally: EventTally::until(f64::INFINITY),
             steps: 0,
         }
     }
 
-    /// The switches so far, located on the exact flow, in time order.
+    /// Steps `model` for a run that ends at `end`, s, its switches only tallied: memory that
+    /// does not grow with them.
+    pub fn tallying(model: PwlModel<'a>, end: f64) -> Self {
+        Self {
+            keep: false,
+            tally: EventTally::until(end),
+            ..Self::new(model)
+        }
+    }
+
+    /// The switches so far, located on the exact flow, in time order (only the last step's
+    /// when tallying).
     pub fn events(&self) -> &[Event] {
         &self.events
     }
@@ -1032,6 +1137,11 @@ impl<'a> PwlStepper<'a> {
     /// The switches, given up.
     pub fn into_events(self) -> Vec<Event> {
         self.events
+    }
+
+    /// The switches so far, tallied.
+    pub fn tally(&self) -> &EventTally {
+        &self.tally
     }
 
     /// The modes met so far.
@@ -1051,8 +1161,15 @@ impl Stepper for PwlStepper<'_> {
             None => self.model.mode_of(u0.as_slice(), &x[..N_STATE]),
         };
         let t0 = self.steps as f64 * self.model.dt;
+        if !self.keep {
+            self.events.clear();
+        }
+        let before = self.events.len();
         self.model
             .step(&mut self.cache, &mut mode, x, u0, u1, t0, &mut self.events);
+        for event in &self.events[before..] {
+            self.tally.add(event);
+        }
         self.steps += 1;
         self.mode = Some(mode);
     }
@@ -1061,6 +1178,51 @@ impl Stepper for PwlStepper<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tally_counts_absences_as_a_reader_of_the_events_would() {
+        // Element 0 leaves segment 1 at 1 s, comes back at 3 s, leaves again at 4 s and is
+        // still away when the run ends at 6 s: two departures, the first at 1 s, away 2 + 2 s.
+        // From segment 0 it departs once, at 3 s, and is back at 4 s: 1 s (an absence begins
+        // at a departure, not at the run's start). Element 1 leaves segment 0 at 2 s for good:
+        // 4 s. A switch after the end is not the run's; what was never met has no absences.
+        let event = |time, element, from, to| Event {
+            time,
+            element,
+            from,
+            to,
+        };
+        let events = [
+            event(1.0, 0, 1, 0),
+            event(2.0, 1, 0, 2),
+            event(3.0, 0, 0, 1),
+            event(4.0, 0, 1, 0),
+            event(7.0, 0, 0, 1),
+        ];
+        let tally = EventTally::of(&events, 6.0);
+        assert_eq!(tally.count(), 4);
+        let from_1 = tally.away(0, 1);
+        assert_eq!(
+            (from_1.departures, from_1.first, from_1.time),
+            (2, Some(1.0), 4.0)
+        );
+        let from_0 = tally.away(0, 0);
+        assert_eq!(
+            (from_0.departures, from_0.first, from_0.time),
+            (1, Some(3.0), 1.0)
+        );
+        let other = tally.away(1, 0);
+        assert_eq!(
+            (other.departures, other.first, other.time),
+            (1, Some(2.0), 4.0)
+        );
+        assert_eq!(tally.away(2, 0), Away::default());
+        assert_eq!(tally.away(1, 7), Away::default());
+        // Added one by one, the same.
+        let mut one_by_one = EventTally::until(6.0);
+        events.iter().for_each(|e| one_by_one.add(e));
+        assert_eq!(one_by_one, tally);
+    }
 
     #[test]
     fn a_variable_that_may_reach_a_bound_within_a_step_is_flagged() {

@@ -3,7 +3,7 @@
 use nalgebra::SVector;
 
 use super::discretise::{Discrete, DiscretiseError, Method, SEAT_WEIGHTINGS};
-use super::pwl::{Event, PwlModel, PwlStepper};
+use super::pwl::{Event, EventTally, PwlModel, PwlStepper};
 use super::state_space::{Input, N_STATE, State};
 use super::stepper::{LinearStepper, Stepper, car_step};
 use super::system::{Row, Sample, Signal, System};
@@ -273,15 +273,17 @@ pub fn step(discrete: &Discrete, x0: State, inputs: &[Input]) -> Vec<State> {
 
 /// Runs `system` from rest over `road` for `steps` steps: the linear car on its one exact map
 /// (or the chosen method), the piecewise-linear car stepped exactly between events (the exact
-/// method only). `observe` sees every sample; returns the events, located on the exact flow,
-/// and the distinct modes met.
+/// method only). `observe` sees every sample; returns the events, located on the exact flow
+/// (every one if `log`, else only their tally), and the distinct modes met.
 pub fn run_system(
     system: &System,
     road: &dyn Road,
     settings: &RunSettings,
     steps: usize,
+    log: bool,
     observe: &mut dyn FnMut(usize, &Input, &[f64]),
-) -> Result<(Vec<Event>, usize), RunError> {
+) -> Result<(RunEvents, usize), RunError> {
+    let end = steps as f64 * settings.dt;
     if system.nonlinear().is_empty() {
         let discrete = Discrete::new(system, settings.dt, settings.method)?;
         let mut stepper = LinearStepper::new(&discrete);
@@ -293,12 +295,17 @@ pub fn run_system(
             steps,
             observe,
         );
-        return Ok((Vec::new(), 1));
+        return Ok((RunEvents::none(end), 1));
     }
     if settings.method != Method::Exact {
         return Err(DiscretiseError::NonlinearNeedsExact(settings.method).into());
     }
-    let mut stepper = PwlStepper::new(PwlModel::new(system, settings.dt)?);
+    let model = PwlModel::new(system, settings.dt)?;
+    let mut stepper = if log {
+        PwlStepper::new(model)
+    } else {
+        PwlStepper::tallying(model, end)
+    };
     run_from_rest(
         &mut stepper,
         road,
@@ -308,7 +315,31 @@ pub fn run_system(
         observe,
     );
     let modes = stepper.modes().len();
-    Ok((stepper.into_events(), modes))
+    let tally = stepper.tally().clone();
+    let log = if log {
+        stepper.into_events()
+    } else {
+        Vec::new()
+    };
+    Ok((RunEvents { log, tally }, modes))
+}
+
+/// A run's switches: their tally, and with it every one if they were asked for.
+#[derive(Clone, Debug)]
+pub struct RunEvents {
+    /// Every switch, in time order (empty unless asked for).
+    pub log: Vec<Event>,
+    /// Their tally up to the run's end.
+    pub tally: EventTally,
+}
+
+impl RunEvents {
+    fn none(end: f64) -> Self {
+        RunEvents {
+            log: Vec::new(),
+            tally: EventTally::until(end),
+        }
+    }
 }
 
 /// Runs from rest (every state zero: static equilibrium) over `steps` steps of `dt` at `speed`,
@@ -403,9 +434,11 @@ pub fn simulate_nonlinear(
         trajectory.inputs.push(*u);
         trajectory.states.push(state);
     };
-    let (events, modes) = run_system(&system, road, settings, steps, &mut |_, u, x| record(u, x))?;
-    trajectory.events = events.len();
-    trajectory.event_log = events;
+    let (events, modes) = run_system(&system, road, settings, steps, true, &mut |_, u, x| {
+        record(u, x)
+    })?;
+    trajectory.events = events.log.len();
+    trajectory.event_log = events.log;
     trajectory.modes = modes;
     // A non-finite state stays non-finite under the linear maps: the last sample tells.
     if !trajectory
