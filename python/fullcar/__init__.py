@@ -57,7 +57,7 @@ def parameters():
     return pd.DataFrame(_fullcar.parameters(), columns=["name", "unit", "description"])
 
 
-@dataclass
+@dataclass(eq=False, repr=False)
 class SimulationResult:
     """One run's time history and what it reports.
 
@@ -113,6 +113,39 @@ class SimulationResult:
     def __len__(self) -> int:
         return self.data.shape[0]
 
+    def __repr__(self) -> str:
+        # Its size and what it holds, not its arrays (compared, two results are the same
+        # object or not: arrays have no single truth value).
+        samples = len(self)
+        span = f" over {self.t[-1] - self.t[0]:g} s" if samples else ""
+        return (
+            f"<SimulationResult: {samples} samples{span}, {len(self.columns)} columns, "
+            f"{len(self.metrics)} metrics, {self.events} events>"
+        )
+
+
+def _road(road) -> Optional[roads.Road]:
+    """``road`` if it is one of :mod:`fullcar.roads`' (or None), else a TypeError."""
+    if road is None or isinstance(road, roads.Road):
+        return road
+    raise TypeError(
+        f"road must be a road of fullcar.roads (roads.bump(), roads.iso8608(cls='C'), …) or None, "
+        f"not {type(road).__name__} {road!r}"
+    )
+
+
+def _outputs(outputs) -> Optional[List[str]]:
+    """The output groups: a list of names, or one string of comma-separated names."""
+    if outputs is None:
+        return None
+    if isinstance(outputs, str):
+        return [group.strip() for group in outputs.split(",")]
+    groups = list(outputs)
+    for group in groups:
+        if not isinstance(group, str):
+            raise TypeError(f"outputs must be names of output groups, not {type(group).__name__} {group!r}")
+    return groups
+
 
 def simulate(
     car: Car,
@@ -148,7 +181,7 @@ def simulate(
         _number("duration", duration),
         _number("dt", dt),
         method,
-        road,
+        _road(road),
         contact,
         model,
         _number("k_z", k_z),
@@ -182,8 +215,9 @@ def sweep(
 ):
     """Runs at each of ``values`` of ``name`` (``"speed"``, a parameter or a group such as
     ``"k_wz"``) and returns a DataFrame with the command line's sweep columns: the swept name,
-    then the peaks, comfort, road holding and working space (``outputs`` chooses the groups:
-    ``"peaks"``, ``"comfort"``, ``"road-holding"``, ``"working-space"``). A speed sweep uses the
+    then the peaks, comfort, road holding and working space (``outputs`` chooses the groups,
+    a list or one comma-separated string: ``"peaks"``, ``"comfort"``, ``"road-holding"``,
+    ``"working-space"``). A speed sweep uses the
     batched kernel; every sweep uses all cores, with the GIL released.
 
     >>> df = sweep(Car(), "k_wz", [20000.0, 30000.0], outputs=["peaks"])
@@ -202,10 +236,10 @@ def sweep(
         None if distance is None else _number("distance", distance),
         _number("dt", dt),
         method,
-        road,
+        _road(road),
         contact,
         model,
-        None if outputs is None else list(outputs),
+        _outputs(outputs),
         _number("k_z", k_z),
         _number("k_y", k_y),
         None if window is None else _number("window", window),
@@ -220,8 +254,13 @@ def modes(car: Car, lam: float = 5.0):
     """The undamped and damped modes as a DataFrame: frequencies (Hz), damping ratios, what
     moves (``label``) and the speed at which the sine road of half-wavelength ``lam`` (m)
     meets each, ``v = 2 λ f``."""
+    import math
+
     import pandas as pd
 
+    lam = _number("lam", lam)
+    if not (math.isfinite(lam) and lam > 0):
+        raise ValueError(f"lam={lam!r} is not allowed: the sine road's half-wavelength, a positive number of metres")
     return pd.DataFrame(_fullcar.modes(car, lam))
 
 
@@ -246,8 +285,10 @@ def frf(
 class StateSpace(tuple):
     """``(A, B, C, D)`` of ``ẋ = A x + B r``, ``y = C x + D r`` with ``x = [q; q̇]``,
     ``y = [q; q̇; q̈]`` and ``r`` the four road heights, with the names of the states, inputs
-    and outputs: hand it to ``scipy.signal.StateSpace(*ss)`` or python-control. ``M``, ``C_q``
-    (damping), ``K`` and ``F`` of the equations of motion are attributes too."""
+    and outputs: hand it to ``scipy.signal.StateSpace(*ss)``, or convert it by
+    :meth:`to_scipy` or :meth:`to_control` (python-control, the names carried). ``M``, ``C_q``
+    (damping), ``K`` and ``F`` of the equations of motion are attributes too. It pickles and
+    copies, so that it can go to Dask, joblib or multiprocessing."""
 
     states: List[str]
     inputs: List[str]
@@ -265,6 +306,27 @@ class StateSpace(tuple):
         self.coordinates = list(by_name["M"][0])
         return self
 
+    def __reduce__(self):
+        # Pickled and copied as its matrices and names (a tuple's default would call
+        # ``__new__`` with the four matrices alone).
+        return (_state_space, (tuple(self), self.__dict__.copy()))
+
+    def to_scipy(self):
+        """``scipy.signal.StateSpace(A, B, C, D)`` (scipy's class holds no names: the order of
+        the states, inputs and outputs is ``states``, ``inputs`` and ``outputs``)."""
+        from scipy import signal
+
+        return signal.StateSpace(*self)
+
+    def to_control(self):
+        """A python-control ``StateSpace`` with the names of the states, inputs and outputs
+        (needs the ``control`` package)."""
+        try:
+            import control
+        except ImportError as error:  # pragma: no cover - exercised without the package
+            raise ImportError("to_control needs python-control: pip install control") from error
+        return control.ss(*self, states=self.states, inputs=self.inputs, outputs=self.outputs)
+
     @property
     def A(self):
         return self[0]
@@ -280,6 +342,13 @@ class StateSpace(tuple):
     @property
     def D(self):
         return self[3]
+
+
+def _state_space(matrices, attributes) -> StateSpace:
+    """A :class:`StateSpace` again from its four matrices and its names (for pickling)."""
+    self = tuple.__new__(StateSpace, matrices)
+    self.__dict__.update(attributes)
+    return self
 
 
 def state_space(car: Car) -> StateSpace:

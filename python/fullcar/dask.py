@@ -22,8 +22,11 @@ __all__ = ["sweep", "chunks"]
 
 def chunks(values: List[float], chunk: int) -> List[List[float]]:
     """``values`` in consecutive pieces of at most ``chunk``."""
-    if not isinstance(chunk, int) or isinstance(chunk, bool) or chunk < 1:
+    import numbers
+
+    if isinstance(chunk, bool) or not isinstance(chunk, numbers.Integral) or chunk < 1:
         raise ValueError(f"chunk={chunk!r} is not allowed: a whole number of values, 1 or more")
+    chunk = int(chunk)
     return [values[i : i + chunk] for i in range(0, len(values), chunk)]
 
 

@@ -14,13 +14,25 @@ from typing import Any, Dict, Optional, Sequence, Tuple
 __all__ = ["Road", "paper_sine", "bump", "step", "pothole", "iso8608", "measured"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Road:
-    """A road: its kind and its settings (those not given keep their defaults)."""
+    """A road: its kind and its settings (those not given keep their defaults). Settings keep
+    their types: a number given as a string is refused when the road is built, as in a road
+    file."""
 
     kind: str
     settings: Dict[str, Any] = field(default_factory=dict)
     profile: Optional[Tuple[Sequence[float], Sequence[float], Sequence[float]]] = None
+
+    def __repr__(self) -> str:
+        # A measured profile may hold millions of samples: its extent, not its values.
+        if self.profile is not None:
+            distance = self.profile[0]
+            extent = f"{len(distance)} samples"
+            if len(distance):
+                extent += f" from {distance[0]:g} to {distance[-1]:g} m"
+            return f"Road({self.kind!r}, {extent})"
+        return f"Road({self.kind!r}, {self.settings!r})"
 
 
 def _given(**settings: Any) -> Dict[str, Any]:

@@ -180,14 +180,17 @@ impl Car {
         Ok(car)
     }
 
-    /// Every parameter of the paper's model, by name, SI units.
+    /// Every parameter of the paper's model, by name, SI units: a read-only mapping (a car
+    /// does not change; `with_` gives a changed copy).
     #[getter]
-    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let dict = PyDict::new(py);
         for p in PARAMETERS {
             dict.set_item(p.name, self.vehicle.params.get(p.name).unwrap_or(f64::NAN))?;
         }
-        Ok(dict)
+        py.import("types")?
+            .getattr("MappingProxyType")?
+            .call1((dict,))
     }
 
     /// How the tyres meet the road: `linear` or `unilateral`.
@@ -260,6 +263,14 @@ impl Car {
         self.vehicle == other.vehicle
     }
 
+    /// Equal cars hash alike: the hash of the parameter file that builds the car again.
+    fn __hash__(&self) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        self.to_toml().hash(&mut hasher);
+        hasher.finish()
+    }
+
     /// `Car(m_c=500.0, contact='unilateral', control='skyhook', c_wz_hook=5000.0)`: every
     /// setting that differs from the default car, as keywords that build it again.
     fn __repr__(&self) -> String {
@@ -296,17 +307,34 @@ fn road_spec(road: Option<&Bound<'_, PyAny>>) -> PyResult<RoadSpec> {
         return Ok(RoadSpec::Measured(Arc::new(profile)));
     }
     let settings: Bound<'_, PyDict> = road.getattr("settings")?.cast_into()?;
-    let mut pairs = Vec::new();
+    let mut typed = Vec::new();
     for (key, value) in settings.iter() {
-        let text = match value.extract::<bool>() {
-            Ok(b) => b.to_string(),
-            Err(_) => value.str()?.to_string(),
+        let key: String = key.extract()?;
+        // Each value keeps its type, so that the core's road types judge it as a road file's:
+        // a height given as the string "0.05" is refused, as a seed given as 7.5.
+        let value = if value.is_instance_of::<pyo3::types::PyBool>() {
+            toml::Value::Boolean(value.extract()?)
+        } else if let Ok(word) = value.extract::<String>() {
+            toml::Value::String(word)
+        } else if value.hasattr("__index__")? {
+            match value.extract::<i64>() {
+                Ok(integer) => toml::Value::Integer(integer),
+                // A seed past i64 (up to u64): the core reads its digits.
+                Err(_) => toml::Value::String(value.str()?.to_string()),
+            }
+        } else if value.hasattr("__float__")? && !value.hasattr("__len__")? {
+            toml::Value::Float(value.extract()?)
+        } else {
+            return Err(PyTypeError::new_err(format!(
+                "road setting {key} must be a number or a word, not {}",
+                value.get_type().name()?
+            )));
         };
-        pairs.push((key.extract::<String>()?, text));
+        typed.push((key, value));
     }
     let request = RoadRequest {
         kind: Some(kind),
-        settings: pairs,
+        typed,
         settings_origin: "road".into(),
         ..RoadRequest::default()
     };

@@ -156,3 +156,71 @@ def test_an_lqr_car_is_described_by_its_closed_loop():
     # A semi-active car has no linear model of its own: the passive one, with a warning.
     with pytest.warns(UserWarning, match="leaves out: skyhook semi-active dampers"):
         fullcar.modes(fullcar.Car(control="skyhook"))
+
+
+def test_a_state_space_pickles_copies_and_converts_with_its_names():
+    import copy
+
+    ss = fullcar.Car(m_c=750).state_space()
+    for again in (pickle.loads(pickle.dumps(ss)), copy.copy(ss), copy.deepcopy(ss)):
+        assert type(again) is fullcar.StateSpace
+        assert all(np.array_equal(a, b) for a, b in zip(again, ss))
+        assert (again.states, again.inputs, again.outputs) == (ss.states, ss.inputs, ss.outputs)
+        assert np.array_equal(again.M, ss.M) and again.coordinates == ss.coordinates
+    deep = copy.deepcopy(ss)
+    deep.A[0, 0] = 123.0
+    assert ss.A[0, 0] != 123.0, "a deep copy holds its own arrays"
+    scipy_ss = ss.to_scipy()
+    assert np.array_equal(scipy_ss.A, ss.A) and np.array_equal(scipy_ss.D, ss.D)
+    sys = ss.to_control()
+    assert np.array_equal(sys.A, ss.A) and np.array_equal(sys.C, ss.C)
+    assert (sys.state_labels, sys.input_labels, sys.output_labels) == (ss.states, ss.inputs, ss.outputs)
+
+
+def test_a_car_is_hashable_and_its_parameters_read_only():
+    a, b = fullcar.Car(m_c=500), fullcar.Car(m_c=500.0)
+    assert a == b and hash(a) == hash(b)
+    assert len({a, b, fullcar.Car()}) == 2
+    with pytest.raises(TypeError):
+        a.params["m_c"] = 1.0
+    assert a.params["m_c"] == 500.0
+
+
+def test_values_keep_their_types_and_groups_may_be_one_string():
+    car = fullcar.Car()
+    # A road setting given as a string where a number belongs is refused, as in a road file;
+    # a numpy number is a number.
+    with pytest.raises(ValueError, match="height"):
+        fullcar.simulate(car, road=roads.bump(height="0.05"), duration=0.1)
+    fine = fullcar.simulate(car, road=roads.bump(height=np.float64(0.05)), duration=0.1)
+    same = fullcar.simulate(car, road=roads.bump(height=0.05), duration=0.1)
+    assert np.array_equal(fine.data, same.data)
+    seeded = fullcar.simulate(car, road=roads.iso8608(seed=np.int64(3)), duration=0.1)
+    assert np.array_equal(seeded.data, fullcar.simulate(car, road=roads.iso8608(seed=3), duration=0.1).data)
+    # A road named by a string is not a road: a TypeError that says what is.
+    with pytest.raises(TypeError, match="fullcar.roads"):
+        fullcar.simulate(car, road="bump")
+    # One group, or several comma-separated, as a string.
+    one = fullcar.sweep(car, "speed", [10.0], outputs="peaks")
+    assert list(one.columns) == list(fullcar.sweep(car, "speed", [10.0], outputs=["peaks"]).columns)
+    two = fullcar.sweep(car, "speed", [10.0], outputs="peaks, comfort")
+    assert "a_wz_rms" in two.columns
+    with pytest.raises(ValueError, match="lam"):
+        fullcar.modes(car, lam=-1)
+    with pytest.raises(TypeError, match="lam"):
+        fullcar.modes(car, lam="5")
+    from fullcar.dask import chunks
+
+    assert chunks([1.0, 2.0, 3.0], np.int64(2)) == [[1.0, 2.0], [3.0]]
+
+
+def test_results_and_roads_print_short_and_compare_as_objects():
+    run = fullcar.simulate(fullcar.Car(), duration=1.0)
+    text = repr(run)
+    assert len(text) < 200 and "1001 samples" in text, text
+    other = fullcar.simulate(fullcar.Car(), duration=1.0)
+    assert run == run and run != other, "compared as objects, not array by array"
+    d = np.linspace(0.0, 1000.0, 10**6)
+    road = roads.measured(d, np.zeros_like(d), np.zeros_like(d))
+    text = repr(road)
+    assert len(text) < 200 and "1000000 samples" in text, text

@@ -318,6 +318,7 @@ impl RoadArgs {
             settings,
             profile: self.road_csv.clone(),
             settings_origin: "--road-set".into(),
+            ..RoadRequest::default()
         };
         for path in fullcar::config::road_inputs(&request) {
             let flag = if Some(&path) == self.road_file.as_ref() {
@@ -578,6 +579,7 @@ impl RoadArgs {
             settings,
             profile: self.road_csv.clone(),
             settings_origin: "--road-set".into(),
+            ..RoadRequest::default()
         };
         Ok(fullcar::config::road(&request)?)
     }

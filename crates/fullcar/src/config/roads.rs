@@ -18,6 +18,9 @@ pub struct RoadRequest {
     pub file: Option<PathBuf>,
     /// Settings over the file's or the defaults, in order: `(key, value as typed)`.
     pub settings: Vec<(String, String)>,
+    /// Settings already typed (a number is a number, a word a string), applied after
+    /// `settings`: what a face whose values carry their type (Python) gives, held to it.
+    pub typed: Vec<(String, toml::Value)>,
     /// The CSV of a measured profile.
     pub profile: Option<PathBuf>,
     /// Where the settings came from, for errors (`--road-set`).
@@ -113,6 +116,9 @@ pub fn road(request: &RoadRequest) -> Result<RoadSpec, ConfigError> {
     }
     for (key, value) in &request.settings {
         table.insert(key.trim().to_string(), setting_value(value));
+    }
+    for (key, value) in &request.typed {
+        table.insert(key.trim().to_string(), value.clone());
     }
     let kind = match table.get("type") {
         None if request.file.is_some() => {
