@@ -250,18 +250,24 @@ def sweep(
     return frame
 
 
-def modes(car: Car, lam: float = 5.0):
-    """The undamped and damped modes as a DataFrame: frequencies (Hz), damping ratios, what
-    moves (``label``) and the speed at which the sine road of half-wavelength ``lam`` (m)
-    meets each, ``v = 2 λ f``."""
+def modes(car: Car, lambda_: float = 5.0, *, lam: Optional[float] = None):
+    """The undamped and damped modes as a DataFrame: frequencies (Hz), damping ratios, the
+    damped modes' eigenvalues of ``A`` (complex, 1/s), what moves (``label``) and the speed at
+    which the sine road of half-wavelength ``lambda_`` (m, as :func:`fullcar.roads.paper_sine`
+    names it) meets each, ``v = 2 λ f``. ``lam`` is the old name of ``lambda_``."""
     import math
 
     import pandas as pd
 
-    lam = _number("lam", lam)
-    if not (math.isfinite(lam) and lam > 0):
-        raise ValueError(f"lam={lam!r} is not allowed: the sine road's half-wavelength, a positive number of metres")
-    return pd.DataFrame(_fullcar.modes(car, lam))
+    if lam is not None:
+        warnings.warn("modes(lam=...) is now modes(lambda_=...)", DeprecationWarning, stacklevel=2)
+        lambda_ = lam
+    lambda_ = _number("lambda_", lambda_)
+    if not (math.isfinite(lambda_) and lambda_ > 0):
+        raise ValueError(
+            f"lambda_={lambda_!r} is not allowed: the sine road's half-wavelength, a positive number of metres"
+        )
+    return pd.DataFrame(_fullcar.modes(car, lambda_))
 
 
 def frf(
@@ -276,40 +282,51 @@ def frf(
     optional ``_dot``/``_ddot``, ``tyre_load_1..4``, ``deflection_w1..4``, ``a_wz`` or
     ``a_wy``; ``input`` is ``"wheel1"``..``"wheel4"``, ``"in-phase"`` or ``"paper-road"`` (the
     paper's wheel delays at ``speed``)."""
-    if freqs is None:
-        freqs = np.geomspace(0.1, 30.0, 400)
-    re, im = _fullcar.frf(car, [_number("freqs", f) for f in freqs], output, input, _number("speed", speed))
+    grid = np.geomspace(0.1, 30.0, 400) if freqs is None else freqs
+    re, im = _fullcar.frf(car, [_number("freqs", f) for f in grid], output, input, _number("speed", speed))
     return np.asarray(re) + 1j * np.asarray(im)
 
 
-class StateSpace(tuple):
+class StateSpace:
     """``(A, B, C, D)`` of ``ẋ = A x + B r``, ``y = C x + D r`` with ``x = [q; q̇]``,
     ``y = [q; q̇; q̈]`` and ``r`` the four road heights, with the names of the states, inputs
-    and outputs: hand it to ``scipy.signal.StateSpace(*ss)``, or convert it by
-    :meth:`to_scipy` or :meth:`to_control` (python-control, the names carried). ``M``, ``C_q``
-    (damping), ``K`` and ``F`` of the equations of motion are attributes too. It pickles and
-    copies, so that it can go to Dask, joblib or multiprocessing."""
+    and outputs: it unpacks as its four matrices (``A, B, C, D = ss``; hand it to
+    ``scipy.signal.StateSpace(*ss)``), or convert it by :meth:`to_scipy` or :meth:`to_control`
+    (python-control, the names carried). ``M``, ``C_q`` (damping), ``K`` and ``F`` of the
+    equations of motion are attributes too. It pickles and copies, so that it can go to Dask,
+    joblib or multiprocessing."""
 
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
     states: List[str]
     inputs: List[str]
     outputs: List[str]
 
-    def __new__(cls, matrices):
+    def __init__(self, matrices) -> None:
         by_name = {name: (rows, columns, values) for name, rows, columns, values in matrices}
-        self = super().__new__(
-            cls, (by_name["A"][2], by_name["B"][2], by_name["C_y"][2], by_name["D_y"][2])
-        )
+        self.A, self.B, self.C, self.D = (by_name[n][2] for n in ("A", "B", "C_y", "D_y"))
         self.states = list(by_name["A"][0])
         self.inputs = list(by_name["B"][1])
         self.outputs = list(by_name["C_y"][0])
         self.M, self.C_q, self.K, self.F = (by_name[n][2] for n in ("M", "C", "K", "F"))
         self.coordinates = list(by_name["M"][0])
-        return self
 
-    def __reduce__(self):
-        # Pickled and copied as its matrices and names (a tuple's default would call
-        # ``__new__`` with the four matrices alone).
-        return (_state_space, (tuple(self), self.__dict__.copy()))
+    def __iter__(self):
+        return iter((self.A, self.B, self.C, self.D))
+
+    def __len__(self) -> int:
+        return 4
+
+    def __getitem__(self, index):
+        return (self.A, self.B, self.C, self.D)[index]
+
+    def __repr__(self) -> str:
+        return (
+            f"<StateSpace: {len(self.states)} states, {len(self.inputs)} inputs, "
+            f"{len(self.outputs)} outputs>"
+        )
 
     def to_scipy(self):
         """``scipy.signal.StateSpace(A, B, C, D)`` (scipy's class holds no names: the order of
@@ -326,29 +343,6 @@ class StateSpace(tuple):
         except ImportError as error:  # pragma: no cover - exercised without the package
             raise ImportError("to_control needs python-control: pip install control") from error
         return control.ss(*self, states=self.states, inputs=self.inputs, outputs=self.outputs)
-
-    @property
-    def A(self):
-        return self[0]
-
-    @property
-    def B(self):
-        return self[1]
-
-    @property
-    def C(self):
-        return self[2]
-
-    @property
-    def D(self):
-        return self[3]
-
-
-def _state_space(matrices, attributes) -> StateSpace:
-    """A :class:`StateSpace` again from its four matrices and its names (for pickling)."""
-    self = tuple.__new__(StateSpace, matrices)
-    self.__dict__.update(attributes)
-    return self
 
 
 def state_space(car: Car) -> StateSpace:

@@ -141,7 +141,7 @@ impl Car {
 impl Car {
     /// `Car(**params)`: Table 1's car with the given parameters changed.
     #[new]
-    #[pyo3(signature = (**params))]
+    #[pyo3(signature = (**params), text_signature = "(**params)")]
     fn new(params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let mut car = Car {
             vehicle: Vehicle::default(),
@@ -498,10 +498,17 @@ fn sweep<'py>(
     Ok((columns, array))
 }
 
-/// The undamped and damped modes, as rows of dictionaries.
+/// The undamped and damped modes, as rows of dictionaries; `lambda_` is the sine road's
+/// half-wavelength, m, for the speeds at which it meets each mode.
 #[pyfunction]
-#[pyo3(signature = (car, lam=5.0))]
-fn modes<'py>(py: Python<'py>, car: &Car, lam: f64) -> PyResult<Bound<'py, PyList>> {
+#[pyo3(signature = (car, lambda_=5.0))]
+fn modes<'py>(py: Python<'py>, car: &Car, lambda_: f64) -> PyResult<Bound<'py, PyList>> {
+    if !(lambda_.is_finite() && lambda_ > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "lambda_={lambda_} is not allowed: the sine road's half-wavelength, a positive number of metres"
+        )));
+    }
+    let lam = lambda_;
     let model = car.linear(py)?;
     let rows = PyList::empty(py);
     for (k, m) in undamped_modes(&model).iter().enumerate() {
@@ -531,7 +538,10 @@ fn modes<'py>(py: Python<'py>, car: &Car, lam: f64) -> PyResult<Bound<'py, PyLis
         row.set_item("frequency_hz", m.frequency_hz)?;
         row.set_item("natural_frequency_hz", m.natural_frequency_hz)?;
         row.set_item("damping_ratio", m.damping_ratio)?;
-        row.set_item("eigenvalue", (m.eigenvalue.re, m.eigenvalue.im))?;
+        row.set_item(
+            "eigenvalue",
+            pyo3::types::PyComplex::from_doubles(py, m.eigenvalue.re, m.eigenvalue.im),
+        )?;
         row.set_item("multiplicity", m.multiplicity)?;
         row.set_item("label", mode_label_with_wheels(&m.shares, m.wheels))?;
         let oscillatory = m.kind == fullcar::analysis::DampedKind::Oscillatory;

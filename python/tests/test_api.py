@@ -205,10 +205,15 @@ def test_values_keep_their_types_and_groups_may_be_one_string():
     assert list(one.columns) == list(fullcar.sweep(car, "speed", [10.0], outputs=["peaks"]).columns)
     two = fullcar.sweep(car, "speed", [10.0], outputs="peaks, comfort")
     assert "a_wz_rms" in two.columns
-    with pytest.raises(ValueError, match="lam"):
-        fullcar.modes(car, lam=-1)
-    with pytest.raises(TypeError, match="lam"):
-        fullcar.modes(car, lam="5")
+    with pytest.raises(ValueError, match="lambda_"):
+        fullcar.modes(car, lambda_=-1)
+    with pytest.raises(TypeError, match="lambda_"):
+        fullcar.modes(car, lambda_="5")
+    with pytest.warns(DeprecationWarning):
+        old = fullcar.modes(car, lam=4.0)
+    assert old.equals(fullcar.modes(car, lambda_=4.0))
+    damped = fullcar.modes(car).query("kind == 'damped'")
+    assert all(isinstance(e, complex) for e in damped["eigenvalue"])
     from fullcar.dask import chunks
 
     assert chunks([1.0, 2.0, 3.0], np.int64(2)) == [[1.0, 2.0], [3.0]]
