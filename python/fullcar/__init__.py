@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from typing import Dict, Iterable, List, Optional, Sequence
+from typing import Dict, Iterable, List, Optional, Sequence, Union
 
 import numpy as np
 
@@ -161,16 +161,61 @@ def simulate(
     window: Optional[float] = None,
     control: Optional[str] = None,
 ) -> SimulationResult:
-    """One run at constant ``speed`` (m/s) for ``duration`` s, sampled every ``dt`` s.
+    """One run of ``car`` at constant speed from rest (static equilibrium), sampled every
+    ``dt``.
 
-    ``method`` is ``"exact"`` (default), ``"euler"`` or ``"rk4"``; ``road`` one of
-    :mod:`fullcar.roads` (default: the paper's sine); ``contact`` (``"linear"``,
-    ``"unilateral"``) and ``control`` (``"passive"``, ``"skyhook"``, ``"groundhook"``,
-    ``"hybrid"``, ``"lqr"``) override the car's, keeping its gains. A controlled car's metrics
-    hold its actuators' figures (``actuator_force_peak_w1`` … ``actuator_power_mean_w4``, N
-    and W). What may mislead (an undersampled road or peak, a run past a measured profile's
-    end) is a ``UserWarning``. The GIL is released while the run is computed.
+    Parameters
+    ----------
+    car : Car
+        The car, its contact and control settings included.
+    speed : float
+        Speed, m/s (default 20).
+    duration : float
+        Length of the run, s (default 6.25, the paper's).
+    dt : float
+        Sampling step, s (default 0.001).
+    method : str
+        ``"exact"`` (the first-order-hold exponential; the default and the only one for a
+        nonlinear car), ``"euler"`` or ``"rk4"``.
+    road : fullcar.roads.Road, optional
+        The road (default: the paper's sine, eq. 20).
+    contact : str, optional
+        ``"linear"`` or ``"unilateral"`` tyres, overriding the car's.
+    model : str
+        ``"energy"`` (Lagrange's equations of the paper's energies, default) or
+        ``"paper-printed"`` (eqs. 6-19 as printed, for comparison only).
+    k_z, k_y : float
+        ISO 2631-1 factors of the seat's vertical and lateral axes in the total value
+        ``a_v`` (seat surface: 1).
+    window : float, optional
+        Integration time of the running r.m.s. for MTVV, s (default: ISO 2631-1's 1 s, or
+        the whole run if shorter).
+    control : str, optional
+        ``"passive"``, ``"skyhook"``, ``"groundhook"``, ``"hybrid"`` or ``"lqr"``, overriding
+        the car's (its gains kept).
 
+    Returns
+    -------
+    SimulationResult
+        The time history (``t``, ``x``, ``r``, ``q``, ``q_dot``, ``q_ddot``, ``a_w``, tyre
+        loads and forces) and ``metrics``, named as a sweep's columns; a controlled car's hold
+        its actuators' figures (``actuator_force_peak_w1`` … ``actuator_power_mean_w4``, N and
+        W).
+
+    Raises
+    ------
+    ValueError
+        A value out of its range, naming it and what is allowed.
+    TypeError
+        A value of the wrong kind (a string for a number, a bool).
+
+    Notes
+    -----
+    What may mislead (an undersampled road or peak, a run past a measured profile's end) is a
+    ``UserWarning``. The GIL is released while the run is computed.
+
+    Examples
+    --------
     >>> run = simulate(Car(), speed=10.0, duration=1.0)
     >>> len(run), float(run.t[-1])
     (1001, 1.0)
@@ -207,19 +252,50 @@ def sweep(
     road: Optional[roads.Road] = None,
     contact: Optional[str] = None,
     model: str = "energy",
-    outputs: Optional[Sequence[str]] = None,
+    outputs: Optional[Union[str, Sequence[str]]] = None,
     k_z: float = 1.0,
     k_y: float = 1.0,
     window: Optional[float] = None,
     control: Optional[str] = None,
 ):
-    """Runs at each of ``values`` of ``name`` (``"speed"``, a parameter or a group such as
-    ``"k_wz"``) and returns a DataFrame with the command line's sweep columns: the swept name,
-    then the peaks, comfort, road holding and working space (``outputs`` chooses the groups,
-    a list or one comma-separated string: ``"peaks"``, ``"comfort"``, ``"road-holding"``,
-    ``"working-space"``). A speed sweep uses the
-    batched kernel; every sweep uses all cores, with the GIL released.
+    """Runs of ``car`` at each of ``values`` of ``name``, as ``fullcar sweep`` does.
 
+    Parameters
+    ----------
+    car : Car
+        The car every run starts from.
+    name : str
+        What is swept: ``"speed"``, a parameter (``"m_c"``) or a group of four wheels
+        (``"k_wz"``), as ``fullcar params --list`` names them.
+    values : iterable of float
+        The values, in SI units.
+    speed, duration, dt, method, road, contact, model, k_z, k_y, window, control
+        As for :func:`simulate` (``speed`` is the runs' speed when ``name`` is not
+        ``"speed"``).
+    distance : float, optional
+        Run each speed over this many metres instead of for ``duration``.
+    outputs : list of str or str, optional
+        The column groups: ``"peaks"``, ``"comfort"``, ``"road-holding"``,
+        ``"working-space"`` (a list, or one comma-separated string; default all). Fewer groups
+        run faster.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per value: the swept name, then the command line's sweep columns.
+
+    Raises
+    ------
+    ValueError, TypeError
+        As for :func:`simulate`; every value is checked before any run.
+
+    Notes
+    -----
+    A speed sweep steps its runs together in the batched kernel; every sweep uses all cores,
+    with the GIL released.
+
+    Examples
+    --------
     >>> df = sweep(Car(), "k_wz", [20000.0, 30000.0], outputs=["peaks"])
     >>> df.shape
     (2, 29)
