@@ -9,13 +9,13 @@ use std::sync::Arc;
 use fullcar::analysis::{
     ActuatorMetrics, ComfortSettings, Outputs, Response, RoadInput, RunLength, SweepBase,
     TimeHistory, damped_modes, frequency_response, mode_label_with_wheels, model_matrices,
-    sweep as core_sweep, undamped_modes,
+    undamped_modes,
 };
 use fullcar::config::{RoadRequest, vehicle_from_toml, vehicle_to_toml};
 use fullcar::model::{
     Coordinate, FullCar, ModelVariant, PARAMETERS, ParamError, Value, Vehicle, settings,
 };
-use fullcar::numerics::{Method, RunSettings};
+use fullcar::numerics::{Method, RunSettings, Stop};
 use fullcar::road::{PaperSine, Profile, RoadSpec};
 use fullcar::{Error, ErrorKind, Setting, Vocabulary};
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods};
@@ -293,6 +293,51 @@ impl Car {
     }
 }
 
+/// Runs `work` on a thread of its own, the GIL released, while this thread looks for signals
+/// every 50 ms: on Ctrl-C (or a Jupyter interrupt) the work is asked to stop, waited for (a
+/// fraction of a second) and the `KeyboardInterrupt` raised. The result comes back as soon as
+/// it is ready.
+fn interruptible<T: Send>(py: Python<'_>, work: impl FnOnce(&Stop) -> T + Send) -> PyResult<T> {
+    let stop = Stop::default();
+    std::thread::scope(|scope| {
+        let (sender, receiver) = std::sync::mpsc::channel();
+        let stop = &stop;
+        let mut worker = Some(scope.spawn(move || {
+            // The receiver is waiting or gone (interrupted): either way nothing to do.
+            let _ = sender.send(work(stop));
+        }));
+        let wait = std::time::Duration::from_millis(50);
+        let mut receiver = receiver;
+        loop {
+            // The receiver goes into the GIL-free wait and comes back (it is `Send`, not `Sync`).
+            let (received, back) = py.detach(move || (receiver.recv_timeout(wait), receiver));
+            receiver = back;
+            match received {
+                Ok(result) => return Ok(result),
+                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                    if let Err(interrupt) = py.check_signals() {
+                        stop.request();
+                        // The worker gives up within a few steps; joined without the GIL.
+                        if let Some(worker) = worker.take() {
+                            py.detach(|| worker.join().ok());
+                        }
+                        return Err(interrupt);
+                    }
+                }
+                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                    // The work panicked: joined here, so that the scope does not panic too.
+                    if let Some(worker) = worker.take() {
+                        py.detach(|| worker.join().ok());
+                    }
+                    return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                        "the computation ended without a result (a bug in fullcar)",
+                    ));
+                }
+            }
+        }
+    })
+}
+
 /// The road a Python `Road` object describes (its `kind`, `settings` and, for a measured road,
 /// `profile`), or the paper's sine.
 fn road_spec(road: Option<&Bound<'_, PyAny>>) -> PyResult<RoadSpec> {
@@ -486,9 +531,10 @@ fn sweep<'py>(
         outputs,
     };
     let columns = base.outputs.column_names();
-    let summaries = py
-        .detach(|| core_sweep(&base, name, &values, &|_| {}))
-        .map_err(python_error)?;
+    let summaries = interruptible(py, |stop| {
+        fullcar::analysis::sweep_until(&base, name, &values, &|_| {}, stop)
+    })?
+    .map_err(python_error)?;
     let width = columns.len();
     let data: Vec<f64> = summaries
         .iter()

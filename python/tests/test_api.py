@@ -229,3 +229,24 @@ def test_results_and_roads_print_short_and_compare_as_objects():
     road = roads.measured(d, np.zeros_like(d), np.zeros_like(d))
     text = repr(road)
     assert len(text) < 200 and "1000000 samples" in text, text
+
+
+@pytest.mark.parametrize("name, values", [("speed", [3.0 + 0.1 * k for k in range(471)]), ("k_wz", [2e4 + 1e3 * k for k in range(40)])])
+def test_ctrl_c_stops_a_sweep_within_a_fraction_of_a_second(name, values):
+    # Each sweep takes several seconds (runs of 60 s): a SIGINT after 0.3 s must raise
+    # KeyboardInterrupt well before the sweep could have ended, the work given up.
+    import os
+    import signal
+
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            fullcar.sweep(fullcar.Car(control="skyhook"), name, values, duration=60.0)
+    finally:
+        timer.cancel()
+    elapsed = time.perf_counter() - start
+    assert elapsed < 1.0, f"interrupted after {elapsed:.2f} s"
+    # The next call runs as usual.
+    assert fullcar.sweep(fullcar.Car(), "speed", [10.0], outputs="peaks").shape == (1, 29)

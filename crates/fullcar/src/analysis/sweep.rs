@@ -9,8 +9,8 @@ use super::comfort::{ComfortError, ComfortSettings};
 use super::outputs::{Outputs, Plan, PlanError, RunSummary};
 use crate::model::{FullCar, ModelVariant, Nonlinear, ParamError, Params};
 use crate::numerics::{
-    BatchRun, Discrete, DiscretiseError, Method, PwlModel, RunError, RunSettings, Stepping,
-    batch_reduce,
+    BatchRun, Discrete, DiscretiseError, Method, PwlModel, RunError, RunSettings, Stepping, Stop,
+    batch_reduce_until,
 };
 use crate::road::{Road, RoadError, RoadSpec};
 use crate::{Num, Setting, Vocabulary};
@@ -117,6 +117,8 @@ pub enum SweepError {
         /// How many seeds.
         count: u64,
     },
+    /// Given up on request ([`sweep_until`]'s `stop`).
+    Stopped,
     /// One run's settings.
     Run {
         /// The swept name.
@@ -139,6 +141,7 @@ impl SweepError {
                 source,
             } => format!("sweep value {} of {name}: {source}", Num(*value)),
             SweepError::Empty => "the sweep has no values".to_string(),
+            SweepError::Stopped => "the sweep was stopped on request".to_string(),
             SweepError::TooManyValues(count) => format!(
                 "the sweep would have {} values, more than the {MAX_SWEEP_VALUES} one sweep may hold",
                 Num(count.round())
@@ -336,6 +339,20 @@ pub fn sweep(
     sweep_on(base, name, values, progress, None)
 }
 
+/// [`sweep`], given up with [`SweepError::Stopped`] soon after `stop` is requested (from
+/// another thread: an interrupt): within a few hundred steps of the batched kernel, or when
+/// the runs under way of a parameter sweep end.
+pub fn sweep_until(
+    base: &SweepBase,
+    name: &str,
+    values: &[f64],
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &Stop,
+) -> Result<Vec<RunSummary>, SweepError> {
+    let mut each = sweep_over(base, name, values, progress, Roads::Own, stop)?;
+    Ok(each.pop().unwrap_or_default())
+}
+
 /// [`sweep`], a speed sweep on a road already built from `base.road` for the car's wheelbase
 /// and at least the sweep's extent (an optimisation runs many sweeps on one random road; its
 /// synthesis can cost more than the runs).
@@ -350,7 +367,7 @@ pub fn sweep_on(
         Some(road) => Roads::Built(road),
         None => Roads::Own,
     };
-    let mut each = sweep_over(base, name, values, progress, roads)?;
+    let mut each = sweep_over(base, name, values, progress, roads, &Stop::default())?;
     Ok(each.pop().unwrap_or_default())
 }
 
@@ -374,6 +391,7 @@ fn sweep_over(
     values: &[f64],
     progress: &(dyn Fn(usize) + Sync),
     roads: Roads,
+    stop: &Stop,
 ) -> Result<Vec<Vec<RunSummary>>, SweepError> {
     if values.is_empty() {
         return Err(SweepError::Empty);
@@ -389,7 +407,7 @@ fn sweep_over(
                 .map(|seed| {
                     let mut seeded = base.clone();
                     seeded.road = base.road.with_seed(*seed)?;
-                    sweep_over(&seeded, name, values, progress, Roads::Own)
+                    sweep_over(&seeded, name, values, progress, Roads::Own, stop)
                         .map(|mut each| each.pop().unwrap_or_default())
                 })
                 .collect();
@@ -471,12 +489,13 @@ fn sweep_over(
         let outcome = if plan.system().nonlinear().is_empty() {
             let discrete = Discrete::new(plan.system(), base.dt, base.method)
                 .map_err(|e| run_error(values[0], e.into()))?;
-            batch_reduce(
+            batch_reduce_until(
                 Stepping::Linear(&discrete),
                 &on,
                 &runs,
                 plan.probes(),
                 progress,
+                stop,
             )
         } else {
             if base.method != Method::Exact {
@@ -485,14 +504,18 @@ fn sweep_over(
             }
             let model = PwlModel::new(plan.system(), base.dt)
                 .map_err(|e| run_error(values[0], e.into()))?;
-            batch_reduce(
+            batch_reduce_until(
                 Stepping::Piecewise(&model),
                 &on,
                 &runs,
                 plan.probes(),
                 progress,
+                stop,
             )
         };
+        if outcome.stopped {
+            return Err(SweepError::Stopped);
+        }
         if let Some(r) = outcome.finite.iter().position(|f| !f) {
             return Err(run_error(values[r % values.len()], RunError::NotFinite));
         }
@@ -546,6 +569,9 @@ fn sweep_over(
     }
     jobs.par_iter()
         .map(|(plan, road, settings, value)| {
+            if stop.requested() {
+                return Err(SweepError::Stopped);
+            }
             let summary = plan
                 .run(road.as_ref(), settings)
                 .map_err(|source| run_error(*value, source))?;
@@ -594,11 +620,18 @@ pub fn sweep_seeds(
         ));
     }
     if base.road.seed().is_none() {
-        return sweep_over(base, name, values, progress, Roads::Own);
+        return sweep_over(base, name, values, progress, Roads::Own, &Stop::default());
     }
     // A speed sweep steps every seed's runs together in the batched kernel; a parameter
     // sweep runs the seeds in parallel as well as the values.
-    sweep_over(base, name, values, progress, Roads::Seeds(seeds))
+    sweep_over(
+        base,
+        name,
+        values,
+        progress,
+        Roads::Seeds(seeds),
+        &Stop::default(),
+    )
 }
 
 /// What an ensemble over seeds writes of each column, in order: the mean, the sample standard

@@ -18,6 +18,26 @@ use super::system::Var;
 use crate::model::N_WHEELS;
 use crate::road::Road;
 
+/// A request, from another thread, that a long computation stop early (an interrupt): the
+/// computation looks at it every few hundred steps and gives up its work.
+#[derive(Debug, Default)]
+pub struct Stop(std::sync::atomic::AtomicBool);
+
+impl Stop {
+    /// Asks the computation to stop.
+    pub fn request(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// Whether a stop has been asked for.
+    pub fn requested(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+/// Steps between two looks at a [`Stop`]: a fraction of a millisecond of a batch's work.
+const STOP_EVERY: usize = 256;
+
 /// One run of a batch: its speed, its number of steps (samples − 1) and its road.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BatchRun {
@@ -51,6 +71,8 @@ pub struct BatchOutcome {
     pub modes: usize,
     /// Whether each run's state stayed finite (a run that overflows stays non-finite to its end).
     pub finite: Vec<bool>,
+    /// Whether the batch stopped early on request (its reductions then are not the runs').
+    pub stopped: bool,
 }
 
 /// What one group of runs gives: per run its reductions, its events and whether it stayed
@@ -108,6 +130,18 @@ pub fn batch_reduce(
     runs: &[BatchRun],
     probes: &[Probe],
     progress: &(dyn Fn(usize) + Sync),
+) -> BatchOutcome {
+    batch_reduce_until(stepping, roads, runs, probes, progress, &Stop::default())
+}
+
+/// [`batch_reduce`], stopping early when `stop` is requested ([`BatchOutcome::stopped`]).
+pub fn batch_reduce_until(
+    stepping: Stepping,
+    roads: &[&dyn Road],
+    runs: &[BatchRun],
+    probes: &[Probe],
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &Stop,
 ) -> BatchOutcome {
     let (car, filters, dt) = match stepping {
         Stepping::Linear(discrete) => {
@@ -235,6 +269,7 @@ pub fn batch_reduce(
         dt,
         layout,
         piecewise,
+        stop,
     };
 
     // One group of runs per core, dealt round-robin so that each holds slow and fast runs alike
@@ -264,6 +299,7 @@ pub fn batch_reduce(
         events: vec![EventTally::until(0.0); runs.len()],
         modes: 0,
         finite: vec![true; runs.len()],
+        stopped: stop.requested(),
     };
     let mut modes: std::collections::HashSet<Mode> = std::collections::HashSet::new();
     for (group, (reduced, events, cache, finite)) in groups.iter().zip(results) {
@@ -298,6 +334,7 @@ struct Kernel<'a> {
     dt: f64,
     layout: Layout,
     piecewise: Option<Piecewise<'a>>,
+    stop: &'a Stop,
 }
 
 /// One reducer's accumulators, one slot per run.
@@ -477,7 +514,7 @@ impl Kernel<'_> {
         let mut at_end = vec![false; n];
         for k in 0..=longest {
             self.accumulate(k, runs, z.as_slice(), &mut slots, &mut buffer);
-            if k == longest {
+            if k == longest || (k % STOP_EVERY == 0 && self.stop.requested()) {
                 break;
             }
             let t_next = (k + 1) as f64 * self.dt;

@@ -22,7 +22,7 @@ mod stepper;
 mod system;
 mod weighting;
 
-pub use batch::{BatchOutcome, BatchRun, Stepping, batch_reduce};
+pub use batch::{BatchOutcome, BatchRun, Stepping, Stop, batch_reduce, batch_reduce_until};
 pub use discretise::{
     Discrete, DiscretiseError, FilterBlock, MAX_EVENT_RATE, MAX_SCALE, Method, SEAT_WEIGHTINGS,
     euler_stability_limit, first_order_hold, rk4_stability_limit,
