@@ -379,17 +379,23 @@ fn a_batched_semi_active_speed_sweep_equals_separate_runs() {
     }
 }
 
+/// Table 1's car with semi-active dampers (300 to 3000 N·s/m) as the stepper sees it.
+fn semi_active_system() -> (FullCar, fullcar::numerics::System) {
+    let car = FullCar::new(&Params::default()).unwrap();
+    let nonlinear = semi_active(300.0, 3000.0, 1.0);
+    let loads = car.static_tyre_loads();
+    let elements = nonlinear.elements(&car, &loads);
+    let system = fullcar::numerics::System::with_nonlinear(&car, &elements, &loads, &[]);
+    (car, system)
+}
+
 #[test]
 fn modes_that_follow_the_same_laws_share_one_map_equal_to_their_own() {
     // A semi-active damper's three switches make eight modes of a corner out of three valve
     // settings: the cache builds one map for modes whose elements follow the same laws. Every
     // mode met equals, bit for bit, the map built for it alone.
-    use fullcar::numerics::{Input, ModeCache, PwlModel, PwlStepper, Stepper, System};
-    let car = FullCar::new(&Params::default()).unwrap();
-    let nonlinear = semi_active(300.0, 3000.0, 1.0);
-    let loads = car.static_tyre_loads();
-    let elements = nonlinear.elements(&car, &loads);
-    let system = System::with_nonlinear(&car, &elements, &loads, &[]);
+    use fullcar::numerics::{Input, ModeCache, PwlModel, PwlStepper, Stepper};
+    let (car, system) = semi_active_system();
     let (dt, speed) = (0.001, 20.0);
     let model = PwlModel::new(&system, dt).unwrap();
     let mut stepper = PwlStepper::new(model.clone());
@@ -421,12 +427,8 @@ fn a_tallying_stepper_keeps_what_the_log_of_its_switches_gives_and_not_the_log()
     // A sweep keeps each run's switches as a tally (memory fixed however many there are):
     // over the same run of a switching car it equals the tally of every switch kept, and it
     // holds no more than the last step's switches (several, when all four valves turn).
-    use fullcar::numerics::{EventTally, Input, PwlModel, PwlStepper, Stepper, System};
-    let car = FullCar::new(&Params::default()).unwrap();
-    let nonlinear = semi_active(300.0, 3000.0, 1.0);
-    let loads = car.static_tyre_loads();
-    let elements = nonlinear.elements(&car, &loads);
-    let system = System::with_nonlinear(&car, &elements, &loads, &[]);
+    use fullcar::numerics::{EventTally, Input, PwlModel, PwlStepper, Stepper};
+    let (car, system) = semi_active_system();
     let (dt, speed, steps) = (0.001, 20.0, 3000);
     let model = PwlModel::new(&system, dt).unwrap();
     let end = steps as f64 * dt;
