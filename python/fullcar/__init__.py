@@ -124,6 +124,17 @@ class SimulationResult:
         )
 
 
+def _count(name: str, value) -> Optional[int]:
+    """``value`` as a whole number of 1 or more (numpy's integers too), or None."""
+    import numbers
+
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
+        raise ValueError(f"{name}={value!r} is not allowed: a whole number, 1 or more")
+    return int(value)
+
+
 def _road(road) -> Optional[roads.Road]:
     """``road`` if it is one of :mod:`fullcar.roads`' (or None), else a TypeError."""
     if road is None or isinstance(road, roads.Road):
@@ -257,6 +268,8 @@ def sweep(
     k_y: float = 1.0,
     window: Optional[float] = None,
     control: Optional[str] = None,
+    threads: Optional[int] = None,
+    _check: bool = False,
 ):
     """Runs of ``car`` at each of ``values`` of ``name``, as ``fullcar sweep`` does.
 
@@ -278,6 +291,8 @@ def sweep(
         The column groups: ``"peaks"``, ``"comfort"``, ``"road-holding"``,
         ``"working-space"`` (a list, or one comma-separated string; default all). Fewer groups
         run faster.
+    threads : int, optional
+        Threads the sweep runs on (default: every core).
 
     Returns
     -------
@@ -291,8 +306,9 @@ def sweep(
 
     Notes
     -----
-    A speed sweep steps its runs together in the batched kernel; every sweep uses all cores,
-    with the GIL released.
+    A speed sweep steps its runs together in the batched kernel; a sweep uses every core
+    unless ``threads`` says otherwise, with the GIL released. Ctrl-C stops it within a
+    fraction of a second.
 
     Examples
     --------
@@ -320,7 +336,12 @@ def sweep(
         _number("k_y", k_y),
         None if window is None else _number("window", window),
         control,
+        _count("threads", threads),
+        _check,
     )
+    if _check:
+        # Every value and setting checked as for the sweep, no run made (fullcar.dask).
+        return None
     frame = pd.DataFrame(data, columns=columns)
     frame.insert(0, name, values)
     return frame

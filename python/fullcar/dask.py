@@ -10,7 +10,14 @@ DataFrame as :func:`fullcar.sweep`, in the order of the values.
 
 The same code runs on any cluster a ``Client`` reaches: on Slurm, for instance, with
 ``dask_jobqueue.SLURMCluster(cores=..., memory=...)`` and ``cluster.scale(jobs=...)`` in place
-of the ``LocalCluster``. Workers need fullcar installed (``pip install ./python``).
+of the ``LocalCluster``. Workers need fullcar installed (``pip install ./python``), of the
+client's version (a chunk on a worker of another version raises ``RuntimeError``).
+
+Before anything is sent, every value and setting is checked here, as :func:`fullcar.sweep`
+checks them. A road is scattered to the workers once, not pickled into every chunk (a
+measured profile may be large). Each chunk runs on ``threads`` threads, by default 1: the
+Dask workers' threads and processes are the parallelism (with one worker process per node of
+``n`` cores and ``threads_per_worker=1``, pass ``threads=n``).
 """
 
 from __future__ import annotations
@@ -30,22 +37,41 @@ def chunks(values: List[float], chunk: int) -> List[List[float]]:
     return [values[i : i + chunk] for i in range(0, len(values), chunk)]
 
 
-def _run_chunk(car, name, values, options):
-    # Runs on a worker: the local sweep of one chunk.
+def _run_chunk(car, name, values, options, road, version):
+    # Runs on a worker: the local sweep of one chunk, by the client's version of fullcar.
     import fullcar
 
-    return fullcar.sweep(car, name, values, **options)
+    if fullcar.__version__ != version:
+        raise RuntimeError(
+            f"this Dask worker has fullcar {fullcar.__version__}, the client {version}: "
+            "install the same version on every worker"
+        )
+    return fullcar.sweep(car, name, values, road=road, **options)
 
 
-def sweep(client: Any, car, name: str, values: Iterable[float], chunk: int = 64, **options):
+def sweep(
+    client: Any, car, name: str, values: Iterable[float], chunk: int = 64, threads: int = 1, **options
+):
     """The sweep of :func:`fullcar.sweep` (same ``options``), its values run in chunks of
-    ``chunk`` on the workers of the Dask ``client``; returns the same DataFrame, in order."""
+    ``chunk`` on the workers of the Dask ``client``, each on ``threads`` threads; returns the
+    same DataFrame, in order."""
     import pandas as pd
 
-    values = [float(v) for v in values]
+    import fullcar
+
+    values = list(values)
     if not values:
         raise ValueError("values is empty: a sweep needs at least one value")
     pieces = chunks(values, chunk)
-    futures = [client.submit(_run_chunk, car, name, piece, options, pure=False) for piece in pieces]
+    options = dict(options, threads=threads)
+    road = options.pop("road", None)
+    # Checked here before anything is sent: a bad value fails at once, with no task started.
+    fullcar.sweep(car, name, values, road=road, _check=True, **options)
+    if road is not None:
+        road = client.scatter(road, broadcast=True)
+    futures = [
+        client.submit(_run_chunk, car, name, piece, options, road, fullcar.__version__, pure=False)
+        for piece in pieces
+    ]
     frames = client.gather(futures)
     return pd.concat(frames, ignore_index=True)

@@ -485,9 +485,11 @@ fn simulate<'py>(
 }
 
 /// A sweep: `(columns, data)`, the columns of the command line's sweep CSV after the swept
-/// name, one row per value.
+/// name, one row per value, on `threads` threads (default: every core). With `check_only`
+/// every value and setting is checked as for the sweep (the roads built) and no run made:
+/// `(columns, None)`.
 #[pyfunction]
-#[pyo3(signature = (car, name, values, speed=20.0, duration=6.25, distance=None, dt=0.001, method="exact", road=None, contact=None, model="energy", outputs=None, k_z=1.0, k_y=1.0, window=None, control=None))]
+#[pyo3(signature = (car, name, values, speed=20.0, duration=6.25, distance=None, dt=0.001, method="exact", road=None, contact=None, model="energy", outputs=None, k_z=1.0, k_y=1.0, window=None, control=None, threads=None, check_only=false))]
 #[allow(clippy::too_many_arguments)]
 fn sweep<'py>(
     py: Python<'py>,
@@ -507,7 +509,9 @@ fn sweep<'py>(
     k_y: f64,
     window: Option<f64>,
     control: Option<&str>,
-) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+    threads: Option<usize>,
+    check_only: bool,
+) -> PyResult<(Vec<String>, Option<Bound<'py, PyArray2<f64>>>)> {
     let vehicle = vehicle_with(car, contact, control)?;
     let outputs = match outputs {
         Some(names) => {
@@ -531,17 +535,44 @@ fn sweep<'py>(
         outputs,
     };
     let columns = base.outputs.column_names();
-    let summaries = interruptible(py, |stop| {
-        fullcar::analysis::sweep_until(&base, name, &values, &|_| {}, stop)
-    })?
-    .map_err(python_error)?;
+    let pool = match threads {
+        Some(0) => {
+            return Err(PyValueError::new_err(
+                "threads=0 is not allowed: a whole number of threads, 1 or more",
+            ));
+        }
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| PyOSError::new_err(format!("threads={n}: {e}")))?,
+        ),
+        None => None,
+    };
+    let outcome = interruptible(py, |stop| {
+        if check_only {
+            // Everything is checked before the first step, which the stop then ends.
+            stop.request();
+        }
+        let run = || fullcar::analysis::sweep_until(&base, name, &values, &|_| {}, stop);
+        match &pool {
+            Some(pool) => pool.install(run),
+            None => run(),
+        }
+    })?;
+    let summaries = match outcome {
+        Ok(_) | Err(fullcar::analysis::SweepError::Stopped) if check_only => {
+            return Ok((columns, None));
+        }
+        other => other.map_err(python_error)?,
+    };
     let width = columns.len();
     let data: Vec<f64> = summaries
         .iter()
         .flat_map(|s| s.columns().into_iter().map(|(_, v)| v))
         .collect();
     let array = data.into_pyarray(py).reshape([summaries.len(), width])?;
-    Ok((columns, array))
+    Ok((columns, Some(array)))
 }
 
 /// The undamped and damped modes, as rows of dictionaries; `lambda_` is the sine road's

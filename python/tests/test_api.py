@@ -250,3 +250,14 @@ def test_ctrl_c_stops_a_sweep_within_a_fraction_of_a_second(name, values):
     assert elapsed < 1.0, f"interrupted after {elapsed:.2f} s"
     # The next call runs as usual.
     assert fullcar.sweep(fullcar.Car(), "speed", [10.0], outputs="peaks").shape == (1, 29)
+
+
+def test_a_sweep_runs_on_the_threads_asked_for_with_the_same_result():
+    speeds = [5.0 + k for k in range(20)]
+    every = fullcar.sweep(fullcar.Car(), "speed", speeds, outputs="peaks")
+    for threads in (1, np.int64(3)):
+        pd_equal = fullcar.sweep(fullcar.Car(), "speed", speeds, outputs="peaks", threads=threads)
+        assert pd_equal.equals(every)
+    for bad in (0, -1, 1.5, True):
+        with pytest.raises(ValueError, match="threads"):
+            fullcar.sweep(fullcar.Car(), "speed", speeds, threads=bad)
