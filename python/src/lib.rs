@@ -484,6 +484,9 @@ fn simulate<'py>(
     (columns, array, metrics_dict, events, modes, warnings).into_pyobject(py)
 }
 
+/// A sweep's columns and its rows (none when only checked).
+type SweepTable<'py> = (Vec<String>, Option<Bound<'py, PyArray2<f64>>>);
+
 /// A sweep: `(columns, data)`, the columns of the command line's sweep CSV after the swept
 /// name, one row per value, on `threads` threads (default: every core). With `check_only`
 /// every value and setting is checked as for the sweep (the roads built) and no run made:
@@ -511,7 +514,7 @@ fn sweep<'py>(
     control: Option<&str>,
     threads: Option<usize>,
     check_only: bool,
-) -> PyResult<(Vec<String>, Option<Bound<'py, PyArray2<f64>>>)> {
+) -> PyResult<SweepTable<'py>> {
     let vehicle = vehicle_with(car, contact, control)?;
     let outputs = match outputs {
         Some(names) => {
