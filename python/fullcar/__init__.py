@@ -28,6 +28,7 @@ from ._fullcar import Car, __version__
 __all__ = [
     "Car",
     "COORDINATES",
+    "FrequencyResponse",
     "SimulationResult",
     "StateSpace",
     "frf",
@@ -367,21 +368,109 @@ def modes(car: Car, lambda_: float = 5.0, *, lam: Optional[float] = None):
     return pd.DataFrame(_fullcar.modes(car, lambda_))
 
 
+@dataclass(eq=False, repr=False)
+class FrequencyResponse:
+    """A steady-state frequency response per metre of road, shaped like python-control's
+    ``FrequencyResponseData``: ``response[i, j, k]`` is output ``i`` to input ``j`` at
+    frequency ``k``.
+
+    Attributes:
+        frequencies: the frequencies, in Hz (``hz=True``) or rad/s.
+        response: complex, shape (outputs, inputs, frequencies).
+        outputs, inputs: their names, in order.
+        hz: whether ``frequencies`` are in Hz.
+    """
+
+    frequencies: np.ndarray
+    response: np.ndarray
+    outputs: List[str]
+    inputs: List[str]
+    hz: bool = True
+
+    @property
+    def omega(self) -> np.ndarray:
+        """The frequencies in rad/s."""
+        return 2 * np.pi * self.frequencies if self.hz else self.frequencies
+
+    def __call__(self, output: str, input: str) -> np.ndarray:
+        """The response of ``output`` to ``input`` over the frequencies (complex)."""
+        return self.response[self.outputs.index(output), self.inputs.index(input)]
+
+    def __repr__(self) -> str:
+        unit = "Hz" if self.hz else "rad/s"
+        return (
+            f"<FrequencyResponse: {len(self.outputs)} outputs × {len(self.inputs)} inputs at "
+            f"{len(self.frequencies)} frequencies ({unit})>"
+        )
+
+
+def _names(name: str, value) -> List[str]:
+    """One name or a list of names."""
+    names = [value] if isinstance(value, str) else list(value)
+    for n in names:
+        if not isinstance(n, str):
+            raise TypeError(f"{name} must be names (strings), not {type(n).__name__} {n!r}")
+    if not names:
+        raise ValueError(f"{name} is empty: give at least one name")
+    return names
+
+
 def frf(
     car: Car,
-    output: str = "r_dz_ddot",
-    input: str = "wheel1",
+    outputs: Union[str, Sequence[str]] = "r_dz_ddot",
+    inputs: Union[str, Sequence[str]] = "wheel1",
     freqs: Optional[Sequence[float]] = None,
     speed: float = 20.0,
-) -> np.ndarray:
-    """The steady-state frequency response per metre of road, a complex array over ``freqs``
-    (Hz; default 400 log-spaced points from 0.1 to 30 Hz). ``output`` is a coordinate with an
-    optional ``_dot``/``_ddot``, ``tyre_load_1..4``, ``deflection_w1..4``, ``a_wz`` or
-    ``a_wy``; ``input`` is ``"wheel1"``..``"wheel4"``, ``"in-phase"`` or ``"paper-road"`` (the
-    paper's wheel delays at ``speed``)."""
-    grid = np.geomspace(0.1, 30.0, 400) if freqs is None else freqs
-    re, im = _fullcar.frf(car, [_number("freqs", f) for f in grid], output, input, _number("speed", speed))
-    return np.asarray(re) + 1j * np.asarray(im)
+    *,
+    hz: bool = True,
+) -> FrequencyResponse:
+    """The steady-state frequency response of ``car`` per metre of road.
+
+    Parameters
+    ----------
+    car : Car
+        The car (its linear model: the tyres in contact, an LQR loop closed).
+    outputs : str or list of str
+        A coordinate with an optional ``_dot``/``_ddot``, ``tyre_load_1..4``,
+        ``deflection_w1..4``, ``a_wz`` or ``a_wy``.
+    inputs : str or list of str
+        ``"wheel1"``..``"wheel4"``, ``"in-phase"`` or ``"paper-road"`` (the paper's wheel
+        delays at ``speed``).
+    freqs : sequence of float, optional
+        The frequencies, in Hz, or in rad/s when ``hz`` is False (default: 400 log-spaced
+        points from 0.1 to 30 Hz).
+    speed : float
+        Speed, m/s, for ``"paper-road"``.
+    hz : bool
+        Whether ``freqs`` (and the result's ``frequencies``) are in Hz or in rad/s.
+
+    Returns
+    -------
+    FrequencyResponse
+        ``response`` of shape (outputs, inputs, frequencies) with the frequencies and names.
+
+    Examples
+    --------
+    >>> h = frf(Car(), ["r_dz_ddot", "a_wz"], ["wheel1", "wheel3"], [1.0, 2.0])
+    >>> h.response.shape
+    (2, 2, 2)
+    """
+    outputs = _names("outputs", outputs)
+    inputs = _names("inputs", inputs)
+    if not isinstance(hz, bool):
+        raise TypeError(f"hz must be True or False, not {type(hz).__name__}")
+    if freqs is None:
+        grid = np.geomspace(0.1, 30.0, 400) if hz else 2 * np.pi * np.geomspace(0.1, 30.0, 400)
+    else:
+        grid = np.asarray([_number("freqs", f) for f in freqs], dtype=float)
+    in_hz = [float(f) for f in (grid if hz else grid / (2 * np.pi))]
+    speed = _number("speed", speed)
+    response = np.empty((len(outputs), len(inputs), len(in_hz)), dtype=complex)
+    for i, output in enumerate(outputs):
+        for j, input in enumerate(inputs):
+            re, im = _fullcar.frf(car, in_hz, output, input, speed)
+            response[i, j] = np.asarray(re) + 1j * np.asarray(im)
+    return FrequencyResponse(np.asarray(grid, dtype=float), response, outputs, inputs, hz)
 
 
 class StateSpace:

@@ -65,7 +65,8 @@ def test_modes_and_frf():
     hop = frame[frame.label.str.startswith("wheel hop") & (frame.kind == "undamped")]
     assert sorted(p.split()[2] for p in hop.label) == ["bounce", "pitch", "roll", "warp"]
     h = fullcar.frf(fullcar.Car(), "tyre_load_1", "wheel1", [1.0, 10.0])
-    assert h.dtype == complex and np.all(np.abs(h) > 0)
+    assert h.response.shape == (1, 1, 2) and h.response.dtype == complex
+    assert np.all(np.abs(h.response) > 0) and h.outputs == ["tyre_load_1"] and len(repr(h)) < 100
 
 
 def test_a_sweep_releases_the_gil():
@@ -107,7 +108,7 @@ def test_a_sweep_releases_the_gil():
         (lambda: fullcar.sweep(fullcar.Car(), "m_q", [1.0]), ValueError, "m_q"),
         (lambda: fullcar.sweep(fullcar.Car(), "speed", []), ValueError, "no values"),
         (lambda: fullcar.frf(fullcar.Car(), "r_dz_acc"), ValueError, "r_dz_acc"),
-        (lambda: fullcar.frf(fullcar.Car(), input="wheel9"), ValueError, "wheel9"),
+        (lambda: fullcar.frf(fullcar.Car(), inputs="wheel9"), ValueError, "wheel9"),
         (lambda: fullcar.frf(fullcar.Car(), freqs=[-1.0]), ValueError, "-1"),
         (lambda: roads.measured([0, 1], [0], [0, 0]) and fullcar.simulate(fullcar.Car(), road=roads.measured([0, 1], [0], [0, 0])), ValueError, "heights"),
     ],

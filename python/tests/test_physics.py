@@ -43,9 +43,17 @@ def test_frf_is_the_state_space_transfer_function():
     car = fullcar.Car()
     ss = car.state_space()
     freqs = [0.5, 1.0, 3.0, 10.0]
-    ours = fullcar.frf(car, "r_dz_ddot", "wheel1", freqs)
-    k = ss.outputs.index("r_dz_ddot")
-    for f, h in zip(freqs, ours):
-        s = 2j * np.pi * f
-        direct = ss.C[k] @ np.linalg.solve(s * np.eye(len(ss.A)) - ss.A, ss.B[:, 0]) + ss.D[k, 0]
-        assert abs(h - direct) <= 1e-9 * abs(direct)
+    names = ["r_dz_ddot", "theta_cx", "r_w3z_dot"]
+    ours = fullcar.frf(car, names, ["wheel1", "wheel2", "wheel3", "wheel4"], freqs)
+    assert ours.response.shape == (3, 4, 4) and list(ours.frequencies) == freqs
+    in_rad = fullcar.frf(car, names, ["wheel1", "wheel2", "wheel3", "wheel4"], 2 * np.pi * np.array(freqs), hz=False)
+    np.testing.assert_array_equal(in_rad.response, ours.response)
+    np.testing.assert_allclose(in_rad.omega, ours.omega, rtol=1e-15)
+    for i, name in enumerate(names):
+        k = ss.outputs.index(name)
+        for wheel in range(4):
+            for f, h in zip(freqs, ours.response[i, wheel]):
+                s = 2j * np.pi * f
+                direct = ss.C[k] @ np.linalg.solve(s * np.eye(len(ss.A)) - ss.A, ss.B[:, wheel]) + ss.D[k, wheel]
+                assert abs(h - direct) <= 1e-9 * abs(direct)
+    np.testing.assert_array_equal(ours("theta_cx", "wheel2"), ours.response[1, 1])
