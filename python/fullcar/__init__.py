@@ -75,6 +75,10 @@ class SimulationResult:
         metrics: the run's comfort, road-holding and working-space figures, named as the
             columns of a sweep (``a_wz_rms``, ``vdv_z``, ``tyre_load_peak_w1``, …).
         events: mode switches of the nonlinear car (0 for the linear one).
+        time, inputs, states, outputs: the same laid out as python-control's
+            ``TimeResponseData`` (each signal a row, shape (signals, samples)), named by
+            ``input_labels``, ``state_labels`` (as :class:`StateSpace`'s) and
+            ``output_labels``.
     """
 
     columns: List[str]
@@ -104,6 +108,48 @@ class SimulationResult:
         self.a_w = {"a_wz": column("a_wz"), "a_wy": column("a_wy")}
         self.tyre_load = self.data[:, [index[f"tyre_load_{i}"] for i in range(1, 5)]]
         self.tyre_force = self.data[:, [index[f"tyre_force_{i}"] for i in range(1, 5)]]
+
+    # As python-control's TimeResponseData: signals as rows, samples as columns, with labels.
+    @property
+    def time(self) -> np.ndarray:
+        """Time, s: the same as ``t``."""
+        return self.t
+
+    @property
+    def input_labels(self) -> List[str]:
+        """The road heights under wheels 1-4: ``r_1`` … ``r_4``."""
+        return [f"r_{i}" for i in range(1, 5)]
+
+    @property
+    def inputs(self) -> np.ndarray:
+        """The road heights, shape (4, samples), m (``input_labels``)."""
+        return self.r.T
+
+    @property
+    def state_labels(self) -> List[str]:
+        """``q`` then ``q̇`` of eq. 5, named as :class:`StateSpace`'s states."""
+        return list(COORDINATES) + [f"{q}_dot" for q in COORDINATES]
+
+    @property
+    def states(self) -> np.ndarray:
+        """The car's state ``[q; q̇]``, shape (28, samples), SI units (``state_labels``)."""
+        return self._rows(self.state_labels)
+
+    @property
+    def output_labels(self) -> List[str]:
+        """Everything else the run records: the accelerations, the weighted seat
+        accelerations, the tyre loads and forces."""
+        taken = {"t", "x", *self.input_labels, *self.state_labels}
+        return [c for c in self.columns if c not in taken]
+
+    @property
+    def outputs(self) -> np.ndarray:
+        """The recorded outputs, shape (outputs, samples), SI units (``output_labels``)."""
+        return self._rows(self.output_labels)
+
+    def _rows(self, names: List[str]) -> np.ndarray:
+        index = {name: i for i, name in enumerate(self.columns)}
+        return self.data[:, [index[n] for n in names]].T
 
     def to_pandas(self):
         """The time history as a DataFrame with the command line's CSV columns."""

@@ -262,3 +262,18 @@ def test_a_sweep_runs_on_the_threads_asked_for_with_the_same_result():
     for bad in (0, -1, 1.5, True):
         with pytest.raises(ValueError, match="threads"):
             fullcar.sweep(fullcar.Car(), "speed", speeds, threads=bad)
+
+
+def test_a_result_has_time_inputs_states_and_outputs_as_python_control_lays_them_out():
+    run = fullcar.simulate(fullcar.Car(), duration=0.5)
+    n = len(run)
+    assert run.time is run.t
+    assert run.inputs.shape == (4, n) and np.array_equal(run.inputs[2], run.r[:, 2])
+    ss = fullcar.Car().state_space()
+    assert run.state_labels == ss.states and run.states.shape == (28, n)
+    assert np.array_equal(run.states[ss.states.index("theta_cx_dot")], run.q_dot["theta_cx"])
+    labels = run.output_labels
+    assert "r_dz_ddot" in labels and "a_wz" in labels and "tyre_load_4" in labels
+    assert not set(labels) & set(run.state_labels + run.input_labels + ["t", "x"])
+    assert run.outputs.shape == (len(labels), n)
+    assert np.array_equal(run.outputs[labels.index("a_wy")], run.a_w["a_wy"])
