@@ -152,10 +152,14 @@ class SimulationResult:
         return self.data[:, [index[n] for n in names]].T
 
     def to_pandas(self):
-        """The time history as a DataFrame with the command line's CSV columns."""
+        """The time history as a DataFrame indexed by time ``t`` (s), the other columns the
+        command line's CSV columns, each column's SI unit in ``attrs["units"]``
+        (``reset_index()`` gives the CSV's layout)."""
         import pandas as pd
 
-        return pd.DataFrame(self.data, columns=self.columns)
+        frame = pd.DataFrame(self.data, columns=self.columns).set_index("t")
+        frame.attrs["units"] = _units(self.columns)
+        return frame
 
     def __len__(self) -> int:
         return self.data.shape[0]
@@ -169,6 +173,11 @@ class SimulationResult:
             f"<SimulationResult: {samples} samples{span}, {len(self.columns)} columns, "
             f"{len(self.metrics)} metrics, {self.events} events>"
         )
+
+
+def _units(columns: List[str]) -> Dict[str, str]:
+    """Each column's SI unit, from the core's table."""
+    return {c: u for c, u in zip(columns, _fullcar.units(list(columns))) if u is not None}
 
 
 def _count(name: str, value) -> Optional[int]:
@@ -344,7 +353,8 @@ def sweep(
     Returns
     -------
     pandas.DataFrame
-        One row per value: the swept name, then the command line's sweep columns.
+        One row per value: the swept name, then the command line's sweep columns; each
+        column's SI unit in ``attrs["units"]``.
 
     Raises
     ------
@@ -391,6 +401,7 @@ def sweep(
         return None
     frame = pd.DataFrame(data, columns=columns)
     frame.insert(0, name, values)
+    frame.attrs["units"] = _units(list(frame.columns))
     return frame
 
 

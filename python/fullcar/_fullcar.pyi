@@ -4,7 +4,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, final
 
 import numpy as np
 
-__all__ = ["Car", "simulate", "sweep", "modes", "frf", "coordinates", "parameters", "__version__"]
+__all__ = ["Car", "simulate", "sweep", "modes", "frf", "coordinates", "parameters", "units", "__version__"]
 __version__: str
 
 @final
@@ -53,3 +53,4 @@ def frf(
 ) -> Tuple[List[float], List[float]]: ...
 def coordinates() -> List[str]: ...
 def parameters() -> List[Tuple[str, str, str]]: ...
+def units(names: Sequence[str]) -> List[Optional[str]]: ...

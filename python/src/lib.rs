@@ -701,6 +701,16 @@ fn parameters() -> Vec<(&'static str, &'static str, &'static str)> {
         .collect()
 }
 
+/// The SI unit of each named column (the core's one table of units), `None` for a name no
+/// result is written under.
+#[pyfunction]
+fn units(names: Vec<String>) -> Vec<Option<&'static str>> {
+    names
+        .iter()
+        .map(|n| fullcar::analysis::column_unit(n))
+        .collect()
+}
+
 #[pymodule]
 fn _fullcar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Car>()?;
@@ -710,6 +720,7 @@ fn _fullcar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(frf, m)?)?;
     m.add_function(wrap_pyfunction!(coordinates, m)?)?;
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(units, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -25,7 +25,7 @@ def test_a_run_equals_the_cli_csv(tmp_path, fullcar_bin):
     out = tmp_path / "run.csv"
     subprocess.run([fullcar_bin, "simulate", "--set", "m_c=500", "--speed", "15", "--out", out], check=True, capture_output=True)
     cli = read_csv(out)
-    py = fullcar.simulate(fullcar.Car(m_c=500), speed=15.0).to_pandas()
+    py = fullcar.simulate(fullcar.Car(m_c=500), speed=15.0).to_pandas().reset_index()
     assert list(py.columns) == list(cli.columns)
     assert py.shape == cli.shape
     np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
@@ -41,7 +41,7 @@ def test_a_unilateral_run_on_a_bump_equals_the_cli_csv(tmp_path, fullcar_bin):
     cli = read_csv(out)
     run = fullcar.simulate(fullcar.Car(), speed=10.0, duration=3.0, contact="unilateral",
                            road=fullcar.roads.bump(height=0.15, side="left"))
-    np.testing.assert_array_equal(run.to_pandas().to_numpy(), cli.to_numpy())
+    np.testing.assert_array_equal(run.to_pandas().reset_index().to_numpy(), cli.to_numpy())
     assert run.events > 0
 
 

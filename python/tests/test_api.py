@@ -43,7 +43,13 @@ def test_a_result_holds_arrays_by_name_and_the_metrics():
     assert run.r.shape == (2001, 4) and run.tyre_force.shape == (2001, 4)
     np.testing.assert_array_equal(run.x, 20.0 * run.t)
     frame = run.to_pandas()
-    assert list(frame.columns[:6]) == ["t", "x", "r_1", "r_2", "r_3", "r_4"]
+    assert frame.index.name == "t" and np.array_equal(frame.index, run.t)
+    assert list(frame.columns[:5]) == ["x", "r_1", "r_2", "r_3", "r_4"]
+    units = frame.attrs["units"]
+    assert (units["t"], units["r_dz_ddot"], units["theta_cx"], units["tyre_load_1"]) == ("s", "m/s²", "rad", "N")
+    assert set(units) == set(run.columns), "every column has its unit"
+    swept = fullcar.sweep(fullcar.Car(), "k_wz", [2e4], outputs="peaks")
+    assert swept.attrs["units"]["k_wz"] == "N/m" and swept.attrs["units"]["max_abs_r_dz"] == "m"
     assert run.metrics["max_abs_r_dz_ddot"] == np.abs(run.q_ddot["r_dz"]).max()
     assert 0 < run.metrics["a_wz_rms"] < 10
 
