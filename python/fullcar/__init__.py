@@ -52,7 +52,20 @@ def _number(name: str, value) -> float:
 
 
 def parameters():
-    """Every parameter as a pandas DataFrame: name, unit, description."""
+    """Every parameter of the paper's model (Table 1).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per parameter: ``name`` (the paper's symbol, as ``Car`` takes it), ``unit``
+        (SI) and ``description``.
+
+    Examples
+    --------
+    >>> table = parameters()
+    >>> table.set_index("name").loc["m_c", "unit"]
+    'kg'
+    """
     import pandas as pd
 
     return pd.DataFrame(_fullcar.parameters(), columns=["name", "unit", "description"])
@@ -406,10 +419,34 @@ def sweep(
 
 
 def modes(car: Car, lambda_: float = 5.0, *, lam: Optional[float] = None):
-    """The undamped and damped modes as a DataFrame: frequencies (Hz), damping ratios, the
-    damped modes' eigenvalues of ``A`` (complex, 1/s), what moves (``label``) and the speed at
-    which the sine road of half-wavelength ``lambda_`` (m, as :func:`fullcar.roads.paper_sine`
-    names it) meets each, ``v = 2 λ f``. ``lam`` is the old name of ``lambda_``."""
+    """The undamped and damped modes of the car's linear model (tyres in contact).
+
+    Parameters
+    ----------
+    car : Car
+        The car (an LQR car's closed loop; a semi-active car's passive one, with a warning).
+    lambda_ : float
+        Half-wavelength of the sine road, m (as :func:`fullcar.roads.paper_sine` names it),
+        for the speed ``v = 2 λ f`` at which the road meets each mode.
+    lam : float, optional
+        The old name of ``lambda_`` (deprecated).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per mode: ``kind`` (undamped or damped), ``number``, ``character``,
+        ``frequency_hz``, ``natural_frequency_hz``, ``damping_ratio``, the damped modes'
+        ``eigenvalue`` of ``A`` (complex, 1/s) and ``multiplicity``, ``label`` (what moves) and
+        ``resonant_speed_m_per_s``.
+
+    Examples
+    --------
+    >>> table = modes(Car())
+    >>> table.query("kind == 'undamped'").character.iloc[0]
+    'rigid'
+    >>> round(float(table.query("kind == 'undamped'").frequency_hz.iloc[2]), 3)
+    0.984
+    """
     import math
 
     import pandas as pd
@@ -589,6 +626,23 @@ class StateSpace:
 
 
 def state_space(car: Car) -> StateSpace:
-    """The car's state space with named rows: see :class:`StateSpace`."""
+    """The car's state space with named rows.
+
+    Parameters
+    ----------
+    car : Car
+        The car (its linear model, as :func:`modes` takes it).
+
+    Returns
+    -------
+    StateSpace
+        ``A, B, C, D`` with ``x = [q; q̇]``, ``y = [q; q̇; q̈]`` and the four road heights in.
+
+    Examples
+    --------
+    >>> A, B, C, D = state_space(Car())
+    >>> A.shape, B.shape
+    ((28, 28), (28, 4))
+    """
     return StateSpace(car.matrices())
 
