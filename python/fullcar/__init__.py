@@ -193,12 +193,10 @@ def _units(columns: List[str]) -> Dict[str, str]:
     return {c: u for c, u in zip(columns, _fullcar.units(list(columns))) if u is not None}
 
 
-def _count(name: str, value) -> Optional[int]:
-    """``value`` as a whole number of 1 or more (numpy's integers too), or None."""
+def _count(name: str, value) -> int:
+    """``value`` as a whole number of 1 or more (numpy's integers too), or a ValueError."""
     import numbers
 
-    if value is None:
-        return None
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
         raise ValueError(f"{name}={value!r} is not allowed: a whole number, 1 or more")
     return int(value)
@@ -406,7 +404,7 @@ def sweep(
         _number("k_y", k_y),
         None if window is None else _number("window", window),
         control,
-        _count("threads", threads),
+        None if threads is None else _count("threads", threads),
         _check,
     )
     if _check:
@@ -447,19 +445,13 @@ def modes(car: Car, lambda_: float = 5.0, *, lam: Optional[float] = None):
     >>> round(float(table.query("kind == 'undamped'").frequency_hz.iloc[2]), 3)
     0.984
     """
-    import math
-
     import pandas as pd
 
     if lam is not None:
         warnings.warn("modes(lam=...) is now modes(lambda_=...)", DeprecationWarning, stacklevel=2)
         lambda_ = lam
-    lambda_ = _number("lambda_", lambda_)
-    if not (math.isfinite(lambda_) and lambda_ > 0):
-        raise ValueError(
-            f"lambda_={lambda_!r} is not allowed: the sine road's half-wavelength, a positive number of metres"
-        )
-    return pd.DataFrame(_fullcar.modes(car, lambda_))
+    # Its range is the binding's to check (one message for every caller).
+    return pd.DataFrame(_fullcar.modes(car, _number("lambda_", lambda_)))
 
 
 @dataclass(eq=False, repr=False)

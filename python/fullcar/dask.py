@@ -29,11 +29,9 @@ __all__ = ["sweep", "chunks"]
 
 def chunks(values: List[float], chunk: int) -> List[List[float]]:
     """``values`` in consecutive pieces of at most ``chunk``."""
-    import numbers
+    from fullcar import _count
 
-    if isinstance(chunk, bool) or not isinstance(chunk, numbers.Integral) or chunk < 1:
-        raise ValueError(f"chunk={chunk!r} is not allowed: a whole number of values, 1 or more")
-    chunk = int(chunk)
+    chunk = _count("chunk", chunk)
     return [values[i : i + chunk] for i in range(0, len(values), chunk)]
 
 

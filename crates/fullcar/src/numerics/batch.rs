@@ -567,14 +567,9 @@ impl Kernel<'_> {
             }
             std::mem::swap(&mut z, &mut z_next);
         }
-        let (events, cache) = match state {
+        let (mut events, cache) = match state {
             Some(st) => (st.events, st.cache),
-            None => (
-                runs.iter()
-                    .map(|r| EventTally::until(r.steps as f64 * self.dt))
-                    .collect(),
-                ModeCache::default(),
-            ),
+            None => (tallies(runs, self.dt), ModeCache::default()),
         };
         let reduced = (0..wanted)
             .map(|r| {
@@ -587,7 +582,8 @@ impl Kernel<'_> {
         let finite = (0..wanted)
             .map(|r| (X..columns).all(|c| z[(r, c)].is_finite()))
             .collect();
-        (reduced, events[..wanted].to_vec(), cache, finite)
+        events.truncate(wanted);
+        (reduced, events, cache, finite)
     }
 
     /// Adds sample `k` of every run still running to the accumulators.
@@ -711,6 +707,13 @@ impl Kernel<'_> {
     }
 }
 
+/// An empty tally of switches for each run, each ending at the run's end.
+fn tallies(runs: &[BatchRun], dt: f64) -> Vec<EventTally> {
+    runs.iter()
+        .map(|r| EventTally::until(r.steps as f64 * dt))
+        .collect()
+}
+
 /// The fewest runs in one mode stepped by one matrix product of their rows rather than run by
 /// run: a product packs its operands, which for a few rows costs more than it saves (chosen,
 /// not tuned).
@@ -752,10 +755,7 @@ impl PiecewiseState {
             modes: vec![linear.clone(); n],
             maps: vec![None; n],
             linear,
-            events: runs
-                .iter()
-                .map(|r| EventTally::until(r.steps as f64 * dt))
-                .collect(),
+            events: tallies(runs, dt),
             step_events: Vec::new(),
             cache: ModeCache::default(),
             values: vec![vec![0.0; n]; elements],

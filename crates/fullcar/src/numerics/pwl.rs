@@ -169,13 +169,9 @@ impl ModeMap {
         product(matrices, parts, end);
     }
 
-    /// `[Γ0 Γ1 Φ d]ᵀ`, `(2·4 + n + 1) × n`: [`PwlModel::step_from`]'s end for many runs at once
-    /// is the product of their `[u[k] u[k+1] x 1]` rows with it.
-    pub fn step_transposed(&self) -> &DMatrix<f64> {
-        self.step_t.matrix()
-    }
-
-    /// [`Self::step_transposed`] as the batched kernel's product takes it.
+    /// `[Γ0 Γ1 Φ d]ᵀ`, `(2·4 + n + 1) × n`, as the batched kernel's product takes it:
+    /// [`PwlModel::step_from`]'s end for many runs at once is the product of their
+    /// `[u[k] u[k+1] x 1]` rows with it.
     pub(crate) fn step_operand(&self) -> &Operand {
         &self.step_t
     }
@@ -586,7 +582,7 @@ impl<'a> PwlModel<'a> {
     }
 
     /// [`PwlModel::step`], given the end of the step on the mode's map if it is known already
-    /// (the product of many runs' steps at once, [`ModeMap::step_transposed`]).
+    /// (the product of many runs' steps at once, `ModeMap::step_operand`).
     #[allow(clippy::too_many_arguments)]
     pub fn step_from(
         &self,
