@@ -34,14 +34,14 @@ fn simulate_writes_the_documented_csv() {
         [
             "a_wz",
             "a_wy",
-            "tyre_load_1",
-            "tyre_load_2",
-            "tyre_load_3",
-            "tyre_load_4",
-            "tyre_force_1",
-            "tyre_force_2",
-            "tyre_force_3",
-            "tyre_force_4",
+            "tyre_load_w1",
+            "tyre_load_w2",
+            "tyre_load_w3",
+            "tyre_load_w4",
+            "tyre_force_w1",
+            "tyre_force_w2",
+            "tyre_force_w3",
+            "tyre_force_w4",
         ]
         .map(String::from),
     );

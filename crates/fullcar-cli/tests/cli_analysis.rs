@@ -114,6 +114,12 @@ fn bad_frf_input_is_refused() {
         &["frf", "--response", "r_dz_acc"],
         "unknown response `r_dz_acc`",
     );
+    // The wheels' inputs are the paper's r_1..r_4; the names of earlier versions are refused
+    // with the list.
+    assert_refused(
+        &["frf", "--response", "r_dz", "--input", "wheel1"],
+        "r_1, r_2, r_3, r_4, in-phase, paper-road",
+    );
     assert_refused(&["frf", "--response", "r_dz", "--freqs", "0:30"], "'0:30'");
     assert_refused(&["frf", "--response", "r_dz", "--freqs", "5:2"], "'5:2'");
     assert_refused(

@@ -223,7 +223,12 @@ fn controlled_cars_write_their_corner_forces_in_the_time_history() {
     };
     // The paper's passive car: the history's columns are the same as ever.
     let (header, _) = run(&[], "paper.csv");
-    assert!(!header.iter().any(|h| h.contains("_force_w")), "{header:?}");
+    assert!(
+        !header
+            .iter()
+            .any(|h| h.starts_with("damper_force_w") || h.starts_with("actuator_force_w")),
+        "{header:?}"
+    );
     // An active car: the dampers' and actuators' forces; the largest actuator force in the
     // CSV is the peak the metrics report. Both files hold the same double; serde_json's
     // default parser (without `float_roundtrip`) may read it one ulp off, hence 1e-15.

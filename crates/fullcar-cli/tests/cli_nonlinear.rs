@@ -40,7 +40,7 @@ fn a_unilateral_run_reports_airborne_time_and_never_pulls_on_the_road() {
         .map(|w| {
             header
                 .iter()
-                .position(|h| *h == format!("tyre_force_{w}"))
+                .position(|h| *h == format!("tyre_force_w{w}"))
                 .unwrap()
         })
         .collect();

@@ -152,7 +152,7 @@ fn every_csv_the_tool_writes_can_be_drawn() {
             "--y",
             "r_dz_ddot,r_cz_ddot",
             "--y",
-            "tyre_load_1",
+            "tyre_load_w1",
             "--y",
             "theta_cx",
             "--plot",

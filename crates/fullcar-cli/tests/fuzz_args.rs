@@ -56,7 +56,7 @@ fn any_word() -> impl Strategy<Value = String> {
             "json",
             "csv",
             "table",
-            "wheel1",
+            "r_1",
             "paper-road",
             "skyhook",
             "groundhook",

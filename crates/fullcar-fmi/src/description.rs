@@ -127,7 +127,7 @@ pub fn variables(vehicle: &Vehicle) -> Vec<Var> {
     }
     for w in 0..N_WHEELS {
         out.push(Var {
-            name: format!("tyre_load_{}", w + 1),
+            name: format!("tyre_load_w{}", w + 1),
             kind: Kind::TyreLoad(w),
             unit: "N",
             description: format!(
@@ -138,7 +138,7 @@ pub fn variables(vehicle: &Vehicle) -> Vec<Var> {
     }
     for w in 0..N_WHEELS {
         out.push(Var {
-            name: format!("tyre_force_{}", w + 1),
+            name: format!("tyre_force_w{}", w + 1),
             kind: Kind::TyreForce(w),
             unit: "N",
             description: format!("whole force of tyre {} on the road", w + 1),

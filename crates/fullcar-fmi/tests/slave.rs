@@ -216,7 +216,7 @@ fn outputs_are_defined_from_initialisation_on_and_positions_depend_on_no_input()
         description.contains(&format!(r#"<Unknown index="{index}" dependencies=""/>"#)),
         "a position depends on no input directly"
     );
-    let tyre = vars.iter().position(|v| v.name == "tyre_load_1").unwrap() + 1;
+    let tyre = vars.iter().position(|v| v.name == "tyre_load_w1").unwrap() + 1;
     assert!(description.contains(&format!(r#"<Unknown index="{tyre}"/>"#)));
 }
 

@@ -102,7 +102,7 @@ fn the_frequency_response_is_the_steady_state_of_a_long_run() {
         // deflection, the seat's weighted accelerations (the Wk and Wd filters discretised
         // with the car, exact in the same sense).
         (
-            "tyre_load_1",
+            "tyre_load_w1",
             2.5,
             [1.0, 0.0, 0.0, 0.0],
             RoadInput::Wheel(0),
@@ -184,6 +184,40 @@ fn responses_are_named_as_in_the_simulate_csv() {
             .to_string()
             .contains("did you mean `r_dz`")
     );
+}
+
+#[test]
+fn road_inputs_are_named_as_the_state_space_inputs() {
+    // The wheels' inputs carry the names of the simulate CSV's road columns and of the state
+    // space's inputs (one naming), and every name parses.
+    let road = PaperSine::paper(2.8).unwrap();
+    let history = fullcar::analysis::TimeHistory::header();
+    for (w, (name, _)) in RoadInput::NAMES[..4].iter().enumerate() {
+        assert_eq!(
+            RoadInput::parse(name, &road, 10.0).unwrap(),
+            RoadInput::Wheel(w)
+        );
+        assert!(history.iter().any(|c| c == name), "{name}");
+    }
+    assert_eq!(
+        RoadInput::parse("in-phase", &road, 10.0).unwrap(),
+        RoadInput::InPhase
+    );
+    assert!(matches!(
+        RoadInput::parse("paper-road", &road, 10.0).unwrap(),
+        RoadInput::Delayed(_)
+    ));
+    let err = RoadInput::parse("wheel1", &road, 10.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("`wheel1`") && err.contains("r_1, r_2"),
+        "{err}"
+    );
+    // A wheel's outputs end in its w-number, as the paper's r_w1z.
+    for name in Response::names().iter().filter(|n| n.contains("load")) {
+        assert!(name.starts_with("tyre_load_w"), "{name}");
+    }
 }
 
 #[test]

@@ -324,7 +324,7 @@ fn a_unilateral_tyre_never_pulls_on_the_road() {
         .map(|w| {
             header
                 .iter()
-                .position(|h| *h == format!("tyre_force_{w}"))
+                .position(|h| *h == format!("tyre_force_w{w}"))
                 .unwrap()
         })
         .collect();

@@ -69,7 +69,7 @@ fn the_spectral_response_is_the_slow_integral_of_each_wheel_s_frf() {
         let fast = spectral_response(&car, &SpectralSettings::new(v, spectrum)).unwrap();
         for (column, response) in [
             ("a_wz_rms", "a_wz"),
-            ("tyre_load_rms_w3", "tyre_load_3"),
+            ("tyre_load_rms_w3", "tyre_load_w3"),
             ("theta_cx_rms", "theta_cx"),
         ] {
             let response = Response::parse(response).unwrap();

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use crate::output::{
     Figure, OutputFiles, frf_figure, save_figure, speed_response_figure, write_figure_csv,
 };
-use clap::{Args, ValueEnum};
+use clap::Args;
 use fullcar::analysis::{
     Derivative, Outputs, Response, RoadInput, RunLength, SweepBase, frequency_response,
     log_frequencies, range, steady_state_against_speed, sweep,
@@ -22,20 +22,11 @@ pub const EXAMPLES: &str = "Examples:
   fullcar frf --response r_cz_ddot --input in-phase --freqs 0.5:20 --points 200
   fullcar frf --response r_dz_ddot --speeds 3:50:0.1 --plot seat_speed   # steady state vs the sweep's peaks";
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
-enum InputArg {
-    /// Wheel 1 (right front) alone.
-    Wheel1,
-    /// Wheel 2 (left front) alone.
-    Wheel2,
-    /// Wheel 3 (right rear) alone.
-    Wheel3,
-    /// Wheel 4 (left rear) alone.
-    Wheel4,
-    /// All four wheels in phase.
-    InPhase,
-    /// The paper's road pattern at --speed: each wheel delayed by its lag / v.
-    PaperRoad,
+/// The road inputs as clap's possible values, named and explained by the library.
+fn input_parser() -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(
+        RoadInput::NAMES.map(|(name, help)| clap::builder::PossibleValue::new(name).help(help)),
+    )
 }
 
 #[derive(Debug, Args)]
@@ -49,8 +40,8 @@ pub struct FrfArgs {
     #[arg(long, value_name = "NAME", alias = "output")]
     response: String,
     /// Where the road acts.
-    #[arg(long, value_enum, default_value_t = InputArg::Wheel1)]
-    input: InputArg,
+    #[arg(long, default_value = "r_1", value_parser = input_parser())]
+    input: String,
     /// Speed for --input paper-road, m/s.
     #[arg(
         long,
@@ -188,7 +179,7 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             )
             .into());
         }
-        if args.speed != 20.0 && !matches!(args.input, InputArg::PaperRoad) {
+        if args.speed != 20.0 && !RoadInput::needs_speed(&args.input) {
             return Err(super::Usage(format!(
                 "--speed {} is for --input paper-road (the wheels' delays) or --against-speed; the other inputs do not depend on the speed",
                 fullcar::Num(args.speed)
@@ -289,16 +280,11 @@ pub fn run(args: &FrfArgs) -> anyhow::Result<()> {
             speed_response_figure(response, &speeds, &steady, &transient)
         }
         Plan::Band(lo, hi) => {
-            let (input, description) = match args.input {
-                InputArg::Wheel1 => (RoadInput::Wheel(0), "wheel 1 (right front)".to_string()),
-                InputArg::Wheel2 => (RoadInput::Wheel(1), "wheel 2 (left front)".to_string()),
-                InputArg::Wheel3 => (RoadInput::Wheel(2), "wheel 3 (right rear)".to_string()),
-                InputArg::Wheel4 => (RoadInput::Wheel(3), "wheel 4 (left rear)".to_string()),
-                InputArg::InPhase => (RoadInput::InPhase, "all four wheels in phase".to_string()),
-                InputArg::PaperRoad => (
-                    RoadInput::paper_road(&road, args.speed).map_err(fullcar::Error::from)?,
-                    format!("the paper's road pattern at {} m/s", args.speed),
-                ),
+            let input =
+                RoadInput::parse(&args.input, &road, args.speed).map_err(fullcar::Error::from)?;
+            let description = match input {
+                RoadInput::Delayed(_) => format!("the paper's road pattern at {} m/s", args.speed),
+                _ => input.describe(),
             };
             let frequencies = log_frequencies(lo, hi, args.points).map_err(|error| match error {
             // The library names the band's ends as a range's; here they are one flag.

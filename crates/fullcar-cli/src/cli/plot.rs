@@ -9,7 +9,7 @@ use crate::output::{OutputFiles, PlotRequest, Table, save_figure, table_figure};
 
 pub const EXAMPLES: &str = "Examples:
   fullcar simulate --out run.csv
-  fullcar plot run.csv --y r_dz_ddot,r_cz_ddot --y tyre_load_1,tyre_load_3   # two panels against t
+  fullcar plot run.csv --y r_dz_ddot,r_cz_ddot --y tyre_load_w1,tyre_load_w3   # two panels against t
   fullcar sweep --speeds 3:50:0.5 --out speed.csv
   fullcar plot speed.csv --y max_abs_r_dz --y a_wz_rms --plot speed_peaks
   fullcar frf --response r_dz_ddot --out h.csv

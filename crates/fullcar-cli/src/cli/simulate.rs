@@ -58,7 +58,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE")]
     meta: Option<PathBuf>,
     /// Write the time history here as CSV (t, x, r_1..r_4, then q, q_dot, q_ddot of each
-    /// coordinate, a_wz, a_wy, tyre_load_1..4, tyre_force_1..4); written whole or not at all;
+    /// coordinate, a_wz, a_wy, tyre_load_w1..4, tyre_force_w1..4); written whole or not at all;
     /// `-` for standard output.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,

@@ -443,7 +443,7 @@ pub fn run_figure(history: &fullcar::analysis::TimeHistory, title: &str, speed: 
                 "(c) dynamic tyre loads k_r (r − r_wz)",
                 "dynamic tyre load (kN)",
                 (1..=4)
-                    .map(|w| series(&format!("wheel {w}"), &format!("tyre_load_{w}")))
+                    .map(|w| series(&format!("wheel {w}"), &format!("tyre_load_w{w}")))
                     .collect(),
             )
         },

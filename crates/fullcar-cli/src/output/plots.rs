@@ -401,14 +401,14 @@ mod tests {
     #[test]
     fn a_figure_names_its_columns_and_units_and_refuses_what_it_cannot_draw() {
         let t =
-            Table::from_csv("t,r_dz,r_cz,tyre_load_1,name\n0,0.1,0.2,2000,a\n1,0.2,0.1,-1500,b\n")
+            Table::from_csv("t,r_dz,r_cz,tyre_load_w1,name\n0,0.1,0.2,2000,a\n1,0.2,0.1,-1500,b\n")
                 .unwrap();
         let f = table_figure(
             &t,
             &PlotRequest {
                 panels: vec![
                     vec!["r_dz".into(), "r_cz".into()],
-                    vec!["tyre_load_1".into()],
+                    vec!["tyre_load_w1".into()],
                 ],
                 ..PlotRequest::default()
             },
@@ -417,7 +417,7 @@ mod tests {
         assert_eq!(f.x_label, "t (s)");
         assert_eq!(f.panels[0].y_label, "r_dz, r_cz (mm)");
         assert_eq!(f.panels[0].scale, 1000.0);
-        assert_eq!(f.panels[1].y_label, "tyre_load_1 (kN)");
+        assert_eq!(f.panels[1].y_label, "tyre_load_w1 (kN)");
         // Nothing named: the first numeric column against the next.
         let f = table_figure(&t, &PlotRequest::default()).unwrap();
         assert_eq!(f.panels[0].series[0].column, "r_dz");

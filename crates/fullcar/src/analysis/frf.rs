@@ -22,7 +22,7 @@ pub enum Derivative {
 }
 
 /// A response, named as in the `simulate` CSV (`r_dz`, `r_dz_dot`, `r_dz_ddot`, `a_wz`,
-/// `tyre_load_1`) or the sweep's deflection columns (`deflection_w1`).
+/// `tyre_load_w1`) or the sweep's deflection columns (`deflection_w1`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Response {
     /// A coordinate or one of its derivatives.
@@ -63,6 +63,8 @@ pub enum FrfError {
     BadWheel(usize),
     /// A speed that is not positive.
     BadSpeed(f64),
+    /// A road input name not among [`RoadInput::NAMES`].
+    UnknownInput(String),
 }
 
 impl FrfError {
@@ -91,6 +93,15 @@ impl FrfError {
             FrfError::BadWheel(wheel) => format!(
                 "wheel {wheel} does not exist: wheels are 1 (right front), 2 (left front), 3 (right rear), 4 (left rear)"
             ),
+            FrfError::UnknownInput(name) => format!(
+                "road input `{}` is not allowed: use {}",
+                crate::names::excerpt(name),
+                RoadInput::NAMES
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
             FrfError::BadSpeed(speed) => format!(
                 "{} is not allowed: the paper's road needs a finite speed greater than zero (m/s)",
                 words.assignment(Setting::Speed, &Num(*speed))
@@ -103,7 +114,7 @@ crate::words::display_with_plain_names!(FrfError);
 
 impl Response {
     /// Every response name: the coordinates and their derivatives in the order of the simulate
-    /// CSV, then `a_wz`, `a_wy`, `tyre_load_1..4`, `deflection_w1..4`.
+    /// CSV, then `a_wz`, `a_wy`, `tyre_load_w1..4`, `deflection_w1..4`.
     pub fn names() -> Vec<String> {
         Coordinate::ALL
             .iter()
@@ -115,7 +126,7 @@ impl Response {
                 ]
             })
             .chain(["a_wz".to_string(), "a_wy".to_string()])
-            .chain((1..=N_WHEELS).map(|w| format!("tyre_load_{w}")))
+            .chain((1..=N_WHEELS).map(|w| format!("tyre_load_w{w}")))
             .chain((1..=N_WHEELS).map(|w| format!("deflection_w{w}")))
             .collect()
     }
@@ -136,7 +147,7 @@ impl Response {
                 .filter(|n| (1..=N_WHEELS).contains(n))
                 .map(|n| n - 1)
         };
-        if let Some(w) = wheel("tyre_load_") {
+        if let Some(w) = wheel("tyre_load_w") {
             return Ok(Response::TyreLoad(w));
         }
         if let Some(w) = wheel("deflection_w") {
@@ -179,7 +190,7 @@ impl Response {
                 Derivative::Velocity => format!("{}_dot", coordinate.name()),
                 Derivative::Acceleration => format!("{}_ddot", coordinate.name()),
             },
-            Response::TyreLoad(w) => format!("tyre_load_{}", w + 1),
+            Response::TyreLoad(w) => format!("tyre_load_w{}", w + 1),
             Response::Deflection(w) => format!("deflection_w{}", w + 1),
             Response::Weighted(Coordinate::r_dy) => "a_wy".into(),
             Response::Weighted(_) => "a_wz".into(),
@@ -220,6 +231,55 @@ pub enum RoadInput {
 }
 
 impl RoadInput {
+    /// Every input's name with what it means: the road height under one wheel (the paper's
+    /// `r_1` … `r_4`, as the state space's inputs are named), all four in phase, or the
+    /// paper's road pattern.
+    pub const NAMES: [(&'static str, &'static str); N_WHEELS + 2] = [
+        ("r_1", "the road under wheel 1 (right front) alone"),
+        ("r_2", "the road under wheel 2 (left front) alone"),
+        ("r_3", "the road under wheel 3 (right rear) alone"),
+        ("r_4", "the road under wheel 4 (left rear) alone"),
+        ("in-phase", "all four wheels in phase"),
+        (
+            "paper-road",
+            "the paper's road pattern at a speed: each wheel delayed by its lag / v",
+        ),
+    ];
+
+    /// The input named `name` (one of [`RoadInput::NAMES`]); `paper-road` takes its delays
+    /// from `road` at `speed` (m/s), which the others ignore.
+    pub fn parse(name: &str, road: &PaperSine, speed: f64) -> Result<Self, FrfError> {
+        if name == "in-phase" {
+            return Ok(RoadInput::InPhase);
+        }
+        if name == "paper-road" {
+            return RoadInput::paper_road(road, speed);
+        }
+        RoadInput::NAMES[..N_WHEELS]
+            .iter()
+            .position(|(n, _)| *n == name)
+            .map(RoadInput::Wheel)
+            .ok_or_else(|| FrfError::UnknownInput(name.to_string()))
+    }
+
+    /// Whether the input depends on the speed (only the paper's road pattern does).
+    pub fn needs_speed(name: &str) -> bool {
+        name == "paper-road"
+    }
+
+    /// What the input is, in words (`"wheel 1 (right front)"`, …).
+    pub fn describe(&self) -> String {
+        match *self {
+            RoadInput::Wheel(w) => RoadInput::NAMES[w]
+                .1
+                .trim_start_matches("the road under ")
+                .trim_end_matches(" alone")
+                .to_string(),
+            RoadInput::InPhase => "all four wheels in phase".to_string(),
+            RoadInput::Delayed(_) => "the paper's road pattern".to_string(),
+        }
+    }
+
     /// The paper's road pattern at speed `v`: delays `s_i / v` from its lags.
     pub fn paper_road(road: &PaperSine, speed: f64) -> Result<Self, FrfError> {
         if !(speed.is_finite() && speed > 0.0) {

@@ -9,8 +9,8 @@ use crate::numerics::{Row, Sample, Signal, System, Trajectory, TyreForce};
 ///
 /// Columns: `t, x, r_1..r_4`, then `<q>, <q>_dot, <q>_ddot` for each coordinate of eq. 5, then
 /// the ISO 2631-1 weighted seat accelerations `a_wz, a_wy` (m/s²), the dynamic tyre loads
-/// `tyre_load_1..4` (N, positive when the tyre is compressed more than at rest) and the total
-/// tyre forces `tyre_force_1..4` (N: static plus dynamic, never negative with unilateral
+/// `tyre_load_w1..4` (N, positive when the tyre is compressed more than at rest) and the total
+/// tyre forces `tyre_force_w1..4` (N: static plus dynamic, never negative with unilateral
 /// contact). SI units and radians. A controlled or nonlinear car's history goes on with the
 /// forces at its corners ([`CornerForces`]): `damper_force_w1..4`, then `actuator_force_w1..4`
 /// (an active suspension) and `stop_force_w1..4` (stops), N; [`TimeHistory::columns`] names
@@ -73,8 +73,8 @@ impl<'a> TimeHistory<'a> {
             ]);
         }
         header.extend(["a_wz", "a_wy"].map(String::from));
-        header.extend((1..=N_WHEELS).map(|i| format!("tyre_load_{i}")));
-        header.extend((1..=N_WHEELS).map(|i| format!("tyre_force_{i}")));
+        header.extend((1..=N_WHEELS).map(|i| format!("tyre_load_w{i}")));
+        header.extend((1..=N_WHEELS).map(|i| format!("tyre_force_w{i}")));
         header
     }
 
