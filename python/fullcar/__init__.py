@@ -18,12 +18,16 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from typing import Dict, Iterable, List, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Optional, Sequence, Union
 
 import numpy as np
 
 from . import _fullcar, roads
 from ._fullcar import Car, __version__
+
+if TYPE_CHECKING:
+    import pandas
+    import xarray
 
 __all__ = [
     "Car",
@@ -51,7 +55,7 @@ def _number(name: str, value) -> float:
     return float(value)
 
 
-def parameters():
+def parameters() -> "pandas.DataFrame":
     """Every parameter of the paper's model (Table 1).
 
     Returns
@@ -92,6 +96,9 @@ class SimulationResult:
             ``TimeResponseData`` (each signal a row, shape (signals, samples)), named by
             ``input_labels``, ``state_labels`` (as :class:`StateSpace`'s) and
             ``output_labels``.
+
+    ``to_pandas()`` and ``to_xarray()`` give the history indexed by time with each column's
+    unit; ``plot()`` draws columns against time (matplotlib).
     """
 
     columns: List[str]
@@ -109,7 +116,7 @@ class SimulationResult:
     tyre_load: np.ndarray = field(init=False)
     tyre_force: np.ndarray = field(init=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         index = {name: i for i, name in enumerate(self.columns)}
         column = lambda name: self.data[:, index[name]]  # noqa: E731
         self.t = column("t")
@@ -119,8 +126,8 @@ class SimulationResult:
         self.q_dot = {q: column(f"{q}_dot") for q in COORDINATES}
         self.q_ddot = {q: column(f"{q}_ddot") for q in COORDINATES}
         self.a_w = {"a_wz": column("a_wz"), "a_wy": column("a_wy")}
-        self.tyre_load = self.data[:, [index[f"tyre_load_{i}"] for i in range(1, 5)]]
-        self.tyre_force = self.data[:, [index[f"tyre_force_{i}"] for i in range(1, 5)]]
+        self.tyre_load = self.data[:, [index[f"tyre_load_w{i}"] for i in range(1, 5)]]
+        self.tyre_force = self.data[:, [index[f"tyre_force_w{i}"] for i in range(1, 5)]]
 
     # As python-control's TimeResponseData: signals as rows, samples as columns, with labels.
     @property
@@ -164,7 +171,7 @@ class SimulationResult:
         index = {name: i for i, name in enumerate(self.columns)}
         return self.data[:, [index[n] for n in names]].T
 
-    def to_pandas(self):
+    def to_pandas(self) -> "pandas.DataFrame":
         """The time history as a DataFrame indexed by time ``t`` (s), the other columns the
         command line's CSV columns, each column's SI unit in ``attrs["units"]``
         (``reset_index()`` gives the CSV's layout)."""
@@ -173,6 +180,71 @@ class SimulationResult:
         frame = pd.DataFrame(self.data, columns=self.columns).set_index("t")
         frame.attrs["units"] = _units(self.columns)
         return frame
+
+    def to_xarray(self) -> "xarray.Dataset":
+        """The time history as an ``xarray.Dataset`` along ``t`` (s): one variable per column
+        but ``t``, each with its SI unit in ``attrs["units"]``, the run's ``metrics`` and
+        ``events`` in the dataset's ``attrs`` (needs the ``xarray`` package).
+
+        Examples
+        --------
+        >>> ds = simulate(Car(), duration=0.5).to_xarray()
+        >>> ds["r_dz_ddot"].attrs["units"]
+        'm/s²'
+        """
+        try:
+            import xarray as xr
+        except ImportError as error:
+            raise ImportError("to_xarray needs xarray: pip install xarray") from error
+        units = _units(self.columns)
+        variables = {
+            name: ("t", self.data[:, i], {"units": units[name]} if name in units else {})
+            for i, name in enumerate(self.columns)
+            if name != "t"
+        }
+        attrs: Dict[str, Union[float, int]] = dict(self.metrics)
+        attrs["events"] = self.events
+        return xr.Dataset(variables, coords={"t": ("t", self.t, {"units": "s", "long_name": "time"})}, attrs=attrs)
+
+    def plot(
+        self, names: Union[str, Sequence[str]] = ("r_dz_ddot", "a_wz", "tyre_load_w1"), *, axes: Any = None
+    ) -> np.ndarray:
+        """Draws columns against time, one panel each, sharing the time axis (needs
+        matplotlib).
+
+        Parameters
+        ----------
+        names : str or sequence of str
+            Columns of the run (``columns``): default the seat's vertical acceleration, its
+            ISO 2631-1 weighted value and the right front tyre's dynamic load.
+        axes : sequence of matplotlib Axes, optional
+            One per name, to draw into (default: a new figure).
+
+        Returns
+        -------
+        numpy.ndarray of matplotlib Axes
+            One per name, each labelled with the column and its SI unit.
+        """
+        import matplotlib.pyplot as plt
+
+        names = _names("names", names)
+        index = {name: i for i, name in enumerate(self.columns)}
+        unknown = [n for n in names if n not in index]
+        if unknown:
+            raise ValueError(f"{unknown[0]!r} is not a column of this run: use one of its columns ({', '.join(self.columns[:6])}, …)")
+        if axes is None:
+            _, axes = plt.subplots(len(names), 1, sharex=True, squeeze=False, figsize=(7, 1.9 * len(names) + 0.6))
+            axes = axes[:, 0]
+        axes = np.asarray(axes, dtype=object).ravel()
+        if len(axes) != len(names):
+            raise ValueError(f"axes holds {len(axes)} axes for {len(names)} names: give one per name")
+        units = _units(self.columns)
+        for ax, name in zip(axes, names):
+            ax.plot(self.t, self.data[:, index[name]], linewidth=0.9)
+            ax.set_ylabel(f"{name} ({units[name]})" if name in units else name)
+            ax.grid(True, linewidth=0.4, alpha=0.6)
+        axes[-1].set_xlabel("t (s)")
+        return axes
 
     def __len__(self) -> int:
         return self.data.shape[0]
@@ -337,7 +409,7 @@ def sweep(
     control: Optional[str] = None,
     threads: Optional[int] = None,
     _check: bool = False,
-):
+) -> "pandas.DataFrame":
     """Runs of ``car`` at each of ``values`` of ``name``, as ``fullcar sweep`` does.
 
     Parameters
@@ -416,7 +488,7 @@ def sweep(
     return frame
 
 
-def modes(car: Car, lambda_: float = 5.0, *, lam: Optional[float] = None):
+def modes(car: Car, lambda_: float = 5.0, *, lam: Optional[float] = None) -> "pandas.DataFrame":
     """The undamped and damped modes of the car's linear model (tyres in contact).
 
     Parameters
@@ -501,10 +573,23 @@ def _names(name: str, value) -> List[str]:
     return names
 
 
+def _input(name: str) -> str:
+    """A road input's name, the old ``wheel1``..``wheel4`` mapped to ``r_1``..``r_4``."""
+    if name in ("wheel1", "wheel2", "wheel3", "wheel4"):
+        new = f"r_{name[-1]}"
+        warnings.warn(
+            f"input {name!r} is now named {new!r} (as the state space's inputs)",
+            DeprecationWarning,
+            stacklevel=3,
+        )
+        return new
+    return name
+
+
 def frf(
     car: Car,
     outputs: Union[str, Sequence[str]] = "r_dz_ddot",
-    inputs: Union[str, Sequence[str]] = "wheel1",
+    inputs: Union[str, Sequence[str]] = "r_1",
     freqs: Optional[Sequence[float]] = None,
     speed: float = 20.0,
     *,
@@ -517,11 +602,13 @@ def frf(
     car : Car
         The car (its linear model: the tyres in contact, an LQR loop closed).
     outputs : str or list of str
-        A coordinate with an optional ``_dot``/``_ddot``, ``tyre_load_1..4``,
+        A coordinate with an optional ``_dot``/``_ddot``, ``tyre_load_w1..4``,
         ``deflection_w1..4``, ``a_wz`` or ``a_wy``.
     inputs : str or list of str
-        ``"wheel1"``..``"wheel4"``, ``"in-phase"`` or ``"paper-road"`` (the paper's wheel
-        delays at ``speed``).
+        ``"r_1"``..``"r_4"`` (the road under one wheel, named as :class:`StateSpace`'s
+        inputs), ``"in-phase"`` or ``"paper-road"`` (the paper's wheel delays at ``speed``).
+        The names of earlier versions, ``"wheel1"``..``"wheel4"``, still work with a
+        ``DeprecationWarning``.
     freqs : sequence of float, optional
         The frequencies, in Hz, or in rad/s when ``hz`` is False (default: 400 log-spaced
         points from 0.1 to 30 Hz).
@@ -537,12 +624,12 @@ def frf(
 
     Examples
     --------
-    >>> h = frf(Car(), ["r_dz_ddot", "a_wz"], ["wheel1", "wheel3"], [1.0, 2.0])
+    >>> h = frf(Car(), ["r_dz_ddot", "a_wz"], ["r_1", "r_3"], [1.0, 2.0])
     >>> h.response.shape
     (2, 2, 2)
     """
     outputs = _names("outputs", outputs)
-    inputs = _names("inputs", inputs)
+    inputs = [_input(name) for name in _names("inputs", inputs)]
     if not isinstance(hz, bool):
         raise TypeError(f"hz must be True or False, not {type(hz).__name__}")
     if freqs is None:
@@ -585,13 +672,13 @@ class StateSpace:
         self.M, self.C_q, self.K, self.F = (by_name[n][2] for n in ("M", "C", "K", "F"))
         self.coordinates = list(by_name["M"][0])
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[np.ndarray]:
         return iter((self.A, self.B, self.C, self.D))
 
     def __len__(self) -> int:
         return 4
 
-    def __getitem__(self, index):
+    def __getitem__(self, index: int) -> np.ndarray:
         return (self.A, self.B, self.C, self.D)[index]
 
     def __repr__(self) -> str:
@@ -600,14 +687,14 @@ class StateSpace:
             f"{len(self.outputs)} outputs>"
         )
 
-    def to_scipy(self):
+    def to_scipy(self) -> Any:
         """``scipy.signal.StateSpace(A, B, C, D)`` (scipy's class holds no names: the order of
         the states, inputs and outputs is ``states``, ``inputs`` and ``outputs``)."""
         from scipy import signal
 
         return signal.StateSpace(*self)
 
-    def to_control(self):
+    def to_control(self) -> Any:
         """A python-control ``StateSpace`` with the names of the states, inputs and outputs
         (needs the ``control`` package)."""
         try:

@@ -4,7 +4,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, final
 
 import numpy as np
 
-__all__ = ["Car", "simulate", "sweep", "modes", "frf", "coordinates", "parameters", "units", "__version__"]
+__all__ = ["Car", "simulate", "sweep", "modes", "frf", "coordinates", "parameters", "units", "road_defaults", "__version__"]
 __version__: str
 
 @final
@@ -54,3 +54,4 @@ def frf(
 def coordinates() -> List[str]: ...
 def parameters() -> List[Tuple[str, str, str]]: ...
 def units(names: Sequence[str]) -> List[Optional[str]]: ...
+def road_defaults(kind: str) -> str: ...

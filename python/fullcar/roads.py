@@ -8,6 +8,7 @@ ISO 8608 random roads and measured profiles. Settings in SI units, as in road fi
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 from typing import Any, Dict, Optional, Sequence, Tuple
 
@@ -16,9 +17,10 @@ __all__ = ["Road", "paper_sine", "bump", "step", "pothole", "iso8608", "measured
 
 @dataclass(frozen=True, repr=False)
 class Road:
-    """A road: its kind and its settings (those not given keep their defaults). Settings keep
-    their types: a number given as a string is refused when the road is built, as in a road
-    file."""
+    """A road: its kind and its settings (those not given keep their defaults). Made by the
+    functions of this module, which refuse a value of the wrong kind (a string for a number, a
+    bool) with a ``TypeError``, as ``Car`` does; a value out of its range is a ``ValueError``
+    when the road is built (by :func:`fullcar.simulate` or :func:`fullcar.sweep`)."""
 
     kind: str
     settings: Dict[str, Any] = field(default_factory=dict)
@@ -35,53 +37,198 @@ class Road:
         return f"Road({self.kind!r}, {self.settings!r})"
 
 
+def _number(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"`{name}` must be a number (SI units), not {type(value).__name__} {value!r}")
+    return float(value)
+
+
+def _whole(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"`{name}` must be a whole number, not {type(value).__name__} {value!r}")
+    return int(value)
+
+
+def _word(name: str, value: Any) -> str:
+    if not isinstance(value, str):
+        raise TypeError(f"`{name}` must be a word (a string), not {type(value).__name__} {value!r}")
+    return value
+
+
+#: The kind of each setting of the roads here (numbers otherwise): checked when the road is
+#: made, as ``Car`` checks its parameters (a TypeError); ranges are checked when it is built.
+_KINDS = {"seed": _whole, "components": _whole, "shape": _word, "side": _word, "class": _word,
+          "coherence": _word, "synthesis": _word}
+
+
 def _given(**settings: Any) -> Dict[str, Any]:
-    return {k: v for k, v in settings.items() if v is not None}
+    return {k: _KINDS.get(k, _number)(k, v) for k, v in settings.items() if v is not None}
+
+Number = Optional[float]
 
 
-def paper_sine(amplitude=None, lambda_=None, length=None, s_1=None, s_2=None, s_3=None, s_4=None) -> Road:
+def paper_sine(
+    amplitude: Number = None,
+    lambda_: Number = None,
+    length: Number = None,
+    s_1: Number = None,
+    s_2: Number = None,
+    s_3: Number = None,
+    s_4: Number = None,
+) -> Road:
     """The paper's road (eq. 20): ``A sin(π (x − s_i)/λ)`` for ``L`` metres after each wheel's
-    lag ``s_i``; unset lags follow ``λ`` and the wheelbase, ``(0, λ/2, a+b, a+b+λ/2)``."""
+    lag ``s_i``.
+
+    Parameters
+    ----------
+    amplitude : float, optional
+        ``A``, m (default 0.1).
+    lambda_ : float, optional
+        ``λ``, m (default 5; the sine's period is 2λ).
+    length : float, optional
+        ``L``, the length of the sine section, m (default 25).
+    s_1, s_2, s_3, s_4 : float, optional
+        The wheels' lags, m (default ``0, λ/2, a+b, a+b+λ/2``: the left wheels half a wave
+        after the right, the rear ones a wheelbase behind).
+
+    Returns
+    -------
+    Road
+
+    Examples
+    --------
+    >>> paper_sine(amplitude=0.05, lambda_=2.5).settings
+    {'amplitude': 0.05, 'lambda': 2.5}
+    """
     return Road(
         "paper-sine",
         _given(amplitude=amplitude, **{"lambda": lambda_}, length=length, s_1=s_1, s_2=s_2, s_3=s_3, s_4=s_4),
     )
 
 
-def bump(height=None, length=None, start=None, shape=None, side=None) -> Road:
-    """A bump: ``height`` (m), ``length`` (m), ``start`` (m), ``shape`` ``"half-sine"`` or
-    ``"cosine"``, ``side`` ``"both"``, ``"left"`` or ``"right"``."""
+def bump(
+    height: Number = None,
+    length: Number = None,
+    start: Number = None,
+    shape: Optional[str] = None,
+    side: Optional[str] = None,
+) -> Road:
+    """A bump across the road.
+
+    Parameters
+    ----------
+    height : float, optional
+        m (default 0.1).
+    length : float, optional
+        Its length along the road, m (default 0.5).
+    start : float, optional
+        Where it begins, m from the front wheels' start (default 5).
+    shape : str, optional
+        ``"half-sine"`` (default) or ``"cosine"`` (one period of ``1 − cos``, smooth at both
+        ends).
+    side : str, optional
+        ``"both"`` tracks (default), ``"left"`` or ``"right"`` only.
+
+    Returns
+    -------
+    Road
+
+    Examples
+    --------
+    >>> bump(height=0.08, side="left")
+    Road('bump', {'height': 0.08, 'side': 'left'})
+    """
     return Road("bump", _given(height=height, length=length, start=start, shape=shape, side=side))
 
 
-def step(height=None, length=None, start=None, side=None) -> Road:
-    """A rounded step (half a cosine) of ``height`` (m, negative: down) over ``length`` (m)."""
+def step(height: Number = None, length: Number = None, start: Number = None, side: Optional[str] = None) -> Road:
+    """A rounded step: half a cosine up (or down) to a new level, held after it.
+
+    Parameters
+    ----------
+    height : float, optional
+        m, negative for a step down (default 0.05).
+    length : float, optional
+        The length of the rise, m (default 0.2).
+    start : float, optional
+        Where it begins, m (default 5).
+    side : str, optional
+        ``"both"`` tracks (default), ``"left"`` or ``"right"`` only.
+
+    Returns
+    -------
+    Road
+    """
     return Road("step", _given(height=height, length=length, start=start, side=side))
 
 
-def pothole(depth=None, length=None, start=None, side=None) -> Road:
-    """A cosine dip of ``depth`` (m) over ``length`` (m)."""
+def pothole(depth: Number = None, length: Number = None, start: Number = None, side: Optional[str] = None) -> Road:
+    """A pothole: a cosine dip.
+
+    Parameters
+    ----------
+    depth : float, optional
+        m, positive (default 0.05).
+    length : float, optional
+        m (default 0.5).
+    start : float, optional
+        Where it begins, m (default 5).
+    side : str, optional
+        ``"both"`` tracks (default), ``"left"`` or ``"right"`` only.
+
+    Returns
+    -------
+    Road
+    """
     return Road("pothole", _given(depth=depth, length=length, start=start, side=side))
 
 
 def iso8608(
-    cls=None,
-    seed=None,
-    n_min=None,
-    n_max=None,
-    components=None,
-    correlation=None,
-    coherence=None,
-    track_width=None,
-    synthesis=None,
+    cls: Optional[str] = None,
+    seed: Optional[int] = None,
+    n_min: Number = None,
+    n_max: Number = None,
+    components: Optional[int] = None,
+    correlation: Number = None,
+    coherence: Optional[str] = None,
+    track_width: Number = None,
+    synthesis: Optional[str] = None,
 ) -> Road:
-    """An ISO 8608 random road of class ``cls`` (``"A"``..``"H"``), seeded (the same seed gives
-    the same road, bit for bit), over wavenumbers ``n_min``..``n_max`` (cycles/m), the tracks
-    correlated ``correlation`` (0 to 1) with ``coherence="constant"`` (the default), or as the
-    tracks of an isotropic surface ``track_width`` m apart with ``coherence="isotropic"``;
-    synthesised by one inverse FFT (``synthesis="fft"``, the default) or as ``components``
-    log-spaced cosines summed point by point (``synthesis="cosines"``, earlier versions' roads
-    bit for bit)."""
+    """An ISO 8608 random road: displacement PSD ``Gd(n) = Gd(n0) (n/n0)^-2``, ``n0`` = 0.1
+    cycles/m, on both tracks.
+
+    Parameters
+    ----------
+    cls : str, optional
+        The class, ``"A"`` (best) to ``"H"`` (default ``"C"``, ``Gd(n0)`` = 256e-6 m³).
+    seed : int, optional
+        The same seed gives the same road (default 0).
+    n_min, n_max : float, optional
+        The band, cycles/m (default 0.01 to 10).
+    components : int, optional
+        The number of log-spaced cosines, for ``synthesis="cosines"`` only (default 1000).
+    correlation : float, optional
+        The correlation of the left track with the right, 0 to 1 (default 0), with
+        ``coherence="constant"``.
+    coherence : str, optional
+        ``"constant"`` (default) or ``"isotropic"``: the tracks of an isotropic surface
+        ``track_width`` apart, each wavenumber correlated as such a surface makes it.
+    track_width : float, optional
+        m, for the isotropic coherence (default 1.5).
+    synthesis : str, optional
+        ``"fft"`` (default: one cosine per wavenumber of the road's FFT grid, one inverse FFT)
+        or ``"cosines"`` (``components`` log-spaced cosines summed point by point: the roads of
+        earlier versions, bit for bit).
+
+    Returns
+    -------
+    Road
+
+    Examples
+    --------
+    >>> iso8608(cls="D", seed=3).settings
+    {'class': 'D', 'seed': 3}
+    """
     return Road(
         "iso8608",
         _given(
@@ -99,6 +246,23 @@ def iso8608(
 
 
 def measured(distance: Sequence[float], right: Sequence[float], left: Sequence[float]) -> Road:
-    """A measured profile: distances (m, increasing) and the right and left track heights (m),
-    linear between samples, the last heights held after the end."""
+    """A measured profile, linear between samples, the last heights held after the end.
+
+    Parameters
+    ----------
+    distance : sequence of float
+        m, increasing.
+    right, left : sequence of float
+        The right and left tracks' heights at those distances, m.
+
+    Returns
+    -------
+    Road
+        Its ``repr`` gives its extent, not its samples.
+
+    Examples
+    --------
+    >>> measured([0.0, 10.0], [0.0, 0.01], [0.0, -0.01])
+    Road('measured', 2 samples from 0 to 10 m)
+    """
     return Road("measured", {}, ([float(d) for d in distance], [float(h) for h in right], [float(h) for h in left]))

@@ -84,7 +84,35 @@ fn setting_error(error: ParamError) -> PyErr {
     }
 }
 
-/// A car: the paper's parameters and the elements beyond its linear model.
+/// A car: the paper's parameters (Table 1) and the elements beyond its linear model.
+///
+/// Parameters
+/// ----------
+/// **params : float or str
+///     Parameters by the paper's symbols (`m_c=500.0`, `k_w1z=30000.0`, SI units; see
+///     `fullcar.parameters()`) and the settings of parameter files (`contact="unilateral"`,
+///     `control="skyhook"`, stops, damper laws, gains). A group (`k_wz`) sets its four corners;
+///     groups apply before single corners.
+///
+/// Raises
+/// ------
+/// ValueError
+///     An unknown name or a value out of its range, naming it and what is allowed.
+/// TypeError
+///     A value of the wrong kind (a string for a number, a bool).
+///
+/// Notes
+/// -----
+/// A car does not change: `with_` gives a changed copy, `params` is read-only. Cars compare and
+/// hash by their settings and pickle as their parameter file.
+///
+/// Examples
+/// --------
+/// >>> car = Car(m_c=500.0, k_wz=30000.0)
+/// >>> car.params["k_w3z"]
+/// 30000.0
+/// >>> car.with_(m_c=600.0) == car
+/// False
 #[pyclass(module = "fullcar._fullcar", name = "Car", from_py_object)]
 #[derive(Clone)]
 struct Car {
@@ -139,7 +167,7 @@ impl Car {
 
 #[pymethods]
 impl Car {
-    /// `Car(**params)`: Table 1's car with the given parameters changed.
+    /// `Car(**params)`: Table 1's car with the given parameters changed (see the class).
     #[new]
     #[pyo3(signature = (**params), text_signature = "(**params)")]
     fn new(params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
@@ -151,6 +179,22 @@ impl Car {
     }
 
     /// A car from a TOML parameter file, as `fullcar params` writes.
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The file: `name = value` lines of the paper's symbols and settings.
+    ///
+    /// Returns
+    /// -------
+    /// Car
+    ///
+    /// Raises
+    /// ------
+    /// OSError
+    ///     The file cannot be read.
+    /// ValueError
+    ///     A line of the file is not a setting, or a value is out of its range (with its line).
     #[staticmethod]
     fn from_toml(path: std::path::PathBuf) -> PyResult<Self> {
         let vehicle = fullcar::config::read_vehicle_file(&path).map_err(python_error)?;
@@ -159,6 +203,20 @@ impl Car {
     }
 
     /// A car from the text of a TOML parameter file.
+    ///
+    /// Parameters
+    /// ----------
+    /// text : str
+    ///     What a parameter file holds.
+    ///
+    /// Returns
+    /// -------
+    /// Car
+    ///
+    /// Examples
+    /// --------
+    /// >>> Car.from_toml_string('m_c = 500.0\ncontact = "unilateral"\n').contact
+    /// 'unilateral'
     #[staticmethod]
     fn from_toml_string(text: &str) -> PyResult<Self> {
         let mut vehicle = Vehicle::default();
@@ -167,12 +225,31 @@ impl Car {
         Ok(Car { vehicle })
     }
 
-    /// The car as the text of a TOML parameter file.
+    /// The car as the text of a TOML parameter file (every parameter, and the settings
+    /// given): `Car.from_toml_string` reads it back to an equal car.
+    ///
+    /// Returns
+    /// -------
+    /// str
     fn to_toml(&self) -> String {
         vehicle_to_toml(&self.vehicle)
     }
 
     /// A copy with the given parameters changed.
+    ///
+    /// Parameters
+    /// ----------
+    /// **params : float or str
+    ///     As for `Car`.
+    ///
+    /// Returns
+    /// -------
+    /// Car
+    ///
+    /// Examples
+    /// --------
+    /// >>> Car().with_(c_wz=1500.0).params["c_w2z"]
+    /// 1500.0
     #[pyo3(signature = (**params))]
     fn with_(&self, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let mut car = self.clone();
@@ -224,13 +301,23 @@ impl Car {
         Ok(dict)
     }
 
-    /// The static loads of the four tyres, N.
+    /// The static loads of the four tyres, N (wheels 1-4: right front, left front, right
+    /// rear, left rear).
+    ///
+    /// Returns
+    /// -------
+    /// list of float
     fn static_tyre_loads(&self) -> PyResult<Vec<f64>> {
         Ok(self.car()?.static_tyre_loads().to_vec())
     }
 
-    /// The model's matrices: `[(name, rows, columns, values), …]` for M, C, K, F, A, B, C_y,
-    /// D_y.
+    /// The model's matrices with their rows' and columns' names.
+    ///
+    /// Returns
+    /// -------
+    /// list of (str, list of str, list of str, numpy.ndarray)
+    ///     `(name, rows, columns, values)` for M, C, K, F (`M q̈ + C q̇ + K q = F r`), and A, B,
+    ///     C_y, D_y of the state space (`state_space` names them).
     fn matrices<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyTuple>>> {
         let car = self.linear(py)?;
         model_matrices(&car)
@@ -244,8 +331,13 @@ impl Car {
             .collect()
     }
 
-    /// `(A, B, C, D)` with named rows: a `fullcar.StateSpace` (x = [q; q̇], y = [q; q̇; q̈], the
-    /// four road heights in).
+    /// The car's linear state space.
+    ///
+    /// Returns
+    /// -------
+    /// fullcar.StateSpace
+    ///     `(A, B, C, D)` with named rows (x = [q; q̇], y = [q; q̇; q̈], the four road heights
+    ///     `r_1`..`r_4` in); the same as `fullcar.state_space(car)`.
     fn state_space<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let matrices = self.matrices(py)?;
         py.import("fullcar")?
@@ -637,7 +729,7 @@ fn modes<'py>(py: Python<'py>, car: &Car, lambda_: f64) -> PyResult<Bound<'py, P
 /// The frequency response `H(f)` of `response` to the road at `input`, per metre of road, at
 /// each frequency (Hz): `(real, imaginary)` arrays.
 #[pyfunction]
-#[pyo3(signature = (car, freqs, response="r_dz_ddot", input="wheel1", speed=20.0))]
+#[pyo3(signature = (car, freqs, response="r_dz_ddot", input="r_1", speed=20.0))]
 fn frf(
     py: Python<'_>,
     car: &Car,
@@ -648,23 +740,8 @@ fn frf(
 ) -> PyResult<(Vec<f64>, Vec<f64>)> {
     let model = car.linear(py)?;
     let response = Response::parse(response).map_err(python_error)?;
-    let input = match input {
-        "wheel1" => RoadInput::Wheel(0),
-        "wheel2" => RoadInput::Wheel(1),
-        "wheel3" => RoadInput::Wheel(2),
-        "wheel4" => RoadInput::Wheel(3),
-        "in-phase" => RoadInput::InPhase,
-        "paper-road" => {
-            let road = PaperSine::paper(model.wheelbase()).map_err(python_error)?;
-            RoadInput::paper_road(&road, speed).map_err(python_error)?
-        }
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "input='{}' is not allowed: use wheel1..wheel4, in-phase or paper-road",
-                other.chars().take(40).collect::<String>()
-            )));
-        }
-    };
+    let road = PaperSine::paper(model.wheelbase()).map_err(python_error)?;
+    let input = RoadInput::parse(input, &road, speed).map_err(python_error)?;
     if let Some(f) = freqs
         .iter()
         .find(|f| !(f.is_finite() && **f > 0.0 && **f <= 1e6))
@@ -711,6 +788,18 @@ fn units(names: Vec<String>) -> Vec<Option<&'static str>> {
         .collect()
 }
 
+/// The road file of a road of `kind` with every setting at its default, as `fullcar road`
+/// writes it (what the docstrings of `fullcar.roads` are checked against).
+#[pyfunction]
+fn road_defaults(kind: &str) -> PyResult<String> {
+    let request = RoadRequest {
+        kind: Some(kind.to_string()),
+        ..RoadRequest::default()
+    };
+    let spec = fullcar::config::road(&request).map_err(python_error)?;
+    Ok(fullcar::config::road_to_toml(&spec, None))
+}
+
 #[pymodule]
 fn _fullcar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Car>()?;
@@ -721,6 +810,7 @@ fn _fullcar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(coordinates, m)?)?;
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(units, m)?)?;
+    m.add_function(wrap_pyfunction!(road_defaults, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

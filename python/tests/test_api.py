@@ -46,7 +46,7 @@ def test_a_result_holds_arrays_by_name_and_the_metrics():
     assert frame.index.name == "t" and np.array_equal(frame.index, run.t)
     assert list(frame.columns[:5]) == ["x", "r_1", "r_2", "r_3", "r_4"]
     units = frame.attrs["units"]
-    assert (units["t"], units["r_dz_ddot"], units["theta_cx"], units["tyre_load_1"]) == ("s", "m/s²", "rad", "N")
+    assert (units["t"], units["r_dz_ddot"], units["theta_cx"], units["tyre_load_w1"]) == ("s", "m/s²", "rad", "N")
     assert set(units) == set(run.columns), "every column has its unit"
     swept = fullcar.sweep(fullcar.Car(), "k_wz", [2e4], outputs="peaks")
     assert swept.attrs["units"]["k_wz"] == "N/m" and swept.attrs["units"]["max_abs_r_dz"] == "m"
@@ -70,9 +70,9 @@ def test_modes_and_frf():
     frame = fullcar.modes(fullcar.Car())
     hop = frame[frame.label.str.startswith("wheel hop") & (frame.kind == "undamped")]
     assert sorted(p.split()[2] for p in hop.label) == ["bounce", "pitch", "roll", "warp"]
-    h = fullcar.frf(fullcar.Car(), "tyre_load_1", "wheel1", [1.0, 10.0])
+    h = fullcar.frf(fullcar.Car(), "tyre_load_w1", "r_1", [1.0, 10.0])
     assert h.response.shape == (1, 1, 2) and h.response.dtype == complex
-    assert np.all(np.abs(h.response) > 0) and h.outputs == ["tyre_load_1"] and len(repr(h)) < 100
+    assert np.all(np.abs(h.response) > 0) and h.outputs == ["tyre_load_w1"] and len(repr(h)) < 100
 
 
 def test_a_sweep_releases_the_gil():
@@ -114,7 +114,7 @@ def test_a_sweep_releases_the_gil():
         (lambda: fullcar.sweep(fullcar.Car(), "m_q", [1.0]), ValueError, "m_q"),
         (lambda: fullcar.sweep(fullcar.Car(), "speed", []), ValueError, "no values"),
         (lambda: fullcar.frf(fullcar.Car(), "r_dz_acc"), ValueError, "r_dz_acc"),
-        (lambda: fullcar.frf(fullcar.Car(), inputs="wheel9"), ValueError, "wheel9"),
+        (lambda: fullcar.frf(fullcar.Car(), inputs="wheel9"), ValueError, "r_1, r_2, r_3, r_4"),
         (lambda: fullcar.frf(fullcar.Car(), freqs=[-1.0]), ValueError, "-1"),
         (lambda: roads.measured([0, 1], [0], [0, 0]) and fullcar.simulate(fullcar.Car(), road=roads.measured([0, 1], [0], [0, 0])), ValueError, "heights"),
     ],
@@ -195,10 +195,15 @@ def test_a_car_is_hashable_and_its_parameters_read_only():
 
 def test_values_keep_their_types_and_groups_may_be_one_string():
     car = fullcar.Car()
-    # A road setting given as a string where a number belongs is refused, as in a road file;
-    # a numpy number is a number.
-    with pytest.raises(ValueError, match="height"):
-        fullcar.simulate(car, road=roads.bump(height="0.05"), duration=0.1)
+    # A road setting of the wrong kind is refused when the road is made, with the TypeError
+    # Car gives; a numpy number is a number.
+    for bad in [lambda: roads.bump(height="0.05"), lambda: roads.bump(height=True),
+                lambda: roads.iso8608(seed=3.5), lambda: roads.bump(side=1),
+                lambda: roads.iso8608(cls=3)]:
+        with pytest.raises(TypeError, match="must be a"):
+            bad()
+    with pytest.raises(TypeError, match="`height` must be a number"):
+        roads.bump(height="0.05")
     fine = fullcar.simulate(car, road=roads.bump(height=np.float64(0.05)), duration=0.1)
     same = fullcar.simulate(car, road=roads.bump(height=0.05), duration=0.1)
     assert np.array_equal(fine.data, same.data)
@@ -279,7 +284,92 @@ def test_a_result_has_time_inputs_states_and_outputs_as_python_control_lays_them
     assert run.state_labels == ss.states and run.states.shape == (28, n)
     assert np.array_equal(run.states[ss.states.index("theta_cx_dot")], run.q_dot["theta_cx"])
     labels = run.output_labels
-    assert "r_dz_ddot" in labels and "a_wz" in labels and "tyre_load_4" in labels
+    assert "r_dz_ddot" in labels and "a_wz" in labels and "tyre_load_w4" in labels
     assert not set(labels) & set(run.state_labels + run.input_labels + ["t", "x"])
     assert run.outputs.shape == (len(labels), n)
     assert np.array_equal(run.outputs[labels.index("a_wy")], run.a_w["a_wy"])
+
+
+def test_wheels_are_named_one_way():
+    # Everything of a wheel ends in w1..w4 (as the paper's r_w1z); the road under a wheel is
+    # the paper's r_1..r_4, also the state space's inputs and frf's.
+    import re
+
+    run = fullcar.simulate(fullcar.Car(contact="unilateral"), duration=0.2)
+    names = list(run.columns) + list(run.metrics)
+    wheel_names = [n for n in names if re.search(r"(load|force|deflection|airborne|lift_offs|stop)", n)]
+    assert wheel_names
+    for name in wheel_names:
+        if "seat" in name or name == "leaves_road":
+            continue
+        assert re.search(r"_w[1-4](_|$)", name), name
+    assert run.input_labels == fullcar.state_space(fullcar.Car()).inputs == ["r_1", "r_2", "r_3", "r_4"]
+    assert fullcar.frf(fullcar.Car(), "a_wz", "r_2", [1.0]).inputs == ["r_2"]
+    with pytest.warns(DeprecationWarning, match="'wheel2' is now named 'r_2'"):
+        old = fullcar.frf(fullcar.Car(), "a_wz", "wheel2", [1.0])
+    np.testing.assert_array_equal(old.response, fullcar.frf(fullcar.Car(), "a_wz", "r_2", [1.0]).response)
+
+
+def test_road_docstrings_give_the_cores_defaults():
+    # Each "(default X)" a road function's docstring gives is the core's default, read from
+    # the road file `fullcar road` would write (one source of truth for the defaults).
+    import inspect
+    import re
+    import tomllib
+
+    kinds = {roads.paper_sine: "paper-sine", roads.bump: "bump", roads.step: "step",
+             roads.pothole: "pothole", roads.iso8608: "iso8608"}
+    checked = 0
+    for function, kind in kinds.items():
+        defaults = tomllib.loads(fullcar._fullcar.road_defaults(kind))
+        doc = inspect.getdoc(function)
+        for names, text in re.findall(r"^(\w[\w, ]*) : [^\n]*\n((?:    [^\n]*\n?)+)", doc, re.M):
+            match = re.search(r"\(default (?:``)?\"?([-\w.]+)\"?", text)
+            if not match:
+                continue
+            name = {"lambda_": "lambda", "cls": "class"}.get(names.split(",")[0], names.split(",")[0])
+            if name not in defaults:
+                continue
+            core = defaults[name]
+            given = match.group(1)
+            if isinstance(core, str):
+                assert given == core, (kind, name, given, core)
+            else:
+                assert float(given) == float(core), (kind, name, given, core)
+            checked += 1
+    assert checked >= 15, checked
+
+
+def test_the_bindings_examples_run():
+    # The docstrings of the compiled module (Car's) are doctests too.
+    import doctest
+
+    finder, runner = doctest.DocTestFinder(), doctest.DocTestRunner()
+    tests = finder.find(fullcar._fullcar, extraglobs={"Car": fullcar.Car})
+    # The finder does not look into static methods.
+    tests += finder.find(fullcar.Car.from_toml_string, "Car.from_toml_string", globs={"Car": fullcar.Car})
+    for test in tests:
+        runner.run(test)
+    result = runner.summarize(verbose=False)
+    assert result.failed == 0 and result.attempted >= 5, result
+
+
+def test_results_go_to_xarray_and_plot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    run = fullcar.simulate(fullcar.Car(), duration=0.5)
+    ds = run.to_xarray()
+    np.testing.assert_array_equal(ds["t"].values, run.t)
+    np.testing.assert_array_equal(ds["r_dz_ddot"].values, run.q_ddot["r_dz"])
+    frame = run.to_pandas()
+    assert {name: ds[name].attrs["units"] for name in frame.attrs["units"]} == frame.attrs["units"]
+    assert ds.attrs["vdv_z"] == run.metrics["vdv_z"] and ds.attrs["events"] == 0
+    axes = run.plot(["r_dz_ddot", "tyre_load_w3"])
+    assert len(axes) == 2 and axes[1].get_ylabel() == "tyre_load_w3 (N)"
+    np.testing.assert_array_equal(axes[1].lines[0].get_ydata(), run.tyre_load[:, 2])
+    with pytest.raises(ValueError, match="'r_dz_acc' is not a column"):
+        run.plot("r_dz_acc")
+    import matplotlib.pyplot as plt
+
+    plt.close("all")

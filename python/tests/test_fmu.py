@@ -153,7 +153,7 @@ def test_fmpy_validates_the_fmu_and_simulates_it(table1, tmp_path):
     # at its static equilibrium, the tyres carrying their static loads.
     result = fmpy.simulate_fmu(str(table1), stop_time=0.5, output_interval=0.01)
     assert np.abs(result["r_cz"]).max() == 0.0
-    assert result["tyre_force_1"][0] > 0.0
+    assert result["tyre_force_w1"][0] > 0.0
 
 
 def test_a_1_ms_run_equals_fullcar_simulate(fullcar_bin, table1, tmp_path):
@@ -184,7 +184,7 @@ def test_the_unilateral_fmu_and_its_parameters(fullcar_bin, tmp_path):
     fmu = build_fmu(fullcar_bin, tmp_path, "unilateral", "--contact", "unilateral")
     csv = simulate_csv(fullcar_bin, tmp_path, "light", "--contact", "unilateral", "--set", "m_c=500")
     # A wheel lifts: its force reaches zero (to rounding of the static load, 1e-11 N here).
-    assert (csv[["tyre_force_1", "tyre_force_2", "tyre_force_3", "tyre_force_4"]].min().abs() < 1e-6).any()
+    assert (csv[["tyre_force_w1", "tyre_force_w2", "tyre_force_w3", "tyre_force_w4"]].min().abs() < 1e-6).any()
     road = csv[["r_1", "r_2", "r_3", "r_4"]].to_numpy()
     slave = Slave(fmu, tmp_path)
     slave.start({"m_c": 500.0})

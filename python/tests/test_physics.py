@@ -44,9 +44,9 @@ def test_frf_is_the_state_space_transfer_function():
     ss = car.state_space()
     freqs = [0.5, 1.0, 3.0, 10.0]
     names = ["r_dz_ddot", "theta_cx", "r_w3z_dot"]
-    ours = fullcar.frf(car, names, ["wheel1", "wheel2", "wheel3", "wheel4"], freqs)
+    ours = fullcar.frf(car, names, ["r_1", "r_2", "r_3", "r_4"], freqs)
     assert ours.response.shape == (3, 4, 4) and list(ours.frequencies) == freqs
-    in_rad = fullcar.frf(car, names, ["wheel1", "wheel2", "wheel3", "wheel4"], 2 * np.pi * np.array(freqs), hz=False)
+    in_rad = fullcar.frf(car, names, ["r_1", "r_2", "r_3", "r_4"], 2 * np.pi * np.array(freqs), hz=False)
     np.testing.assert_array_equal(in_rad.response, ours.response)
     np.testing.assert_allclose(in_rad.omega, ours.omega, rtol=1e-15)
     for i, name in enumerate(names):
@@ -56,4 +56,4 @@ def test_frf_is_the_state_space_transfer_function():
                 s = 2j * np.pi * f
                 direct = ss.C[k] @ np.linalg.solve(s * np.eye(len(ss.A)) - ss.A, ss.B[:, wheel]) + ss.D[k, wheel]
                 assert abs(h - direct) <= 1e-9 * abs(direct)
-    np.testing.assert_array_equal(ours("theta_cx", "wheel2"), ours.response[1, 1])
+    np.testing.assert_array_equal(ours("theta_cx", "r_2"), ours.response[1, 1])
