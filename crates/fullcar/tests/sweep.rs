@@ -221,3 +221,52 @@ fn bad_sweeps_are_refused_before_any_run() {
             .contains("k_z = -1")
     );
 }
+
+#[test]
+fn a_run_asked_to_stop_gives_up_and_one_not_asked_runs_as_ever() {
+    // The linear car and a switching (skyhook) one: a stop requested before the run ends it
+    // at its first look; an untouched stop changes nothing, bit for bit.
+    use fullcar::analysis::{ComfortSettings, run, run_until};
+    use fullcar::model::{Control, ModelVariant, Vehicle};
+    use fullcar::numerics::{RunError, Stop};
+    use fullcar::road::RoadSpec;
+
+    for control in [Control::Passive, Control::Skyhook] {
+        let mut vehicle = Vehicle::default();
+        vehicle.nonlinear.control = control;
+        let spec = RoadSpec::default();
+        let settings = RunSettings::default();
+        let comfort = ComfortSettings::default();
+        let stop = Stop::default();
+        stop.request();
+        let stopped = run_until(
+            &vehicle,
+            ModelVariant::Energy,
+            &spec,
+            &settings,
+            &comfort,
+            &stop,
+        );
+        assert!(
+            matches!(
+                stopped,
+                Err(fullcar::analysis::AnalysisError::Run(RunError::Stopped))
+            ),
+            "{control:?}: {:?}",
+            stopped.err()
+        );
+        let untouched = Stop::default();
+        let a = run_until(
+            &vehicle,
+            ModelVariant::Energy,
+            &spec,
+            &settings,
+            &comfort,
+            &untouched,
+        )
+        .unwrap();
+        let b = run(&vehicle, ModelVariant::Energy, &spec, &settings, &comfort).unwrap();
+        assert_eq!(a.trajectory.states, b.trajectory.states, "{control:?}");
+        assert_eq!(a.trajectory.events, b.trajectory.events, "{control:?}");
+    }
+}

@@ -51,9 +51,12 @@ pub use optimise::{
 };
 pub use outputs::{
     Outputs, OutputsError, Peaks, Plan, PlanError, RunSummary, simulate_and_summarise,
+    simulate_and_summarise_until,
 };
 pub use peaks::{Peak, ResponsePeaks, peaks};
-pub use run::{AnalysisError, Run, RunWarning, run, sampling_warnings, track_width_warning};
+pub use run::{
+    AnalysisError, Run, RunWarning, run, run_until, sampling_warnings, track_width_warning,
+};
 pub use spectral::{
     RoadSpectrum, SpectralError, SpectralResponse, SpectralSettings, TrackSpectrum, response_psds,
     spectral_response, spectral_sweep,

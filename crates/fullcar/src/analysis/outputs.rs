@@ -399,7 +399,8 @@ impl Plan {
             };
             accumulator.observe(k, &sample);
         };
-        let (events, _) = run_system(system, road, settings, steps, false, &mut observe)?;
+        let stop = crate::numerics::Stop::default();
+        let (events, _) = run_system(system, road, settings, steps, false, &stop, &mut observe)?;
         if !finite {
             return Err(RunError::NotFinite);
         }
@@ -614,6 +615,25 @@ pub fn simulate_and_summarise(
     settings: &RunSettings,
     comfort: &ComfortSettings,
 ) -> Result<(Trajectory, RunSummary), super::run::AnalysisError> {
+    simulate_and_summarise_until(
+        car,
+        nonlinear,
+        road,
+        settings,
+        comfort,
+        &crate::numerics::Stop::default(),
+    )
+}
+
+/// The same, given up ([`crate::numerics::RunError::Stopped`]) soon after `stop` is requested.
+pub fn simulate_and_summarise_until(
+    car: &FullCar,
+    nonlinear: &Nonlinear,
+    road: &dyn Road,
+    settings: &RunSettings,
+    comfort: &ComfortSettings,
+    stop: &crate::numerics::Stop,
+) -> Result<(Trajectory, RunSummary), super::run::AnalysisError> {
     let car = &super::control::closed_loop(car, nonlinear)?;
     let plan = Plan::new(
         car,
@@ -624,7 +644,8 @@ pub fn simulate_and_summarise(
         settings.dt,
     )?;
     let elements = nonlinear.elements(car, &car.static_tyre_loads());
-    let trajectory = crate::numerics::simulate_nonlinear(car, &elements, road, settings)?;
+    let trajectory =
+        crate::numerics::simulate_nonlinear_until(car, &elements, road, settings, stop)?;
     let summary = plan.summarise(&trajectory);
     Ok((trajectory, summary))
 }

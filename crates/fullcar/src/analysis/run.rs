@@ -5,7 +5,7 @@
 use super::comfort::ComfortSettings;
 use super::control::{ActuatorMetrics, actuator_metrics, closed_loop};
 use super::modes::undamped_modes;
-use super::outputs::{RunSummary, simulate_and_summarise};
+use super::outputs::{RunSummary, simulate_and_summarise_until};
 use crate::model::{FullCar, ModelVariant, N_WHEELS, Vehicle};
 use crate::numerics::{RunSettings, Trajectory};
 use crate::road::{Road, RoadSpec};
@@ -247,14 +247,40 @@ pub fn run(
     settings: &RunSettings,
     comfort: &ComfortSettings,
 ) -> Result<Run, AnalysisError> {
+    run_until(
+        vehicle,
+        variant,
+        spec,
+        settings,
+        comfort,
+        &crate::numerics::Stop::default(),
+    )
+}
+
+/// The same, given up ([`crate::numerics::RunError::Stopped`]) soon after `stop` is requested
+/// (an interrupt: the Python binding's Ctrl-C).
+pub fn run_until(
+    vehicle: &Vehicle,
+    variant: ModelVariant,
+    spec: &RoadSpec,
+    settings: &RunSettings,
+    comfort: &ComfortSettings,
+    stop: &crate::numerics::Stop,
+) -> Result<Run, AnalysisError> {
     vehicle.validate()?;
     settings.steps()?;
     let passive = FullCar::with_variant(&vehicle.params, variant)?;
     let car = closed_loop(&passive, &vehicle.nonlinear)?;
     let covered = settings.speed.max(0.0) * settings.duration;
     let road = spec.build(car.wheelbase(), covered)?;
-    let (trajectory, summary) =
-        simulate_and_summarise(&car, &vehicle.nonlinear, road.as_ref(), settings, comfort)?;
+    let (trajectory, summary) = simulate_and_summarise_until(
+        &car,
+        &vehicle.nonlinear,
+        road.as_ref(),
+        settings,
+        comfort,
+        stop,
+    )?;
     // The elements as the trajectory recorded them: its corrections ψ are in their order.
     let actuators = actuator_metrics(&car, &vehicle.nonlinear, &trajectory.elements, &trajectory);
     let mut warnings = Vec::new();

@@ -2,6 +2,7 @@
 
 use nalgebra::SVector;
 
+use super::batch::Stop;
 use super::discretise::{Discrete, DiscretiseError, Method, SEAT_WEIGHTINGS};
 use super::pwl::{Event, EventTally, PwlModel, PwlStepper};
 use super::state_space::{Input, N_STATE, State};
@@ -77,6 +78,8 @@ pub enum RunError {
     Discretise(DiscretiseError),
     /// The response overflowed: some state is infinite or not a number by the end of the run.
     NotFinite,
+    /// A [`Stop`] was requested before the run's end (an interrupt).
+    Stopped,
 }
 
 impl RunError {
@@ -122,6 +125,7 @@ impl RunError {
                 words.assignment(Setting::Method, &"exact"),
                 words.name(Setting::Dt)
             ),
+            RunError::Stopped => "the run was stopped before its end (interrupted)".to_string(),
         }
     }
 }
@@ -274,27 +278,30 @@ pub fn step(discrete: &Discrete, x0: State, inputs: &[Input]) -> Vec<State> {
 /// Runs `system` from rest over `road` for `steps` steps: the linear car on its one exact map
 /// (or the chosen method), the piecewise-linear car stepped exactly between events (the exact
 /// method only). `observe` sees every sample; returns the events, located on the exact flow
-/// (every one if `log`, else only their tally), and the distinct modes met.
+/// (every one if `log`, else only their tally), and the distinct modes met; or
+/// [`RunError::Stopped`] soon after `stop` is requested.
 pub fn run_system(
     system: &System,
     road: &dyn Road,
     settings: &RunSettings,
     steps: usize,
     log: bool,
+    stop: &Stop,
     observe: &mut dyn FnMut(usize, &Input, &[f64]),
 ) -> Result<(RunEvents, usize), RunError> {
     let end = steps as f64 * settings.dt;
     if system.nonlinear().is_empty() {
         let discrete = Discrete::new(system, settings.dt, settings.method)?;
         let mut stepper = LinearStepper::new(&discrete);
-        run_from_rest(
-            &mut stepper,
+        let driven = Drive {
             road,
-            settings.speed,
-            settings.dt,
+            speed: settings.speed,
+            dt: settings.dt,
             steps,
-            observe,
-        );
+        };
+        if !run_from_rest(&mut stepper, &driven, stop, observe) {
+            return Err(RunError::Stopped);
+        }
         return Ok((RunEvents::none(end), 1));
     }
     if settings.method != Method::Exact {
@@ -306,14 +313,15 @@ pub fn run_system(
     } else {
         PwlStepper::tallying(model, end)
     };
-    run_from_rest(
-        &mut stepper,
+    let driven = Drive {
         road,
-        settings.speed,
-        settings.dt,
+        speed: settings.speed,
+        dt: settings.dt,
         steps,
-        observe,
-    );
+    };
+    if !run_from_rest(&mut stepper, &driven, stop, observe) {
+        return Err(RunError::Stopped);
+    }
     let modes = stepper.modes().len();
     let tally = stepper.tally().clone();
     let log = if log {
@@ -342,16 +350,37 @@ impl RunEvents {
     }
 }
 
-/// Runs from rest (every state zero: static equilibrium) over `steps` steps of `dt` at `speed`,
-/// handing each sample `k` to `observe` with its road heights and state.
+/// What a run drives over: `steps` steps of `dt` (s) at `speed` (m/s) on `road`.
+#[derive(Clone, Copy)]
+pub struct Drive<'a> {
+    /// The road.
+    pub road: &'a dyn Road,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Step, s.
+    pub dt: f64,
+    /// Number of steps; the run has `steps + 1` samples.
+    pub steps: usize,
+}
+
+/// Steps of a single run between two looks at its [`Stop`]: well under a millisecond.
+const STOP_EVERY: usize = 1024;
+
+/// Runs from rest (every state zero: static equilibrium) over the drive, handing each sample
+/// `k` to `observe` with its road heights and state; `false` if `stop` was requested first
+/// (looked at every [`STOP_EVERY`] steps).
 pub fn run_from_rest(
     stepper: &mut dyn Stepper,
-    road: &dyn Road,
-    speed: f64,
-    dt: f64,
-    steps: usize,
+    drive: &Drive<'_>,
+    stop: &Stop,
     observe: &mut dyn FnMut(usize, &Input, &[f64]),
-) {
+) -> bool {
+    let Drive {
+        road,
+        speed,
+        dt,
+        steps,
+    } = *drive;
     let mut x = vec![0.0; stepper.order()];
     let mut u = Input::from(road.heights(0.0));
     for k in 0..=steps {
@@ -359,10 +388,14 @@ pub fn run_from_rest(
         if k == steps {
             break;
         }
+        if k % STOP_EVERY == 0 && stop.requested() {
+            return false;
+        }
         let next = Input::from(road.heights(speed * ((k + 1) as f64 * dt)));
         stepper.step(&mut x, &u, &next);
         u = next;
     }
+    true
 }
 
 /// Runs the car over the road from rest at static equilibrium (`x = 0`) and records every
@@ -387,6 +420,17 @@ pub fn simulate_nonlinear(
     elements: &[NonlinearElement],
     road: &dyn Road,
     settings: &RunSettings,
+) -> Result<Trajectory, RunError> {
+    simulate_nonlinear_until(car, elements, road, settings, &Stop::default())
+}
+
+/// The same, given up with [`RunError::Stopped`] soon after `stop` is requested.
+pub fn simulate_nonlinear_until(
+    car: &FullCar,
+    elements: &[NonlinearElement],
+    road: &dyn Road,
+    settings: &RunSettings,
+    stop: &Stop,
 ) -> Result<Trajectory, RunError> {
     let steps = settings.steps()?;
     let weighted: Vec<Signal> = SEAT_WEIGHTINGS
@@ -434,9 +478,15 @@ pub fn simulate_nonlinear(
         trajectory.inputs.push(*u);
         trajectory.states.push(state);
     };
-    let (events, modes) = run_system(&system, road, settings, steps, true, &mut |_, u, x| {
-        record(u, x)
-    })?;
+    let (events, modes) = run_system(
+        &system,
+        road,
+        settings,
+        steps,
+        true,
+        stop,
+        &mut |_, u, x| record(u, x),
+    )?;
     trajectory.events = events.log.len();
     trajectory.event_log = events.log;
     trajectory.modes = modes;
