@@ -31,7 +31,11 @@ cli_sweep = best(
     7,
 )
 run = best(lambda: fullcar.simulate(car), 30)
+short = fullcar.Car()
+loop = best(lambda: [fullcar.simulate(short, duration=0.5) for _ in range(1000)], 3)
 print(f"cores: {os.cpu_count()}")
 print(f"471-speed sweep, every output: Python best {py_sweep[0]*1e3:.0f} ms (median {py_sweep[1]*1e3:.0f}), "
       f"CLI best {cli_sweep[0]*1e3:.0f} ms (median {cli_sweep[1]*1e3:.0f}, process start included)")
 print(f"one paper run (6,251 samples, metrics, DataFrame-ready arrays): best {run[0]*1e3:.2f} ms, median {run[1]*1e3:.2f} ms")
+print(f"1000 short runs (0.5 s, 501 samples each) in a loop: best {loop[0]:.2f} s, median {loop[1]:.2f} s "
+      f"(the core's own: cargo bench -p fullcar --bench simulate short_run_as_python_gets_it, times 1000)")

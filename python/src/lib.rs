@@ -535,37 +535,44 @@ fn simulate<'py>(
         dt,
         method: self::method(method)?,
     };
-    settings.steps().map_err(python_error)?;
+    let steps = settings.steps().map_err(python_error)?;
     let variant = variant(model)?;
     let spec = road_spec(road)?;
     let comfort = ComfortSettings { k_z, k_y, window };
-    let (columns, data, metrics, events, modes, warnings) = py
-        .detach(|| -> Result<_, Error> {
-            let run = fullcar::analysis::run(&vehicle, variant, &spec, &settings, &comfort)?;
-            let history = TimeHistory::new(&run.car, &run.trajectory);
-            let columns = history.columns();
-            let mut data = Vec::with_capacity(history.len() * columns.len());
-            let mut row = Vec::new();
-            for k in 0..history.len() {
-                history.row(k, &mut row);
-                data.extend_from_slice(&row);
-            }
-            let mut metrics = run.summary.columns();
-            if let Some(actuators) = &run.actuators {
-                metrics.extend(ActuatorMetrics::columns(actuators));
-            }
-            let warnings: Vec<String> =
-                run.warnings.iter().map(|w| w.describe(&Keywords)).collect();
-            Ok((
-                columns,
-                data,
-                metrics,
-                run.trajectory.events,
-                run.trajectory.modes,
-                warnings,
-            ))
-        })
-        .map_err(python_error)?;
+    let work = |stop: &Stop| -> Result<_, Error> {
+        let run =
+            fullcar::analysis::run_until(&vehicle, variant, &spec, &settings, &comfort, stop)?;
+        let history = TimeHistory::new(&run.car, &run.trajectory);
+        let columns = history.columns();
+        let mut data = Vec::with_capacity(history.len() * columns.len());
+        let mut row = Vec::new();
+        for k in 0..history.len() {
+            history.row(k, &mut row);
+            data.extend_from_slice(&row);
+        }
+        let mut metrics = run.summary.columns();
+        if let Some(actuators) = &run.actuators {
+            metrics.extend(ActuatorMetrics::columns(actuators));
+        }
+        let warnings: Vec<String> = run.warnings.iter().map(|w| w.describe(&Keywords)).collect();
+        Ok((
+            columns,
+            data,
+            metrics,
+            run.trajectory.events,
+            run.trajectory.modes,
+            warnings,
+        ))
+    };
+    // A short run is over before an interrupt could matter (Python sees it when the call
+    // returns): run here, sparing the worker thread's half a millisecond; a long one is
+    // interruptible.
+    let (columns, data, metrics, events, modes, warnings) = if steps <= INLINE_STEPS {
+        py.detach(|| work(&Stop::default()))
+    } else {
+        interruptible(py, work)?
+    }
+    .map_err(python_error)?;
     let rows = data.len() / columns.len().max(1);
     let width = columns.len();
     let array: Bound<'py, PyArray2<f64>> = data.into_pyarray(py).reshape([rows, width])?;
@@ -575,6 +582,10 @@ fn simulate<'py>(
     }
     (columns, array, metrics_dict, events, modes, warnings).into_pyobject(py)
 }
+
+/// The most steps a `simulate` runs without a worker thread to interrupt it: tens of
+/// milliseconds of work (0.9 ms for the paper's car over 500 steps).
+const INLINE_STEPS: usize = 20_000;
 
 /// A sweep's columns and its rows (none when only checked).
 type SweepTable<'py> = (Vec<String>, Option<Bound<'py, PyArray2<f64>>>);

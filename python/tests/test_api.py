@@ -264,6 +264,26 @@ def test_ctrl_c_stops_a_sweep_within_a_fraction_of_a_second(name, values):
     assert fullcar.sweep(fullcar.Car(), "speed", [10.0], outputs="peaks").shape == (1, 29)
 
 
+def test_ctrl_c_stops_a_long_simulate_within_a_fraction_of_a_second():
+    # A skyhook run over 600 s of a class D road at 5 m/s takes about 3.5 s here (176 000
+    # switches): a SIGINT after 0.3 s must raise KeyboardInterrupt well before it could end.
+    import os
+    import signal
+
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            fullcar.simulate(fullcar.Car(control="skyhook"), speed=5.0, duration=600.0,
+                             road=roads.iso8608(cls="D", seed=1))
+    finally:
+        timer.cancel()
+    elapsed = time.perf_counter() - start
+    assert elapsed < 1.0, f"interrupted after {elapsed:.2f} s"
+    assert len(fullcar.simulate(fullcar.Car(), duration=0.1)) == 101
+
+
 def test_a_sweep_runs_on_the_threads_asked_for_with_the_same_result():
     speeds = [5.0 + k for k in range(20)]
     every = fullcar.sweep(fullcar.Car(), "speed", speeds, outputs="peaks")

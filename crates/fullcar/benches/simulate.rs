@@ -43,6 +43,39 @@ fn paper_run_with_summary(bencher: divan::Bencher) {
     });
 }
 
+/// A short run (0.5 s, 501 samples) as the Python binding's `simulate` makes it: the
+/// vehicle checked, the road built, the run with its summary, and the time history laid out as
+/// the array Python gets. Against `python/benchmarks/bench.py`'s loop of 1000 of them.
+#[divan::bench]
+fn short_run_as_python_gets_it(bencher: divan::Bencher) {
+    let vehicle = fullcar::model::Vehicle::default();
+    let settings = RunSettings {
+        duration: 0.5,
+        ..RunSettings::default()
+    };
+    let spec = fullcar::road::RoadSpec::default();
+    let comfort = ComfortSettings::default();
+    bencher.bench(|| {
+        let run = fullcar::analysis::run(
+            divan::black_box(&vehicle),
+            fullcar::model::ModelVariant::Energy,
+            &spec,
+            &settings,
+            &comfort,
+        )
+        .unwrap();
+        let history = fullcar::analysis::TimeHistory::new(&run.car, &run.trajectory);
+        let columns = history.columns();
+        let mut data = Vec::with_capacity(history.len() * columns.len());
+        let mut row = Vec::new();
+        for k in 0..history.len() {
+            history.row(k, &mut row);
+            data.extend_from_slice(&row);
+        }
+        (data, run.summary.columns())
+    });
+}
+
 /// The first-order-hold discretisation alone: one matrix exponential of the car with its two
 /// seat filters (50 states).
 #[divan::bench]
