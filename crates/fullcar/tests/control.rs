@@ -604,3 +604,52 @@ fn lqr_with_no_weight_on_the_outputs_is_the_passive_car() {
     .unwrap();
     assert!(worst_relative(&passive, &active) > 1e-2);
 }
+
+#[test]
+fn a_skyhook_car_at_rest_keeps_drifting_at_its_constant_velocity() {
+    // Long after the paper's road, the car's only motion is the rounding-level lateral drift,
+    // a free rigid-body mode: constant velocity, position growing linearly. The semi-active
+    // dampers switch on rounding noise there, up to the most events a step may hold; such a
+    // step must still end at the step's end. (It used to stop at its last switch: from about
+    // 400 s the state froze and every step spent its 64 events.)
+    use fullcar::analysis::{ComfortSettings, run};
+    use fullcar::model::{ModelVariant, Vehicle};
+    use fullcar::road::RoadSpec;
+
+    let mut vehicle = Vehicle::default();
+    vehicle.nonlinear.control = Control::Skyhook;
+    let settings = RunSettings {
+        duration: 500.0,
+        ..RunSettings::default()
+    };
+    let run = run(
+        &vehicle,
+        ModelVariant::Energy,
+        &RoadSpec::default(),
+        &settings,
+        &ComfortSettings::default(),
+    )
+    .unwrap();
+    let states = &run.trajectory.states;
+    let lateral = 10; // r_w1y
+    let velocity = 14 + lateral;
+    let (a, b) = (450_000, 499_000);
+    let v = states[a][velocity];
+    assert!(
+        v != 0.0 && (states[b][velocity] - v).abs() <= 1e-6 * v.abs(),
+        "{v:e}"
+    );
+    // 49 s at that velocity, to a part in 10⁴ (the velocity is constant to rounding).
+    let moved = states[b][lateral] - states[a][lateral];
+    let expected = 49.0 * v;
+    assert!(
+        (moved - expected).abs() <= 1e-4 * expected.abs(),
+        "moved {moved:e}, expected {expected:e}"
+    );
+    // The switches stay a few hundred a second at most (it was 18 000 a second).
+    assert!(
+        run.trajectory.events < 200 * 500,
+        "{} events",
+        run.trajectory.events
+    );
+}

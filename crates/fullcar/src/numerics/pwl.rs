@@ -613,6 +613,7 @@ impl<'a> PwlModel<'a> {
         end.resize(self.n, 0.0);
         // The end given holds for the mode the step starts in only.
         let mut mapped = mapped;
+        let mut finished = false;
         for _ in 0..=MAX_EVENTS_PER_STEP {
             let remaining = dt - t;
             let u_t: Input = u0 + slope * t;
@@ -643,6 +644,7 @@ impl<'a> PwlModel<'a> {
             }));
             if candidates.is_empty() {
                 std::mem::swap(state, end);
+                finished = true;
                 break;
             }
             if !flowing {
@@ -665,14 +667,26 @@ impl<'a> PwlModel<'a> {
                     });
                     mode[element] = segment;
                     if t >= dt {
+                        finished = true;
                         break;
                     }
                 }
                 None => {
                     std::mem::swap(state, end);
+                    finished = true;
                     break;
                 }
             }
+        }
+        if !finished {
+            // Past the most events a step may hold, the rest of the step is its last mode's
+            // flow, unchecked: the state is the step's end, not where the last switch was.
+            let remaining = dt - t;
+            let u_t: Input = u0 + slope * t;
+            let map = cache.get(self, mode);
+            flow.follow(&map, state, &u_t, &slope, remaining);
+            flow.at(remaining, end);
+            std::mem::swap(state, end);
         }
         x.copy_from_slice(state);
         cache.scratch = scratch;
