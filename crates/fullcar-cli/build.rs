@@ -3,7 +3,9 @@
 //! it. The library is built by a nested cargo into this build's own directory (the outer
 //! build holds its target directory's lock), in release, from the workspace's lock file.
 //! Debug builds (the tests) skip it: `fullcar fmu` then reads the library cargo builds beside
-//! the executable. `FULLCAR_NO_EMBED=1` skips it in release too.
+//! the executable. `FULLCAR_NO_EMBED=1` skips it in release too. `FULLCAR_FMI_LINKER=PATH`
+//! links the library with that linker (`python/tools/zig-cc`: against glibc 2.17, so that the
+//! FMU loads on older Linux than the build machine's).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -13,6 +15,7 @@ fn main() {
     let fmi = manifest.join("../fullcar-fmi");
     println!("cargo::rustc-check-cfg=cfg(embedded_fmi)");
     println!("cargo:rerun-if-env-changed=FULLCAR_NO_EMBED");
+    println!("cargo:rerun-if-env-changed=FULLCAR_FMI_LINKER");
     println!("cargo:rerun-if-changed=build.rs");
     let release = std::env::var("PROFILE").is_ok_and(|p| p == "release");
     let skip = std::env::var_os("FULLCAR_NO_EMBED").is_some_and(|v| v == "1");
@@ -30,7 +33,16 @@ fn main() {
     let out = PathBuf::from(std::env::var_os("OUT_DIR").unwrap_or_default());
     let target = out.join("fmi-target");
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(cargo)
+    let mut nested = Command::new(cargo);
+    if let Some(linker) = std::env::var_os("FULLCAR_FMI_LINKER") {
+        let target = std::env::var("TARGET").unwrap_or_default();
+        let variable = format!(
+            "CARGO_TARGET_{}_LINKER",
+            target.to_uppercase().replace(['-', '.'], "_")
+        );
+        nested.env(variable, linker);
+    }
+    let status = nested
         .args([
             "build",
             "--release",

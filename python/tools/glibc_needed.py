@@ -1,7 +1,8 @@
-"""The newest glibc symbol version each shared library in a wheel (or a shared library given
-directly) needs, read with ``objdump -T``; exits 1 if any needs more than ``--max``.
+"""The newest glibc symbol version each shared library in a wheel or an FMU (or a shared
+library given directly) needs, read with ``objdump -T``; exits 1 if any needs more than
+``--max``.
 
-    python python/tools/glibc_needed.py --max 2.17 dist/fullcar-*.whl
+    python python/tools/glibc_needed.py --max 2.17 dist/fullcar-*.whl car.fmu
 """
 
 import argparse
@@ -20,14 +21,15 @@ def versions(library: Path) -> set:
 
 
 def libraries(path: Path, scratch: Path) -> list:
-    """The shared libraries in ``path``: a wheel's, extracted into ``scratch``, or ``path``."""
-    if path.suffix != ".whl":
+    """The shared libraries in ``path``: a wheel's or an FMU's (both zip archives), extracted
+    into ``scratch``, or ``path``."""
+    if path.suffix not in (".whl", ".fmu"):
         return [path]
-    with zipfile.ZipFile(path) as wheel:
-        names = [n for n in wheel.namelist() if n.endswith(".so") or ".so." in n]
+    with zipfile.ZipFile(path) as archive:
+        names = [n for n in archive.namelist() if n.endswith(".so") or ".so." in n]
         for name in names:
-            wheel.extract(name, scratch)
-    return [scratch / n for n in names]
+            archive.extract(name, scratch / path.name)
+    return [scratch / path.name / n for n in names]
 
 
 def main() -> int:
