@@ -22,7 +22,12 @@ Dask workers' threads and processes are the parallelism (with one worker process
 
 from __future__ import annotations
 
-from typing import Any, Iterable, List
+from typing import TYPE_CHECKING, Any, Iterable, List
+
+if TYPE_CHECKING:
+    import pandas
+
+    import fullcar
 
 __all__ = ["sweep", "chunks"]
 
@@ -48,11 +53,43 @@ def _run_chunk(car, name, values, options, road, version):
 
 
 def sweep(
-    client: Any, car, name: str, values: Iterable[float], chunk: int = 64, threads: int = 1, **options
-):
-    """The sweep of :func:`fullcar.sweep` (same ``options``), its values run in chunks of
-    ``chunk`` on the workers of the Dask ``client``, each on ``threads`` threads; returns the
-    same DataFrame, in order."""
+    client: Any,
+    car: "fullcar.Car",
+    name: str,
+    values: Iterable[float],
+    chunk: int = 64,
+    threads: int = 1,
+    **options: Any,
+) -> "pandas.DataFrame":
+    """The sweep of :func:`fullcar.sweep`, its values run in chunks on a Dask cluster.
+
+    Parameters
+    ----------
+    client : distributed.Client
+        The cluster's client.
+    car, name, values
+        As for :func:`fullcar.sweep`: the car, what is swept and its values.
+    chunk : int
+        The most values one task runs (default 64): one batched sweep each.
+    threads : int
+        Threads of each task's sweep (default 1: the workers are the parallelism).
+    **options
+        Any other keyword of :func:`fullcar.sweep` (``speed``, ``road``, ``outputs``, …); a
+        road is scattered to the workers once.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The same frame as ``fullcar.sweep(car, name, values, **options)``, in the order of
+        the values.
+
+    Raises
+    ------
+    ValueError, TypeError
+        A bad value or setting, found on the client before any task is sent.
+    RuntimeError
+        A worker runs another version of fullcar than the client.
+    """
     import pandas as pd
 
     import fullcar

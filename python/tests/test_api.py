@@ -393,3 +393,27 @@ def test_results_go_to_xarray_and_plot():
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+def test_every_public_object_pickles():
+    # What a user may hand to Dask, joblib or multiprocessing comes back the same.
+    car = fullcar.Car(m_c=500.0, contact="unilateral", control="skyhook")
+    run = fullcar.simulate(car, duration=0.3, road=roads.bump(height=0.08))
+    h = fullcar.frf(fullcar.Car(), ["a_wz", "tyre_load_w1"], ["r_1", "paper-road"], [1.0, 3.0], speed=10.0)
+    d = np.linspace(0.0, 10.0, 11)
+    road_list = [roads.paper_sine(amplitude=0.05), roads.bump(height=0.08, side="left"), roads.step(height=-0.03),
+                 roads.pothole(depth=0.04), roads.iso8608(cls="C", seed=7), roads.measured(d, 0.01 * d, -0.01 * d)]
+    for obj in [car, *road_list]:
+        assert pickle.loads(pickle.dumps(obj)) == obj, obj
+    again = pickle.loads(pickle.dumps(run))
+    np.testing.assert_array_equal(again.data, run.data)
+    assert (again.columns, again.metrics, again.events) == (run.columns, run.metrics, run.events)
+    np.testing.assert_array_equal(again.q["r_dz"], run.q["r_dz"])
+    back = pickle.loads(pickle.dumps(h))
+    np.testing.assert_array_equal(back.response, h.response)
+    assert (back.outputs, back.inputs, back.hz) == (h.outputs, h.inputs, h.hz)
+    ss = pickle.loads(pickle.dumps(fullcar.state_space(car.with_(contact="linear", control="passive"))))
+    assert ss.inputs == ["r_1", "r_2", "r_3", "r_4"]
+    for frame in [fullcar.sweep(fullcar.Car(), "speed", [10.0, 20.0], outputs="peaks"), fullcar.modes(fullcar.Car()),
+                  fullcar.parameters(), run.to_pandas()]:
+        assert pickle.loads(pickle.dumps(frame)).equals(frame)
