@@ -368,7 +368,7 @@ const STOP_EVERY: usize = 1024;
 
 /// Runs from rest (every state zero: static equilibrium) over the drive, handing each sample
 /// `k` to `observe` with its road heights and state; `false` if `stop` was requested first
-/// (looked at every [`STOP_EVERY`] steps).
+/// (looked at every 1024 steps).
 pub fn run_from_rest(
     stepper: &mut dyn Stepper,
     drive: &Drive<'_>,
