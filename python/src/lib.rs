@@ -288,7 +288,7 @@ impl Car {
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let dict = PyDict::new(py);
         for entry in settings::entries() {
-            if entry.setting.section == settings::Section::Paper {
+            if entry.setting.is_parameter() {
                 continue;
             }
             match entry.given(&self.vehicle) {

@@ -417,3 +417,32 @@ def test_every_public_object_pickles():
     for frame in [fullcar.sweep(fullcar.Car(), "speed", [10.0, 20.0], outputs="peaks"), fullcar.modes(fullcar.Car()),
                   fullcar.parameters(), run.to_pandas()]:
         assert pickle.loads(pickle.dumps(frame)).equals(frame)
+
+
+def test_anti_roll_bars_act_through_every_face():
+    # A bar given as a keyword, in a parameter file or by pickling is the same car, and it
+    # stiffens the roll mode; none (the default) is the paper's car.
+    barred = fullcar.Car(k_arb_front=20000.0, k_arb_rear=20000.0)
+    assert barred.params["k_arb_front"] == 20000.0 and fullcar.Car().params["k_arb_rear"] == 0.0
+    assert fullcar.Car.from_toml_string(barred.to_toml()) == barred
+    assert pickle.loads(pickle.dumps(barred)) == barred
+    def roll(car):
+        frame = fullcar.modes(car)
+        undamped = frame[frame.kind == "undamped"]
+        return float(undamped[undamped.label.str.startswith("body roll")].frequency_hz.iloc[0])
+    assert roll(barred) > 1.3 * roll(fullcar.Car())
+    np.testing.assert_array_equal(fullcar.simulate(fullcar.Car(k_arb_front=0.0), duration=1.0).data,
+                                  fullcar.simulate(fullcar.Car(), duration=1.0).data)
+    with pytest.raises(ValueError, match="k_arb_front"):
+        fullcar.Car(k_arb_front=-1.0)
+
+
+def test_axle_groups_set_one_axles_two_corners():
+    car = fullcar.Car(k_wz=20000.0, k_wz_front=30000.0, k_w2z=31000.0, c_wz_rear=1500.0)
+    assert [car.params[f"k_w{i}z"] for i in range(1, 5)] == [30000.0, 31000.0, 20000.0, 20000.0]
+    assert [car.params[f"c_w{i}z"] for i in range(1, 5)] == [1000.0, 1000.0, 1500.0, 1500.0]
+    sky = fullcar.Car(control="skyhook", c_wz_hook_rear=5000.0)
+    hooks = {k: v for k, v in sky.settings.items() if k.endswith("_hook")}
+    assert hooks == {"c_w3z_hook": 5000.0, "c_w4z_hook": 5000.0}
+    frame = fullcar.sweep(fullcar.Car(), "k_wz_rear", [20000.0, 30000.0], outputs="peaks")
+    assert list(frame["k_wz_rear"]) == [20000.0, 30000.0]

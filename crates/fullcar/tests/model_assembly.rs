@@ -151,3 +151,95 @@ fn the_exported_matrices_are_the_model_s_state_space() {
         }
     }
 }
+
+#[test]
+fn an_anti_roll_bar_is_a_spring_on_the_difference_of_its_axles_deflections() {
+    // K gains k g gᵀ per bar, g the left corner's suspension deflection minus the right's:
+    // r_w(right)z − r_w(left)z + (c + d) θ_cx. Each entry worked by hand from that.
+    use fullcar::model::{Coordinate, FullCar, Params};
+    let plain = FullCar::new(&Params::default()).unwrap();
+    let mut p = Params::default();
+    let (k_f, k_r) = (20_000.0, 12_000.0);
+    p.set("k_arb_front", k_f).unwrap();
+    p.set("k_arb_rear", k_r).unwrap();
+    let barred = FullCar::new(&p).unwrap();
+    let delta = barred.stiffness() - plain.stiffness();
+    let track = p.c + p.d;
+    let i = |q: Coordinate| q.index();
+    let (w1, w2, w3, w4, roll) = (
+        i(Coordinate::r_w1z),
+        i(Coordinate::r_w2z),
+        i(Coordinate::r_w3z),
+        i(Coordinate::r_w4z),
+        i(Coordinate::theta_cx),
+    );
+    let mut expected = nalgebra::SMatrix::<f64, 14, 14>::zeros();
+    for (k, right, left) in [(k_f, w1, w2), (k_r, w3, w4)] {
+        expected[(right, right)] += k;
+        expected[(left, left)] += k;
+        expected[(right, left)] -= k;
+        expected[(left, right)] -= k;
+        expected[(right, roll)] += k * track;
+        expected[(roll, right)] += k * track;
+        expected[(left, roll)] -= k * track;
+        expected[(roll, left)] -= k * track;
+        expected[(roll, roll)] += k * track * track;
+    }
+    // The sums k g gᵀ are rounded once per element (entries up to 1.5e5 N/m).
+    assert!(
+        (delta - expected).abs().max() < 1e-9,
+        "{}",
+        (delta - expected).abs().max()
+    );
+    // Mass, damping and the road's input are untouched, bit for bit; so is the car with bars
+    // of zero stiffness, which are no elements at all.
+    assert_eq!(barred.mass(), plain.mass());
+    assert_eq!(barred.damping(), plain.damping());
+    assert_eq!(barred.road_input(), plain.road_input());
+    let mut zero = Params::default();
+    zero.set("k_arb_front", 0.0).unwrap();
+    zero.set("k_arb_rear", 0.0).unwrap();
+    let zero = FullCar::new(&zero).unwrap();
+    assert_eq!(zero.stiffness(), plain.stiffness());
+    assert_eq!(zero.elements(), plain.elements());
+}
+
+#[test]
+fn anti_roll_bars_stiffen_the_roll_mode_and_leave_bounce_and_pitch_where_they_were() {
+    // A car symmetric left to right (the seat on the centre line): bounce and pitch deflect the
+    // two corners of an axle alike, so the bars do not bend and those modes keep their
+    // frequencies to the eigensolver's rounding; the body's roll mode stiffens.
+    use fullcar::analysis::undamped_modes;
+    use fullcar::model::{Coordinate, FullCar, Params};
+    let mut p = Params::default();
+    p.set("f", 0.0).unwrap();
+    let plain = FullCar::new(&p).unwrap();
+    p.set("k_arb_front", 20_000.0).unwrap();
+    p.set("k_arb_rear", 20_000.0).unwrap();
+    let barred = FullCar::new(&p).unwrap();
+    let mode_of = |car: &FullCar, q: Coordinate| {
+        undamped_modes(car)
+            .into_iter()
+            .max_by(|a, b| a.shares[q.index()].total_cmp(&b.shares[q.index()]))
+            .unwrap()
+            .frequency_hz
+    };
+    for q in [Coordinate::r_cz, Coordinate::theta_cy] {
+        let (before, after) = (mode_of(&plain, q), mode_of(&barred, q));
+        assert!(
+            (after - before).abs() <= 1e-9 * before,
+            "{q:?}: {before} Hz → {after} Hz"
+        );
+    }
+    let (before, after) = (
+        mode_of(&plain, Coordinate::theta_cx),
+        mode_of(&barred, Coordinate::theta_cx),
+    );
+    // The bars add (k_f + k_r)(c + d)² = 90 000 N·m/rad to the springs' 56 250: the body's roll
+    // frequency rises by well over a quarter (less than √(146 250 / 56 250) = 1.61, as the
+    // tyres are in series and roll couples with the lateral motion).
+    assert!(
+        after > 1.25 * before && after < 1.61 * before,
+        "roll {before} Hz → {after} Hz"
+    );
+}

@@ -133,7 +133,7 @@ fn set_help() -> String {
         .map(|s| s.name.replacen("wn", "w", 1))
         .collect();
     format!(
-        "Override one setting, SI units: a Table 1 parameter, a group of four wheels ({}), or a setting beyond the paper ({}), each per corner too (k_w1z_stop, alpha_w3z, …); words as control=skyhook; repeatable, groups before single corners, applied after --config. Names, units and defaults: `fullcar params --list`",
+        "Override one setting, SI units: a Table 1 parameter, a group of four wheels ({}), or a setting beyond the paper ({}), each per corner too (k_w1z_stop, alpha_w3z, …) and per axle with _front or _rear (k_wz_front: wheels 1 and 2, c_wz_min_rear: 3 and 4); words as control=skyhook; repeatable, groups before axles before single corners, applied after --config. Names, units and defaults: `fullcar params --list`",
         paper.join(", "),
         beyond.join(", ")
     )

@@ -50,7 +50,11 @@ pub fn run(args: &ParamsArgs) -> anyhow::Result<()> {
             writeln!(out, "{:<18} {:<8} {}", setting.name, unit, setting.doc)?;
         }
         let paper = fullcar::model::settings::paper_groups();
-        writeln!(out, "# groups (set all four wheels): {}", paper.join(", "))?;
+        writeln!(
+            out,
+            "# groups (set all four wheels): {}; every group with _front or _rear sets one axle's two (k_wz_front: wheels 1 and 2, k_wz_rear: 3 and 4)",
+            paper.join(", ")
+        )?;
         return Ok(());
     }
     let vehicle = args.model.vehicle()?;

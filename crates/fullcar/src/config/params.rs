@@ -107,7 +107,7 @@ pub fn vehicle_to_toml(vehicle: &Vehicle) -> String {
     };
     for entry in settings::entries() {
         let setting = entry.setting;
-        if setting.section == Section::Paper {
+        if setting.is_parameter() {
             continue;
         }
         if setting.section != section {
@@ -142,7 +142,12 @@ pub fn params_to_toml(params: &Params) -> String {
     let mut text = String::from(
         "# fullcar parameters, SI units. Load with `fullcar simulate --config FILE`.\n",
     );
+    let mut origin = crate::model::Origin::Paper;
     for info in PARAMETERS {
+        if info.origin != origin {
+            origin = info.origin;
+            let _ = write!(text, "\n# {} (docs/model.md)\n", Section::Bars.title());
+        }
         let value = params.get(info.name).unwrap_or(f64::NAN);
         let _ = writeln!(text, "{} = {:?}  # {}", info.name, value, info.description);
     }

@@ -264,5 +264,28 @@ pub fn paper_elements(p: &Params) -> Vec<ForceElement> {
             Some(wheel),
         ));
     }
+    // Anti-roll bars, only where given (a bar of zero stiffness is no element, so that the
+    // paper's car is assembled exactly as before): each a spring on the difference of its
+    // axle's suspension deflections, left minus right. With the deflections above that is
+    // `r_w(right)z − r_w(left)z + (c + d) θ_cx`: the wheels' part and the body's roll; bounce
+    // and pitch, which deflect both corners alike, do not bend it.
+    for (name, right, left) in [("k_arb_front", 0, 1), ("k_arb_rear", 2, 3)] {
+        if p.get(name).is_some_and(|k| k != 0.0) {
+            let axle = if right == 0 { "front" } else { "rear" };
+            elements.push(element(
+                p,
+                format!("anti-roll bar, {axle}"),
+                name,
+                None,
+                &[
+                    (Coordinate::WHEEL_Z[right], 1.0, None),
+                    (Coordinate::WHEEL_Z[left], -1.0, None),
+                    (theta_cx, 1.0, Some(Lever::C)),
+                    (theta_cx, 1.0, Some(Lever::D)),
+                ],
+                None,
+            ));
+        }
+    }
     elements
 }

@@ -19,6 +19,6 @@ pub use nonlinear::{
     Nonlinear, NonlinearElement, PassiveDamper, PiecewiseLinear, SemiActive, SemiActiveSettings,
 };
 pub use params::{
-    GROUPS, PARAMETERS, ParamError, ParamInfo, ParamKind, Params, Vehicle, param_info,
+    GROUPS, Origin, PARAMETERS, ParamError, ParamInfo, ParamKind, Params, Vehicle, param_info,
 };
 pub use settings::Value;

@@ -73,8 +73,19 @@ pub struct ParamInfo {
     pub name: &'static str,
     /// What kind of quantity it is.
     pub kind: ParamKind,
+    /// Whether the paper has it.
+    pub origin: Origin,
     /// One line saying what it is.
     pub description: &'static str,
+}
+
+/// Where a parameter comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Origin {
+    /// The paper's model (Table 1, and the seat's lever `h` it leaves out).
+    Paper,
+    /// An element beyond the paper's, absent at its default (an anti-roll bar).
+    Beyond,
 }
 
 /// Why a parameter could not be set or is not allowed.
@@ -241,7 +252,7 @@ fn suggestion_text(suggestion: &Option<&'static str>) -> String {
 /// Declares the parameter struct, its defaults and its name table from one list, so that a
 /// name, a field and a default can never drift apart.
 macro_rules! parameters {
-    ($( $name:ident : $kind:ident = $default:expr, $description:literal; )*) => {
+    ($( $name:ident : $kind:ident = $default:expr, $origin:ident, $description:literal; )*) => {
         /// The physical parameters of the 14-DOF full car model, in SI units.
         ///
         /// Field names are the paper's symbols. Wheels are numbered 1 right front, 2 left
@@ -263,7 +274,7 @@ macro_rules! parameters {
 
         /// Every parameter, in the order `fullcar params` prints them.
         pub const PARAMETERS: &[ParamInfo] = &[
-            $( ParamInfo { name: stringify!($name), kind: ParamKind::$kind, description: $description }, )*
+            $( ParamInfo { name: stringify!($name), kind: ParamKind::$kind, origin: Origin::$origin, description: $description }, )*
         ];
 
         impl Params {
@@ -286,42 +297,44 @@ macro_rules! parameters {
 }
 
 parameters! {
-    m_d: Mass = 100.0, "Passenger (seat) mass `m_d`, kg. Table 1: 100 kg.";
-    m_c: Mass = 2000.0, "Car body mass `m_c`, kg. Table 1: 2000 kg.";
-    m_w: Mass = 45.0, "Mass of each wheel `m_w`, kg. Table 1: 45 kg.";
-    I_cy: Inertia = 1500.0, "Body pitch inertia `I_cy`, kg·m². Table 1: 1500 kg·m².";
-    I_cx: Inertia = 1680.0, "Body roll inertia `I_cx`, kg·m². Table 1: 1680 kg·m².";
-    k_dz: Stiffness = 8000.0, "Seat vertical stiffness `k_dz`, N/m. Table 1: 8000 N/m.";
-    k_dy: Stiffness = 14000.0, "Seat lateral stiffness `k_dy`, N/m. Table 1: 14000 N/m.";
-    c_dz: Damping = 600.0, "Seat vertical damping `c_dz`, N·s/m. Table 1: 600 N·s/m.";
-    c_dy: Damping = 1600.0, "Seat lateral damping `c_dy`, N·s/m. Table 1: 1600 N·s/m.";
-    k_w1z: Stiffness = 25000.0, "Vertical suspension stiffness, wheel 1 (right front), N/m. Table 1: 25000 N/m.";
-    k_w2z: Stiffness = 25000.0, "Vertical suspension stiffness, wheel 2 (left front), N/m. Table 1: 25000 N/m.";
-    k_w3z: Stiffness = 25000.0, "Vertical suspension stiffness, wheel 3 (right rear), N/m. Table 1: 25000 N/m.";
-    k_w4z: Stiffness = 25000.0, "Vertical suspension stiffness, wheel 4 (left rear), N/m. Table 1: 25000 N/m.";
-    k_w1y: Stiffness = 14000.0, "Lateral suspension stiffness, wheel 1 (right front), N/m. Table 1: 14000 N/m.";
-    k_w2y: Stiffness = 14000.0, "Lateral suspension stiffness, wheel 2 (left front), N/m. Table 1: 14000 N/m.";
-    k_w3y: Stiffness = 14000.0, "Lateral suspension stiffness, wheel 3 (right rear), N/m. Table 1: 14000 N/m.";
-    k_w4y: Stiffness = 14000.0, "Lateral suspension stiffness, wheel 4 (left rear), N/m. Table 1: 14000 N/m.";
-    c_w1z: Damping = 1000.0, "Vertical suspension damping, wheel 1 (right front), N·s/m. Table 1: 1000 N·s/m.";
-    c_w2z: Damping = 1000.0, "Vertical suspension damping, wheel 2 (left front), N·s/m. Table 1: 1000 N·s/m.";
-    c_w3z: Damping = 1000.0, "Vertical suspension damping, wheel 3 (right rear), N·s/m. Table 1: 1000 N·s/m.";
-    c_w4z: Damping = 1000.0, "Vertical suspension damping, wheel 4 (left rear), N·s/m. Table 1: 1000 N·s/m.";
-    c_w1y: Damping = 1600.0, "Lateral suspension damping, wheel 1 (right front), N·s/m. Table 1: 1600 N·s/m.";
-    c_w2y: Damping = 1600.0, "Lateral suspension damping, wheel 2 (left front), N·s/m. Table 1: 1600 N·s/m.";
-    c_w3y: Damping = 1600.0, "Lateral suspension damping, wheel 3 (right rear), N·s/m. Table 1: 1600 N·s/m.";
-    c_w4y: Damping = 1600.0, "Lateral suspension damping, wheel 4 (left rear), N·s/m. Table 1: 1600 N·s/m.";
-    k_r1: Stiffness = 150000.0, "Tyre stiffness, wheel 1 (right front), N/m. Table 1: 150000 N/m.";
-    k_r2: Stiffness = 150000.0, "Tyre stiffness, wheel 2 (left front), N/m. Table 1: 150000 N/m.";
-    k_r3: Stiffness = 150000.0, "Tyre stiffness, wheel 3 (right rear), N/m. Table 1: 150000 N/m.";
-    k_r4: Stiffness = 150000.0, "Tyre stiffness, wheel 4 (left rear), N/m. Table 1: 150000 N/m.";
-    a: Distance = 1.4, "Centre of mass to front axle `a`, m. Table 1: 1.4 m.";
-    b: Distance = 1.7, "Centre of mass to rear axle `b`, m. Table 1: 1.7 m.";
-    c: Distance = 0.75, "Centre of mass to right wheels `c`, m. Table 1: 0.75 m.";
-    d: Distance = 0.75, "Centre of mass to left wheels `d`, m. Table 1: 0.75 m.";
-    e: Offset = 0.5, "Seat pitch lever `e` (longitudinal offset from the centre of mass), m. Table 1: 0.5 m.";
-    f: Offset = 0.05, "Seat roll lever `f` (lateral offset from the centre of mass), m. Table 1: 0.05 m.";
-    h: Offset = 0.5, "Seat lateral-spring roll lever `h` (vertical offset), m. Not in Table 1: our assumption, 0.5 m.";
+    m_d: Mass = 100.0, Paper, "Passenger (seat) mass `m_d`, kg. Table 1: 100 kg.";
+    m_c: Mass = 2000.0, Paper, "Car body mass `m_c`, kg. Table 1: 2000 kg.";
+    m_w: Mass = 45.0, Paper, "Mass of each wheel `m_w`, kg. Table 1: 45 kg.";
+    I_cy: Inertia = 1500.0, Paper, "Body pitch inertia `I_cy`, kg·m². Table 1: 1500 kg·m².";
+    I_cx: Inertia = 1680.0, Paper, "Body roll inertia `I_cx`, kg·m². Table 1: 1680 kg·m².";
+    k_dz: Stiffness = 8000.0, Paper, "Seat vertical stiffness `k_dz`, N/m. Table 1: 8000 N/m.";
+    k_dy: Stiffness = 14000.0, Paper, "Seat lateral stiffness `k_dy`, N/m. Table 1: 14000 N/m.";
+    c_dz: Damping = 600.0, Paper, "Seat vertical damping `c_dz`, N·s/m. Table 1: 600 N·s/m.";
+    c_dy: Damping = 1600.0, Paper, "Seat lateral damping `c_dy`, N·s/m. Table 1: 1600 N·s/m.";
+    k_w1z: Stiffness = 25000.0, Paper, "Vertical suspension stiffness, wheel 1 (right front), N/m. Table 1: 25000 N/m.";
+    k_w2z: Stiffness = 25000.0, Paper, "Vertical suspension stiffness, wheel 2 (left front), N/m. Table 1: 25000 N/m.";
+    k_w3z: Stiffness = 25000.0, Paper, "Vertical suspension stiffness, wheel 3 (right rear), N/m. Table 1: 25000 N/m.";
+    k_w4z: Stiffness = 25000.0, Paper, "Vertical suspension stiffness, wheel 4 (left rear), N/m. Table 1: 25000 N/m.";
+    k_w1y: Stiffness = 14000.0, Paper, "Lateral suspension stiffness, wheel 1 (right front), N/m. Table 1: 14000 N/m.";
+    k_w2y: Stiffness = 14000.0, Paper, "Lateral suspension stiffness, wheel 2 (left front), N/m. Table 1: 14000 N/m.";
+    k_w3y: Stiffness = 14000.0, Paper, "Lateral suspension stiffness, wheel 3 (right rear), N/m. Table 1: 14000 N/m.";
+    k_w4y: Stiffness = 14000.0, Paper, "Lateral suspension stiffness, wheel 4 (left rear), N/m. Table 1: 14000 N/m.";
+    c_w1z: Damping = 1000.0, Paper, "Vertical suspension damping, wheel 1 (right front), N·s/m. Table 1: 1000 N·s/m.";
+    c_w2z: Damping = 1000.0, Paper, "Vertical suspension damping, wheel 2 (left front), N·s/m. Table 1: 1000 N·s/m.";
+    c_w3z: Damping = 1000.0, Paper, "Vertical suspension damping, wheel 3 (right rear), N·s/m. Table 1: 1000 N·s/m.";
+    c_w4z: Damping = 1000.0, Paper, "Vertical suspension damping, wheel 4 (left rear), N·s/m. Table 1: 1000 N·s/m.";
+    c_w1y: Damping = 1600.0, Paper, "Lateral suspension damping, wheel 1 (right front), N·s/m. Table 1: 1600 N·s/m.";
+    c_w2y: Damping = 1600.0, Paper, "Lateral suspension damping, wheel 2 (left front), N·s/m. Table 1: 1600 N·s/m.";
+    c_w3y: Damping = 1600.0, Paper, "Lateral suspension damping, wheel 3 (right rear), N·s/m. Table 1: 1600 N·s/m.";
+    c_w4y: Damping = 1600.0, Paper, "Lateral suspension damping, wheel 4 (left rear), N·s/m. Table 1: 1600 N·s/m.";
+    k_r1: Stiffness = 150000.0, Paper, "Tyre stiffness, wheel 1 (right front), N/m. Table 1: 150000 N/m.";
+    k_r2: Stiffness = 150000.0, Paper, "Tyre stiffness, wheel 2 (left front), N/m. Table 1: 150000 N/m.";
+    k_r3: Stiffness = 150000.0, Paper, "Tyre stiffness, wheel 3 (right rear), N/m. Table 1: 150000 N/m.";
+    k_r4: Stiffness = 150000.0, Paper, "Tyre stiffness, wheel 4 (left rear), N/m. Table 1: 150000 N/m.";
+    a: Distance = 1.4, Paper, "Centre of mass to front axle `a`, m. Table 1: 1.4 m.";
+    b: Distance = 1.7, Paper, "Centre of mass to rear axle `b`, m. Table 1: 1.7 m.";
+    c: Distance = 0.75, Paper, "Centre of mass to right wheels `c`, m. Table 1: 0.75 m.";
+    d: Distance = 0.75, Paper, "Centre of mass to left wheels `d`, m. Table 1: 0.75 m.";
+    e: Offset = 0.5, Paper, "Seat pitch lever `e` (longitudinal offset from the centre of mass), m. Table 1: 0.5 m.";
+    f: Offset = 0.05, Paper, "Seat roll lever `f` (lateral offset from the centre of mass), m. Table 1: 0.05 m.";
+    h: Offset = 0.5, Paper, "Seat lateral-spring roll lever `h` (vertical offset), m. Not in Table 1: our assumption, 0.5 m.";
+    k_arb_front: Stiffness = 0.0, Beyond, "Front anti-roll bar `k_arb_front`, N/m: a spring on the difference of the front corners' suspension deflections (a bar of torsional stiffness `k_t` with lever arm `L` and motion ratio `MR` is `k_t MR² / L²`). Not in the paper: 0, none.";
+    k_arb_rear: Stiffness = 0.0, Beyond, "Rear anti-roll bar `k_arb_rear`, N/m, as `k_arb_front` on the rear corners. Not in the paper: 0, none.";
 }
 
 /// The wheel digit of a per-wheel name (`k_w3z` → 3), if it has one.
@@ -371,14 +384,26 @@ impl Params {
             *slot = value;
             return Ok(());
         }
+        // A group sets its four wheels, an axle's (`k_wz_front`, `k_r_rear`) its two.
+        let (group, wheels) = super::settings::AXLES
+            .iter()
+            .find_map(|(suffix, corners)| {
+                name.strip_suffix(suffix)
+                    .map(|group| (group, corners.map(|c| char::from(b'1' + c as u8))))
+            })
+            .map_or((name, None), |(group, wheels)| (group, Some(wheels)));
         let members: Vec<&'static str> = PARAMETERS
             .iter()
-            .filter(|info| group_of(info.name).as_deref() == Some(name))
+            .filter(|info| group_of(info.name).as_deref() == Some(group))
+            .filter(|info| {
+                wheels.is_none_or(|w| wheel_digit(info.name).is_some_and(|d| w.contains(&d)))
+            })
             .map(|info| info.name)
             .collect();
         if members.is_empty() {
             if super::settings::entry(name).is_some()
                 || super::settings::groups().any(|(group, _)| group == name)
+                || super::settings::axle_groups().any(|(group, _)| group == name)
             {
                 return Err(ParamError::NotVaried {
                     name: name.to_string(),
@@ -467,7 +492,7 @@ mod tests {
         p.validate().unwrap();
         assert_eq!(p.m_c, 2000.0);
         assert_eq!(p.k_r(), [150000.0; 4]);
-        assert_eq!(PARAMETERS.len(), 36);
+        assert_eq!(PARAMETERS.len(), 38);
     }
 
     #[test]

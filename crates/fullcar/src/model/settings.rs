@@ -22,7 +22,7 @@ use std::sync::LazyLock;
 
 use super::coordinates::N_WHEELS;
 use super::nonlinear::{Contact, Control, Nonlinear};
-use super::params::{PARAMETERS, ParamError, ParamKind, Vehicle};
+use super::params::{Origin, PARAMETERS, ParamError, ParamKind, Vehicle};
 
 /// A setting's value, as a file, a flag or a keyword gives it.
 #[derive(Clone, Debug, PartialEq)]
@@ -125,6 +125,8 @@ impl Kind {
 pub enum Section {
     /// The paper's Table 1.
     Paper,
+    /// Anti-roll bars: linear springs the paper's car does not have.
+    Bars,
     /// How the tyres meet the road.
     Contact,
     /// Bump and rebound stops.
@@ -142,6 +144,7 @@ impl Section {
     pub fn title(self) -> &'static str {
         match self {
             Section::Paper => "the paper's parameters (Table 1)",
+            Section::Bars => "anti-roll bars",
             Section::Contact => "contact",
             Section::Stops => "bump and rebound stops",
             Section::Dampers => "damper laws",
@@ -187,6 +190,15 @@ pub struct SettingInfo {
     /// One line of meaning, with its default.
     pub doc: &'static str,
     access: Access,
+}
+
+impl SettingInfo {
+    /// Whether it is one of [`PARAMETERS`] (Table 1's, or a linear element beyond the paper's
+    /// such as an anti-roll bar): always in force, with a value on every car, written with the
+    /// parameters and read from `Car.params`.
+    pub fn is_parameter(&self) -> bool {
+        matches!(self.access, Access::Paper(_))
+    }
 }
 
 impl fmt::Debug for SettingInfo {
@@ -511,7 +523,10 @@ pub static SETTINGS: LazyLock<Vec<SettingInfo>> = LazyLock::new(|| {
         .map(|p| SettingInfo {
             name: p.name,
             per_corner: false,
-            section: Section::Paper,
+            section: match p.origin {
+                Origin::Paper => Section::Paper,
+                Origin::Beyond => Section::Bars,
+            },
             kind: Kind::Number(paper_range(p.kind)),
             unit: p.kind.unit(),
             doc: p.description,
@@ -603,9 +618,14 @@ impl Entry {
 
 struct Index {
     entries: Vec<Entry>,
-    /// Group names and the entries (indices) they set.
+    /// Group names and the entries (indices) they set, the four corners.
     groups: Vec<(String, Vec<usize>)>,
+    /// Each group's axles: `{group}_front` (corners 1 and 2), `{group}_rear` (3 and 4).
+    axles: Vec<(String, Vec<usize>)>,
 }
+
+/// The axles' suffixes and the corners (0-based) each holds.
+pub const AXLES: [(&str, [usize; 2]); 2] = [("_front", [0, 1]), ("_rear", [2, 3])];
 
 static INDEX: LazyLock<Index> = LazyLock::new(|| {
     let mut entries = Vec::new();
@@ -642,7 +662,23 @@ static INDEX: LazyLock<Index> = LazyLock::new(|| {
             None => groups.push((group, vec![k])),
         }
     }
-    Index { entries, groups }
+    let axles = groups
+        .iter()
+        .filter(|(_, members)| members.len() == N_WHEELS)
+        .flat_map(|(group, members)| {
+            AXLES.map(|(suffix, corners)| {
+                (
+                    format!("{group}{suffix}"),
+                    corners.iter().map(|&c| members[c]).collect(),
+                )
+            })
+        })
+        .collect();
+    Index {
+        entries,
+        groups,
+        axles,
+    }
 });
 
 /// Every name a single setting is set by, with its row and corner, in the order files list
@@ -654,6 +690,20 @@ pub fn entries() -> &'static [Entry] {
 /// The group names (`k_wz`, `c_wz_min`) with the names each sets.
 pub fn groups() -> impl Iterator<Item = (&'static str, Vec<&'static str>)> {
     INDEX.groups.iter().map(|(name, members)| {
+        (
+            name.as_str(),
+            members
+                .iter()
+                .map(|&k| INDEX.entries[k].name.as_str())
+                .collect(),
+        )
+    })
+}
+
+/// The axle groups (`k_wz_front`, `c_wz_min_rear`) with the names each sets: an axle's two
+/// corners, front 1 and 2, rear 3 and 4.
+pub fn axle_groups() -> impl Iterator<Item = (&'static str, Vec<&'static str>)> {
+    INDEX.axles.iter().map(|(name, members)| {
         (
             name.as_str(),
             members
@@ -681,6 +731,7 @@ pub fn names() -> impl Iterator<Item = &'static str> {
         .iter()
         .map(|e| e.name.as_str())
         .chain(INDEX.groups.iter().map(|(name, _)| name.as_str()))
+        .chain(INDEX.axles.iter().map(|(name, _)| name.as_str()))
 }
 
 /// The SI unit of a setting or group by name (`k_wz`: N/m; `"1"` for a pure number or a
@@ -691,16 +742,28 @@ pub fn unit_of(name: &str) -> Option<&'static str> {
     Some(if unit.is_empty() { "1" } else { unit })
 }
 
-/// The entries a name sets, and whether it is a group.
-fn resolve(name: &str) -> Option<(Vec<&'static Entry>, bool)> {
+/// How wide a name reaches, which orders the names of one source: the four corners' groups
+/// apply first, then the axles', then single corners, whatever the order they were given in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Reach {
+    Group,
+    Axle,
+    Single,
+}
+
+/// The entries a name sets, and how wide it reaches.
+fn resolve(name: &str) -> Option<(Vec<&'static Entry>, Reach)> {
     if let Some(entry) = INDEX.entries.iter().find(|e| e.name == name) {
-        return Some((vec![entry], false));
+        return Some((vec![entry], Reach::Single));
     }
-    INDEX
-        .groups
-        .iter()
-        .find(|(group, _)| group == name)
-        .map(|(_, members)| (members.iter().map(|&k| &INDEX.entries[k]).collect(), true))
+    let members = |list: &'static [(String, Vec<usize>)]| {
+        list.iter()
+            .find(|(group, _)| group == name)
+            .map(|(_, members)| members.iter().map(|&k| &INDEX.entries[k]).collect())
+    };
+    members(&INDEX.groups)
+        .map(|m| (m, Reach::Group))
+        .or_else(|| members(&INDEX.axles).map(|m| (m, Reach::Axle)))
 }
 
 /// The entry of a single name, if there is one.
@@ -738,8 +801,9 @@ impl Vehicle {
     }
 
     /// Applies the settings of one source (a file, the `--set` flags of a command, the keywords
-    /// of a call): groups first, then single names, each in the order given, so that a corner's
-    /// own value wins over its group's whatever the order.
+    /// of a call): four corners' groups first, then axles' (`k_wz_front`), then single names,
+    /// each in the order given, so that a corner's own value wins over its axle's and an
+    /// axle's over its group's, whatever the order.
     pub fn apply<S: AsRef<str>>(
         &mut self,
         settings: impl IntoIterator<Item = (S, Value)>,
@@ -747,10 +811,10 @@ impl Vehicle {
         let mut items = Vec::new();
         for (name, value) in settings {
             let name = name.as_ref();
-            let (_, group) = resolve(name).ok_or_else(|| unknown(name))?;
-            items.push((!group, name.to_string(), value));
+            let (_, reach) = resolve(name).ok_or_else(|| unknown(name))?;
+            items.push((reach, name.to_string(), value));
         }
-        items.sort_by_key(|(single, _, _)| *single);
+        items.sort_by_key(|(reach, _, _)| *reach);
         for (_, name, value) in items {
             self.set_value(&name, value)?;
         }
@@ -871,8 +935,52 @@ mod tests {
         for (group, members) in groups() {
             assert_eq!(members.len(), 4, "{group}: {members:?}");
         }
+        for (axle, members) in axle_groups() {
+            assert_eq!(members.len(), 2, "{axle}: {members:?}");
+        }
         assert!(all.contains(&"k_wz") && all.contains(&"c_wz_hook") && all.contains(&"k_r"));
         assert!(all.contains(&"damper_wz") && all.contains(&"alpha_w3z"));
+    }
+
+    #[test]
+    fn an_axle_sets_its_two_corners_between_its_group_and_a_corner() {
+        // k_wz_front is corners 1 and 2, c_wz_min_rear 3 and 4; within one source the group
+        // applies first, then the axle, then the corner, whatever the order given.
+        let members: Vec<(&str, Vec<&str>)> = axle_groups().collect();
+        assert!(members.contains(&("k_wz_front", vec!["k_w1z", "k_w2z"])));
+        assert!(members.contains(&("c_wz_min_rear", vec!["c_w3z_min", "c_w4z_min"])));
+        assert!(members.contains(&("k_r_rear", vec!["k_r3", "k_r4"])));
+        let given = [
+            ("k_w2z", 31_000.0),
+            ("k_wz_front", 30_000.0),
+            ("k_wz", 20_000.0),
+            ("k_wz_rear", 22_000.0),
+        ];
+        for order in [given, [given[3], given[2], given[1], given[0]]] {
+            let mut v = Vehicle::default();
+            v.apply(order.map(|(n, x)| (n, Value::Number(x)))).unwrap();
+            let k: Vec<f64> = ["k_w1z", "k_w2z", "k_w3z", "k_w4z"]
+                .iter()
+                .map(|n| v.params.get(n).unwrap())
+                .collect();
+            assert_eq!(k, [30_000.0, 31_000.0, 22_000.0, 22_000.0], "{order:?}");
+        }
+        // The same through the parameters alone (what a sweep of a Table 1 name sets).
+        let mut p = crate::model::Params::default();
+        p.set("c_wz_rear", 1500.0).unwrap();
+        assert_eq!(
+            (p.c_w1z, p.c_w2z, p.c_w3z, p.c_w4z),
+            (1000.0, 1000.0, 1500.0, 1500.0)
+        );
+        // And a setting beyond the paper's: a control's gains at the front only.
+        let mut v = Vehicle::default();
+        v.apply([
+            ("control", Value::Word("skyhook".into())),
+            ("c_wz_hook_front", Value::Number(4000.0)),
+        ])
+        .unwrap();
+        assert_eq!(v.given("c_w2z_hook").unwrap(), Some(Value::Number(4000.0)));
+        assert_eq!(v.given("c_w3z_hook").unwrap(), None);
     }
 
     #[test]
