@@ -544,12 +544,7 @@ fn simulate<'py>(
             fullcar::analysis::run_until(&vehicle, variant, &spec, &settings, &comfort, stop)?;
         let history = TimeHistory::new(&run.car, &run.trajectory);
         let columns = history.columns();
-        let mut data = Vec::with_capacity(history.len() * columns.len());
-        let mut row = Vec::new();
-        for k in 0..history.len() {
-            history.row(k, &mut row);
-            data.extend_from_slice(&row);
-        }
+        let data = history.flat();
         let mut metrics = run.summary.columns();
         if let Some(actuators) = &run.actuators {
             metrics.extend(ActuatorMetrics::columns(actuators));

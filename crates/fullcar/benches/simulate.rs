@@ -65,14 +65,7 @@ fn short_run_as_python_gets_it(bencher: divan::Bencher) {
         )
         .unwrap();
         let history = fullcar::analysis::TimeHistory::new(&run.car, &run.trajectory);
-        let columns = history.columns();
-        let mut data = Vec::with_capacity(history.len() * columns.len());
-        let mut row = Vec::new();
-        for k in 0..history.len() {
-            history.row(k, &mut row);
-            data.extend_from_slice(&row);
-        }
-        (data, run.summary.columns())
+        (history.columns(), history.flat(), run.summary.columns())
     });
 }
 

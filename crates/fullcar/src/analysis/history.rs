@@ -88,6 +88,21 @@ impl<'a> TimeHistory<'a> {
         self.trajectory.is_empty()
     }
 
+    /// Every row, one after another (row-major, `len() × columns().len()`): the array the
+    /// Python binding hands over.
+    pub fn flat(&self) -> Vec<f64> {
+        let mut data = Vec::new();
+        let mut row = Vec::new();
+        for k in 0..self.len() {
+            self.row(k, &mut row);
+            if k == 0 {
+                data.reserve_exact(self.len() * row.len());
+            }
+            data.extend_from_slice(&row);
+        }
+        data
+    }
+
     /// Row `k` into `row` (cleared first), in the order of [`TimeHistory::columns`].
     pub fn row(&self, k: usize, row: &mut Vec<f64>) {
         let run = self.trajectory;

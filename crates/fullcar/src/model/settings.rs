@@ -689,7 +689,14 @@ pub fn entries() -> &'static [Entry] {
 
 /// The group names (`k_wz`, `c_wz_min`) with the names each sets.
 pub fn groups() -> impl Iterator<Item = (&'static str, Vec<&'static str>)> {
-    INDEX.groups.iter().map(|(name, members)| {
+    named(&INDEX.groups)
+}
+
+/// Groups with their members' names.
+fn named(
+    list: &'static [(String, Vec<usize>)],
+) -> impl Iterator<Item = (&'static str, Vec<&'static str>)> {
+    list.iter().map(|(name, members)| {
         (
             name.as_str(),
             members
@@ -703,15 +710,7 @@ pub fn groups() -> impl Iterator<Item = (&'static str, Vec<&'static str>)> {
 /// The axle groups (`k_wz_front`, `c_wz_min_rear`) with the names each sets: an axle's two
 /// corners, front 1 and 2, rear 3 and 4.
 pub fn axle_groups() -> impl Iterator<Item = (&'static str, Vec<&'static str>)> {
-    INDEX.axles.iter().map(|(name, members)| {
-        (
-            name.as_str(),
-            members
-                .iter()
-                .map(|&k| INDEX.entries[k].name.as_str())
-                .collect(),
-        )
-    })
+    named(&INDEX.axles)
 }
 
 /// The groups of Table 1's per-wheel parameters (`k_wz`, `k_wy`, `c_wz`, `c_wy`, `k_r`).
