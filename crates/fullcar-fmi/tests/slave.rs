@@ -236,3 +236,34 @@ fn the_fmi_3_instance_names_its_own_functions() {
     let late = slave.set(m_c, 1500.0).unwrap_err();
     assert!(late.contains("fmi3ExitInitializationMode"), "{late}");
 }
+
+#[test]
+fn an_anti_roll_bar_set_as_a_parameter_is_the_car_built_with_it() {
+    // The paper's car offers its bars at 0 (none); a master that sets one before initialising
+    // runs the car built with that bar, bit for bit.
+    let plain = Vehicle::default();
+    let vars = variables(&plain);
+    let bar = vars
+        .iter()
+        .position(|v| v.name == "k_arb_front")
+        .expect("k_arb_front is a parameter");
+    let mut set = Slave::new(plain.clone());
+    assert_eq!(set.get(bar).unwrap(), 0.0);
+    set.enter_initialisation().unwrap();
+    set.set(bar, 20_000.0).unwrap();
+    set.exit_initialisation().unwrap();
+    let mut barred = plain.clone();
+    barred.params.set("k_arb_front", 20_000.0).unwrap();
+    let mut built = Slave::new(barred);
+    built.enter_initialisation().unwrap();
+    built.exit_initialisation().unwrap();
+    let mut none = Slave::new(plain);
+    none.enter_initialisation().unwrap();
+    none.exit_initialisation().unwrap();
+    let road = PaperSine::paper(2.0 * 1.55).unwrap();
+    let a = drive(&mut set, 1e-3, 300, &road);
+    let b = drive(&mut built, 1e-3, 300, &road);
+    let c = drive(&mut none, 1e-3, 300, &road);
+    assert_eq!(a, b, "the parameter set is the car built with it");
+    assert_ne!(a, c, "the bar acts (the paper's road rolls the car)");
+}
