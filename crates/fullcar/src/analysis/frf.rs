@@ -275,7 +275,7 @@ impl RoadInput {
                 .trim_start_matches("the road under ")
                 .trim_end_matches(" alone")
                 .to_string(),
-            RoadInput::InPhase => "all four wheels in phase".to_string(),
+            RoadInput::InPhase => RoadInput::NAMES[N_WHEELS].1.to_string(),
             RoadInput::Delayed(_) => "the paper's road pattern".to_string(),
         }
     }

@@ -146,7 +146,7 @@ pub fn params_to_toml(params: &Params) -> String {
     for info in PARAMETERS {
         if info.origin != origin {
             origin = info.origin;
-            let _ = write!(text, "\n# {} (docs/model.md)\n", Section::Bars.title());
+            let _ = write!(text, "\n# {} (docs/model.md)\n", origin.section().title());
         }
         let value = params.get(info.name).unwrap_or(f64::NAN);
         let _ = writeln!(text, "{} = {:?}  # {}", info.name, value, info.description);

@@ -337,17 +337,6 @@ parameters! {
     k_arb_rear: Stiffness = 0.0, Beyond, "Rear anti-roll bar `k_arb_rear`, N/m, as `k_arb_front` on the rear corners. Not in the paper: 0, none.";
 }
 
-/// The wheel digit of a per-wheel name (`k_w3z` → 3), if it has one.
-fn wheel_digit(name: &str) -> Option<char> {
-    name.chars().find(|c| ('1'..='4').contains(c))
-}
-
-/// The group a per-wheel parameter belongs to: its name without the wheel digit (`k_w3z` →
-/// `k_wz`, `k_r2` → `k_r`).
-fn group_of(name: &str) -> Option<String> {
-    wheel_digit(name).map(|digit| name.replacen(digit, "", 1))
-}
-
 /// The per-wheel groups: each name sets all four wheels at once (`k_wz` sets `k_w1z`..`k_w4z`).
 pub const GROUPS: &[&str] = &["k_wz", "k_wy", "c_wz", "c_wy", "k_r"];
 
@@ -384,27 +373,20 @@ impl Params {
             *slot = value;
             return Ok(());
         }
-        // A group sets its four wheels, an axle's (`k_wz_front`, `k_r_rear`) its two.
-        let (group, wheels) = super::settings::AXLES
-            .iter()
-            .find_map(|(suffix, corners)| {
-                name.strip_suffix(suffix)
-                    .map(|group| (group, corners.map(|c| char::from(b'1' + c as u8))))
-            })
-            .map_or((name, None), |(group, wheels)| (group, Some(wheels)));
-        let members: Vec<&'static str> = PARAMETERS
-            .iter()
-            .filter(|info| group_of(info.name).as_deref() == Some(group))
-            .filter(|info| {
-                wheels.is_none_or(|w| wheel_digit(info.name).is_some_and(|d| w.contains(&d)))
-            })
-            .map(|info| info.name)
+        // A group sets its four wheels, an axle's (`k_wz_front`, `k_r_rear`) its two: the
+        // settings table's groups, of which these are the parameters' own.
+        let group = super::settings::groups()
+            .chain(super::settings::axle_groups())
+            .find(|(group, _)| *group == name);
+        let members: Vec<&'static str> = group
+            .as_ref()
+            .map(|(_, members)| members.clone())
+            .unwrap_or_default()
+            .into_iter()
+            .filter(|member| PARAMETERS.iter().any(|info| info.name == *member))
             .collect();
         if members.is_empty() {
-            if super::settings::entry(name).is_some()
-                || super::settings::groups().any(|(group, _)| group == name)
-                || super::settings::axle_groups().any(|(group, _)| group == name)
-            {
+            if super::settings::entry(name).is_some() || group.is_some() {
                 return Err(ParamError::NotVaried {
                     name: name.to_string(),
                 });
@@ -485,6 +467,17 @@ fn nearest_name(name: &str) -> Option<&'static str> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The wheel digit of a per-wheel name (`k_w3z` → 3), if it has one.
+    fn wheel_digit(name: &str) -> Option<char> {
+        name.chars().find(|c| ('1'..='4').contains(c))
+    }
+
+    /// The group a per-wheel parameter belongs to: its name without the wheel digit (`k_w3z` →
+    /// `k_wz`, `k_r2` → `k_r`).
+    fn group_of(name: &str) -> Option<String> {
+        wheel_digit(name).map(|digit| name.replacen(digit, "", 1))
+    }
 
     #[test]
     fn defaults_are_valid_and_match_table_1() {

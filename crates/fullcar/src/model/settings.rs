@@ -154,6 +154,16 @@ impl Section {
     }
 }
 
+impl Origin {
+    /// The section of files and lists its parameters stand in.
+    pub fn section(self) -> Section {
+        match self {
+            Origin::Paper => Section::Paper,
+            Origin::Beyond => Section::Bars,
+        }
+    }
+}
+
 /// How a row reads and writes a vehicle; a per-corner row gets the corner (0-based), a row of
 /// the whole car 0.
 #[derive(Clone, Copy)]
@@ -523,10 +533,7 @@ pub static SETTINGS: LazyLock<Vec<SettingInfo>> = LazyLock::new(|| {
         .map(|p| SettingInfo {
             name: p.name,
             per_corner: false,
-            section: match p.origin {
-                Origin::Paper => Section::Paper,
-                Origin::Beyond => Section::Bars,
-            },
+            section: p.origin.section(),
             kind: Kind::Number(paper_range(p.kind)),
             unit: p.kind.unit(),
             doc: p.description,

@@ -290,15 +290,15 @@ pub fn run_system(
     observe: &mut dyn FnMut(usize, &Input, &[f64]),
 ) -> Result<(RunEvents, usize), RunError> {
     let end = steps as f64 * settings.dt;
+    let driven = Drive {
+        road,
+        speed: settings.speed,
+        dt: settings.dt,
+        steps,
+    };
     if system.nonlinear().is_empty() {
         let discrete = Discrete::new(system, settings.dt, settings.method)?;
         let mut stepper = LinearStepper::new(&discrete);
-        let driven = Drive {
-            road,
-            speed: settings.speed,
-            dt: settings.dt,
-            steps,
-        };
         if !run_from_rest(&mut stepper, &driven, stop, observe) {
             return Err(RunError::Stopped);
         }
@@ -312,12 +312,6 @@ pub fn run_system(
         PwlStepper::new(model)
     } else {
         PwlStepper::tallying(model, end)
-    };
-    let driven = Drive {
-        road,
-        speed: settings.speed,
-        dt: settings.dt,
-        steps,
     };
     if !run_from_rest(&mut stepper, &driven, stop, observe) {
         return Err(RunError::Stopped);
