@@ -68,6 +68,7 @@ pub use studies::{
 };
 pub use sweep::{
     ENSEMBLE_SUFFIXES, MAX_SWEEP_SAMPLES, MAX_SWEEP_VALUES, RunLength, SweepBase, SweepError,
-    ensemble_columns, ensemble_statistics, range, seed_range, sweep, sweep_seeds, sweep_until,
+    ensemble_columns, ensemble_statistics, range, seed_range, sweep, sweep_seeds,
+    sweep_seeds_until, sweep_until,
 };
 pub use units::column_unit;

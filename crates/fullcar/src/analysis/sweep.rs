@@ -611,6 +611,19 @@ pub fn sweep_seeds(
     seeds: &[u64],
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Vec<RunSummary>>, SweepError> {
+    sweep_seeds_until(base, name, values, seeds, progress, &Stop::default())
+}
+
+/// [`sweep_seeds`], given up with [`SweepError::Stopped`] soon after `stop` is requested, as
+/// [`sweep_until`] is.
+pub fn sweep_seeds_until(
+    base: &SweepBase,
+    name: &str,
+    values: &[f64],
+    seeds: &[u64],
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &Stop,
+) -> Result<Vec<Vec<RunSummary>>, SweepError> {
     if seeds.is_empty() {
         return Err(SweepError::NoSeeds);
     }
@@ -625,18 +638,11 @@ pub fn sweep_seeds(
         ));
     }
     if base.road.seed().is_none() {
-        return sweep_over(base, name, values, progress, Roads::Own, &Stop::default());
+        return sweep_over(base, name, values, progress, Roads::Own, stop);
     }
     // A speed sweep steps every seed's runs together in the batched kernel; a parameter
     // sweep runs the seeds in parallel as well as the values.
-    sweep_over(
-        base,
-        name,
-        values,
-        progress,
-        Roads::Seeds(seeds),
-        &Stop::default(),
-    )
+    sweep_over(base, name, values, progress, Roads::Seeds(seeds), stop)
 }
 
 /// What an ensemble over seeds writes of each column, in order: the mean, the sample standard

@@ -11,11 +11,11 @@ use std::path::{Path, PathBuf};
 pub use crg::{parse_crg, read_crg};
 pub use params::{
     params_from_toml, params_to_toml, parse_assignment, read_params_file, read_vehicle_file,
-    vehicle_from_toml, vehicle_to_toml,
+    vehicle_from_table, vehicle_from_toml, vehicle_to_toml,
 };
 pub use roads::{
-    RoadRequest, read_profile_csv, read_road_file, road, road_inputs, road_to_toml, setting_value,
-    sine_settings,
+    Loaded, RoadRequest, parse_profile_csv, read_profile_csv, read_road_file, road, road_inputs,
+    road_to_toml, setting_value, sine_settings,
 };
 
 use crate::model::ParamError;

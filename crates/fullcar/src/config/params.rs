@@ -18,9 +18,18 @@ pub fn vehicle_from_toml(
     origin: &str,
     vehicle: &mut Vehicle,
 ) -> Result<(), ConfigError> {
-    let table = parse_toml(text, origin)?;
+    vehicle_from_table(&parse_toml(text, origin)?, origin, vehicle)
+}
+
+/// Applies the keys of a table already parsed (a parameter file's, or a request's `car`
+/// read from JSON) to `vehicle`, as [`vehicle_from_toml`] does.
+pub fn vehicle_from_table(
+    table: &toml::Table,
+    origin: &str,
+    vehicle: &mut Vehicle,
+) -> Result<(), ConfigError> {
     let mut settings = Vec::with_capacity(table.len());
-    for (key, value) in &table {
+    for (key, value) in table {
         let value = match value {
             toml::Value::Float(x) => Value::Number(*x),
             toml::Value::Integer(i) => Value::Number(*i as f64),

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::{ConfigError, parse_toml, read_text};
-use crate::road::{CrgSettings, CrgSpec, Profile, RoadError, RoadSpec, SineSettings};
+use crate::road::{CrgSettings, CrgSpec, Profile, RoadError, RoadSpec, SineSettings, Surface};
 
 /// How a face chooses a road: a kind or a road file, settings over it, and for a measured road
 /// the profile's CSV. With neither kind nor file the road is the paper's sine, unless a profile
@@ -23,8 +23,21 @@ pub struct RoadRequest {
     pub typed: Vec<(String, toml::Value)>,
     /// The CSV of a measured profile.
     pub profile: Option<PathBuf>,
+    /// A measured profile or an OpenCRG surface already read, in place of a file: what a face
+    /// that holds uploads in memory gives (`fullcar serve`). Its road reads no file at all, and
+    /// a `file` setting is refused.
+    pub loaded: Option<Loaded>,
     /// Where the settings came from, for errors (`--road-set`).
     pub settings_origin: String,
+}
+
+/// A road's data already read, for [`RoadRequest::loaded`].
+#[derive(Clone, Debug)]
+pub enum Loaded {
+    /// A measured road's profile.
+    Profile(Arc<Profile>),
+    /// An OpenCRG surface, and the name it was given (an upload's file name).
+    Surface(Arc<Surface>, String),
 }
 
 /// A setting typed as text, as TOML would hold it: an integer, a float or a string, in that
@@ -152,6 +165,9 @@ pub fn road(request: &RoadRequest) -> Result<RoadSpec, ConfigError> {
         }
     };
     table.insert("type".into(), toml::Value::String(kind.clone()));
+    if let Some(loaded) = &request.loaded {
+        return loaded_road(table, &origin, &kind, loaded);
+    }
     if kind == "measured" {
         return measured(table, &origin, &base, request.profile.as_deref());
     }
@@ -249,6 +265,47 @@ fn value_text(value: &toml::Value) -> String {
     }
 }
 
+/// The road of data already read: a measured profile, or an OpenCRG surface with where the
+/// car drives on it; a `file` setting is refused (nothing is read).
+fn loaded_road(
+    mut table: toml::Table,
+    origin: &str,
+    kind: &str,
+    loaded: &Loaded,
+) -> Result<RoadSpec, ConfigError> {
+    let setting_error = |message: String| ConfigError::RoadSetting {
+        origin: origin.to_string(),
+        road: kind.to_string(),
+        message,
+    };
+    if table.contains_key("file") {
+        return Err(setting_error(
+            "`file` names a file to read, and this road's data is given with it: leave `file` out"
+                .into(),
+        ));
+    }
+    match (kind, loaded) {
+        ("measured", Loaded::Profile(profile)) => {
+            if let Some((key, _)) = table.iter().find(|(k, _)| *k != "type") {
+                return Err(setting_error(format!(
+                    "unknown setting `{key}`: a measured road has only its profile"
+                )));
+            }
+            Ok(RoadSpec::Measured(profile.clone()))
+        }
+        ("crg", Loaded::Surface(surface, name)) => {
+            table.remove("type");
+            crg_spec(table, origin, surface.clone(), name.clone())
+        }
+        (_, Loaded::Profile(_)) => Err(setting_error(
+            "a measured profile is only for the measured road".into(),
+        )),
+        (_, Loaded::Surface(..)) => Err(setting_error(
+            "an OpenCRG surface is only for the crg road".into(),
+        )),
+    }
+}
+
 /// A measured road: the profile from `--road-csv` or from the road file's `file` (relative to
 /// the road file), nothing else.
 fn measured(
@@ -325,6 +382,26 @@ fn crg(
             ));
         }
     };
+    let surface = super::read_crg(&file)?;
+    // Named absolute, as a measured profile is: the road file that names it again may be
+    // saved anywhere, and its paths are read relative to where it is.
+    let file = std::fs::canonicalize(&file).unwrap_or(file);
+    crg_spec(table, origin, Arc::new(surface), file.display().to_string())
+}
+
+/// An OpenCRG road on `surface` (read from `file`) with the settings of `table` (no `type`
+/// nor `file`), checked.
+fn crg_spec(
+    table: toml::Table,
+    origin: &str,
+    surface: Arc<Surface>,
+    file: String,
+) -> Result<RoadSpec, ConfigError> {
+    let setting_error = |message: String| ConfigError::RoadSetting {
+        origin: origin.to_string(),
+        road: "crg".into(),
+        message,
+    };
     let settings: CrgSettings =
         toml::Value::Table(table.clone())
             .try_into()
@@ -336,14 +413,10 @@ fn crg(
                         .replace("unknown field", "unknown setting"),
                 ),
             })?;
-    let surface = super::read_crg(&file)?;
-    // Named absolute, as a measured profile is: the road file that names it again may be
-    // saved anywhere, and its paths are read relative to where it is.
-    let file = std::fs::canonicalize(&file).unwrap_or(file);
     let spec = CrgSpec {
-        surface: Arc::new(surface),
+        surface,
         settings,
-        file: file.display().to_string(),
+        file,
     };
     // The settings checked, and the run's start on the surface, for a car of no width.
     crate::road::CrgRoad::new(&spec, &crate::road::Footprint::of_wheelbase(0.0), 0.0).map_err(
@@ -414,13 +487,18 @@ pub const ROAD_COLUMNS: [&str; 5] = ["x", "r_1", "r_2", "r_3", "r_4"];
 /// height (m), left track height (m), or the five `fullcar road --out` writes
 /// (`x, r_1, r_2, r_3, r_4`: the front wheels' are the tracks). Errors name the file and line.
 pub fn read_profile_csv(path: &Path) -> Result<Profile, ConfigError> {
-    let origin = path.display().to_string();
+    parse_profile_csv(&read_text(path)?, &path.display().to_string())
+}
+
+/// A measured profile from the text of its CSV, as [`read_profile_csv`] reads a file; `origin`
+/// names it in errors.
+pub fn parse_profile_csv(text: &str, origin: &str) -> Result<Profile, ConfigError> {
+    let origin = origin.to_string();
     let line_error = |line: usize, message: String| ConfigError::ProfileLine {
         origin: origin.clone(),
         line,
         message,
     };
-    let text = read_text(path)?;
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_reader(text.as_bytes());
@@ -503,6 +581,33 @@ mod tests {
         let path = dir.path().join("road.toml");
         std::fs::write(&path, text).unwrap();
         read_road_file(&path)
+    }
+
+    #[test]
+    fn a_road_of_data_already_read_reads_no_file_and_refuses_one() {
+        let text = "distance,right,left\n0,0,0\n10,0.01,0\n";
+        let profile = Arc::new(parse_profile_csv(text, "upload").unwrap());
+        let request = RoadRequest {
+            kind: Some("measured".into()),
+            loaded: Some(Loaded::Profile(profile.clone())),
+            ..RoadRequest::default()
+        };
+        match road(&request).unwrap() {
+            RoadSpec::Measured(read) => assert!(Arc::ptr_eq(&read, &profile)),
+            other => panic!("{other:?}"),
+        }
+        let with_file = RoadRequest {
+            typed: vec![("file".into(), "/etc/passwd".into())],
+            ..request.clone()
+        };
+        let error = road(&with_file).unwrap_err().to_string();
+        assert!(error.contains("leave `file` out"), "{error}");
+        let other_road = RoadRequest {
+            kind: Some("bump".into()),
+            ..request
+        };
+        let error = road(&other_road).unwrap_err().to_string();
+        assert!(error.contains("only for the measured road"), "{error}");
     }
 
     #[test]
