@@ -12,6 +12,7 @@ mod plot;
 mod progress;
 mod reproduce;
 mod road;
+mod serve;
 mod shell;
 mod simulate;
 mod spectral;
@@ -84,6 +85,10 @@ enum Command {
     /// r.m.s. exact, no seeds.
     #[command(after_help = spectral::EXAMPLES)]
     Spectral(spectral::SpectralArgs),
+    /// The explorer in the browser: the car on sliders, its runs, sweeps, modes and frequency
+    /// responses drawn as they change, over a JSON API on a local port.
+    #[command(after_help = serve::EXAMPLES)]
+    Serve(serve::ServeArgs),
     /// Shell completions for bash, zsh, fish, elvish or PowerShell, on standard output.
     #[command(after_help = shell::COMPLETION_EXAMPLES)]
     Completions(shell::CompletionsArgs),
@@ -690,6 +695,7 @@ fn run_command(cli: Cli) -> anyhow::Result<()> {
         Command::Params(args) => params::run(&args),
         Command::Plot(args) => plot::run(&args),
         Command::Spectral(args) => spectral::run(&args),
+        Command::Serve(args) => serve::run(&args),
         Command::Completions(args) => shell::completions(&args),
         Command::Man(args) => shell::man(&args),
     }

@@ -38,8 +38,6 @@ fn has_stops(nonlinear: &Nonlinear) -> bool {
         .any(fullcar::model::BumpStop::is_engaged)
 }
 
-/// The metrics as a JSON document (SI units: m/s², m/s^1.75, N, m, s); the groups the summary
-/// holds, and the model they were computed with.
 /// What a run or a sweep was made from, for the JSON beside its results: the version, the
 /// command line, the road, the step and method, and every parameter.
 #[derive(Clone, Debug, Default)]
@@ -119,7 +117,7 @@ pub fn command_line() -> String {
 }
 
 /// One argument as a POSIX shell would read it back.
-fn shell_quote(bytes: &[u8]) -> String {
+pub fn shell_quote(bytes: &[u8]) -> String {
     let plain = |b: &u8| b.is_ascii_alphanumeric() || b"_-./=:,+@%".contains(b);
     if !bytes.is_empty() && bytes.iter().all(plain) {
         return String::from_utf8_lossy(bytes).into_owned();
@@ -146,12 +144,25 @@ fn shell_quote(bytes: &[u8]) -> String {
     }
 }
 
+/// The metrics as a JSON document (SI units: m/s², m/s^1.75, N, m, s); the groups the summary
+/// holds, and the model they were computed with.
 pub fn metrics_json(
     m: &RunSummary,
     nonlinear: &Nonlinear,
     actuators: Option<&[ActuatorMetrics; 4]>,
     meta: &RunMetadata,
 ) -> String {
+    serde_json::to_string_pretty(&metrics_value(m, nonlinear, actuators, meta)).unwrap_or_default()
+        + "\n"
+}
+
+/// The same document as a JSON value (what `fullcar serve` answers a run with, arrays added).
+pub fn metrics_value(
+    m: &RunSummary,
+    nonlinear: &Nonlinear,
+    actuators: Option<&[ActuatorMetrics; 4]>,
+    meta: &RunMetadata,
+) -> Value {
     let mut document = serde_json::Map::new();
     document.insert("run".into(), metadata_value(meta));
     document.insert(
@@ -221,7 +232,7 @@ pub fn metrics_json(
             }),
         );
     }
-    serde_json::to_string_pretty(&Value::Object(document)).unwrap_or_default() + "\n"
+    Value::Object(document)
 }
 
 /// What the actuators of a controlled car are, in words.

@@ -32,8 +32,8 @@ pub use files::{OutputError, OutputFiles, SameFile, Slot, interrupts};
 pub use findings::{counts_text, findings_json, ledger_json};
 pub use frf_out::{frf_figure, speed_response_figure};
 pub use metrics_out::{
-    RunMetadata, actuators_text, command_line, describe_nonlinear, metadata_json, metrics_json,
-    metrics_text, nonlinear_parts,
+    RunMetadata, actuators_text, command_line, describe_nonlinear, metadata_json, metadata_value,
+    metrics_json, metrics_text, metrics_value, nonlinear_parts, shell_quote,
 };
 pub use modes_out::{
     ModeRow, matrices_csv, matrices_json, mode_rows, modes_csv, modes_json, modes_table,
