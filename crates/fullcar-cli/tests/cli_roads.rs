@@ -118,7 +118,14 @@ fn a_sweep_over_random_roads_reports_the_mean_and_spread_over_seeds() {
         ]
         .concat());
     }
+    // The road's seed given as a road setting starts the ensemble as --seed does.
+    run(&[
+        &base[..],
+        &["--seeds", "3", "--road-set", "seed=4", "--out", "set.csv"],
+    ]
+    .concat());
     let read = |name: &str| common::read_csv(&dir.path().join(name));
+    assert_eq!(read("set.csv"), read("all.csv"));
     let (header, all) = read("all.csv");
     assert_eq!(header[1], "max_abs_r_dz_mean");
     assert_eq!(header[2], "max_abs_r_dz_std");

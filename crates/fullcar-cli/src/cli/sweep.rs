@@ -162,7 +162,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         outputs: Outputs::from_names(args.outputs.iter().map(String::as_str))
             .map_err(fullcar::Error::from)?,
     };
-    let first_seed = args.road.seed.unwrap_or(0);
+    // The road's own seed, however it was given (--seed, --road-set seed=N, a road file).
+    let first_seed = base.road.seed().unwrap_or(0);
     let seeds = seed_range(first_seed, args.seeds).map_err(fullcar::Error::from)?;
     let progress = super::progress::Progress::new(values.len() * seeds.len(), "runs");
     let start = Instant::now();
