@@ -343,6 +343,77 @@ fn modes_and_frequency_responses_are_the_command_line_s() {
 }
 
 #[test]
+fn a_spectral_response_is_the_command_line_s_r_m_s_and_psds() {
+    let server = Server::start(&[]);
+    let dir = tempfile::tempdir().unwrap();
+    let answer = server.answer(
+        "/api/spectral",
+        &json!({"car": {"c_wz": 1500}, "road": {"type": "iso8608", "class": "D", "correlation": 0.5}, "speed": 25}),
+    );
+    common::succeeds(
+        dir.path(),
+        &[
+            "spectral",
+            "--set",
+            "c_wz=1500",
+            "--road-set",
+            "class=D",
+            "--road-set",
+            "correlation=0.5",
+            "--speed",
+            "25",
+            "--out",
+            "s.csv",
+            "--psd",
+            "p",
+        ],
+    );
+    let (header, rows) = read_csv(&dir.path().join("s.csv"));
+    assert_eq!(header[0], "speed");
+    assert_eq!(answer["names"], json!(header[1..]));
+    for (c, name) in header.iter().enumerate().skip(1) {
+        assert_eq!(
+            answer["columns"][name].as_f64().unwrap(),
+            rows[0][c],
+            "{name}"
+        );
+    }
+    let (header, rows) = read_csv(&dir.path().join("p.csv"));
+    assert_eq!(answer["psd"].as_object().unwrap().len(), header.len());
+    for (c, name) in header.iter().enumerate() {
+        let column: Vec<f64> = rows.iter().map(|r| r[c]).collect();
+        assert_eq!(numbers(&answer["psd"][name]), column, "{name}");
+    }
+    // Its command line writes the same r.m.s.
+    let command = answer["command"].as_str().unwrap().to_string();
+    let again = tempfile::tempdir().unwrap();
+    common::succeeds(
+        again.path(),
+        &command.split(' ').skip(1).collect::<Vec<_>>(),
+    );
+    assert_eq!(
+        read_csv(&again.path().join("spectral.csv")).1,
+        read_csv(&dir.path().join("s.csv")).1
+    );
+    // A road that is not random, and a car that is not linear, are refused.
+    let (status, answer) = server.post("/api/spectral", &json!({"road": {"type": "bump"}}));
+    assert_eq!(status, 400);
+    assert!(
+        answer["error"]
+            .as_str()
+            .unwrap()
+            .contains("not a random road"),
+        "{answer}"
+    );
+    let (status, answer) = server.post("/api/spectral", &json!({"car": {"contact": "unilateral"}}));
+    assert_eq!(status, 400);
+    assert!(
+        answer["error"].as_str().unwrap().contains("linear car"),
+        "{answer}"
+    );
+}
+
+#[test]
 fn uploads_are_read_in_memory_as_the_command_line_reads_their_files() {
     let server = Server::start(&[]);
     let dir = tempfile::tempdir().unwrap();

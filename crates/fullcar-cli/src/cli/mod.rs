@@ -15,7 +15,7 @@ mod road;
 mod serve;
 mod shell;
 mod simulate;
-mod spectral;
+pub(crate) mod spectral;
 mod sweep;
 pub mod words;
 

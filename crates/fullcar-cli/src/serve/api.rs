@@ -718,6 +718,83 @@ pub fn frf(body: &[u8]) -> Result<Value, ApiError> {
     }))
 }
 
+/// The body of a stationary response on a random road.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SpectralBody {
+    car: Option<Value>,
+    road: Option<Map<String, Value>>,
+    speed: Option<f64>,
+    model: Option<String>,
+    k_z: Option<f64>,
+    k_y: Option<f64>,
+}
+
+/// `POST /api/spectral`: the linear car's stationary response on a random road (ISO 8608's PSD,
+/// by default class C, or a measured profile's own), as `fullcar spectral` gives it: every
+/// r.m.s. (`columns`, as `--out` writes them, with `errors`, each variance's relative error
+/// estimate) and every output's PSD at 400 frequencies over the road's band (`psd`, as the CSV
+/// of `--psd` writes them).
+pub fn spectral(body: &[u8]) -> Result<Value, ApiError> {
+    use fullcar::analysis::{SpectralSettings, response_psds, spectral_response};
+    let body: SpectralBody = parse(body)?;
+    let road_body = body.road.clone().unwrap_or_else(|| {
+        let mut map = Map::new();
+        map.insert("type".into(), json!("iso8608"));
+        map
+    });
+    let spec = road(Some(&road_body))?;
+    let Some((spectrum, words)) = crate::cli::spectral::road_spectrum(&spec)? else {
+        return Err(ApiError::bad(format!(
+            "road {} is not a random road: the spectral response is of ISO 8608 roads (type iso8608) and measured profiles (profile_csv); /api/simulate runs any road",
+            spec.name()
+        )));
+    };
+    let vehicle = vehicle(body.car.as_ref())?;
+    let variant = variant(body.model.as_deref())?;
+    let model = fullcar::analysis::linear_model(&vehicle, variant).map_err(lib)?;
+    if !model.left_out.is_empty() {
+        return Err(ApiError::bad(format!(
+            "the spectral response is of the linear car, and this one has {}: run an ensemble of runs instead (/api/sweep with seeds)",
+            model.left_out.join(", ")
+        )));
+    }
+    let defaults = ComfortSettings::default();
+    let speed = body.speed.unwrap_or(RunSettings::default().speed);
+    let settings = SpectralSettings {
+        comfort: ComfortSettings {
+            k_z: body.k_z.unwrap_or(defaults.k_z),
+            k_y: body.k_y.unwrap_or(defaults.k_y),
+            window: None,
+        },
+        ..SpectralSettings::new(speed, spectrum)
+    };
+    let response = spectral_response(&model.car, &settings).map_err(lib)?;
+    let frequencies = crate::cli::spectral::psd_frequencies(&settings)?;
+    let psds = response_psds(&model.car, &settings, &frequencies).map_err(lib)?;
+    let mut psd = Map::new();
+    psd.insert("f_hz".into(), json!(frequencies));
+    for (name, values) in &psds {
+        psd.insert(name.clone(), json!(values));
+    }
+    let columns: Map<String, Value> = response
+        .columns
+        .iter()
+        .map(|(name, value)| (name.clone(), json!(value)))
+        .collect();
+    Ok(json!({
+        "road": words,
+        "speed": speed,
+        "names": response.columns.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>(),
+        "columns": columns,
+        "errors": response.errors,
+        "band_hz": [response.band.0, response.band.1],
+        "psd": psd,
+        "command": command::spectral(&vehicle, &spec, speed, &settings.comfort, variant),
+        "car_toml": vehicle_to_toml(&vehicle),
+    }))
+}
+
 /// `POST /api/car`: the car a body's `car` names, as a parameter file (`toml`) and as the
 /// value of every setting in force (`settings`), for a page to set its fields from an upload.
 pub fn car(body: &[u8]) -> Result<Value, ApiError> {
@@ -1024,6 +1101,24 @@ pub mod command {
         if variant != ModelVariant::Energy {
             args.extend(["--model".to_string(), variant.to_string()]);
         }
+        join(args)
+    }
+
+    /// `fullcar spectral …` for a stationary response.
+    pub fn spectral(
+        vehicle: &Vehicle,
+        spec: &RoadSpec,
+        speed: f64,
+        comfort: &ComfortSettings,
+        variant: ModelVariant,
+    ) -> String {
+        let mut args = vec!["fullcar".to_string(), "spectral".to_string()];
+        args.extend(car(vehicle));
+        args.extend(road(spec));
+        args.extend(["--speed".to_string(), speed.to_string()]);
+        let settings = RunSettings::default();
+        args.extend(run(&settings, variant, comfort));
+        args.extend(["--out", "spectral.csv", "--psd", "psd"].map(String::from));
         join(args)
     }
 

@@ -148,6 +148,7 @@ pub fn router(options: Options) -> Router {
         .route("/api/sweep", endpoint(api::sweep))
         .route("/api/modes", endpoint(|body, _, _| api::modes(body)))
         .route("/api/frf", endpoint(|body, _, _| api::frf(body)))
+        .route("/api/spectral", endpoint(|body, _, _| api::spectral(body)))
         .fallback(not_found)
         .method_not_allowed_fallback(not_allowed)
         .layer(axum::middleware::from_fn_with_state(
@@ -208,7 +209,7 @@ async fn not_found(request: Request) -> Response {
     refusal(ApiError {
         status: 404,
         message: format!(
-            "nothing is at {}: the page is /, the API /api/settings, /api/car, /api/simulate, /api/sweep, /api/modes and /api/frf",
+            "nothing is at {}: the page is /, the API /api/settings, /api/car, /api/simulate, /api/sweep, /api/modes, /api/frf and /api/spectral",
             fullcar::excerpt(request.uri().path())
         ),
     })

@@ -136,7 +136,12 @@ def test_an_uploaded_parameter_file_sets_the_car(page, tmp_path):
 
 
 def test_every_view_draws(page, shots):
-    for view in ["sweep", "tradeoff", "modes", "frf"]:
+    # Table 1's car again (the upload before made the tyres unilateral, which the spectral
+    # view refuses: it is the linear car's).
+    count = updates(page)
+    page.select_option("#car-preset", "")
+    wait_for_update(page, count)
+    for view in ["sweep", "tradeoff", "modes", "frf", "spectral"]:
         count = updates(page)
         page.click(f"#tabs button[data-view={view}]")
         wait_for_update(page, count)
@@ -147,7 +152,9 @@ def test_every_view_draws(page, shots):
 
 
 def test_a_bad_value_is_said_in_one_line_and_the_page_goes_on(page):
+    count = updates(page)
     page.click("#tabs button[data-view=run]")
+    wait_for_update(page, count)
     count = updates(page)
     page.fill("#field-m_c", "-5")
     page.dispatch_event("#field-m_c", "change")

@@ -346,7 +346,8 @@ function plot(view, index, title, xLabel, yLabel, x, series, options = {}) {
       width,
       height: options.height || 220,
       scales: { x: { time: false, distr: options.logX ? 3 : 1 }, y: { distr: options.logY ? 3 : 1 } },
-      axes: [{ label: xLabel }, { label: yLabel, size: 70 }],
+      // A log axis labelled at its decades only, 1e-4 rather than 0.0001 (or uPlot's 0).
+      axes: [{ label: xLabel }, options.logY ? { label: yLabel, size: 70, values: (u, ticks) => ticks.map(decade) } : { label: yLabel, size: 70 }],
       series: [{ label: xLabel }, ...series.map((s, i) => ({ label: s.label, stroke: COLOURS[i % COLOURS.length], width: 1.5 }))],
     },
     data,
@@ -354,6 +355,13 @@ function plot(view, index, title, xLabel, yLabel, x, series, options = {}) {
   );
   explorer.plots[view][index] = chart;
   return chart;
+}
+
+function decade(t) {
+  const e = Math.log10(t);
+  if (!isFinite(e) || Math.abs(e - Math.round(e)) > 1e-9) return "";
+  const k = Math.round(e);
+  return k >= -2 && k <= 4 ? String(Number((10 ** k).toPrecision(1))) : `1e${k}`;
 }
 
 function clearPlots(view) {
@@ -523,6 +531,39 @@ const views = {
     const f = a.columns.f_hz;
     plot("frf", 0, `|H| of ${a.response} to ${a.input}`, "f (Hz)", `(${a.unit})/m`, f, [{ label: "|H|", y: a.columns.magnitude }], { logX: true, logY: true });
     plot("frf", 1, "Phase, unwrapped", "f (Hz)", "°", f, [{ label: "phase", y: a.columns.phase_deg }], { logX: true });
+    return { command: a.command, toml: a.car_toml };
+  },
+
+  async spectral() {
+    const random = ["iso8608", "measured"].includes(explorer.road.type);
+    const body = { car: car(), road: random ? roadBody() : { type: "iso8608" }, speed: explorer.run.speed };
+    const a = await post("/api/spectral", body, "spectral");
+    // Eight decades below each panel's peak are drawn, as `fullcar spectral --psd` draws them:
+    // the notches of the rear wheels' delay reach far lower.
+    const clip = (series) => {
+      const peak = Math.max(...series.flatMap((s) => s.y.filter((v) => isFinite(v))));
+      return series.map((s) => ({ label: s.label, y: s.y.map((v) => (v < peak * 1e-8 ? null : v)) }));
+    };
+    const p = a.psd;
+    $("spectral-road").textContent = `On ${a.road} at ${a.speed} m/s; the band in time ${number(a.band_hz[0])} to ${number(a.band_hz[1])} Hz.`;
+    plot("spectral", 0, "The seat's accelerations", "f (Hz)", "PSD ((m/s²)²/Hz)", p.f_hz, clip([
+      { label: "r_dz_ddot", y: p.r_dz_ddot_psd },
+      { label: "a_wz (Wk)", y: p.a_wz_psd },
+      { label: "r_dy_ddot", y: p.r_dy_ddot_psd },
+      { label: "a_wy (Wd)", y: p.a_wy_psd },
+    ]), { logX: true, logY: true });
+    plot("spectral", 1, "The tyres' dynamic loads", "f (Hz)", "PSD (N²/Hz)", p.f_hz,
+      clip([1, 2, 3, 4].map((w) => ({ label: `wheel ${w}`, y: p[`tyre_load_w${w}_psd`] }))), { logX: true, logY: true });
+    const c = a.columns;
+    const box = $("spectral-metrics");
+    box.textContent = "";
+    for (const [name, unit] of [["a_wz_rms", "m/s²"], ["a_wy_rms", "m/s²"], ["a_v", "m/s²"], ["tyre_load_rms_w1", "N"], ["tyre_load_rms_w3", "N"], ["deflection_rms_w1", "m"]]) {
+      const cell = document.createElement("div");
+      const strong = document.createElement("strong");
+      strong.textContent = number(c[name]);
+      cell.append(`${name}: `, strong, ` ${unit}`);
+      box.append(cell);
+    }
     return { command: a.command, toml: a.car_toml };
   },
 };
