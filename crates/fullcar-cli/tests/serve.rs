@@ -718,3 +718,70 @@ fn concurrent_requests_are_all_answered_and_a_slow_one_is_given_up() {
     );
     assert!(server.alive());
 }
+
+#[test]
+fn the_command_line_of_serve_refuses_bad_flags_and_a_taken_port_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = common::fullcar(dir.path())
+        .args(["serve", "--timeout", "-1"])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{message}");
+    assert_eq!(message.trim_end().lines().count(), 1, "{message}");
+    assert!(message.contains("--timeout -1 is not allowed"), "{message}");
+    // A port another server holds: a failure at run time, exit 1, one line.
+    let server = Server::start(&[]);
+    let output = common::fullcar(dir.path())
+        .args(["serve", "--port", &server.port.to_string()])
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert_eq!(message.trim_end().lines().count(), 1, "{message}");
+    assert!(
+        message.contains(&format!("cannot listen on 127.0.0.1:{}", server.port)),
+        "{message}"
+    );
+    assert!(server.alive());
+}
+
+#[test]
+fn a_server_off_loopback_is_warned_about_and_answers_any_host_name() {
+    let mut child = Command::new(assert_cmd::cargo::cargo_bin("fullcar"))
+        .args(["serve", "--host", "0.0.0.0", "--port", "0"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut warning = String::new();
+    BufReader::new(child.stderr.take().unwrap())
+        .read_line(&mut warning)
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    assert!(warning.contains("not on loopback"), "{warning}");
+    let port: u16 = line
+        .split("0.0.0.0:")
+        .nth(1)
+        .and_then(|rest| rest.split('/').next())
+        .and_then(|p| p.parse().ok())
+        .unwrap_or_else(|| panic!("no address in {line:?}"));
+    let mut stream = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    stream
+        .write_all(
+            b"GET /api/settings HTTP/1.1\r\nHost: explorer.lab:80\r\nConnection: close\r\n\r\n",
+        )
+        .unwrap();
+    let mut answer = String::new();
+    stream.read_to_string(&mut answer).unwrap();
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(
+        answer.starts_with("HTTP/1.1 200"),
+        "{}",
+        &answer[..answer.len().min(200)]
+    );
+}
