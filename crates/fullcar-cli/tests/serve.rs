@@ -107,15 +107,14 @@ fn read_json(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-/// A CSV's header and its rows as numbers.
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut reader = csv::Reader::from_path(path).unwrap();
-    let header = reader.headers().unwrap().iter().map(String::from).collect();
-    let rows = reader
-        .records()
-        .map(|r| r.unwrap().iter().map(|f| f.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
+use common::read_csv;
+
+/// `fullcar ARGS --metrics m.json` run in `dir`: the document it writes.
+fn cli_metrics(dir: &Path, args: &[&str]) -> Value {
+    let mut args = args.to_vec();
+    args.extend(["--metrics", "m.json"]);
+    common::succeeds(dir, &args);
+    read_json(&dir.join("m.json"))
 }
 
 fn numbers(value: &Value) -> Vec<f64> {
@@ -424,7 +423,7 @@ fn uploads_are_read_in_memory_as_the_command_line_reads_their_files() {
         "/api/simulate",
         &json!({"road": {"type": "measured", "profile_csv": profile}, "speed": 8, "duration": 2}),
     );
-    common::succeeds(
+    let cli = cli_metrics(
         dir.path(),
         &[
             "simulate",
@@ -434,11 +433,8 @@ fn uploads_are_read_in_memory_as_the_command_line_reads_their_files() {
             "8",
             "--duration",
             "2",
-            "--metrics",
-            "m.json",
         ],
     );
-    let cli = read_json(&dir.path().join("m.json"));
     assert_eq!(answer["comfort"], cli["comfort"]);
     assert_eq!(answer["road_holding"], cli["road_holding"]);
 
@@ -450,21 +446,19 @@ fn uploads_are_read_in_memory_as_the_command_line_reads_their_files() {
         "/api/simulate",
         &json!({"road": {"type": "crg", "crg": text, "crg_name": "handmade_sloped.crg"}, "speed": 5, "duration": 2}),
     );
-    common::succeeds(
+    let crg = crg.to_str().unwrap();
+    let cli = cli_metrics(
         dir.path(),
         &[
             "simulate",
             "--road-file",
-            crg.to_str().unwrap(),
+            crg,
             "--speed",
             "5",
             "--duration",
             "2",
-            "--metrics",
-            "c.json",
         ],
     );
-    let cli = read_json(&dir.path().join("c.json"));
     assert_eq!(answer["comfort"], cli["comfort"]);
     assert_eq!(answer["working_space"], cli["working_space"]);
 
@@ -473,19 +467,11 @@ fn uploads_are_read_in_memory_as_the_command_line_reads_their_files() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/light_car_unilateral.toml");
     let toml = std::fs::read_to_string(&file).unwrap();
     let answer = server.answer("/api/simulate", &json!({"car": toml, "duration": 2}));
-    common::succeeds(
+    let file = file.to_str().unwrap();
+    let cli = cli_metrics(
         dir.path(),
-        &[
-            "simulate",
-            "--config",
-            file.to_str().unwrap(),
-            "--duration",
-            "2",
-            "--metrics",
-            "l.json",
-        ],
+        &["simulate", "--config", file, "--duration", "2"],
     );
-    let cli = read_json(&dir.path().join("l.json"));
     assert_eq!(answer["model"], cli["model"]);
     assert_eq!(answer["road_holding"], cli["road_holding"]);
     assert_eq!(answer["run"]["vehicle"], cli["run"]["vehicle"]);

@@ -238,27 +238,16 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     }
 
     if let Some(slot) = meta_file {
-        let meta = RunMetadata {
-            command: command_line(),
-            road: base.road.name().to_string(),
-            road_file: fullcar::config::road_to_toml(
-                &base.road,
-                args.road.profile_path().as_deref(),
-            ),
-            speed: base.speed,
-            duration: match base.length {
-                RunLength::Duration(d) => Some(d),
-                RunLength::Distance(_) => None,
-            },
-            dt: base.dt,
-            method: base.method.to_string(),
-            model: base.variant.to_string(),
-            vehicle: vehicle.clone(),
-            columns: match seeds.len() {
+        let meta = RunMetadata::of_sweep(
+            &base,
+            &vehicle,
+            command_line(),
+            fullcar::config::road_to_toml(&base.road, args.road.profile_path().as_deref()),
+            match seeds.len() {
                 1 => header.clone(),
                 _ => ensemble_columns(&header[0], &header[1..]),
             },
-        };
+        );
         outputs.write(slot, |out| out.write_all(metadata_json(&meta).as_bytes()))?;
     }
     let mut out = super::report(&outputs);

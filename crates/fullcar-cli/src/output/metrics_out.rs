@@ -64,6 +64,34 @@ pub struct RunMetadata {
     pub columns: Vec<String>,
 }
 
+impl RunMetadata {
+    /// The metadata of a sweep over `base` (of the car `vehicle`): `command` the command line,
+    /// `road_file` the road as a road file, `columns` those of its table.
+    pub fn of_sweep(
+        base: &fullcar::analysis::SweepBase,
+        vehicle: &fullcar::model::Vehicle,
+        command: String,
+        road_file: String,
+        columns: Vec<String>,
+    ) -> Self {
+        Self {
+            command,
+            road: base.road.name().to_string(),
+            road_file,
+            speed: base.speed,
+            duration: match base.length {
+                fullcar::analysis::RunLength::Duration(d) => Some(d),
+                fullcar::analysis::RunLength::Distance(_) => None,
+            },
+            dt: base.dt,
+            method: base.method.to_string(),
+            model: base.variant.to_string(),
+            vehicle: vehicle.clone(),
+            columns,
+        }
+    }
+}
+
 /// The metadata as a JSON value.
 pub fn metadata_value(meta: &RunMetadata) -> serde_json::Value {
     let parameters: serde_json::Map<String, serde_json::Value> = fullcar::model::PARAMETERS

@@ -516,21 +516,13 @@ pub fn sweep(body: &[u8], limits: &Limits, stop: &Stop) -> Result<Value, ApiErro
             .collect();
         (ensemble_columns(&header[0], &header[1..]), rows)
     };
-    let meta = RunMetadata {
-        command: command::sweep(&vehicle, &base, &param, &values, seeds.len(), &outputs),
-        road: base.road.name().to_string(),
-        road_file: road_to_toml(&base.road, None),
-        speed: base.speed,
-        duration: match base.length {
-            RunLength::Duration(d) => Some(d),
-            RunLength::Distance(_) => None,
-        },
-        dt: base.dt,
-        method: base.method.to_string(),
-        model: base.variant.to_string(),
-        vehicle: vehicle.clone(),
-        columns: columns.clone(),
-    };
+    let meta = RunMetadata::of_sweep(
+        &base,
+        &vehicle,
+        command::sweep(&vehicle, &base, &param, &values, seeds.len(), &outputs),
+        road_to_toml(&base.road, None),
+        columns.clone(),
+    );
     Ok(json!({
         "run": metadata_value(&meta),
         "param": param,
