@@ -585,6 +585,11 @@ fn bad_bodies_are_refused_in_one_line_and_the_server_stays_up() {
         400,
         "samples together",
     );
+    sweep(
+        "{\"values\": [20], \"road\": {\"type\": \"iso8608\"}, \"seeds\": 40, \"duration\": 30}",
+        400,
+        "random roads",
+    );
     let modes = |body: &str, status, needle| {
         assert_refused(&server, "/api/modes", body.as_bytes(), json, status, needle)
     };

@@ -496,6 +496,18 @@ pub fn sweep(body: &[u8], limits: &Limits, stop: &Stop) -> Result<Value, ApiErro
             fullcar::Num(limits.sweep_samples)
         )));
     }
+    // Each seed's road is synthesised and held for the sweep: their length together is
+    // bounded as one run's is.
+    let longest = speeds.iter().map(|&v| per_run(v).1).fold(0.0, f64::max);
+    if seeds.len() > 1 && longest * seeds.len() as f64 > limits.distance {
+        return Err(ApiError::bad(format!(
+            "the sweep's {} random roads of {} m would be {} m of road together, more than the {} m one request may: fewer seeds or shorter runs",
+            seeds.len(),
+            fullcar::Num(fullcar::significant(longest, 6)),
+            fullcar::Num(fullcar::significant(longest * seeds.len() as f64, 6)),
+            fullcar::Num(limits.distance)
+        )));
+    }
     let per_seed = sweep_seeds_until(&base, &param, &values, &seeds, stop)?;
     let header = sweep_header(&param, &base.outputs);
     let (columns, rows): (Vec<String>, Vec<Vec<f64>>) = if seeds.len() == 1 {
