@@ -331,6 +331,11 @@ fn every_example_of_every_command_s_help_runs_as_written() {
                 example.starts_with(&format!("fullcar {name} ")) || example.starts_with("fullcar "),
                 "{example}"
             );
+            if name == "serve" {
+                serves(example, dir.path(), &path);
+                count += 1;
+                continue;
+            }
             let output = std::process::Command::new("sh")
                 .arg("-c")
                 .arg(example)
@@ -347,4 +352,34 @@ fn every_example_of_every_command_s_help_runs_as_written() {
         }
     }
     assert!(count >= 30, "{count} examples");
+}
+
+/// A `fullcar serve` example runs until stopped: it passes when it prints where the explorer
+/// is, and is then stopped. On a free port (`--port 0` added unless it names one), so that a
+/// server already on the default port does not fail it.
+fn serves(example: &str, dir: &Path, path: &str) {
+    use std::io::BufRead;
+    let command = example.split("  #").next().unwrap_or(example).trim();
+    let mut args: Vec<&str> = command.split_whitespace().skip(1).collect();
+    if !args.contains(&"--port") {
+        args.extend(["--port", "0"]);
+    }
+    let binary = path.split(':').next().unwrap_or_default();
+    let mut child = std::process::Command::new(Path::new(binary).join("fullcar"))
+        .args(&args)
+        .current_dir(dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(
+        line.starts_with("fullcar serve: the explorer is at http://127.0.0.1:"),
+        "`{example}` printed {line:?}"
+    );
 }
