@@ -436,7 +436,21 @@ fn panel_areas<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     figure: &Figure,
 ) -> DrawResult<Vec<DrawingArea<DB, Shift>>, DB> {
-    let body = root.titled(&figure.title, ("sans-serif", 28).into_font().color(&BLACK))?;
+    // A long title (a measured road in words) is set smaller until it fits the figure's width.
+    let room = f64::from(root.dim_in_pixel().0.saturating_sub(40).max(1));
+    let width = ("sans-serif", 28.0)
+        .into_font()
+        .box_size(&figure.title)
+        .map_or(0.0, |(w, _)| f64::from(w));
+    let size = if width > room {
+        (28.0 * room / width).max(14.0)
+    } else {
+        28.0
+    };
+    let body = root.titled(
+        &figure.title,
+        ("sans-serif", size).into_font().color(&BLACK),
+    )?;
     let grid = match figure.panels.len() {
         0 | 1 => (1, 1),
         2 => (2, 1),
