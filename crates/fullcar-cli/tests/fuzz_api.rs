@@ -68,16 +68,10 @@ fn car() -> impl Strategy<Value = Value> {
 }
 
 fn road() -> impl Strategy<Value = Value> {
-    let kind = proptest::sample::select(vec![
-        "paper-sine",
-        "bump",
-        "step",
-        "pothole",
-        "iso8608",
-        "measured",
-        "crg",
-        "moon",
-    ]);
+    // Every kind the core knows, and one it does not.
+    let mut kinds = fullcar::road::RoadSpec::NAMES.to_vec();
+    kinds.push("moon");
+    let kind = proptest::sample::select(kinds);
     let key = proptest::sample::select(vec![
         "height",
         "length",
