@@ -305,6 +305,21 @@ fn a_measured_profile_s_own_psd_gives_what_a_run_over_it_gives() {
         .success();
     let (sh, spec) = read_csv(&d.join("s.csv"));
     assert_eq!(read_csv(&d.join("direct.csv")), (sh.clone(), spec.clone()));
+    // A spectral sweep over the profile is `spectral --speeds` over it, byte for byte.
+    for (args, out) in [
+        (&["sweep", "--spectral"][..], "sweep.csv"),
+        (&["spectral"][..], "speeds.csv"),
+    ] {
+        fullcar(d)
+            .args(args)
+            .args(["--road-csv", "p.csv", "--speeds", "10,20", "--out", out])
+            .assert()
+            .success();
+    }
+    assert_eq!(
+        std::fs::read_to_string(d.join("sweep.csv")).unwrap(),
+        std::fs::read_to_string(d.join("speeds.csv")).unwrap()
+    );
     let metrics: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("m.json")).unwrap()).unwrap();
     let run = [

@@ -7,8 +7,7 @@ use std::time::Instant;
 
 use clap::Args;
 use fullcar::analysis::{
-    RoadSpectrum, SpectralResponse, SpectralSettings, TrackSpectrum, response_psds,
-    spectral_response,
+    RoadSpectrum, SpectralResponse, SpectralSettings, response_psds, spectral_response,
 };
 use fullcar::road::{BandSpectrum, RoadSpec};
 
@@ -129,7 +128,9 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
         None => None,
     };
     let spec = road.spec(&args.road_set)?;
-    let Some((spectrum, road_words)) = road_spectrum(&spec)? else {
+    let Some((spectrum, road_words)) =
+        RoadSpectrum::of_road(&spec).map_err(fullcar::Error::from)?
+    else {
         return Err(Usage(format!(
             "--road {} is not a random road: the spectral response is of ISO 8608 roads (--road iso8608) and measured profiles (--road-csv); `fullcar simulate` runs any road",
             spec.name()
@@ -253,46 +254,6 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The PSD of a random road (ISO 8608's, or a measured profile's own by Welch in third
-/// octaves) and its words; `None` for a road that is not random.
-pub(crate) fn road_spectrum(
-    spec: &RoadSpec,
-) -> Result<Option<(RoadSpectrum, String)>, fullcar::Error> {
-    Ok(Some(match spec {
-        RoadSpec::Iso8608(settings) => (
-            TrackSpectrum::iso8608(settings).into(),
-            format!(
-                "ISO 8608 class {} (n = {} to {} cycles/m, {})",
-                settings.class,
-                settings.n_min,
-                settings.n_max,
-                settings.tracks_in_words()
-            ),
-        ),
-        RoadSpec::Measured(profile) => {
-            let bands = BandSpectrum::of_profile(profile)?;
-            let (lo, hi) = bands.band();
-            let words = format!(
-                "the measured profile's own PSD ({} m, Welch in {} third octaves of n = {} to {} cycles/m)",
-                fullcar::significant(profile.length(), 4),
-                bands.edges.len() - 1,
-                fullcar::significant(lo, 3),
-                fullcar::significant(hi, 3)
-            );
-            (RoadSpectrum::Measured(std::sync::Arc::new(bands)), words)
-        }
-        _ => return Ok(None),
-    }))
-}
-
-/// The frequencies the PSDs are drawn and written at: 400, log-spaced over the road's band in
-/// time.
-pub(crate) fn psd_frequencies(settings: &SpectralSettings) -> Result<Vec<f64>, fullcar::Error> {
-    let (n_min, n_max) = settings.spectrum.band();
-    let (lo, hi) = (settings.speed * n_min, settings.speed * n_max);
-    Ok(fullcar::analysis::log_frequencies(lo, hi, 400)?)
-}
-
 /// Each track of a measured profile graded: its ISO 8608 class and its IRI, in words.
 fn grades(profile: &fullcar::road::Profile, bands: &BandSpectrum) -> Vec<String> {
     let dx = bands.spacing;
@@ -321,7 +282,7 @@ fn psd_figure(
     settings: &SpectralSettings,
     road_words: &str,
 ) -> anyhow::Result<(Figure, Figure)> {
-    let frequencies = psd_frequencies(settings)?;
+    let frequencies = settings.psd_frequencies().map_err(fullcar::Error::from)?;
     let columns = response_psds(car, settings, &frequencies).map_err(fullcar::Error::from)?;
     let series = |name: &str, label: &str| Series {
         label: label.to_string(),

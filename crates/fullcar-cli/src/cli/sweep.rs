@@ -114,8 +114,9 @@ pub struct SweepArgs {
     /// the base car) here as JSON.
     #[arg(long, value_name = "FILE")]
     meta: Option<PathBuf>,
-    /// Instead of time-domain runs: the linear car's exact stationary response on the ISO 8608
-    /// road's PSD (`fullcar spectral`; the road iso8608 unless --road says) at each value, its
+    /// Instead of time-domain runs: the linear car's exact stationary response on the random
+    /// road's PSD (`fullcar spectral`; the road iso8608 unless --road says, or a measured
+    /// profile's own by --road-csv) at each value, its
     /// r.m.s. columns (a_wz_rms, a_v, tyre_load_rms_w1..4, deflection_rms_*, <q>_rms,
     /// <q>_ddot_rms); no seeds.
     #[arg(long)]
@@ -399,15 +400,15 @@ fn spectral(
         road_csv: args.road.road_csv.clone(),
         seed: None,
     };
-    let settings = match road.spec(&args.run.road_set)? {
-        fullcar::road::RoadSpec::Iso8608(settings) => settings,
-        other => {
-            return Err(Usage(format!(
-                "--spectral is for a random road (--road iso8608), not --road {}",
-                other.name()
-            ))
-            .into());
-        }
+    let spec = road.spec(&args.run.road_set)?;
+    let Some((spectrum, road_words)) =
+        fullcar::analysis::RoadSpectrum::of_road(&spec).map_err(fullcar::Error::from)?
+    else {
+        return Err(Usage(format!(
+            "--spectral is for a random road (--road iso8608, or a measured profile by --road-csv), not --road {}",
+            spec.name()
+        ))
+        .into());
     };
     let vehicle = args.model.vehicle()?;
     let model = fullcar::analysis::linear_model(&vehicle, args.run.model.into())
@@ -419,13 +420,10 @@ fn spectral(
         ))
         .into());
     }
-    super::warn_on_track_width(&fullcar::road::RoadSpec::Iso8608(settings), &vehicle.params);
+    super::warn_on_track_width(&spec, &vehicle.params);
     let spectral_settings = fullcar::analysis::SpectralSettings {
         comfort: args.comfort.settings(),
-        ..fullcar::analysis::SpectralSettings::new(
-            args.speed,
-            fullcar::analysis::TrackSpectrum::iso8608(&settings),
-        )
+        ..fullcar::analysis::SpectralSettings::new(args.speed, spectrum)
     };
     let start = Instant::now();
     let results = fullcar::analysis::spectral_sweep(
@@ -455,11 +453,8 @@ fn spectral(
     if let Some(slot) = meta_file {
         let meta = RunMetadata {
             command: command_line(),
-            road: "iso8608".into(),
-            road_file: fullcar::config::road_to_toml(
-                &fullcar::road::RoadSpec::Iso8608(settings),
-                None,
-            ),
+            road: spec.name().into(),
+            road_file: fullcar::config::road_to_toml(&spec, args.road.road_csv.as_deref()),
             speed: args.speed,
             duration: None,
             dt: f64::NAN,
@@ -479,11 +474,7 @@ fn spectral(
             x: Some(param.to_string()),
             panels,
             titles,
-            title: format!(
-                "Spectral sweep of {param}: ISO 8608 class {}, {}",
-                settings.class,
-                settings.tracks_in_words()
-            ),
+            title: format!("Spectral sweep of {param}: {road_words}"),
             ..PlotRequest::default()
         };
         let figure = table_figure(&table, &request)
@@ -496,12 +487,10 @@ fn spectral(
     outputs.commit()?;
     writeln!(
         out,
-        "fullcar sweep --spectral: {param} over {} values ({} to {}), the stationary response on ISO 8608 class {} ({}), in {:.3} s",
+        "fullcar sweep --spectral: {param} over {} values ({} to {}), the stationary response on {road_words}, in {:.3} s",
         values.len(),
         values[0],
         values[values.len() - 1],
-        settings.class,
-        settings.tracks_in_words(),
         elapsed
     )?;
     let worst = results

@@ -508,7 +508,9 @@ pub fn sweep(body: &[u8], limits: &Limits, stop: &Stop) -> Result<Value, ApiErro
             fullcar::Num(limits.distance)
         )));
     }
-    let per_seed = sweep_seeds_until(&base, &param, &values, &seeds, stop)?;
+    let per_seed =
+        fullcar::analysis::sweep_seeds_until(&base, &param, &values, &seeds, &|_| {}, stop)
+            .map_err(lib)?;
     let header = sweep_header(&param, &base.outputs);
     let (columns, rows): (Vec<String>, Vec<Vec<f64>>) = if seeds.len() == 1 {
         let rows = values
@@ -542,17 +544,6 @@ pub fn sweep(body: &[u8], limits: &Limits, stop: &Stop) -> Result<Value, ApiErro
         "rows": rows,
         "car_toml": vehicle_to_toml(&vehicle),
     }))
-}
-
-/// Every seed's sweep (one, for a road that is not random), given up soon after `stop`.
-fn sweep_seeds_until(
-    base: &SweepBase,
-    param: &str,
-    values: &[f64],
-    seeds: &[u64],
-    stop: &Stop,
-) -> Result<Vec<Vec<fullcar::analysis::RunSummary>>, ApiError> {
-    fullcar::analysis::sweep_seeds_until(base, param, values, seeds, &|_| {}, stop).map_err(lib)
 }
 
 /// A road kind's defaults (none for a road that needs its data: measured, crg).
@@ -748,7 +739,8 @@ pub fn spectral(body: &[u8]) -> Result<Value, ApiError> {
         map
     });
     let spec = road(Some(&road_body))?;
-    let Some((spectrum, words)) = crate::cli::spectral::road_spectrum(&spec)? else {
+    let Some((spectrum, words)) = fullcar::analysis::RoadSpectrum::of_road(&spec).map_err(lib)?
+    else {
         return Err(ApiError::bad(format!(
             "road {} is not a random road: the spectral response is of ISO 8608 roads (type iso8608) and measured profiles (profile_csv); /api/simulate runs any road",
             spec.name()
@@ -774,7 +766,7 @@ pub fn spectral(body: &[u8]) -> Result<Value, ApiError> {
         ..SpectralSettings::new(speed, spectrum)
     };
     let response = spectral_response(&model.car, &settings).map_err(lib)?;
-    let frequencies = crate::cli::spectral::psd_frequencies(&settings)?;
+    let frequencies = settings.psd_frequencies().map_err(lib)?;
     let psds = response_psds(&model.car, &settings, &frequencies).map_err(lib)?;
     let mut psd = Map::new();
     psd.insert("f_hz".into(), json!(frequencies));

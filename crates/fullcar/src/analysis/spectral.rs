@@ -27,7 +27,9 @@ use crate::model::{Coordinate, FullCar, N_DOF, N_WHEELS};
 use crate::numerics::{Responder, SEAT_WEIGHTINGS};
 use std::sync::Arc;
 
-use crate::road::{BandSpectrum, Coherence, Iso8608Settings, N0, isotropic_correlation};
+use crate::road::{
+    BandSpectrum, Coherence, Iso8608Settings, N0, RoadError, RoadSpec, isotropic_correlation,
+};
 use crate::words::{Num, Setting, Vocabulary, display_with_plain_names};
 
 use super::ComfortSettings;
@@ -218,6 +220,37 @@ impl From<TrackSpectrum> for RoadSpectrum {
 }
 
 impl RoadSpectrum {
+    /// The spectrum of a random road and the road in words: ISO 8608's model, or a measured
+    /// profile's own PSD (Welch's in third octaves, [`BandSpectrum::of_profile`]); `None` for a
+    /// road that is not random (the paper's sine, an event, a surface).
+    pub fn of_road(spec: &RoadSpec) -> Result<Option<(Self, String)>, RoadError> {
+        Ok(Some(match spec {
+            RoadSpec::Iso8608(settings) => (
+                TrackSpectrum::iso8608(settings).into(),
+                format!(
+                    "ISO 8608 class {} (n = {} to {} cycles/m, {})",
+                    settings.class,
+                    settings.n_min,
+                    settings.n_max,
+                    settings.tracks_in_words()
+                ),
+            ),
+            RoadSpec::Measured(profile) => {
+                let bands = BandSpectrum::of_profile(profile)?;
+                let (lo, hi) = bands.band();
+                let words = format!(
+                    "the measured profile's own PSD ({} m, Welch in {} third octaves of n = {} to {} cycles/m)",
+                    crate::significant(profile.length(), 4),
+                    bands.edges.len() - 1,
+                    crate::significant(lo, 3),
+                    crate::significant(hi, 3)
+                );
+                (RoadSpectrum::Measured(Arc::new(bands)), words)
+            }
+            _ => return Ok(None),
+        }))
+    }
+
     /// The band of wavenumbers the road has, cycles/m.
     pub fn band(&self) -> (f64, f64) {
         match self {
@@ -315,6 +348,13 @@ impl SpectralSettings {
             comfort: ComfortSettings::default(),
             tolerance: 1e-6,
         }
+    }
+
+    /// The frequencies a response's PSDs are drawn and written at, Hz: 400, log-spaced over the
+    /// road's band of wavenumbers met at the speed.
+    pub fn psd_frequencies(&self) -> Result<Vec<f64>, super::FrfError> {
+        let (n_min, n_max) = self.spectrum.band();
+        super::log_frequencies(self.speed * n_min, self.speed * n_max, 400)
     }
 }
 
