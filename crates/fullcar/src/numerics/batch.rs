@@ -252,9 +252,20 @@ pub fn batch_reduce_until(
                 .map(|b| (sparse(b.velocity.terms()), sparse(b.road.terms()))),
         })
         .collect();
+    // Whether a probe reads an element's correction `ψ` (a stop's force): only then are its
+    // columns written.
+    let corrections = probes.iter().any(|p| {
+        let reads = |terms: &Sparse| {
+            terms
+                .iter()
+                .any(|&(j, _)| (layout.psi..layout.one).contains(&j))
+        };
+        reads(&p.terms) || p.between.as_ref().is_some_and(|(v, d)| reads(v) || reads(d))
+    });
     let piecewise = match stepping {
         Stepping::Piecewise(model) => Some(Piecewise {
             model,
+            corrections,
             variables: model
                 .system()
                 .nonlinear()
@@ -334,6 +345,8 @@ pub fn batch_reduce_until(
 /// road coefficients over the kernel's columns.
 struct Piecewise<'a> {
     model: &'a PwlModel<'a>,
+    /// Whether a probe reads the corrections `ψ`.
+    corrections: bool,
     variables: Vec<Columns>,
 }
 
@@ -765,8 +778,8 @@ struct PiecewiseState {
     ends: Vec<Vec<f64>>,
     /// A deflection's rate at the start and the end of the step.
     rates: [Vec<f64>; 2],
-    /// The bounds of each element's linear segment.
-    bounds: Vec<(f64, f64)>,
+    /// The bounds of each element's segments, element by element.
+    bounds: Vec<Vec<(f64, f64)>>,
     /// A group's `[u[k] u[k+1] x 1]` rows and the ends of their step, kept between steps.
     rows: Vec<f64>,
     products: Vec<f64>,
@@ -777,8 +790,17 @@ impl PiecewiseState {
         let n = runs.len();
         let elements = p.variables.len();
         let linear = p.model.linear_mode();
-        let bounds = (0..elements)
-            .map(|e| p.model.segment_bounds(e, usize::from(linear[e])))
+        let bounds = p
+            .model
+            .system()
+            .nonlinear()
+            .iter()
+            .enumerate()
+            .map(|(e, rows)| {
+                (0..rows.law.segments())
+                    .map(|k| p.model.segment_bounds(e, k))
+                    .collect()
+            })
             .collect();
         Self {
             modes: vec![linear.clone(); n],
@@ -814,8 +836,11 @@ impl PiecewiseState {
         }
     }
 
-    /// The corrections `ψ` at the current sample into their columns.
+    /// The corrections `ψ` at the current sample into their columns, if a probe reads them.
     fn write_corrections(&self, p: &Piecewise, z: &mut [f64], n: usize, layout: Layout) {
+        if !p.corrections {
+            return;
+        }
         let elements = p.model.system().nonlinear();
         for (e, element) in elements.iter().enumerate() {
             let column = &mut z[(layout.psi + e) * n..(layout.psi + e + 1) * n];
@@ -912,14 +937,8 @@ impl PiecewiseState {
         Self::values_at(p, z_next.as_slice(), n, &mut self.ends);
         let mut restep = vec![false; n];
         for (e, (_, rate, road)) in p.variables.iter().enumerate() {
-            let linear = self.bounds[e];
-            let bounds = |mode: &Mode| {
-                if gated || mode[e] != self.linear[e] {
-                    p.model.segment_bounds(e, usize::from(mode[e]))
-                } else {
-                    linear
-                }
-            };
+            let segments = &self.bounds[e];
+            let bounds = |mode: &Mode| segments[usize::from(mode[e]).min(segments.len() - 1)];
             match rate {
                 Some(rate) => {
                     // ṡ = g·q̇ + (road coefficients)·(u[k+1] − u[k]) / dt at both ends.

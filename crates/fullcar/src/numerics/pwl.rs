@@ -214,6 +214,12 @@ impl Sparse {
     fn product(&self, z: &[f64], y: &mut [f64]) {
         for (i, yi) in y.iter_mut().enumerate() {
             let row = &self.entries[self.starts[i]..self.starts[i + 1]];
+            // Half the car's rows are one term (a velocity's row of `[0 I]`): the sums below
+            // give `(t + 0) + (0 + 0)` for them, which is `t + 0`, at a fraction of the cost.
+            if let [(j, v)] = row {
+                *yi = v * z[*j] + 0.0;
+                continue;
+            }
             let mut sums = [0.0; 4];
             let mut quads = row.chunks_exact(4);
             for quad in &mut quads {
@@ -1039,7 +1045,12 @@ impl Flow {
         length: Option<f64>,
     ) -> bool {
         let n = self.n;
-        let amax = |v: &[f64]| v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        // The largest magnitude, NaNs passed over as `f64::max` passes them, by a comparison
+        // the processor does in one instruction.
+        let amax = |v: &[f64]| {
+            v.iter()
+                .fold(0.0_f64, |m, x| if x.abs() > m { x.abs() } else { m })
+        };
         let first = self.coefficients.len();
         self.coefficients.extend_from_slice(x0);
         // x' = A x + B u + e + B₁ u̇; x'' = A x' + B u̇; x⁽ⁿ⁾ = A x⁽ⁿ⁻¹⁾: each a product of
