@@ -1009,6 +1009,58 @@ mod tests {
     use crate::model::ModelVariant;
 
     #[test]
+    fn a_road_s_spectrum_is_iso_8608_s_model_or_a_profile_s_own_and_nothing_else() {
+        let settings = Iso8608Settings {
+            class: crate::road::RoadClass::D,
+            correlation: 0.5,
+            ..Iso8608Settings::default()
+        };
+        let (spectrum, words) = RoadSpectrum::of_road(&RoadSpec::Iso8608(settings))
+            .unwrap()
+            .unwrap();
+        assert_eq!(spectrum, TrackSpectrum::iso8608(&settings).into());
+        assert!(
+            words.starts_with("ISO 8608 class D (n = 0.01 to 10"),
+            "{words}"
+        );
+        assert!(words.contains("correlated 0.5"), "{words}");
+        // A measured profile: its own Welch bands, which the spectrum holds as they are.
+        let count = 4096;
+        let distance: Vec<f64> = (0..count).map(|k| 0.05 * k as f64).collect();
+        let right: Vec<f64> = distance.iter().map(|x| 0.01 * (1.3 * x).sin()).collect();
+        let left: Vec<f64> = distance.iter().map(|x| 0.01 * (0.7 * x).cos()).collect();
+        let profile = Arc::new(crate::road::Profile::new(distance, right, left).unwrap());
+        let (spectrum, words) = RoadSpectrum::of_road(&RoadSpec::Measured(profile.clone()))
+            .unwrap()
+            .unwrap();
+        let bands = BandSpectrum::of_profile(&profile).unwrap();
+        assert_eq!(spectrum, RoadSpectrum::Measured(Arc::new(bands)));
+        assert!(words.contains("204.8 m"), "{words}");
+        // A profile too short for a PSD is an error; a road that is not random has none.
+        let short = crate::road::Profile::new(vec![0.0, 1.0, 2.0], vec![0.0; 3], vec![0.0; 3]);
+        let short = Arc::new(short.unwrap());
+        assert!(RoadSpectrum::of_road(&RoadSpec::Measured(short)).is_err());
+        assert!(
+            RoadSpectrum::of_road(&RoadSpec::default())
+                .unwrap()
+                .is_none()
+        );
+    }
+
+    #[test]
+    fn the_psds_are_drawn_over_the_road_s_band_met_at_the_speed() {
+        let settings = SpectralSettings::new(20.0, TrackSpectrum::iso8608(&Default::default()));
+        let f = settings.psd_frequencies().unwrap();
+        assert_eq!(f.len(), 400);
+        // n = 0.01 to 10 cycles/m at 20 m/s: 0.2 to 200 Hz, log-spaced.
+        assert!(
+            (f[0] - 0.2).abs() < 1e-12 && (f[399] - 200.0).abs() < 1e-9,
+            "{f:?}"
+        );
+        assert!((f[1] / f[0] - f[399] / f[398]).abs() < 1e-12);
+    }
+
+    #[test]
     fn the_adaptive_integral_meets_closed_forms_with_sharp_peaks() {
         // ∫ of a Lorentzian of half-width 1e-4 at 0.3 over [0, 1] (in one variable), and of
         // a ripple: closed forms, each to its tolerance.

@@ -260,7 +260,10 @@ pub fn batch_reduce_until(
                 .iter()
                 .any(|&(j, _)| (layout.psi..layout.one).contains(&j))
         };
-        reads(&p.terms) || p.between.as_ref().is_some_and(|(v, d)| reads(v) || reads(d))
+        reads(&p.terms)
+            || p.between
+                .as_ref()
+                .is_some_and(|(v, d)| reads(v) || reads(d))
     });
     let piecewise = match stepping {
         Stepping::Piecewise(model) => Some(Piecewise {
