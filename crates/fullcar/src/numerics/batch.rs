@@ -38,6 +38,10 @@ impl Stop {
 /// Steps between two looks at a [`Stop`]: a fraction of a millisecond of a batch's work.
 const STOP_EVERY: usize = 256;
 
+/// How many steps of a run's road heights are asked for at once ([`Road::heights_along`]): a
+/// sine road then takes a `sin` every 16 steps instead of every step.
+const AHEAD: usize = 16;
+
 /// One run of a batch: its speed, its number of steps (samples − 1) and its road.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BatchRun {
@@ -546,6 +550,8 @@ impl Kernel<'_> {
             .map(|u0| u0.iter().any(|&h| h != 0.0))
             .collect();
         let mut at_end = vec![false; n];
+        // Each run's heights for the steps to come, asked of its road [`AHEAD`] steps at a time.
+        let mut ahead = vec![[0.0; N_WHEELS]; n * AHEAD];
         for k in 0..=longest {
             self.accumulate(k, runs, z.as_slice(), &mut slots, &mut buffer);
             if k == longest || (k % STOP_EVERY == 0 && self.stop.requested()) {
@@ -562,7 +568,12 @@ impl Kernel<'_> {
                     at_end[r] = false;
                     continue;
                 }
-                let u1 = roads[run.road].heights(x);
+                let (step, slot) = (k + 1, (k + 1) % AHEAD);
+                let own = &mut ahead[r * AHEAD..(r + 1) * AHEAD];
+                if slot == 0 || k == 0 {
+                    roads[run.road].heights_along(run.speed, self.dt, step, &mut own[slot..]);
+                }
+                let u1 = own[slot];
                 for (wheel, height) in u1.into_iter().enumerate() {
                     inputs[wheel * n + r] = height;
                 }

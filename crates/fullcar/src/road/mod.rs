@@ -99,6 +99,16 @@ pub trait Road: Send + Sync {
     fn zero_beyond(&self) -> Option<f64> {
         None
     }
+
+    /// The heights at steps `first, first + 1, …` of a run at `speed` (m/s) stepped every `dt`
+    /// (s), one step to each of `out`'s slots: `out[j] = heights(speed · ((first + j)·dt))`, as
+    /// a kernel that steps many runs asks for them. A road may give them all at once within
+    /// rounding of [`Road::heights`] (a few ulps of its heights) where that is much faster.
+    fn heights_along(&self, speed: f64, dt: f64, first: usize, out: &mut [[f64; 4]]) {
+        for (j, slot) in out.iter_mut().enumerate() {
+            *slot = self.heights(speed * ((first + j) as f64 * dt));
+        }
+    }
 }
 
 /// Why a road could not be built.

@@ -162,6 +162,30 @@ impl Road for PaperSine {
             }
         })
     }
+
+    /// The sine carried from step to step by rotation (`sin(θ + δ)` from `sin θ`, `cos θ` and
+    /// the step's `δ = π·v·dt/λ`), from each block's first step, whose heights are
+    /// [`Road::heights`]' own bits; `sin` at every step was an eighth of a linear sweep's time.
+    /// Each rotation rounds by about an ulp, so a block of `m` steps stays within `m` ulps of
+    /// the amplitude (a test bounds 64; the batched kernel asks for 16).
+    fn heights_along(&self, speed: f64, dt: f64, first: usize, out: &mut [[f64; 4]]) {
+        let scale = std::f64::consts::PI / self.lambda;
+        let (step_sin, step_cos) = (scale * speed * dt).sin_cos();
+        let x0 = speed * (first as f64 * dt);
+        for (wheel, lag) in self.lags.into_iter().enumerate() {
+            let theta = scale * (x0 - lag);
+            let (mut s, mut c) = (theta.sin(), theta.cos());
+            for (j, slot) in out.iter_mut().enumerate() {
+                let along = speed * ((first + j) as f64 * dt) - lag;
+                slot[wheel] = if (0.0..=self.length).contains(&along) {
+                    self.amplitude * s
+                } else {
+                    0.0
+                };
+                (s, c) = (s * step_cos + c * step_sin, c * step_cos - s * step_sin);
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -178,6 +202,37 @@ mod tests {
         assert_eq!(road.heights(-1.0), [0.0; 4]);
         assert_eq!(road.heights(25.0 + 5.6 + 1e-9), [0.0; 4]);
         assert!(road.heights(12.5)[0] > 0.099, "third half-wave is a crest");
+    }
+
+    #[test]
+    fn heights_along_are_the_heights_to_rounding_and_their_first_to_the_bit() {
+        let road = PaperSine::paper(1.4 + 1.7).unwrap();
+        // Blocks of 64 steps: from the start (wheel 1's window opens at 0), across wheel 2's
+        // start at 2.5 m, and across the ends of wheels 3 and 4 at 28.1 and 30.6 m.
+        for (speed, dt, first) in [(17.3, 1e-3, 0), (3.0, 1e-3, 830), (50.0, 2e-3, 280)] {
+            let mut out = [[f64::NAN; 4]; 64];
+            road.heights_along(speed, dt, first, &mut out);
+            assert_eq!(out[0], road.heights(speed * (first as f64 * dt)));
+            let mut worst = 0.0_f64;
+            for (j, got) in out.iter().enumerate() {
+                let want = road.heights(speed * ((first + j) as f64 * dt));
+                for (g, w) in got.iter().zip(want) {
+                    // Zero outside each window exactly, as `heights` decides it.
+                    assert_eq!(
+                        *g == 0.0,
+                        w == 0.0,
+                        "speed {speed}, step {j}: {g} against {w}"
+                    );
+                    worst = worst.max((g - w).abs());
+                }
+            }
+            // Each rotation rounds by about an ulp of the unit circle; 64 of them, times the
+            // amplitude 0.1 m, stay within 64 · 2.2e-16 · 0.1 m.
+            assert!(
+                worst <= 64.0 * f64::EPSILON * 0.1,
+                "speed {speed}: {worst:e}"
+            );
+        }
     }
 
     #[test]
