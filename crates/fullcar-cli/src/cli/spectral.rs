@@ -148,15 +148,16 @@ pub fn run(args: &SpectralArgs) -> anyhow::Result<()> {
     // closed loop is linear): a car with elements beyond it is refused rather than described
     // without them.
     let vehicle = args.model.vehicle()?;
-    let model = fullcar::analysis::linear_model(&vehicle, args.model_variant.into())
-        .map_err(fullcar::Error::from)?;
-    if !model.left_out.is_empty() {
-        return Err(Usage(format!(
-            "the spectral response is of the linear car, and this one has {}: run time-domain ensembles instead, `fullcar sweep --road iso8608 --seeds 8 --distance 2000`",
-            model.left_out.join(", ")
-        ))
-        .into());
-    }
+    let model = match fullcar::analysis::spectral_model(&vehicle, args.model_variant.into()) {
+        Err(fullcar::analysis::SpectralError::NotLinear(parts)) => {
+            return Err(Usage(format!(
+                "the spectral response is of the linear car, and this one has {}: run time-domain ensembles instead, `fullcar sweep --road iso8608 --seeds 8 --distance 2000`",
+                parts.join(", ")
+            ))
+            .into());
+        }
+        other => other.map_err(fullcar::Error::from)?,
+    };
     super::warn_on_track_width(&spec, &vehicle.params);
     let car = model.car;
     let speeds = match &args.speeds {

@@ -411,14 +411,17 @@ fn spectral(
         .into());
     };
     let vehicle = args.model.vehicle()?;
-    let model = fullcar::analysis::linear_model(&vehicle, args.run.model.into())
-        .map_err(fullcar::Error::from)?;
-    if !model.left_out.is_empty() {
-        return Err(Usage(format!(
-            "--spectral is the linear car's response, and this one has {}: sweep it in the time domain on long roads with --seeds instead",
-            model.left_out.join(", ")
-        ))
-        .into());
+    // Refused unless linear; the sweep builds each value's own linear model.
+    match fullcar::analysis::spectral_model(&vehicle, args.run.model.into()) {
+        Err(fullcar::analysis::SpectralError::NotLinear(parts)) => {
+            return Err(Usage(format!(
+                "--spectral is the linear car's response, and this one has {}: sweep it in the time domain on long roads with --seeds instead",
+                parts.join(", ")
+            ))
+            .into());
+        }
+        Err(other) => return Err(fullcar::Error::from(other).into()),
+        Ok(_) => {}
     }
     super::warn_on_track_width(&spec, &vehicle.params);
     let spectral_settings = fullcar::analysis::SpectralSettings {

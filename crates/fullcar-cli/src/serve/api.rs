@@ -748,13 +748,15 @@ pub fn spectral(body: &[u8]) -> Result<Value, ApiError> {
     };
     let vehicle = vehicle(body.car.as_ref())?;
     let variant = variant(body.model.as_deref())?;
-    let model = fullcar::analysis::linear_model(&vehicle, variant).map_err(lib)?;
-    if !model.left_out.is_empty() {
-        return Err(ApiError::bad(format!(
-            "the spectral response is of the linear car, and this one has {}: run an ensemble of runs instead (/api/sweep with seeds)",
-            model.left_out.join(", ")
-        )));
-    }
+    let model = match fullcar::analysis::spectral_model(&vehicle, variant) {
+        Err(fullcar::analysis::SpectralError::NotLinear(parts)) => {
+            return Err(ApiError::bad(format!(
+                "the spectral response is of the linear car, and this one has {}: run an ensemble of runs instead (/api/sweep with seeds)",
+                parts.join(", ")
+            )));
+        }
+        other => other.map_err(lib)?,
+    };
     let defaults = ComfortSettings::default();
     let speed = body.speed.unwrap_or(RunSettings::default().speed);
     let settings = SpectralSettings {

@@ -59,7 +59,7 @@ pub use run::{
 };
 pub use spectral::{
     RoadSpectrum, SpectralError, SpectralResponse, SpectralSettings, TrackSpectrum, response_psds,
-    spectral_response, spectral_sweep,
+    spectral_model, spectral_response, spectral_sweep,
 };
 pub use studies::{
     ISO_2631_LEVEL, MassStudy, PeakExplanation, STUDY_DURATION, STUDY_MASSES, STUDY_SPEED,

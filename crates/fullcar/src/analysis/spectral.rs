@@ -154,6 +154,9 @@ pub enum SpectralError {
     Sweep(super::SweepError),
     /// A car whose linear model cannot be made (its LQR regulator, say).
     Car(crate::model::ParamError),
+    /// A car with elements its linear model leaves out (in words): the spectral response
+    /// would describe it without them.
+    NotLinear(Vec<String>),
     /// The adaptive integral did not meet its tolerance within its budget of intervals.
     NoConvergence {
         /// The output whose integral had not converged.
@@ -181,6 +184,10 @@ impl SpectralError {
             ),
             SpectralError::Sweep(e) => e.describe(words),
             SpectralError::Car(e) => e.to_string(),
+            SpectralError::NotLinear(parts) => format!(
+                "the spectral response is of the linear car, and this one has {}: ensembles of runs on long random roads give its response instead",
+                parts.join(", ")
+            ),
             SpectralError::NoConvergence { output, error } => format!(
                 "the spectral integral of {output} did not converge (relative error {} after the most intervals allowed); a band this wide at this speed is beyond it",
                 Num(crate::significant(*error, 3))
@@ -842,6 +849,21 @@ pub(crate) fn integrate(
     }
 }
 
+/// The car the spectral method answers for: `vehicle`'s linear model (an LQR loop closed, as
+/// it is linear), or [`SpectralError::NotLinear`] naming what the linear model would leave out
+/// (unilateral tyres, stops, damper laws, semi-active dampers).
+pub fn spectral_model(
+    vehicle: &crate::model::Vehicle,
+    variant: crate::model::ModelVariant,
+) -> Result<super::LinearModel, SpectralError> {
+    let model = super::linear_model(vehicle, variant)?;
+    if model.left_out.is_empty() {
+        Ok(model)
+    } else {
+        Err(SpectralError::NotLinear(model.left_out))
+    }
+}
+
 /// The stationary response of the linear `car` (an active suspension's loop closed) to the
 /// random road of `settings`: every output's r.m.s., exact to the tolerance.
 pub fn spectral_response(
@@ -1007,6 +1029,36 @@ pub fn response_psds(
 mod tests {
     use super::*;
     use crate::model::ModelVariant;
+
+    #[test]
+    fn the_spectral_method_takes_the_linear_car_and_the_lqr_loop_and_refuses_the_rest() {
+        use crate::model::{Value, Vehicle};
+        let with = |pairs: &[(&str, &str)]| {
+            let mut vehicle = Vehicle::default();
+            for (name, word) in pairs {
+                vehicle
+                    .set_value(name, Value::Word(word.to_string()))
+                    .unwrap();
+            }
+            spectral_model(&vehicle, ModelVariant::Energy)
+        };
+        let passive = with(&[]).unwrap();
+        assert!(!passive.closed_loop && passive.left_out.is_empty());
+        assert!(with(&[("control", "lqr")]).unwrap().closed_loop);
+        for (pairs, part) in [
+            (&[("control", "skyhook")][..], "skyhook"),
+            (&[("contact", "unilateral")], "unilateral"),
+        ] {
+            match with(pairs) {
+                Err(SpectralError::NotLinear(parts)) => {
+                    assert!(parts.iter().any(|p| p.contains(part)), "{parts:?}");
+                    let words = SpectralError::NotLinear(parts).to_string();
+                    assert!(words.contains("is of the linear car"), "{words}");
+                }
+                other => panic!("{pairs:?}: {other:?}"),
+            }
+        }
+    }
 
     #[test]
     fn a_road_s_spectrum_is_iso_8608_s_model_or_a_profile_s_own_and_nothing_else() {
