@@ -25,6 +25,9 @@ def main() -> None:
     ss = fullcar.state_space(car)
     h = fullcar.frf(car, "a_wz", "r_1", [1.0, 2.0])
     modes = fullcar.modes(car)
+    rms = fullcar.spectral(car, [10.0, 20.0], road=roads.iso8608(cls="D"))
+    psd = fullcar.spectral_psd(car, 20.0, frequencies=[1.0, 10.0])
+    print(rms.a_wz_rms.tolist(), psd.shape)
     print(peaks)
     print(len(frame), table.shape, ss, h, len(modes))
 

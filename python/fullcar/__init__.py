@@ -40,6 +40,8 @@ __all__ = [
     "parameters",
     "roads",
     "simulate",
+    "spectral",
+    "spectral_psd",
     "state_space",
     "sweep",
 ]
@@ -485,6 +487,131 @@ def sweep(
     frame = pd.DataFrame(data, columns=columns)
     frame.insert(0, name, values)
     frame.attrs["units"] = _units(list(frame.columns))
+    return frame
+
+
+def _speeds(speed) -> List[float]:
+    """One speed or several, as a list of floats."""
+    if isinstance(speed, (str, bytes)):
+        raise TypeError(f"speed must be a number or numbers, m/s, not {type(speed).__name__} {speed!r}")
+    try:
+        values = list(speed)
+    except TypeError:
+        values = [speed]
+    return [_number("speed", v) for v in values]
+
+
+def spectral(
+    car: Car,
+    speed: Union[float, Sequence[float]] = 20.0,
+    *,
+    road: Optional[roads.Road] = None,
+    contact: Optional[str] = None,
+    control: Optional[str] = None,
+    model: str = "energy",
+    k_z: float = 1.0,
+    k_y: float = 1.0,
+) -> "pandas.DataFrame":
+    """The stationary response of the linear car on a random road, from the road's PSD (no
+    seeds, no samples), as ``fullcar spectral`` computes it.
+
+    Parameters
+    ----------
+    car : Car
+        The car: its linear model, with an LQR loop closed. A car with anything a linear model
+        leaves out (unilateral tyres, stops, damper laws, semi-active dampers) is refused.
+    speed : float or sequence of float
+        The speed, or several, m/s.
+    road : fullcar.roads.Road, optional
+        ``roads.iso8608(...)`` (its class, band, correlation and coherence; the seed does not
+        matter) or ``roads.measured(...)`` (its own PSD, Welch in third octaves). Default: ISO
+        8608's class C.
+    contact, control, model, k_z, k_y
+        As for :func:`simulate`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per speed: ``speed``, then the r.m.s. columns of ``fullcar spectral --out``
+        (``a_wz_rms``, ``a_wy_rms``, ``a_v``, ``tyre_load_rms_w1`` …, ``<q>_rms``,
+        ``<q>_ddot_rms``), exact to the integral's tolerance. ``attrs`` holds ``units``, the
+        ``relative_error`` estimate of each variance (a column name to one value per speed),
+        ``band_hz`` (the road's band in time at each speed) and ``road`` (in words).
+
+    Raises
+    ------
+    ValueError, TypeError
+        As for :func:`simulate`; a road that is not random, or a car that is not linear.
+
+    Examples
+    --------
+    >>> table = spectral(Car(), [10.0, 20.0])
+    >>> table.shape[0], bool((table.a_wz_rms > 0).all())
+    (2, True)
+    """
+    import pandas as pd
+
+    speeds = _speeds(speed)
+    columns, rms, errors, bands, words, warned = _fullcar.spectral(
+        car, speeds, _road(road), contact, control, model, _number("k_z", k_z), _number("k_y", k_y)
+    )
+    for message in warned:
+        warnings.warn(message, UserWarning, stacklevel=2)
+    frame = pd.DataFrame(rms, columns=columns)
+    frame.insert(0, "speed", speeds)
+    frame.attrs["units"] = _units(list(frame.columns))
+    frame.attrs["relative_error"] = {c: errors[:, i].tolist() for i, c in enumerate(columns)}
+    frame.attrs["band_hz"] = [tuple(b) for b in bands]
+    frame.attrs["road"] = words
+    return frame
+
+
+def spectral_psd(
+    car: Car,
+    speed: float = 20.0,
+    *,
+    road: Optional[roads.Road] = None,
+    frequencies: Optional[Iterable[float]] = None,
+    contact: Optional[str] = None,
+    control: Optional[str] = None,
+    model: str = "energy",
+) -> "pandas.DataFrame":
+    """Every output's response PSD on a random road at ``speed``, as the CSV of ``fullcar
+    spectral --psd`` holds them.
+
+    Parameters
+    ----------
+    car, road, contact, control, model
+        As for :func:`spectral`.
+    speed : float
+        The speed, m/s.
+    frequencies : iterable of float, optional
+        Where, Hz (default: the command line's 400 log-spaced frequencies over the road's band
+        in time). Outside the band the PSD is zero.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``f_hz``: a column per output, named ``_psd`` for the r.m.s. columns'
+        ``_rms`` (``a_wz_psd``, ``tyre_load_w1_psd``, ``r_dz_ddot_psd``), in (SI unit)²/Hz.
+        ``attrs["road"]`` is the road in words.
+
+    Examples
+    --------
+    >>> psd = spectral_psd(Car(), 20.0, frequencies=[1.0, 10.0])
+    >>> list(psd.index), bool((psd.a_wz_psd > 0).all())
+    ([1.0, 10.0], True)
+    """
+    import pandas as pd
+
+    wanted = None if frequencies is None else [_number("frequencies", f) for f in frequencies]
+    f_hz, names, data, words, warned = _fullcar.spectral_psd(
+        car, _number("speed", speed), _road(road), contact, control, model, wanted
+    )
+    for message in warned:
+        warnings.warn(message, UserWarning, stacklevel=2)
+    frame = pd.DataFrame(data, columns=names, index=pd.Index(f_hz, name="f_hz"))
+    frame.attrs["road"] = words
     return frame
 
 

@@ -7,9 +7,9 @@ use std::str::FromStr;
 use std::sync::Arc;
 
 use fullcar::analysis::{
-    ActuatorMetrics, ComfortSettings, Outputs, Response, RoadInput, RunLength, SweepBase,
-    TimeHistory, damped_modes, frequency_response, mode_label_with_wheels, model_matrices,
-    undamped_modes,
+    ActuatorMetrics, ComfortSettings, Outputs, Response, RoadInput, RoadSpectrum, RunLength,
+    SpectralSettings, SweepBase, TimeHistory, damped_modes, frequency_response,
+    mode_label_with_wheels, model_matrices, response_psds, spectral_response, undamped_modes,
 };
 use fullcar::config::{RoadRequest, vehicle_from_toml, vehicle_to_toml};
 use fullcar::model::{
@@ -676,6 +676,153 @@ fn sweep<'py>(
     Ok((columns, Some(array)))
 }
 
+/// The road of a spectral response: a Python `Road` (ISO 8608 or measured), or ISO 8608's
+/// defaults; its spectrum and its description in words.
+fn spectral_road(road: Option<&Bound<'_, PyAny>>) -> PyResult<(RoadSpec, RoadSpectrum, String)> {
+    let spec = match road {
+        Some(road) => road_spec(Some(road))?,
+        None => fullcar::config::road(&RoadRequest {
+            kind: Some("iso8608".into()),
+            ..RoadRequest::default()
+        })
+        .map_err(python_error)?,
+    };
+    let Some((spectrum, words)) = RoadSpectrum::of_road(&spec).map_err(python_error)? else {
+        return Err(PyValueError::new_err(format!(
+            "road {} is not a random road: the spectral response is of ISO 8608 roads (roads.iso8608()) and measured profiles (roads.measured()); simulate() runs any road",
+            spec.name()
+        )));
+    };
+    Ok((spec, spectrum, words))
+}
+
+/// The linear car a spectral response is of, and the warnings the road gives for it.
+fn spectral_car(
+    car: &Car,
+    contact: Option<&str>,
+    control: Option<&str>,
+    model: &str,
+    spec: &RoadSpec,
+) -> PyResult<(FullCar, Vec<String>)> {
+    let vehicle = vehicle_with(car, contact, control)?;
+    let linear = match fullcar::analysis::spectral_model(&vehicle, variant(model)?) {
+        Err(fullcar::analysis::SpectralError::NotLinear(parts)) => {
+            return Err(PyValueError::new_err(format!(
+                "the spectral response is of the linear car, and this one has {}: average sweep() over seeds of long roads instead",
+                parts.join(", ")
+            )));
+        }
+        other => other.map_err(python_error)?,
+    };
+    let warnings = fullcar::analysis::track_width_warning(spec, &vehicle.params)
+        .map(|w| w.describe(&Keywords))
+        .into_iter()
+        .collect();
+    Ok((linear.car, warnings))
+}
+
+/// The stationary response of the linear car on a random road at each of `speeds`:
+/// `(columns, rms, errors, band_hz, road, warnings)`, `rms` and `errors` (each variance's
+/// relative error estimate) (speeds × columns) arrays, the columns those of `fullcar spectral
+/// --out` after `speed`, `band_hz` the band in time at each speed.
+#[pyfunction]
+#[pyo3(signature = (car, speeds, road=None, contact=None, control=None, model="energy", k_z=1.0, k_y=1.0))]
+#[allow(clippy::too_many_arguments)]
+fn spectral<'py>(
+    py: Python<'py>,
+    car: &Car,
+    speeds: Vec<f64>,
+    road: Option<&Bound<'py, PyAny>>,
+    contact: Option<&str>,
+    control: Option<&str>,
+    model: &str,
+    k_z: f64,
+    k_y: f64,
+) -> PyResult<Bound<'py, PyTuple>> {
+    if speeds.is_empty() {
+        return Err(PyValueError::new_err(
+            "speed=[] is not allowed: one speed or more, m/s",
+        ));
+    }
+    let (spec, spectrum, words) = spectral_road(road)?;
+    let (linear, warnings) = spectral_car(car, contact, control, model, &spec)?;
+    let comfort = ComfortSettings {
+        k_z,
+        k_y,
+        window: None,
+    };
+    let results = py
+        .detach(|| {
+            speeds
+                .iter()
+                .map(|&speed| {
+                    let settings = SpectralSettings {
+                        comfort,
+                        ..SpectralSettings::new(speed, spectrum.clone())
+                    };
+                    spectral_response(&linear, &settings)
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .map_err(python_error)?;
+    let columns: Vec<String> = results[0].columns.iter().map(|(n, _)| n.clone()).collect();
+    let (rows, width) = (results.len(), columns.len());
+    let rms: Vec<f64> = results
+        .iter()
+        .flat_map(|r| r.columns.iter().map(|(_, v)| *v))
+        .collect();
+    let errors: Vec<f64> = results.iter().flat_map(|r| r.errors.clone()).collect();
+    let rms = rms.into_pyarray(py).reshape([rows, width])?;
+    let errors = errors.into_pyarray(py).reshape([rows, width])?;
+    let bands: Vec<(f64, f64)> = results.iter().map(|r| r.band).collect();
+    (columns, rms, errors, bands, words, warnings).into_pyobject(py)
+}
+
+/// Every output's response PSD at `speed`: `(f_hz, names, psds, road, warnings)`, `psds` a
+/// (frequencies × names) array, at `frequencies` (Hz) or at the 400 log-spaced frequencies
+/// over the road's band that `fullcar spectral --psd` writes.
+#[pyfunction]
+#[pyo3(signature = (car, speed, road=None, contact=None, control=None, model="energy", frequencies=None))]
+#[allow(clippy::too_many_arguments)]
+fn spectral_psd<'py>(
+    py: Python<'py>,
+    car: &Car,
+    speed: f64,
+    road: Option<&Bound<'py, PyAny>>,
+    contact: Option<&str>,
+    control: Option<&str>,
+    model: &str,
+    frequencies: Option<Vec<f64>>,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let (spec, spectrum, words) = spectral_road(road)?;
+    let (linear, warnings) = spectral_car(car, contact, control, model, &spec)?;
+    let settings = SpectralSettings::new(speed, spectrum);
+    let frequencies = match frequencies {
+        Some(f) => {
+            if let Some(bad) = f.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
+                return Err(PyValueError::new_err(format!(
+                    "a frequency of {bad} Hz is not allowed: frequencies must be finite and above 0 Hz"
+                )));
+            }
+            f
+        }
+        None => settings.psd_frequencies().map_err(python_error)?,
+    };
+    let psds = py
+        .detach(|| response_psds(&linear, &settings, &frequencies))
+        .map_err(python_error)?;
+    let names: Vec<String> = psds.iter().map(|(n, _)| n.clone()).collect();
+    let (rows, width) = (frequencies.len(), names.len());
+    let mut data = vec![0.0; rows * width];
+    for (c, (_, column)) in psds.iter().enumerate() {
+        for (r, value) in column.iter().enumerate() {
+            data[r * width + c] = *value;
+        }
+    }
+    let data = data.into_pyarray(py).reshape([rows, width])?;
+    (frequencies, names, data, words, warnings).into_pyobject(py)
+}
+
 /// The undamped and damped modes, as rows of dictionaries; `lambda_` is the sine road's
 /// half-wavelength, m, for the speeds at which it meets each mode.
 #[pyfunction]
@@ -813,6 +960,8 @@ fn _fullcar(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
     m.add_function(wrap_pyfunction!(frf, m)?)?;
+    m.add_function(wrap_pyfunction!(spectral, m)?)?;
+    m.add_function(wrap_pyfunction!(spectral_psd, m)?)?;
     m.add_function(wrap_pyfunction!(coordinates, m)?)?;
     m.add_function(wrap_pyfunction!(parameters, m)?)?;
     m.add_function(wrap_pyfunction!(units, m)?)?;

@@ -147,3 +147,31 @@ def test_a_tyre_radius_equals_the_cli(tmp_path, fullcar_bin):
     cli = read_csv(out)
     py = fullcar.simulate(fullcar.Car(R_0=0.316), duration=1.5, road=fullcar.roads.step()).to_pandas().reset_index()
     np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
+
+
+def test_the_spectral_response_and_its_psds_equal_the_cli(tmp_path, fullcar_bin):
+    out, stem = tmp_path / "spectral.csv", tmp_path / "psd"
+    subprocess.run([fullcar_bin, "spectral", "--road-set", "class=D", "--road-set", "correlation=0.4", "--set", "m_c=500",
+                    "--speeds", "10,25", "--k-y", "1.4", "--out", out, "--psd", stem], check=True, capture_output=True)
+    cli = read_csv(out)
+    road = fullcar.roads.iso8608(cls="D", correlation=0.4)
+    py = fullcar.spectral(fullcar.Car(m_c=500), [10.0, 25.0], road=road, k_y=1.4)
+    assert list(py.columns) == list(cli.columns)
+    np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
+    psd = read_csv(tmp_path / "psd.csv")
+    ours = fullcar.spectral_psd(fullcar.Car(m_c=500), 10.0, road=road).reset_index()
+    assert list(ours.columns) == list(psd.columns)
+    np.testing.assert_array_equal(ours.to_numpy(), psd.to_numpy())
+
+
+def test_the_spectral_response_on_a_measured_profile_equals_the_cli(tmp_path, fullcar_bin):
+    profile = tmp_path / "road.csv"
+    subprocess.run([fullcar_bin, "road", "--road", "iso8608", "--distance", "600", "--out", profile],
+                   check=True, capture_output=True)
+    out = tmp_path / "spectral.csv"
+    subprocess.run([fullcar_bin, "spectral", "--road-csv", profile, "--speeds", "15", "--out", out],
+                   check=True, capture_output=True)
+    table = read_csv(profile)
+    road = fullcar.roads.measured(table.iloc[:, 0], table.iloc[:, 1], table.iloc[:, 2])
+    py = fullcar.spectral(fullcar.Car(), 15.0, road=road)
+    np.testing.assert_array_equal(py.to_numpy(), read_csv(out).to_numpy())

@@ -118,6 +118,12 @@ def test_a_sweep_releases_the_gil():
         (lambda: fullcar.frf(fullcar.Car(), "r_dz_acc"), ValueError, "r_dz_acc"),
         (lambda: fullcar.frf(fullcar.Car(), inputs="wheel9"), ValueError, "r_1, r_2, r_3, r_4"),
         (lambda: fullcar.frf(fullcar.Car(), freqs=[-1.0]), ValueError, "-1"),
+        (lambda: fullcar.spectral(fullcar.Car(control="skyhook")), ValueError, "skyhook semi-active dampers"),
+        (lambda: fullcar.spectral(fullcar.Car(), road=roads.bump()), ValueError, "bump is not a random road"),
+        (lambda: fullcar.spectral(fullcar.Car(), -1.0), ValueError, "speed=-1"),
+        (lambda: fullcar.spectral(fullcar.Car(), "fast"), TypeError, "speed"),
+        (lambda: fullcar.spectral(fullcar.Car(), []), ValueError, "speed=[]"),
+        (lambda: fullcar.spectral_psd(fullcar.Car(), frequencies=[0.0]), ValueError, "0 Hz"),
         (lambda: roads.measured([0, 1], [0], [0, 0]) and fullcar.simulate(fullcar.Car(), road=roads.measured([0, 1], [0], [0, 0])), ValueError, "heights"),
     ],
 )
@@ -417,7 +423,7 @@ def test_every_public_object_pickles():
     ss = pickle.loads(pickle.dumps(fullcar.state_space(car.with_(contact="linear", control="passive"))))
     assert ss.inputs == ["r_1", "r_2", "r_3", "r_4"]
     for frame in [fullcar.sweep(fullcar.Car(), "speed", [10.0, 20.0], outputs="peaks"), fullcar.modes(fullcar.Car()),
-                  fullcar.parameters(), run.to_pandas()]:
+                  fullcar.parameters(), run.to_pandas(), fullcar.spectral(fullcar.Car()), fullcar.spectral_psd(fullcar.Car())]:
         assert pickle.loads(pickle.dumps(frame)).equals(frame)
 
 

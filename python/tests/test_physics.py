@@ -57,3 +57,39 @@ def test_frf_is_the_state_space_transfer_function():
                 direct = ss.C[k] @ np.linalg.solve(s * np.eye(len(ss.A)) - ss.A, ss.B[:, wheel]) + ss.D[k, wheel]
                 assert abs(h - direct) <= 1e-9 * abs(direct)
     np.testing.assert_array_equal(ours("theta_cx", "r_2"), ours.response[1, 1])
+
+
+def test_spectral_is_the_integral_of_the_state_space_response_over_the_road_psd():
+    # ISO 8608 class C, tracks independent (correlation 0): each track's displacement PSD
+    # Gd(n) = 256e-6 m³ (n / 0.1)^-2 over 0.01-10 cycles/m, in time Gd(f/v)/v. The rear wheel
+    # meets its track (a + b)/v after the front, so an output's PSD is
+    # Σ_tracks |H_front + H_rear e^(-iω(a+b)/v)|² Gd(f/v)/v, with H = C (iωI − A)⁻¹ B from the
+    # state space, integrated here by the trapezoid rule in ln f on 20 000 log-spaced
+    # frequencies. Its error falls as the step squared (measured: 4e-9 at 15 000 points, 1e-10
+    # at 60 000), so 1e-7 is 25 times what this grid leaves; spectral()'s own is below 1e-10.
+    car = fullcar.Car()
+    v = 20.0
+    ss = car.state_space()
+    A, B, C, _ = ss
+    wheelbase = car.params["a"] + car.params["b"]
+    f = np.geomspace(v * 0.01, v * 10.0, 20_000)
+    s = 2j * np.pi * f
+    names = ["r_dz", "theta_cx", "theta_cy", "r_w1z", "r_dy"]
+    rows = [ss.outputs.index(n) for n in names]
+    x = np.linalg.solve(s[:, None, None] * np.eye(len(A)) - A, np.broadcast_to(B, (len(f),) + B.shape))
+    h = np.einsum("ij,fjk->fik", C[rows], x)
+    delay = np.exp(-s * wheelbase / v)[:, None]
+    track = 256e-6 * (f / v / 0.1) ** -2 / v
+    psd = (np.abs(h[:, :, 0] + h[:, :, 2] * delay) ** 2 + np.abs(h[:, :, 1] + h[:, :, 3] * delay) ** 2) * track[:, None]
+    log_f = np.log(f)
+    variance = np.sum(0.5 * (psd[1:] * f[1:, None] + psd[:-1] * f[:-1, None]) * np.diff(log_f)[:, None], axis=0)
+    ours = fullcar.spectral(car, v)
+    for name, var in zip(names, variance):
+        got = float(ours[f"{name}_rms"].iloc[0])
+        assert abs(got - np.sqrt(var)) <= 1e-7 * np.sqrt(var), (name, got, np.sqrt(var))
+    # The PSDs themselves, at grid frequencies near 0.5, 1.3, 9 and 40 Hz, to the solves'
+    # rounding.
+    k = [int(np.argmin(abs(f - x))) for x in [0.5, 1.3, 9.0, 40.0]]
+    own = fullcar.spectral_psd(car, v, frequencies=[float(f[i]) for i in k])
+    for i, name in enumerate(names):
+        np.testing.assert_allclose(own[f"{name}_psd"].to_numpy(), psd[k, i], rtol=1e-9, err_msg=name)
