@@ -320,6 +320,42 @@ fn a_measured_profile_s_own_psd_gives_what_a_run_over_it_gives() {
         std::fs::read_to_string(d.join("sweep.csv")).unwrap(),
         std::fs::read_to_string(d.join("speeds.csv")).unwrap()
     );
+    // The same profile named by a road file: the sweep's metadata names the profile too, so
+    // that its road reads back as a road file from anywhere, and gives the same sweep.
+    std::fs::create_dir(d.join("roads")).unwrap();
+    std::fs::write(
+        d.join("roads/p.toml"),
+        "type = \"measured\"\nfile = \"../p.csv\"\n",
+    )
+    .unwrap();
+    let sweep_args = ["sweep", "--spectral", "--speeds", "10,20"];
+    fullcar(d)
+        .args(sweep_args)
+        .args(["--road-file", "roads/p.toml", "--out", "file.csv"])
+        .args(["--meta", "file.json"])
+        .assert()
+        .success();
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("file.json")).unwrap()).unwrap();
+    let road_file = meta["road"]["file"].as_str().unwrap();
+    let profile = d.join("p.csv").canonicalize().unwrap();
+    assert!(
+        road_file.contains(&format!("file = {:?}", profile.display().to_string())),
+        "{road_file}"
+    );
+    std::fs::write(d.join("again.toml"), road_file).unwrap();
+    fullcar(d)
+        .args(sweep_args)
+        .args(["--road-file", "again.toml", "--out", "again.csv"])
+        .assert()
+        .success();
+    for name in ["file.csv", "again.csv"] {
+        assert_eq!(
+            std::fs::read_to_string(d.join(name)).unwrap(),
+            std::fs::read_to_string(d.join("speeds.csv")).unwrap(),
+            "{name}"
+        );
+    }
     let metrics: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("m.json")).unwrap()).unwrap();
     let run = [

@@ -314,10 +314,30 @@ impl ModelArgs {
 impl RoadArgs {
     /// The measured profile's path as a road file should name it: absolute, since the road
     /// file may be saved anywhere and its paths are read relative to where it is.
-    fn profile_path(&self) -> Option<PathBuf> {
-        self.road_csv
-            .as_ref()
-            .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.clone()))
+    /// The profile is `--road-csv`'s, or the one the road file (or `--road-set file=…`) names.
+    fn profile_path(&self, road_set: &[String]) -> Option<PathBuf> {
+        let path = match &self.road_csv {
+            Some(path) => path.clone(),
+            None => {
+                let request = self.request(road_assignments(road_set).ok()?);
+                fullcar::config::road_inputs(&request)
+                    .into_iter()
+                    .find(|path| Some(path) != self.road_file.as_ref())?
+            }
+        };
+        Some(std::fs::canonicalize(&path).unwrap_or(path))
+    }
+
+    /// The road as the core's files read it, with these `--road-set` settings.
+    fn request(&self, settings: Vec<(String, String)>) -> RoadRequest {
+        RoadRequest {
+            kind: self.road.clone(),
+            file: self.road_file.clone(),
+            settings,
+            profile: self.road_csv.clone(),
+            settings_origin: "--road-set".into(),
+            ..RoadRequest::default()
+        }
     }
 
     /// Records every file the road reads as an input: the road file, the measured profile,
@@ -327,15 +347,7 @@ impl RoadArgs {
             // A malformed --road-set is refused when the road is built.
             return self.declare_given(outputs);
         };
-        let request = RoadRequest {
-            kind: self.road.clone(),
-            file: self.road_file.clone(),
-            settings,
-            profile: self.road_csv.clone(),
-            settings_origin: "--road-set".into(),
-            ..RoadRequest::default()
-        };
-        for path in fullcar::config::road_inputs(&request) {
+        for path in fullcar::config::road_inputs(&self.request(settings)) {
             let flag = if Some(&path) == self.road_file.as_ref() {
                 "--road-file"
             } else if Some(&path) == self.road_csv.as_ref() {

@@ -97,7 +97,8 @@ pub fn run(args: &RoadCommandArgs) -> anyhow::Result<()> {
     } else {
         None
     };
-    let mut text = fullcar::config::road_to_toml(&spec, args.road.profile_path().as_deref());
+    let mut text =
+        fullcar::config::road_to_toml(&spec, args.road.profile_path(&args.road_set).as_deref());
     if let RoadSpec::PaperSine(settings) = &spec {
         let lags = settings.lags(params.a + params.b);
         let _ = writeln!(

@@ -145,7 +145,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let meta = RunMetadata {
         command: command_line(),
         road: spec.name().to_string(),
-        road_file: fullcar::config::road_to_toml(&spec, args.road.profile_path().as_deref()),
+        road_file: fullcar::config::road_to_toml(
+            &spec,
+            args.road.profile_path(&args.run.road_set).as_deref(),
+        ),
         speed: settings.speed,
         duration: Some(settings.duration),
         dt: settings.dt,

@@ -243,7 +243,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
             &base,
             &vehicle,
             command_line(),
-            fullcar::config::road_to_toml(&base.road, args.road.profile_path().as_deref()),
+            fullcar::config::road_to_toml(
+                &base.road,
+                args.road.profile_path(&args.run.road_set).as_deref(),
+            ),
             match seeds.len() {
                 1 => header.clone(),
                 _ => ensemble_columns(&header[0], &header[1..]),
@@ -457,7 +460,10 @@ fn spectral(
         let meta = RunMetadata {
             command: command_line(),
             road: spec.name().into(),
-            road_file: fullcar::config::road_to_toml(&spec, args.road.road_csv.as_deref()),
+            road_file: fullcar::config::road_to_toml(
+                &spec,
+                road.profile_path(&args.run.road_set).as_deref(),
+            ),
             speed: args.speed,
             duration: None,
             dt: f64::NAN,
