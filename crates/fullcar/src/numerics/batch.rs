@@ -292,6 +292,7 @@ pub fn batch_reduce_until(
                     (sparse(e.variable.terms()), rate, road)
                 })
                 .collect(),
+            maps: ModeCache::default(),
         }),
         Stepping::Linear(_) => None,
     };
@@ -355,6 +356,8 @@ struct Piecewise<'a> {
     /// Whether a probe reads the corrections `ψ`.
     corrections: bool,
     variables: Vec<Columns>,
+    /// The maps the cores' groups share: a mode met on both cores is built once.
+    maps: ModeCache,
 }
 
 /// An element's variable, its rate (for a deflection) and its road coefficients `(wheel, c)`,
@@ -822,7 +825,7 @@ impl PiecewiseState {
             linear,
             events: tallies(runs, dt),
             step_events: Vec::new(),
-            cache: ModeCache::default(),
+            cache: p.maps.sharing(),
             values: vec![vec![0.0; n]; elements],
             ends: vec![vec![0.0; n]; elements],
             rates: [vec![0.0; n], vec![0.0; n]],
