@@ -169,20 +169,42 @@ impl Road for PaperSine {
     /// Each rotation rounds by about an ulp, so a block of `m` steps stays within `m` ulps of
     /// the amplitude (a test bounds 64; the batched kernel asks for 16).
     fn heights_along(&self, speed: f64, dt: f64, first: usize, out: &mut [[f64; 4]]) {
+        let Some(last) = out.len().checked_sub(1) else {
+            return;
+        };
         let scale = std::f64::consts::PI / self.lambda;
         let (step_sin, step_cos) = (scale * speed * dt).sin_cos();
+        // `along` as `heights` computes it, at step `j` of the block, for each wheel.
+        let along = |j: usize, lag: f64| speed * ((first + j) as f64 * dt) - lag;
         let x0 = speed * (first as f64 * dt);
-        for (wheel, lag) in self.lags.into_iter().enumerate() {
+        let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+        // Whether a wheel is on the sine all through the block, off it all through, or either.
+        // `along` never falls as `j` grows, so its two ends decide.
+        let mut inside = [Some(true); 4];
+        for (wheel, &lag) in self.lags.iter().enumerate() {
             let theta = scale * (x0 - lag);
-            let (mut s, mut c) = (theta.sin(), theta.cos());
-            for (j, slot) in out.iter_mut().enumerate() {
-                let along = speed * ((first + j) as f64 * dt) - lag;
-                slot[wheel] = if (0.0..=self.length).contains(&along) {
-                    self.amplitude * s
-                } else {
-                    0.0
-                };
-                (s, c) = (s * step_cos + c * step_sin, c * step_cos - s * step_sin);
+            (s[wheel], c[wheel]) = (theta.sin(), theta.cos());
+            let (start, end) = (along(0, lag), along(last, lag));
+            let on = |a: f64| (0.0..=self.length).contains(&a);
+            inside[wheel] = if on(start) && on(end) {
+                Some(true)
+            } else if end < 0.0 || start > self.length {
+                Some(false)
+            } else {
+                None
+            };
+        }
+        for (j, slot) in out.iter_mut().enumerate() {
+            for wheel in 0..4 {
+                let on = inside[wheel]
+                    .unwrap_or_else(|| (0.0..=self.length).contains(&along(j, self.lags[wheel])));
+                slot[wheel] = if on { self.amplitude * s[wheel] } else { 0.0 };
+            }
+            for wheel in 0..4 {
+                (s[wheel], c[wheel]) = (
+                    s[wheel] * step_cos + c[wheel] * step_sin,
+                    c[wheel] * step_cos - s[wheel] * step_sin,
+                );
             }
         }
     }
