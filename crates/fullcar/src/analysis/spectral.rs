@@ -139,7 +139,7 @@ impl TrackSpectrum {
 /// Why a spectral response cannot be computed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SpectralError {
-    /// A speed that is not positive and finite (or too high for the band).
+    /// A speed outside 0.001 to 1000 m/s.
     BadSpeed(f64),
     /// A setting of the road's spectrum out of its range.
     BadSpectrum {
@@ -171,7 +171,7 @@ impl SpectralError {
     pub fn describe(&self, words: &dyn Vocabulary) -> String {
         match self {
             SpectralError::BadSpeed(v) => format!(
-                "{} is not allowed: the spectral response needs a finite speed above 0 and at most 1000 m/s",
+                "{} is not allowed: the spectral response needs a finite speed from 0.001 to 1000 m/s",
                 words.assignment(Setting::Speed, &Num(*v))
             ),
             SpectralError::BadSpectrum {
@@ -595,7 +595,9 @@ impl<'a> Responses<'a> {
     /// The responses of `car` at the speed and on the road of `settings`, both checked.
     fn new(car: &'a FullCar, settings: &'a SpectralSettings) -> Result<Self, SpectralError> {
         let v = settings.speed;
-        if !(v > 0.0 && v <= 1e3) {
+        // Below a millimetre a second the band in time underflows (a subnormal speed made its
+        // logarithm infinite, and the integral's pieces numberless).
+        if !(v >= 1e-3 && v <= 1e3) {
             return Err(SpectralError::BadSpeed(v));
         }
         settings.spectrum.check()?;
@@ -1239,6 +1241,26 @@ mod tests {
         let first = singular.row(0).into_owned();
         singular.set_row(2, &(first * c(2.0, 0.0)));
         assert_eq!(gauss_solve(singular, b), None);
+    }
+
+    #[test]
+    fn a_speed_too_small_for_the_band_is_refused_not_a_panic() {
+        // The explorer's fuzzer found 5e-324 m/s: v·n_min was 0, its logarithm −∞, and the
+        // integral's first pieces numberless (a capacity overflow).
+        let car = FullCar::new(&crate::model::Params::default()).unwrap();
+        let spectrum = TrackSpectrum::iso8608(&Iso8608Settings::default());
+        for v in [5e-324, 1e-300, 9.99e-4, 0.0, -1.0, f64::NAN, 1001.0] {
+            let settings = SpectralSettings::new(v, spectrum);
+            assert!(
+                matches!(
+                    spectral_response(&car, &settings),
+                    Err(SpectralError::BadSpeed(_))
+                ),
+                "{v}"
+            );
+        }
+        let slowest = SpectralSettings::new(1e-3, spectrum);
+        assert!(spectral_response(&car, &slowest).is_ok());
     }
 
     #[test]
