@@ -597,7 +597,7 @@ impl<'a> Responses<'a> {
         let v = settings.speed;
         // Below a millimetre a second the band in time underflows (a subnormal speed made its
         // logarithm infinite, and the integral's pieces numberless).
-        if !(v >= 1e-3 && v <= 1e3) {
+        if !(1e-3..=1e3).contains(&v) {
             return Err(SpectralError::BadSpeed(v));
         }
         settings.spectrum.check()?;
