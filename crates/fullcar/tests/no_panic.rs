@@ -172,7 +172,7 @@ fn any_road() -> impl Strategy<Value = RoadSpec> {
             any_number(),
             any::<bool>(),
             any_number(),
-            any::<bool>()
+            0..3usize
         )
             .prop_map(
                 |(
@@ -184,7 +184,7 @@ fn any_road() -> impl Strategy<Value = RoadSpec> {
                     correlation,
                     isotropic,
                     track_width,
-                    fft,
+                    synthesis,
                 )| {
                     RoadSpec::Iso8608(Iso8608Settings {
                         class: RoadClass::ALL[class],
@@ -199,11 +199,8 @@ fn any_road() -> impl Strategy<Value = RoadSpec> {
                             Coherence::Constant
                         },
                         track_width,
-                        synthesis: if fft {
-                            Synthesis::Fft
-                        } else {
-                            Synthesis::Cosines
-                        },
+                        synthesis: [Synthesis::Fft, Synthesis::Blocks, Synthesis::Cosines]
+                            [synthesis],
                     })
                 }
             ),
@@ -229,6 +226,11 @@ fn small_enough(spec: &RoadSpec, extent: f64) -> bool {
                 Synthesis::Fft => {
                     let grid = points.max(FFT_LONGEST_WAVES / s.n_min * 20.0 * s.n_max);
                     grid.is_finite() && grid < 1e6
+                }
+                // A block's grid, and as many blocks as the road is long.
+                Synthesis::Blocks => {
+                    let block = FFT_LONGEST_WAVES / s.n_min * 20.0 * s.n_max;
+                    block.is_finite() && block < 1e6 && points / block < 8.0
                 }
             }
         }

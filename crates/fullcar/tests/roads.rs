@@ -367,3 +367,131 @@ fn a_class_c_road_grades_as_class_c_with_the_iri_its_psd_gives() {
         "{total} against {expected}"
     );
 }
+
+/// A road made block by block (`synthesis = blocks`).
+fn blocks_road(seed: u64, correlation: f64, n_min: f64, n_max: f64) -> Iso8608 {
+    let settings = Iso8608Settings {
+        seed,
+        correlation,
+        n_min,
+        n_max,
+        synthesis: Synthesis::Blocks,
+        ..Iso8608Settings::default()
+    };
+    // The extent does not matter: the road is made as far as it is read.
+    Iso8608::new(settings, 3.1, 0.0).unwrap()
+}
+
+#[test]
+fn a_road_made_block_by_block_lies_on_its_class_line() {
+    // As the FFT road's test: 6.4 km (3 blocks' periods of 2 km and a little, 7 segments and
+    // their cross-fades) every 2.5 cm, 62 Welch segments of 205 m, each octave within 10 %.
+    // The cross-fade smooths the PSD over one wavenumber step of a block (1/2 km), far finer
+    // than Welch's 1/205 m, so the octaves scatter as the FFT road's do.
+    let road = blocks_road(11, 0.0, 0.01, 10.0);
+    lies_on_the_class_line(&road, 256_000, 0.025, 8192, 0.10);
+}
+
+#[test]
+fn a_road_made_block_by_block_has_the_same_variance_all_along_its_segments() {
+    // Short blocks (n_min = 0.5 cycles/m: a block's period 40 m, segments of 20 m) over 20 km:
+    // 1000 segments. The variance of the right track is that of a block, the sum of its
+    // cosines' A² / 2 = Gd(n) Δn over the wavenumbers k / 40 m of the band (3.6 % above
+    // ∫ Gd dn, the lines starting at n_min itself), at every point: each quarter of a segment's
+    // length (where the two blocks' weights are sin² and cos² of different angles) must hold
+    // it. Without the weights' squares summing to one it would swing by a factor of two along
+    // a segment. About 20 km × 0.5 = 10 000 independent long waves give each quarter's sample
+    // variance a scatter of about √(2 / 2500) ≈ 3 %; tolerance 10 %.
+    let (n_min, n_max) = (0.5, 2.0);
+    let road = blocks_road(4, 0.0, n_min, n_max);
+    let period = 40.0;
+    let expected: f64 = ((n_min * period).ceil() as usize..=(n_max * period).floor() as usize)
+        .map(|k| RoadClass::C.gd_n0() * (k as f64 / period / N0).powi(-2) / period)
+        .sum();
+    let segment = 20.0;
+    // Each quarter's sum, sum of squares and count.
+    let mut quarters = [(0.0, 0.0, 0usize); 4];
+    let step = 0.025;
+    for k in 0..(20_000.0 / step) as usize {
+        let x = k as f64 * step;
+        let quarter = ((((x % segment) / segment) * 4.0) as usize).min(3);
+        let r = road.tracks(x).0;
+        let q = &mut quarters[quarter];
+        (q.0, q.1, q.2) = (q.0 + r, q.1 + r * r, q.2 + 1);
+    }
+    // The track starts at zero (its first point is taken from every point): a constant shift,
+    // which the sample variance about the mean leaves out.
+    assert_eq!(road.tracks(0.0).0, 0.0);
+    for (q, (sum, squares, count)) in quarters.iter().enumerate() {
+        let mean = sum / *count as f64;
+        let variance = squares / *count as f64 - mean * mean;
+        eprintln!(
+            "quarter {q}: variance / its lines' sum = {:.3}",
+            variance / expected
+        );
+        assert!(
+            (variance / expected - 1.0).abs() < 0.10,
+            "quarter {q}: variance {variance}, expected {expected}"
+        );
+    }
+}
+
+#[test]
+fn a_road_made_block_by_block_correlates_its_tracks_as_asked() {
+    // As `track_correlation_is_what_was_asked_for`: 5 km from 0.1 cycles/m (blocks of 200 m).
+    for (asked, tolerance) in [(0.0, 0.12), (0.5, 0.12), (0.9, 0.06)] {
+        let measured = track_correlation(&blocks_road(3, asked, 0.1, 1.0), 5000.0);
+        eprintln!("blocks: correlation asked {asked}, measured {measured:.3}");
+        assert!(
+            (measured - asked).abs() < tolerance,
+            "asked {asked}, measured {measured}"
+        );
+    }
+}
+
+#[test]
+fn a_road_made_block_by_block_is_the_same_however_it_is_read_and_holds_a_few_blocks() {
+    // Blocks of 40 m (segments of 20 m, 800 points at n_max = 2).
+    let (n_min, n_max) = (0.5, 2.0);
+    let forward = blocks_road(9, 0.3, n_min, n_max);
+    let points = |x: f64| (x / (1.0 / (20.0 * n_max))) as usize;
+    // One run reading 2 km in order holds four segments and the last two blocks made,
+    // whatever the length.
+    let along: Vec<[f64; 4]> = (0..20_000)
+        .map(|k| forward.heights(k as f64 * 0.1))
+        .collect();
+    let held = forward.held_points();
+    eprintln!("one run over 2 km holds {held} points");
+    assert!(
+        held <= points(4.0 * 20.0 + 2.0 * 40.0),
+        "{held} points held"
+    );
+    // Read backwards, and by two runs far apart at once (as a sweep's runs at two speeds), the
+    // same road, bit for bit: what is kept is only a cache.
+    let backward = blocks_road(9, 0.3, n_min, n_max);
+    for k in (0..20_000).rev() {
+        assert_eq!(
+            backward.heights(k as f64 * 0.1),
+            along[k],
+            "at {} m",
+            k as f64 * 0.1
+        );
+    }
+    let spread = blocks_road(9, 0.3, n_min, n_max);
+    for k in 0..10_000 {
+        let (slow, fast) = (k, 2 * k);
+        assert_eq!(spread.heights(slow as f64 * 0.1), along[slow]);
+        assert_eq!(spread.heights(fast as f64 * 0.1), along[fast]);
+    }
+    // Those two runs were 1 km (50 segments) apart at the end: each segment the slow run read
+    // had been let go by then, until the cache had grown to keep what both read.
+    let held = spread.held_points();
+    eprintln!("two runs 1 km apart hold {held} points");
+    assert!(held >= points(25.0 * 20.0), "{held} points held");
+    let other = blocks_road(10, 0.3, n_min, n_max);
+    assert_ne!(
+        other.heights(50.0),
+        along[500],
+        "another seed, another road"
+    );
+}

@@ -1,10 +1,13 @@
 //! Random roads of ISO 8608: a displacement PSD `Gd(n) = Gd(n0) (n/n0)^-2`, `n0 = 0.1
 //! cycles/m`, synthesised as a sum of cosines with random phases: on a uniform wavenumber grid
-//! by one inverse FFT (the default), or log-spaced and summed point by point (`cosines`, the
-//! generator of earlier versions, kept bit for bit).
+//! by one inverse FFT (the default), by such transforms block after block as the road is read
+//! (`blocks`: memory bounded whatever the road's length), or log-spaced and summed point by
+//! point (`cosines`, the generator of earlier versions, kept bit for bit).
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
+use std::sync::{Arc, Mutex, PoisonError};
 
+use rustfft::Fft;
 use rustfft::num_complex::Complex;
 
 use serde::{Deserialize, Serialize};
@@ -24,6 +27,11 @@ pub enum Synthesis {
     /// FFT: O(N log N) in the grid's `N` points.
     #[default]
     Fft,
+    /// FFT roads of one period each ([`FFT_LONGEST_WAVES`] of the longest wavelength), each
+    /// from its own seed, laid half a period apart and cross-faded by sine windows whose
+    /// squares sum to one: the same PSD, made a period at a time as the road is read, so that
+    /// a run holds a few periods of road whatever its length.
+    Blocks,
     /// `components` cosines log-spaced over the band, each summed at every grid point:
     /// O(N × components); the roads of earlier versions, bit for bit.
     Cosines,
@@ -240,9 +248,242 @@ pub struct Iso8608 {
     settings: Iso8608Settings,
     wheelbase: f64,
     dx: f64,
+    grid: Grid,
+}
+
+/// Where a road's grid points are: every one of them, or made a segment at a time.
+#[derive(Clone, Debug, PartialEq)]
+enum Grid {
     /// The tracks' heights at `0, dx, 2dx, …`: the right track's as the real part, the left's
     /// as the imaginary (the FFT's own buffer, kept: 16 bytes a grid point in all).
-    heights: Vec<Complex<f64>>,
+    Whole(Vec<Complex<f64>>),
+    /// Made as they are read ([`Synthesis::Blocks`]).
+    Blocks(Blocks),
+}
+
+/// The segments of a road kept at first, each `H` grid points (1000 m at the default band).
+const KEPT_SEGMENTS: usize = 4;
+
+/// The blocks kept for the segments still to be made: a segment needs two, and the next one
+/// shares the later of them.
+const KEPT_BLOCKS: usize = 2;
+
+/// A road made block by block as it is read ([`Synthesis::Blocks`]).
+///
+/// Block `b` (from −1 on) is an FFT road of period `P = 2H` grid points, its phases from its
+/// own seed ([`block_seed`]), laid from grid point `bH`. The road's point `j = sH + o`
+/// (`0 ≤ o < H`, segment `s`) is `sin(πo/P)` times block `s`'s point `o` plus `cos(πo/P)` times
+/// block `s − 1`'s point `o + H`: two independent Gaussian tracks of the same spectrum, weighted
+/// so that `sin² + cos² = 1`. Every point's variance and the tracks' correlation are then the
+/// FFT road's, and its PSD is theirs smoothed over one wavenumber step `1/P` of a block.
+///
+/// A segment is made when it is first read and kept among a few ([`KEPT_SEGMENTS`]); one run
+/// reads them in order and needs no more. Runs spread along the road at once (a sweep's runs at
+/// many speeds) read a segment again after it was let go: each such read makes room for half as
+/// many again, up to [`MAX_GRID_POINTS`] points, so that the segments they share stay kept.
+struct Blocks {
+    /// `H`, grid points of a segment; a block has twice as many.
+    half: usize,
+    /// The road's first point as the blocks make it, taken from every point (each track
+    /// starts at zero height).
+    first: Complex<f64>,
+    /// `sin(πo/P)` for `o` from 0 to `H`: the rising weight at `o`, and the falling one
+    /// (`cos(πo/P) = sin(π(H − o)/P)`) at `H − o`.
+    window: Arc<Vec<f64>>,
+    fft: Arc<dyn Fft<f64>>,
+    kept: Mutex<Kept>,
+}
+
+/// The segments and blocks a [`Blocks`] road holds.
+#[derive(Default)]
+struct Kept {
+    /// Segments by index, in increasing order: `(index, heights, last read)`.
+    segments: Vec<(usize, Vec<Complex<f64>>, u64)>,
+    capacity: usize,
+    /// The highest segment made so far: a segment below it not kept was let go.
+    highest: Option<usize>,
+    /// Counts reads, to find the segment read longest ago.
+    clock: u64,
+    /// The last blocks made, newest last.
+    blocks: Vec<(i64, Arc<Vec<Complex<f64>>>)>,
+    /// The last two segments read, newest first, with where they are in `segments`.
+    recent: [Option<(usize, usize)>; 2],
+}
+
+impl Clone for Blocks {
+    fn clone(&self) -> Self {
+        Self {
+            half: self.half,
+            first: self.first,
+            window: Arc::clone(&self.window),
+            fft: Arc::clone(&self.fft),
+            kept: Mutex::new(Kept {
+                capacity: KEPT_SEGMENTS,
+                ..Kept::default()
+            }),
+        }
+    }
+}
+
+impl PartialEq for Blocks {
+    /// The same road: what is kept of it is only a cache.
+    fn eq(&self, other: &Self) -> bool {
+        self.half == other.half && self.first == other.first
+    }
+}
+
+impl std::fmt::Debug for Blocks {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Blocks")
+            .field("half", &self.half)
+            .field("first", &self.first)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Where [`Iso8608::interpolate`] reads the grid's points.
+trait Points {
+    /// Grid point `j` of both tracks.
+    fn point(&mut self, j: usize) -> Complex<f64>;
+}
+
+impl Points for &[Complex<f64>] {
+    #[inline]
+    fn point(&mut self, j: usize) -> Complex<f64> {
+        self[j]
+    }
+}
+
+/// The blocks' points, read with what they keep locked.
+struct Reading<'a> {
+    blocks: &'a Blocks,
+    kept: std::sync::MutexGuard<'a, Kept>,
+    settings: &'a Iso8608Settings,
+    dx: f64,
+}
+
+impl Points for Reading<'_> {
+    fn point(&mut self, j: usize) -> Complex<f64> {
+        self.blocks.point(&mut self.kept, self.settings, self.dx, j)
+    }
+}
+
+/// The seed of block `b` of the road seeded `seed` (`synthesis = blocks`): the seed and then
+/// the block mixed by SplitMix64, so that neighbouring seeds and neighbouring blocks draw
+/// unrelated phases.
+fn block_seed(seed: u64, block: i64) -> u64 {
+    let base = SplitMix64(seed).next();
+    SplitMix64(base ^ block as u64).next()
+}
+
+impl Blocks {
+    /// The blocks of `settings` with segments of `half` grid points `dx` apart.
+    fn new(settings: &Iso8608Settings, dx: f64, half: usize) -> Self {
+        let fft = rustfft::FftPlannerScalar::new().plan_fft_inverse(2 * half);
+        let period = (2 * half) as f64;
+        let window = (0..=half).map(|o| libm::sin(PI * o as f64 / period));
+        let mut road = Self {
+            half,
+            first: Complex::new(0.0, 0.0),
+            window: Arc::new(window.collect()),
+            fft,
+            kept: Mutex::new(Kept {
+                capacity: KEPT_SEGMENTS,
+                ..Kept::default()
+            }),
+        };
+        // The first point is block −1's point H alone: block 0's weight there is sin 0 = 0.
+        let kept = road.kept.get_mut().unwrap_or_else(PoisonError::into_inner);
+        road.first = Self::block(kept, settings, dx, half, &*road.fft, -1)[half];
+        road
+    }
+
+    /// Block `b`, made or kept.
+    fn block(
+        kept: &mut Kept,
+        settings: &Iso8608Settings,
+        dx: f64,
+        half: usize,
+        fft: &dyn Fft<f64>,
+        b: i64,
+    ) -> Arc<Vec<Complex<f64>>> {
+        if let Some((_, block)) = kept.blocks.iter().find(|(i, _)| *i == b) {
+            return Arc::clone(block);
+        }
+        let own = Iso8608Settings {
+            seed: block_seed(settings.seed, b),
+            ..*settings
+        };
+        let block = Arc::new(fft_tracks_by(fft, &own, dx, 2 * half, 2 * half));
+        if kept.blocks.len() >= KEPT_BLOCKS {
+            kept.blocks.remove(0);
+        }
+        kept.blocks.push((b, Arc::clone(&block)));
+        block
+    }
+
+    /// Grid point `j` of both tracks, its segment made if it is not kept.
+    fn point(
+        &self,
+        kept: &mut Kept,
+        settings: &Iso8608Settings,
+        dx: f64,
+        j: usize,
+    ) -> Complex<f64> {
+        let (s, o) = (j / self.half, j % self.half);
+        // The two segments read last (a car's front and rear wheels), found without a search.
+        if let Some((_, at)) = kept.recent.iter().flatten().find(|r| r.0 == s) {
+            return kept.segments[*at].1[o];
+        }
+        kept.clock += 1;
+        let clock = kept.clock;
+        let at = match kept.segments.binary_search_by_key(&s, |k| k.0) {
+            Ok(at) => at,
+            Err(_) => {
+                // The segments move: the recent ones are looked up again (and their reads
+                // counted, so that what was read since the last segment made stays kept).
+                kept.recent = [None, None];
+                let heights = self.segment(kept, settings, dx, s);
+                if kept.highest.is_some_and(|h| s <= h) {
+                    // Let go and read again: the reads are spread wider than what is kept.
+                    let most = (MAX_GRID_POINTS / self.half).max(KEPT_SEGMENTS);
+                    kept.capacity = (kept.capacity + kept.capacity / 2 + 1).min(most);
+                }
+                kept.highest = Some(kept.highest.map_or(s, |h| h.max(s)));
+                if kept.segments.len() >= kept.capacity {
+                    let oldest = (0..kept.segments.len())
+                        .min_by_key(|&i| kept.segments[i].2)
+                        .unwrap_or(0);
+                    kept.segments.remove(oldest);
+                }
+                let at = kept.segments.partition_point(|k| k.0 < s);
+                kept.segments.insert(at, (s, heights, clock));
+                at
+            }
+        };
+        kept.recent = [Some((s, at)), kept.recent[0]];
+        let segment = &mut kept.segments[at];
+        segment.2 = clock;
+        segment.1[o]
+    }
+
+    /// Segment `s`: block `s` faded in over it, block `s − 1` faded out.
+    fn segment(
+        &self,
+        kept: &mut Kept,
+        settings: &Iso8608Settings,
+        dx: f64,
+        s: usize,
+    ) -> Vec<Complex<f64>> {
+        let h = self.half;
+        let b = s as i64;
+        let rising = Self::block(kept, settings, dx, h, &*self.fft, b);
+        let falling = Self::block(kept, settings, dx, h, &*self.fft, b - 1);
+        let w = &self.window;
+        (0..h)
+            .map(|o| rising[o] * w[o] + falling[o + h] * w[h - o] - self.first)
+            .collect()
+    }
 }
 
 /// One track as `(amplitude, wavenumber, phase)` cosines.
@@ -378,6 +619,17 @@ fn fft_tracks(
     points: usize,
 ) -> Vec<Complex<f64>> {
     let fft = rustfft::FftPlannerScalar::new().plan_fft_inverse(length);
+    fft_tracks_by(&*fft, settings, dx, length, points)
+}
+
+/// [`fft_tracks`] by a transform of `length` points already planned.
+fn fft_tracks_by(
+    fft: &dyn Fft<f64>,
+    settings: &Iso8608Settings,
+    dx: f64,
+    length: usize,
+    points: usize,
+) -> Vec<Complex<f64>> {
     let (mut heights, mixed) = fft_spectra(settings, dx, length);
     fft.process(&mut heights);
     heights.truncate(points);
@@ -509,6 +761,32 @@ impl Iso8608 {
         // Twenty points per shortest wavelength: linear interpolation then errs by under 1 %.
         let dx = 1.0 / (20.0 * settings.n_max);
         let points = (extent / dx).ceil() + 2.0;
+        if settings.synthesis != Synthesis::Cosines
+            && settings.components != Iso8608Settings::default().components
+        {
+            return Err(invalid(
+                "components",
+                settings.components as f64,
+                "components counts the cosines of synthesis = cosines; the FFT's are one per wavenumber of its grid: leave components unset, or set synthesis = cosines",
+            ));
+        }
+        if settings.synthesis == Synthesis::Blocks {
+            // Half a block: at least half of 20 longest wavelengths, of 2s, 3s and 5s.
+            let half = fft_length(&settings, 2.0 * dx, 0);
+            if 2.0 * half > MAX_GRID_POINTS as f64 {
+                return Err(RoadError::TooLarge {
+                    what: "grid points of a random road's block (20 of its longest wavelengths, times 20 n_max)",
+                    needed: 2.0 * half,
+                    limit: MAX_GRID_POINTS as f64,
+                });
+            }
+            return Ok(Self {
+                settings,
+                wheelbase,
+                dx,
+                grid: Grid::Blocks(Blocks::new(&settings, dx, half as usize)),
+            });
+        }
         if points > MAX_GRID_POINTS as f64 {
             return Err(RoadError::TooLarge {
                 what: "grid points of a random road (its length times 20 n_max)",
@@ -518,14 +796,7 @@ impl Iso8608 {
         }
         let points = points as usize;
         let mut heights = match settings.synthesis {
-            Synthesis::Fft => {
-                if settings.components != Iso8608Settings::default().components {
-                    return Err(invalid(
-                        "components",
-                        settings.components as f64,
-                        "components counts the cosines of synthesis = cosines; the FFT's are one per wavenumber of its grid: leave components unset, or set synthesis = cosines",
-                    ));
-                }
+            Synthesis::Fft | Synthesis::Blocks => {
                 let length = fft_length(&settings, dx, points);
                 if length > MAX_GRID_POINTS as f64 {
                     return Err(RoadError::TooLarge {
@@ -560,20 +831,71 @@ impl Iso8608 {
             settings,
             wheelbase,
             dx,
-            heights,
+            grid: Grid::Whole(heights),
         })
     }
 
     /// The right and left tracks at distance `s` from the start, m (0 before it).
     pub fn tracks(&self, s: f64) -> (f64, f64) {
+        match &self.grid {
+            Grid::Whole(heights) => self.interpolate(s, &mut heights.as_slice()),
+            Grid::Blocks(blocks) => self.interpolate(s, &mut self.reading(blocks)),
+        }
+    }
+
+    /// A reader of the blocks' points, what they keep locked while it reads.
+    fn reading<'a>(&'a self, blocks: &'a Blocks) -> Reading<'a> {
+        Reading {
+            blocks,
+            kept: blocks.kept.lock().unwrap_or_else(PoisonError::into_inner),
+            settings: &self.settings,
+            dx: self.dx,
+        }
+    }
+
+    /// Both tracks at `s`, interpolated between the grid's points.
+    #[inline]
+    fn interpolate(&self, s: f64, points: &mut impl Points) -> (f64, f64) {
         if s < 0.0 {
             return (0.0, 0.0);
         }
         let position = s / self.dx;
-        let j = (position.floor() as usize).min(self.heights.len() - 2);
+        let j = (position.floor() as usize).min(self.last_point());
         let t = position - j as f64;
-        let (a, b) = (self.heights[j], self.heights[j + 1]);
+        let (a, b) = (points.point(j), points.point(j + 1));
         (a.re + t * (b.re - a.re), a.im + t * (b.im - a.im))
+    }
+
+    /// The last grid point a track is interpolated from: the whole grid's last but one (past
+    /// the end the last two points' line goes on); the blocks' at the longest road allowed
+    /// (1e12 m), so that no index overflows.
+    fn last_point(&self) -> usize {
+        match &self.grid {
+            Grid::Whole(heights) => heights.len() - 2,
+            Grid::Blocks(_) => (1e12 / self.dx) as usize,
+        }
+    }
+
+    /// The four wheels' heights at `x`.
+    #[inline]
+    fn wheels(&self, x: f64, points: &mut impl Points) -> [f64; 4] {
+        let (r1, l1) = self.interpolate(x, points);
+        let (r3, l3) = self.interpolate(x - self.wheelbase, points);
+        [r1, l1, r3, l3]
+    }
+
+    /// The four wheels' heights at the steps `first..` of a run at `speed` stepped by `dt`.
+    fn wheels_along(
+        &self,
+        speed: f64,
+        dt: f64,
+        first: usize,
+        out: &mut [[f64; 4]],
+        points: &mut impl Points,
+    ) {
+        for (j, slot) in out.iter_mut().enumerate() {
+            *slot = self.wheels(speed * ((first + j) as f64 * dt), points);
+        }
     }
 
     /// Its settings.
@@ -585,13 +907,39 @@ impl Iso8608 {
     pub fn spacing(&self) -> f64 {
         self.dx
     }
+
+    /// The grid points of both tracks it holds now (16 bytes each): the whole grid; or, made
+    /// block by block, the segments and blocks kept.
+    pub fn held_points(&self) -> usize {
+        match &self.grid {
+            Grid::Whole(heights) => heights.len(),
+            Grid::Blocks(blocks) => {
+                let kept = blocks.kept.lock().unwrap_or_else(PoisonError::into_inner);
+                kept.segments.iter().map(|s| s.1.len()).sum::<usize>()
+                    + kept.blocks.iter().map(|b| b.1.len()).sum::<usize>()
+            }
+        }
+    }
 }
 
 impl Road for Iso8608 {
     fn heights(&self, x: f64) -> [f64; 4] {
-        let (r1, l1) = self.tracks(x);
-        let (r3, l3) = self.tracks(x - self.wheelbase);
-        [r1, l1, r3, l3]
+        match &self.grid {
+            Grid::Whole(heights) => self.wheels(x, &mut heights.as_slice()),
+            Grid::Blocks(blocks) => self.wheels(x, &mut self.reading(blocks)),
+        }
+    }
+
+    fn heights_along(&self, speed: f64, dt: f64, first: usize, out: &mut [[f64; 4]]) {
+        match &self.grid {
+            Grid::Whole(heights) => {
+                self.wheels_along(speed, dt, first, out, &mut heights.as_slice());
+            }
+            // What the blocks keep is locked once for the whole stretch, not at every step.
+            Grid::Blocks(blocks) => {
+                self.wheels_along(speed, dt, first, out, &mut self.reading(blocks));
+            }
+        }
     }
 
     fn max_wavenumber(&self) -> Option<f64> {
