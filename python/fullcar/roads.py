@@ -218,9 +218,11 @@ def iso8608(
     track_width : float, optional
         m, for the isotropic coherence (default 1.5).
     synthesis : str, optional
-        ``"fft"`` (default: one cosine per wavenumber of the road's FFT grid, one inverse FFT)
-        or ``"cosines"`` (``components`` log-spaced cosines summed point by point: the roads of
-        earlier versions, bit for bit).
+        ``"fft"`` (default: one cosine per wavenumber of the road's FFT grid, one inverse FFT),
+        ``"blocks"`` (such roads of one period each, cross-faded and made as the road is read:
+        the same PSD, a few blocks held whatever the road's length) or ``"cosines"``
+        (``components`` log-spaced cosines summed point by point: the roads of earlier
+        versions, bit for bit).
 
     Returns
     -------

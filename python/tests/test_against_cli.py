@@ -92,6 +92,22 @@ def test_the_cosine_synthesis_equals_the_cli_and_differs_from_the_fft(tmp_path, 
     assert not np.array_equal(fft.to_numpy(), py.to_numpy())
 
 
+def test_the_road_made_block_by_block_equals_the_cli_and_differs_from_the_fft(tmp_path, fullcar_bin):
+    # 2.5 km: the runs cross three of the road's 1 km segments (its blocks are 2 km long).
+    out = tmp_path / "blocks.csv"
+    subprocess.run([fullcar_bin, "sweep", "--speeds", "15,30", "--road", "iso8608",
+                    "--road-set", "synthesis=blocks", "--seed", "4",
+                    "--distance", "2500", "--outputs", "peaks", "--out", out],
+                   check=True, capture_output=True)
+    cli = read_csv(out)
+    blocks = fullcar.roads.iso8608(seed=4, synthesis="blocks")
+    py = fullcar.sweep(fullcar.Car(), "speed", [15, 30], distance=2500.0, road=blocks, outputs=["peaks"])
+    np.testing.assert_array_equal(py.to_numpy(), cli.to_numpy())
+    fft = fullcar.sweep(fullcar.Car(), "speed", [15, 30], distance=2500.0, road=fullcar.roads.iso8608(seed=4),
+                        outputs=["peaks"])
+    assert not np.array_equal(fft.to_numpy(), py.to_numpy())
+
+
 def test_the_matrices_equal_the_cli_export(tmp_path, fullcar_bin):
     out = tmp_path / "m.csv"
     subprocess.run([fullcar_bin, "matrices", "--set", "c_wz=1500", "--out", out], check=True, capture_output=True)
