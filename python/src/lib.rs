@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use fullcar::analysis::{
     ActuatorMetrics, ComfortSettings, Outputs, Response, RoadInput, RoadSpectrum, RunLength,
-    SpectralSettings, SweepBase, TimeHistory, damped_modes, frequency_response,
+    SpectralSettings, SweepBase, TimeHistory, check_frequencies, damped_modes, frequency_response,
     mode_label_with_wheels, model_matrices, response_psds, spectral_response, undamped_modes,
 };
 use fullcar::config::{RoadRequest, vehicle_from_toml, vehicle_to_toml};
@@ -799,11 +799,7 @@ fn spectral_psd<'py>(
     let settings = SpectralSettings::new(speed, spectrum);
     let frequencies = match frequencies {
         Some(f) => {
-            if let Some(bad) = f.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
-                return Err(PyValueError::new_err(format!(
-                    "a frequency of {bad} Hz is not allowed: frequencies must be finite and above 0 Hz"
-                )));
-            }
+            check_frequencies(&f).map_err(python_error)?;
             f
         }
         None => settings.psd_frequencies().map_err(python_error)?,
@@ -895,15 +891,7 @@ fn frf(
     let response = Response::parse(response).map_err(python_error)?;
     let road = PaperSine::paper(model.wheelbase()).map_err(python_error)?;
     let input = RoadInput::parse(input, &road, speed).map_err(python_error)?;
-    if let Some(f) = freqs
-        .iter()
-        .find(|f| !(f.is_finite() && **f > 0.0 && **f <= 1e6))
-    {
-        return Err(PyValueError::new_err(format!(
-            "freqs holds {}: every frequency must be above 0 and at most 1e6 Hz",
-            fullcar::Num(*f)
-        )));
-    }
+    check_frequencies(&freqs).map_err(python_error)?;
     let values: Vec<(f64, f64)> = py.detach(|| {
         freqs
             .iter()

@@ -124,6 +124,11 @@ def test_a_sweep_releases_the_gil():
         (lambda: fullcar.spectral(fullcar.Car(), "fast"), TypeError, "speed"),
         (lambda: fullcar.spectral(fullcar.Car(), []), ValueError, "speed=[]"),
         (lambda: fullcar.spectral_psd(fullcar.Car(), frequencies=[0.0]), ValueError, "0 Hz"),
+        # One range for every list of frequencies, the core's: the same words from both.
+        (lambda: fullcar.spectral_psd(fullcar.Car(), frequencies=[1.0, 2e6]),
+         ValueError, "a frequency of 2000000 Hz is not allowed: frequencies must be from 1e-6 to 1e6 Hz"),
+        (lambda: fullcar.frf(fullcar.Car(), freqs=[1.0, 2e6]),
+         ValueError, "a frequency of 2000000 Hz is not allowed: frequencies must be from 1e-6 to 1e6 Hz"),
         (lambda: roads.measured([0, 1], [0], [0, 0]) and fullcar.simulate(fullcar.Car(), road=roads.measured([0, 1], [0], [0, 0])), ValueError, "heights"),
     ],
 )

@@ -58,6 +58,8 @@ pub enum FrfError {
         /// Highest frequency, Hz.
         to: f64,
     },
+    /// A frequency of a list outside [`FREQUENCIES`], Hz.
+    BadFrequency(f64),
     /// Too few points, or more than [`MAX_FREQUENCIES`].
     TooFewPoints(usize),
     /// A wheel number outside 1-4.
@@ -80,10 +82,18 @@ impl FrfError {
                     .map(|s| format!(" (did you mean `{s}`?)"))
                     .unwrap_or_default()
             ),
+            FrfError::BadFrequency(f) => format!(
+                "a frequency of {} Hz is not allowed: frequencies must be from {:e} to {:e} Hz",
+                Num(*f),
+                FREQUENCIES.start(),
+                FREQUENCIES.end()
+            ),
             FrfError::BadRange { from, to } => format!(
-                "frequency range {} {} Hz is not allowed: both must be from 1e-6 to 1e6 Hz, with {} below {}",
+                "frequency range {} {} Hz is not allowed: both must be from {:e} to {:e} Hz, with {} below {}",
                 words.assignment(Setting::From, &Num(*from)),
                 words.assignment(Setting::To, &Num(*to)),
+                FREQUENCIES.start(),
+                FREQUENCIES.end(),
                 words.name(Setting::From),
                 words.name(Setting::To)
             ),
@@ -388,10 +398,21 @@ pub fn frequency_response(
 /// The most frequencies a frequency response may have.
 pub const MAX_FREQUENCIES: usize = 1_000_000;
 
+/// The frequencies a frequency response or a response's PSD is taken at, Hz.
+pub const FREQUENCIES: std::ops::RangeInclusive<f64> = 1e-6..=1e6;
+
+/// Every frequency of a list given in [`FREQUENCIES`] (Hz), or the first that is not.
+pub fn check_frequencies(frequencies: &[f64]) -> Result<(), FrfError> {
+    match frequencies.iter().find(|f| !FREQUENCIES.contains(f)) {
+        Some(&bad) => Err(FrfError::BadFrequency(bad)),
+        None => Ok(()),
+    }
+}
+
 /// `points` frequencies from `from` to `to` (Hz), equally spaced on a log scale, both ends
 /// included.
 pub fn log_frequencies(from: f64, to: f64, points: usize) -> Result<Vec<f64>, FrfError> {
-    if !(from >= 1e-6 && to <= 1e6 && to > from) {
+    if !(FREQUENCIES.contains(&from) && FREQUENCIES.contains(&to) && to > from) {
         return Err(FrfError::BadRange { from, to });
     }
     if !(2..=MAX_FREQUENCIES).contains(&points) {
@@ -440,4 +461,29 @@ pub fn unwrapped_phase_deg(values: &[Complex<f64>]) -> Vec<f64> {
         previous = Some(phase);
     }
     phases
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_list_of_frequencies_is_checked_against_the_range_of_a_frequency_response() {
+        assert_eq!(check_frequencies(&[1e-6, 1.0, 1e6]), Ok(()));
+        assert_eq!(check_frequencies(&[]), Ok(()));
+        for bad in [0.0, -1.0, 9.9e-7, 1.000_001e6, f64::NAN, f64::INFINITY] {
+            let error = check_frequencies(&[1.0, bad, 2.0]).unwrap_err();
+            assert!(
+                matches!(error, FrfError::BadFrequency(f) if f.to_bits() == bad.to_bits()),
+                "{bad}: {error:?}"
+            );
+        }
+        // The range's ends are those `log_frequencies` takes.
+        assert!(log_frequencies(1e-6, 1e6, 2).is_ok());
+        assert!(log_frequencies(9.9e-7, 1.0, 2).is_err());
+        assert_eq!(
+            FrfError::BadFrequency(0.0).to_string(),
+            "a frequency of 0 Hz is not allowed: frequencies must be from 1e-6 to 1e6 Hz"
+        );
+    }
 }

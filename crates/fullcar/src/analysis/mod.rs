@@ -30,8 +30,8 @@ pub use designs::{
     DesignComparison, DesignRow, Estimate, REPORT_DISTANCE, REPORT_SEEDS, compare_designs,
 };
 pub use frf::{
-    Derivative, FrfError, MAX_FREQUENCIES, Response, RoadInput, frequency_response,
-    log_frequencies, steady_state_against_speed, unwrapped_phase_deg,
+    Derivative, FREQUENCIES, FrfError, MAX_FREQUENCIES, Response, RoadInput, check_frequencies,
+    frequency_response, log_frequencies, steady_state_against_speed, unwrapped_phase_deg,
 };
 pub use history::TimeHistory;
 pub use ledger::{
