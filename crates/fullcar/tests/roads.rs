@@ -187,13 +187,21 @@ fn track_correlation_is_what_was_asked_for() {
     // independent tracks scatters by about 1/√500 ≈ 0.05.
     // (The band stops at 1 cycle/m here to keep the synthesis quick; correlation does not
     // depend on the band.)
-    for (asked, tolerance) in [(0.0, 0.12), (0.5, 0.12), (0.9, 0.06)] {
-        let measured = track_correlation(&random_band(3, asked, 0.1, 1.0, 5000.0), 5000.0);
-        eprintln!("correlation asked {asked}, measured {measured:.3}");
-        assert!(
-            (measured - asked).abs() < tolerance,
-            "asked {asked}, measured {measured}"
-        );
+    // The road made block by block (blocks of 200 m here) as well as the FFT road.
+    for blocks in [false, true] {
+        for (asked, tolerance) in [(0.0, 0.12), (0.5, 0.12), (0.9, 0.06)] {
+            let road = if blocks {
+                blocks_road(3, asked, 0.1, 1.0)
+            } else {
+                random_band(3, asked, 0.1, 1.0, 5000.0)
+            };
+            let measured = track_correlation(&road, 5000.0);
+            eprintln!("blocks {blocks}: correlation asked {asked}, measured {measured:.3}");
+            assert!(
+                (measured - asked).abs() < tolerance,
+                "blocks {blocks}: asked {asked}, measured {measured}"
+            );
+        }
     }
 }
 
@@ -432,19 +440,6 @@ fn a_road_made_block_by_block_has_the_same_variance_all_along_its_segments() {
         assert!(
             (variance / expected - 1.0).abs() < 0.10,
             "quarter {q}: variance {variance}, expected {expected}"
-        );
-    }
-}
-
-#[test]
-fn a_road_made_block_by_block_correlates_its_tracks_as_asked() {
-    // As `track_correlation_is_what_was_asked_for`: 5 km from 0.1 cycles/m (blocks of 200 m).
-    for (asked, tolerance) in [(0.0, 0.12), (0.5, 0.12), (0.9, 0.06)] {
-        let measured = track_correlation(&blocks_road(3, asked, 0.1, 1.0), 5000.0);
-        eprintln!("blocks: correlation asked {asked}, measured {measured:.3}");
-        assert!(
-            (measured - asked).abs() < tolerance,
-            "asked {asked}, measured {measured}"
         );
     }
 }
