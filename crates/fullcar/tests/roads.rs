@@ -490,3 +490,18 @@ fn a_road_made_block_by_block_is_the_same_however_it_is_read_and_holds_a_few_blo
         "another seed, another road"
     );
 }
+
+#[test]
+fn a_road_too_long_to_hold_is_refused_with_the_way_to_make_it() {
+    // 200 km at the default band is 40 million grid points, past the 25 million an FFT road
+    // holds: the error names the synthesis that makes it, which does.
+    let settings = Iso8608Settings::default();
+    let error = Iso8608::new(settings, 3.1, 200_000.0).unwrap_err();
+    assert!(error.to_string().contains("synthesis = blocks"), "{error}");
+    let blocks = Iso8608Settings {
+        synthesis: Synthesis::Blocks,
+        ..settings
+    };
+    let road = Iso8608::new(blocks, 3.1, 200_000.0).unwrap();
+    assert!(road.heights(199_000.0).iter().all(|h| h.is_finite()));
+}

@@ -789,13 +789,14 @@ impl Iso8608 {
         }
         if points > MAX_GRID_POINTS as f64 {
             return Err(RoadError::TooLarge {
-                what: "grid points of a random road (its length times 20 n_max)",
+                what: "grid points of a random road (its length times 20 n_max; synthesis = blocks makes a road of any length, a few blocks held at a time)",
                 needed: points,
                 limit: MAX_GRID_POINTS as f64,
             });
         }
         let points = points as usize;
         let mut heights = match settings.synthesis {
+            // (A road made block by block was returned above.)
             Synthesis::Fft | Synthesis::Blocks => {
                 let length = fft_length(&settings, dx, points);
                 if length > MAX_GRID_POINTS as f64 {
