@@ -295,7 +295,6 @@ struct Blocks {
 }
 
 /// The segments and blocks a [`Blocks`] road holds.
-#[derive(Default)]
 struct Kept {
     /// Segments by index, in increasing order: `(index, heights, last read)`.
     segments: Vec<(usize, Vec<Complex<f64>>, u64)>,
@@ -310,6 +309,20 @@ struct Kept {
     recent: [Option<(usize, usize)>; 2],
 }
 
+impl Default for Kept {
+    /// Nothing kept yet, room for [`KEPT_SEGMENTS`].
+    fn default() -> Self {
+        Self {
+            segments: Vec::new(),
+            capacity: KEPT_SEGMENTS,
+            highest: None,
+            clock: 0,
+            blocks: Vec::new(),
+            recent: [None, None],
+        }
+    }
+}
+
 impl Clone for Blocks {
     fn clone(&self) -> Self {
         Self {
@@ -317,10 +330,7 @@ impl Clone for Blocks {
             first: self.first,
             window: Arc::clone(&self.window),
             fft: Arc::clone(&self.fft),
-            kept: Mutex::new(Kept {
-                capacity: KEPT_SEGMENTS,
-                ..Kept::default()
-            }),
+            kept: Mutex::default(),
         }
     }
 }
@@ -387,24 +397,21 @@ impl Blocks {
             first: Complex::new(0.0, 0.0),
             window: Arc::new(window.collect()),
             fft,
-            kept: Mutex::new(Kept {
-                capacity: KEPT_SEGMENTS,
-                ..Kept::default()
-            }),
+            kept: Mutex::default(),
         };
         // The first point is block −1's point H alone: block 0's weight there is sin 0 = 0.
-        let kept = road.kept.get_mut().unwrap_or_else(PoisonError::into_inner);
-        road.first = Self::block(kept, settings, dx, half, &*road.fft, -1)[half];
+        let mut kept = Kept::default();
+        road.first = road.block(&mut kept, settings, dx, -1)[half];
+        road.kept = Mutex::new(kept);
         road
     }
 
     /// Block `b`, made or kept.
     fn block(
+        &self,
         kept: &mut Kept,
         settings: &Iso8608Settings,
         dx: f64,
-        half: usize,
-        fft: &dyn Fft<f64>,
         b: i64,
     ) -> Arc<Vec<Complex<f64>>> {
         if let Some((_, block)) = kept.blocks.iter().find(|(i, _)| *i == b) {
@@ -414,7 +421,8 @@ impl Blocks {
             seed: block_seed(settings.seed, b),
             ..*settings
         };
-        let block = Arc::new(fft_tracks_by(fft, &own, dx, 2 * half, 2 * half));
+        let points = 2 * self.half;
+        let block = Arc::new(fft_tracks_by(&*self.fft, &own, dx, points, points));
         if kept.blocks.len() >= KEPT_BLOCKS {
             kept.blocks.remove(0);
         }
@@ -477,8 +485,8 @@ impl Blocks {
     ) -> Vec<Complex<f64>> {
         let h = self.half;
         let b = s as i64;
-        let rising = Self::block(kept, settings, dx, h, &*self.fft, b);
-        let falling = Self::block(kept, settings, dx, h, &*self.fft, b - 1);
+        let rising = self.block(kept, settings, dx, b);
+        let falling = self.block(kept, settings, dx, b - 1);
         let w = &self.window;
         (0..h)
             .map(|o| rising[o] * w[o] + falling[o + h] * w[h - o] - self.first)
