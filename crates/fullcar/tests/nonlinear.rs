@@ -479,7 +479,7 @@ fn a_batched_unilateral_speed_sweep_equals_separate_runs() {
 fn runs_sharing_a_mode_stepped_by_one_product_equal_separate_runs() {
     // 64 runs at nearly the same speed, with stops and rebound damping on every corner: most
     // of the time dozens of them are in the same mode off the linear one, and the batch steps
-    // them by one matrix product of their rows (its runs on the same map, 16 or more, at
+    // them by one matrix product of their rows (its runs on the same map, four or more, at
     // once); the rest one by one. Every run equals its own event-driven run to 1e-12, and its
     // switches are the same.
     let mut nonlinear = unilateral();

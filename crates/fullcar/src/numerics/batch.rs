@@ -774,9 +774,10 @@ fn tallies(runs: &[BatchRun], dt: f64) -> Vec<EventTally> {
 }
 
 /// The fewest runs in one mode stepped by one matrix product of their rows rather than run by
-/// run: a product packs its operands, which for a few rows costs more than it saves (chosen,
-/// not tuned).
-const GROUPED: usize = 16;
+/// run. A product packs its operands, which for one or two rows costs more than it saves; from
+/// four on it saves (the 471-speed skyhook sweep, alternating runs on 2 cores: 4 and 8 take
+/// 11-13 % less CPU than 16, 2 no less than 4).
+const GROUPED: usize = 4;
 
 /// Each run's mode, events and element variables in a piecewise-linear batch.
 struct PiecewiseState {
