@@ -256,19 +256,24 @@ pub fn batch_reduce_until(
                 .map(|b| (sparse(b.velocity.terms()), sparse(b.road.terms()))),
         })
         .collect();
-    // Whether a probe reads an element's correction `ψ` (a stop's force): only then are its
-    // columns written.
-    let corrections = probes.iter().any(|p| {
-        let reads = |terms: &Sparse| {
-            terms
-                .iter()
-                .any(|&(j, _)| (layout.psi..layout.one).contains(&j))
-        };
-        reads(&p.terms)
-            || p.between
-                .as_ref()
-                .is_some_and(|(v, d)| reads(v) || reads(d))
-    });
+    // The elements whose correction `ψ` (a stop's force) a probe reads: only their columns are
+    // written (a semi-active damper's switches, which exert no force, are read by none).
+    let elements = match stepping {
+        Stepping::Piecewise(model) => model.system().nonlinear().len(),
+        Stepping::Linear(_) => 0,
+    };
+    let corrections: Vec<usize> = (0..elements)
+        .filter(|&e| {
+            let column = layout.psi + e;
+            probes.iter().any(|p| {
+                let reads = |terms: &Sparse| terms.iter().any(|&(j, _)| j == column);
+                reads(&p.terms)
+                    || p.between
+                        .as_ref()
+                        .is_some_and(|(v, d)| reads(v) || reads(d))
+            })
+        })
+        .collect();
     let piecewise = match stepping {
         Stepping::Piecewise(model) => Some(Piecewise {
             model,
@@ -353,8 +358,8 @@ pub fn batch_reduce_until(
 /// road coefficients over the kernel's columns.
 struct Piecewise<'a> {
     model: &'a PwlModel<'a>,
-    /// Whether a probe reads the corrections `ψ`.
-    corrections: bool,
+    /// The elements whose corrections `ψ` a probe reads.
+    corrections: Vec<usize>,
     variables: Vec<Columns>,
     /// The maps the cores' groups share: a mode met on both cores is built once.
     maps: ModeCache,
@@ -854,16 +859,13 @@ impl PiecewiseState {
         }
     }
 
-    /// The corrections `ψ` at the current sample into their columns, if a probe reads them.
+    /// The corrections `ψ` at the current sample into their columns, those a probe reads.
     fn write_corrections(&self, p: &Piecewise, z: &mut [f64], n: usize, layout: Layout) {
-        if !p.corrections {
-            return;
-        }
         let elements = p.model.system().nonlinear();
-        for (e, element) in elements.iter().enumerate() {
+        for &e in &p.corrections {
             let column = &mut z[(layout.psi + e) * n..(layout.psi + e + 1) * n];
             for (r, c) in column.iter_mut().enumerate() {
-                *c = element.value(elements, |j| self.values[j][r], e);
+                *c = elements[e].value(elements, |j| self.values[j][r], e);
             }
         }
     }
