@@ -873,7 +873,8 @@ impl PiecewiseState {
     /// After the products have stepped every run on the linear mode (or none, with
     /// semi-active dampers): every run off it is stepped on its own mode's map, the runs in one
     /// mode by one product of their rows; then every run that may have left its segments during
-    /// the step is stepped again on its own, exactly, its switches located; then the new
+    /// the step is followed again on its own from the end its map gave, exactly, its switches
+    /// located; then the new
     /// sample's variables and corrections. `z` holds the step's start (road heights at both
     /// ends), `z_next` its end (`u[k+1]` already in its `u[k]` columns).
     #[allow(clippy::too_many_arguments)]
@@ -1000,14 +1001,20 @@ impl PiecewiseState {
             for (j, value) in x.iter_mut().enumerate() {
                 *value = z[(r, X + j)];
             }
+            // The step's end on its mode's map, from the products above: the step need not
+            // be taken again to be checked.
+            for (j, value) in end.iter_mut().enumerate() {
+                *value = z_next[(r, X + j)];
+            }
             let u0 = Input::from_fn(|w, _| z[(r, U0 + w)]);
             let u1 = Input::from_fn(|w, _| z[(r, U1 + w)]);
             let mut mode = std::mem::take(&mut self.modes[r]);
             self.step_events.clear();
-            p.model.step(
+            p.model.step_from(
                 &mut self.cache,
                 &mut mode,
                 &mut x,
+                Some(&end),
                 &u0,
                 &u1,
                 t0,
