@@ -864,8 +864,22 @@ impl PiecewiseState {
         let elements = p.model.system().nonlinear();
         for &e in &p.corrections {
             let column = &mut z[(layout.psi + e) * n..(layout.psi + e + 1) * n];
-            for (r, c) in column.iter_mut().enumerate() {
-                *c = elements[e].value(elements, |j| self.values[j][r], e);
+            let (element, own) = (&elements[e], &self.values[e][..n]);
+            // `ElementRows::value` run by run, its switches' laws and values looked up once.
+            let switches: Vec<_> = element
+                .gate
+                .iter()
+                .flat_map(|g| &g.switches)
+                .map(|&j| (&elements[j].law, &self.values[j][..n]))
+                .collect();
+            for (r, (c, &s)) in column.iter_mut().zip(own).enumerate() {
+                let law = match &element.gate {
+                    Some(gate) => gate
+                        .law(switches.iter().map(|(law, values)| law.segment(values[r])))
+                        .unwrap_or(&element.law),
+                    None => &element.law,
+                };
+                *c = law.value(s);
             }
         }
     }
