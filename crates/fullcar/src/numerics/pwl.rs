@@ -180,13 +180,17 @@ impl ModeMap {
     }
 }
 
-/// A matrix by its nonzero entries, row by row: `(column, value)` of row `i` at
-/// `entries[starts[i]..starts[i + 1]]`, in column order. The car's `A` is mostly zeros (its
-/// upper half is `[0 I]`, a filter reads one acceleration), so its products cost a tenth of a
-/// dense one's.
+/// A matrix by its nonzero entries, row by row, in column order. The car's `A` is mostly
+/// zeros (its upper half is `[0 I]`, a filter reads one acceleration), so its products cost a
+/// tenth of a dense one's. Half its rows are one term (a velocity's row of `[0 I]`, a filter's
+/// chain): they are kept apart, so that neither kind of row pays for the other's loop.
 #[derive(Clone, Debug, Default)]
 struct Sparse {
-    starts: Vec<usize>,
+    /// `(row, column, value)` of each row of one term.
+    singles: Vec<(usize, usize, f64)>,
+    /// Each other row and the range of its `(column, value)` terms in `entries` (a row of
+    /// zeros has none).
+    rows: Vec<(usize, std::ops::Range<usize>)>,
     entries: Vec<(usize, f64)>,
 }
 
@@ -194,32 +198,34 @@ impl Sparse {
     /// The nonzero entries of the column-major `m` of `rows` rows.
     fn new(m: &[f64], rows: usize) -> Self {
         let columns = m.len() / rows.max(1);
-        let mut starts = vec![0];
-        let mut entries = Vec::new();
+        let mut out = Self::default();
         for i in 0..rows {
-            entries.extend(
-                (0..columns)
-                    .map(|j| (j, m[j * rows + i]))
-                    .filter(|(_, v)| *v != 0.0),
-            );
-            starts.push(entries.len());
+            let terms = (0..columns)
+                .map(|j| (j, m[j * rows + i]))
+                .filter(|(_, v)| *v != 0.0);
+            let start = out.entries.len();
+            out.entries.extend(terms);
+            if let [(j, v)] = out.entries[start..] {
+                out.entries.truncate(start);
+                out.singles.push((i, j, v));
+            } else {
+                out.rows.push((i, start..out.entries.len()));
+            }
         }
-        Self { starts, entries }
+        out
     }
 
     /// `y = M z`, `z` one entry per column: each row's terms summed in four interleaved
     /// partial sums (term `k` into sum `k mod 4`), added as `(s0 + s1) + (s2 + s3)`, so that four
-    /// additions are in flight at once and the result is the same on every machine.
+    /// additions are in flight at once and the result is the same on every machine. For a row
+    /// of one term `t` that is `(t + 0) + (0 + 0)`, which is `t + 0`.
     #[inline]
     fn product(&self, z: &[f64], y: &mut [f64]) {
-        for (i, yi) in y.iter_mut().enumerate() {
-            let row = &self.entries[self.starts[i]..self.starts[i + 1]];
-            // Half the car's rows are one term (a velocity's row of `[0 I]`): the sums below
-            // give `(t + 0) + (0 + 0)` for them, which is `t + 0`, at a fraction of the cost.
-            if let [(j, v)] = row {
-                *yi = v * z[*j] + 0.0;
-                continue;
-            }
+        for &(i, j, v) in &self.singles {
+            y[i] = v * z[j] + 0.0;
+        }
+        for (i, range) in &self.rows {
+            let row = &self.entries[range.clone()];
             let mut sums = [0.0; 4];
             let mut quads = row.chunks_exact(4);
             for quad in &mut quads {
@@ -230,7 +236,7 @@ impl Sparse {
             for (sum, &(j, v)) in sums.iter_mut().zip(quads.remainder()) {
                 *sum += v * z[j];
             }
-            *yi = (sums[0] + sums[1]) + (sums[2] + sums[3]);
+            y[*i] = (sums[0] + sums[1]) + (sums[2] + sums[3]);
         }
     }
 }
@@ -1268,6 +1274,44 @@ impl Stepper for PwlStepper<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_sparse_product_sums_each_row_as_its_definition_says() {
+        // Rows of no term, one term and two to nine, in a 10-row, 12-column matrix
+        // (row i has i terms): each entry of the product is the row's terms summed into four interleaved
+        // partial sums, `(s0 + s1) + (s2 + s3)`, bit for bit, whichever list the row is kept in.
+        let (rows, columns) = (10, 12);
+        let value = |i: usize, j: usize| {
+            if j < i {
+                1.0 + (i * 13 + j * 7) as f64 / 17.0
+            } else {
+                0.0
+            }
+        };
+        let mut m = vec![0.0; rows * columns];
+        for i in 0..rows {
+            for j in 0..columns {
+                m[j * rows + i] = value(i, j);
+            }
+        }
+        let sparse = Sparse::new(&m, rows);
+        assert_eq!(sparse.singles.len(), 1, "row 1 is one term");
+        let z: Vec<f64> = (0..columns).map(|j| 0.3 - 0.11 * j as f64).collect();
+        let mut y = vec![f64::NAN; rows];
+        sparse.product(&z, &mut y);
+        for (i, &yi) in y.iter().enumerate() {
+            let mut sums = [0.0; 4];
+            let terms = (0..columns).filter(|&j| value(i, j) != 0.0);
+            for (k, j) in terms.enumerate() {
+                sums[k % 4] += value(i, j) * z[j];
+            }
+            assert_eq!(
+                yi.to_bits(),
+                ((sums[0] + sums[1]) + (sums[2] + sums[3])).to_bits(),
+                "row {i}"
+            );
+        }
+    }
 
     #[test]
     fn a_tally_counts_absences_as_a_reader_of_the_events_would() {
