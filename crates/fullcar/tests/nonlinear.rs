@@ -499,6 +499,32 @@ fn runs_sharing_a_mode_stepped_by_one_product_equal_separate_runs() {
 }
 
 #[test]
+fn a_run_swept_with_any_others_gives_the_same_bits() {
+    // A run's result does not depend on which runs it is swept with (a Dask sweep cuts a sweep
+    // into chunks; a user sweeps a few speeds again): 24 runs at nearly the same speed with
+    // stops and rebound damping, where many steps find four or more of them in one mode and step
+    // them by one product, equal bit for bit the same speeds swept three at a time and alone.
+    let mut nonlinear = unilateral();
+    nonlinear.set("k_wz_stop", 2e5).unwrap();
+    nonlinear.set("c_wz_rebound", 3000.0).unwrap();
+    let speeds: Vec<f64> = (0..24).map(|i| 12.0 + 0.01 * i as f64).collect();
+    let base = SweepBase {
+        length: RunLength::Duration(1.0),
+        ..sweep_base(nonlinear)
+    };
+    let sweep = |speeds: &[f64]| fullcar::analysis::sweep(&base, "speed", speeds, &|_| {}).unwrap();
+    // Debug prints each value's shortest round trip: equal strings are equal bits (NaN aside).
+    let all = format!("{:?}", sweep(&speeds));
+    for size in [3, 1] {
+        let parts: Vec<_> = speeds.chunks(size).flat_map(&sweep).collect();
+        assert!(
+            format!("{parts:?}") == all,
+            "swept {size} at a time, the runs differ"
+        );
+    }
+}
+
+#[test]
 fn bad_nonlinear_settings_are_refused() {
     let car = FullCar::new(&Params::default()).unwrap();
     let mut nonlinear = Nonlinear::default();

@@ -928,7 +928,8 @@ impl PiecewiseState {
         // product for the runs of a mode that many share, else run by run.
         let inputs = 2 * N_WHEELS + states;
         let (mut x, mut end) = (vec![0.0; states], vec![0.0; states]);
-        let (mut u0, mut u1) = ([0.0; N_WHEELS], [0.0; N_WHEELS]);
+        // One run's `[u[k] u[k+1] x 1]`.
+        let mut row = vec![1.0; inputs + 1];
         for (map, runs) in &groups {
             if runs.len() >= GROUPED {
                 // The group's rows, padded with zero rows to the micro-kernel's eight.
@@ -955,14 +956,13 @@ impl PiecewiseState {
                 }
                 continue;
             }
+            // Run by run, by the same arithmetic as a row of the product: a run's step does not
+            // depend on how many others share its mode, nor so on which runs it is swept with.
             for &r in runs {
-                for (j, value) in x.iter_mut().enumerate() {
-                    *value = z[(r, X + j)];
+                for (c, value) in row.iter_mut().take(inputs).enumerate() {
+                    *value = z[(r, c)];
                 }
-                for w in 0..N_WHEELS {
-                    (u0[w], u1[w]) = (z[(r, U0 + w)], z[(r, U1 + w)]);
-                }
-                map.step_into(&x, &u0, &u1, &mut end);
+                map.step_operand().product_row(&row, &mut end);
                 for (j, value) in end.iter().enumerate() {
                     z_next[(r, X + j)] = *value;
                 }

@@ -90,6 +90,53 @@ impl Operand {
             0.0,
         );
     }
+
+    /// `out = z · B` for one run, `z` its `k` variables: bit for bit what [`Operand::product`]
+    /// gives that run's row in a block of eight, whichever runs share the block. Each output is
+    /// the micro-kernel's chain of fused multiply-adds over `B`'s rows in order, from zero, so a
+    /// run's step does not depend on whether others in its mode were stepped with it. Without
+    /// AVX2 and FMA both are the general product.
+    pub(crate) fn product_row(&self, z: &[f64], out: &mut [f64]) {
+        let (k, m) = self.matrix.shape();
+        assert!(
+            z.len() == k && out.len() == m,
+            "operands of the wrong length"
+        );
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: the features were just detected.
+                unsafe { product_row_fma(z, &self.panels, out) };
+                return;
+            }
+        }
+        self.product(out, 0, z, 1, 0, 0..1);
+    }
+}
+
+/// [`Operand::product_row`] where the processor has AVX2 and FMA (called only where they were
+/// detected): each output's chain of fused multiply-adds, four panels' chains at a time so that
+/// their latencies overlap.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn product_row_fma(z: &[f64], panels: &[f64], out: &mut [f64]) {
+    const AT_ONCE: usize = 4;
+    let k = z.len();
+    for (q, outputs) in out.chunks_mut(AT_ONCE * NR).enumerate() {
+        let mut acc = [[0.0_f64; NR]; AT_ONCE];
+        let used = outputs.len().div_ceil(NR);
+        for (row, &zr) in z.iter().enumerate() {
+            for (p, acc) in acc.iter_mut().enumerate().take(used) {
+                let start = ((q * AT_ONCE + p) * k + row) * NR;
+                for (a, &b) in acc.iter_mut().zip(&panels[start..start + NR]) {
+                    *a = zr.mul_add(b, *a);
+                }
+            }
+        }
+        for (o, a) in outputs.iter_mut().zip(acc.iter().flatten()) {
+            *o = *a;
+        }
+    }
 }
 
 /// The micro-kernel over every block of eight runs and every panel of six outputs.
@@ -173,6 +220,29 @@ mod tests {
                         let want: f64 = (first..k).map(|j| z[(r, j)] * b[(j, c - 1)]).sum();
                         assert!((got - want).abs() < 1e-13, "({r}, {c}): {got} vs {want}");
                     }
+                }
+            }
+        }
+    }
+
+    /// One run's product equals, bit for bit, its row in the blocked product, with the block's
+    /// other runs anything: the batched kernel steps a run alone or with others in its mode.
+    #[test]
+    fn one_run_equals_its_row_of_a_block() {
+        let value = |i: usize, j: usize, s: f64| ((i * 31 + j * 17) as f64 * s).sin() * 1e3;
+        for (k, m) in [(51, 42), (37, 28), (5, 1), (60, 55)] {
+            let n = 16;
+            let b = DMatrix::from_fn(k, m, |i, j| value(i, j, 0.37));
+            let z = DMatrix::from_fn(n, k, |i, j| value(i, j, 0.11));
+            let operand = Operand::new(b);
+            let mut out = DMatrix::zeros(n, m);
+            operand.product(out.as_mut_slice(), 0, z.as_slice(), n, 0, 0..n);
+            for r in 0..n {
+                let row: Vec<f64> = z.row(r).iter().copied().collect();
+                let mut alone = vec![f64::NAN; m];
+                operand.product_row(&row, &mut alone);
+                for (c, v) in alone.iter().enumerate() {
+                    assert_eq!(v.to_bits(), out[(r, c)].to_bits(), "{k} x {m}: ({r}, {c})");
                 }
             }
         }
