@@ -475,6 +475,21 @@ fn a_batched_unilateral_speed_sweep_equals_separate_runs() {
     assert!(lifted >= 3, "several runs lift a wheel: {lifted}");
 }
 
+/// `count` speeds 0.01 m/s apart from 12 m/s, over `duration` s, with stops (2e5 N/m) and
+/// rebound damping (3000 N·s/m) on every corner: runs that spend much of their time in the same
+/// modes off the linear one.
+fn near_speeds_with_stops(count: usize, duration: f64) -> (SweepBase, Vec<f64>) {
+    let mut nonlinear = unilateral();
+    nonlinear.set("k_wz_stop", 2e5).unwrap();
+    nonlinear.set("c_wz_rebound", 3000.0).unwrap();
+    let speeds = (0..count).map(|i| 12.0 + 0.01 * i as f64).collect();
+    let base = SweepBase {
+        length: RunLength::Duration(duration),
+        ..sweep_base(nonlinear)
+    };
+    (base, speeds)
+}
+
 #[test]
 fn runs_sharing_a_mode_stepped_by_one_product_equal_separate_runs() {
     // 64 runs at nearly the same speed, with stops and rebound damping on every corner: most
@@ -482,14 +497,7 @@ fn runs_sharing_a_mode_stepped_by_one_product_equal_separate_runs() {
     // them by one matrix product of their rows (its runs on the same map, four or more, at
     // once); the rest one by one. Every run equals its own event-driven run to 1e-12, and its
     // switches are the same.
-    let mut nonlinear = unilateral();
-    nonlinear.set("k_wz_stop", 2e5).unwrap();
-    nonlinear.set("c_wz_rebound", 3000.0).unwrap();
-    let speeds: Vec<f64> = (0..64).map(|i| 12.0 + 0.01 * i as f64).collect();
-    let base = SweepBase {
-        length: RunLength::Duration(1.5),
-        ..sweep_base(nonlinear)
-    };
+    let (base, speeds) = near_speeds_with_stops(64, 1.5);
     for (speed, (_, events)) in speeds
         .iter()
         .zip(common::assert_batched_equals_separate(&base, &speeds))
@@ -504,14 +512,7 @@ fn a_run_swept_with_any_others_gives_the_same_bits() {
     // into chunks; a user sweeps a few speeds again): 24 runs at nearly the same speed with
     // stops and rebound damping, where many steps find four or more of them in one mode and step
     // them by one product, equal bit for bit the same speeds swept three at a time and alone.
-    let mut nonlinear = unilateral();
-    nonlinear.set("k_wz_stop", 2e5).unwrap();
-    nonlinear.set("c_wz_rebound", 3000.0).unwrap();
-    let speeds: Vec<f64> = (0..24).map(|i| 12.0 + 0.01 * i as f64).collect();
-    let base = SweepBase {
-        length: RunLength::Duration(1.0),
-        ..sweep_base(nonlinear)
-    };
+    let (base, speeds) = near_speeds_with_stops(24, 1.0);
     let sweep = |speeds: &[f64]| fullcar::analysis::sweep(&base, "speed", speeds, &|_| {}).unwrap();
     // Debug prints each value's shortest round trip: equal strings are equal bits (NaN aside).
     let all = format!("{:?}", sweep(&speeds));
