@@ -781,7 +781,9 @@ fn tallies(runs: &[BatchRun], dt: f64) -> Vec<EventTally> {
 /// The fewest runs in one mode stepped by one matrix product of their rows rather than run by
 /// run. A product packs its operands, which for one or two rows costs more than it saves; from
 /// four on it saves (the 471-speed skyhook sweep, alternating runs on 2 cores: 4 and 8 take
-/// 11-13 % less CPU than 16, 2 no less than 4).
+/// 11-13 % less CPU than 16, 2 no less than 4). A run alone takes its row's arithmetic
+/// ([`Operand::product_row`]), so the choice changes no result: measured again with that, 2 and
+/// 8 gave the same bytes as 4 and no less CPU on the skyhook and stops sweeps.
 const GROUPED: usize = 4;
 
 /// Each run's mode, events and element variables in a piecewise-linear batch.
@@ -888,8 +890,7 @@ impl PiecewiseState {
     /// semi-active dampers): every run off it is stepped on its own mode's map, the runs in one
     /// mode by one product of their rows; then every run that may have left its segments during
     /// the step is followed again on its own from the end its map gave, exactly, its switches
-    /// located; then the new
-    /// sample's variables and corrections. `z` holds the step's start (road heights at both
+    /// located; then the new sample's variables and corrections. `z` holds the step's start (road heights at both
     /// ends), `z_next` its end (`u[k+1]` already in its `u[k]` columns).
     #[allow(clippy::too_many_arguments)]
     fn fix_up(
