@@ -256,28 +256,24 @@ pub fn batch_reduce_until(
                 .map(|b| (sparse(b.velocity.terms()), sparse(b.road.terms()))),
         })
         .collect();
-    // The elements whose correction `ψ` (a stop's force) a probe reads: only their columns are
-    // written (a semi-active damper's switches, which exert no force, are read by none).
-    let elements = match stepping {
-        Stepping::Piecewise(model) => model.system().nonlinear().len(),
-        Stepping::Linear(_) => 0,
-    };
-    let corrections: Vec<usize> = (0..elements)
-        .filter(|&e| {
-            let column = layout.psi + e;
-            probes.iter().any(|p| {
-                let reads = |terms: &Sparse| terms.iter().any(|&(j, _)| j == column);
-                reads(&p.terms)
-                    || p.between
-                        .as_ref()
-                        .is_some_and(|(v, d)| reads(v) || reads(d))
-            })
+    // Whether a probe reads column `column` of the batch.
+    let read = |column: usize| {
+        probes.iter().any(|p| {
+            let reads = |terms: &Sparse| terms.iter().any(|&(j, _)| j == column);
+            reads(&p.terms)
+                || p.between
+                    .as_ref()
+                    .is_some_and(|(v, d)| reads(v) || reads(d))
         })
-        .collect();
+    };
     let piecewise = match stepping {
         Stepping::Piecewise(model) => Some(Piecewise {
             model,
-            corrections,
+            // Only the corrections `ψ` a probe reads (a stop's force) are written: a
+            // semi-active damper's switches exert no force, and none reads theirs.
+            corrections: (0..model.system().nonlinear().len())
+                .filter(|&e| read(layout.psi + e))
+                .collect(),
             variables: model
                 .system()
                 .nonlinear()

@@ -1277,8 +1277,8 @@ mod tests {
 
     #[test]
     fn a_sparse_product_sums_each_row_as_its_definition_says() {
-        // Rows of no term, one term and two to nine, in a 10-row, 12-column matrix
-        // (row i has i terms): each entry of the product is the row's terms summed into four interleaved
+        // Rows of no term, one term and two to nine, in a 10-row, 12-column matrix (row i has
+        // i terms): each entry of the product is the row's terms summed into four interleaved
         // partial sums, `(s0 + s1) + (s2 + s3)`, bit for bit, whichever list the row is kept in.
         let (rows, columns) = (10, 12);
         let value = |i: usize, j: usize| {
