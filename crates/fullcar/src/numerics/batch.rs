@@ -556,6 +556,8 @@ impl Kernel<'_> {
         let mut at_end = vec![false; n];
         // Each run's heights for the steps to come, asked of its road [`AHEAD`] steps at a time.
         let mut ahead = vec![[0.0; N_WHEELS]; n * AHEAD];
+        // The ranges of runs the products step, in whole blocks of eight.
+        let mut blocks: Vec<std::ops::Range<usize>> = Vec::new();
         for k in 0..=longest {
             self.accumulate(k, runs, z.as_slice(), &mut slots, &mut buffer);
             if k == longest || (k % STOP_EVERY == 0 && self.stop.requested()) {
@@ -599,14 +601,35 @@ impl Kernel<'_> {
             // split falls on a multiple of the product's eight-run micro-kernel.
             let behind = (0..n).position(|r| at_start[r] || at_end[r]).unwrap_or(n) / 8 * 8;
             std::mem::swap(&mut at_start, &mut at_end);
-            for (rows, first) in [(0..behind, X), (behind..n, U0)] {
-                if rows.is_empty() || gated {
-                    continue;
+            // The products step the blocks of eight runs that hold a run on the linear mode; a
+            // block of runs all off it (or every block, with semi-active dampers) is left to
+            // their own modes' maps in `fix_up`, which would overwrite its products. (Stepping
+            // the linear runs too by their map, as one group, where they are few measured no
+            // faster, and gives the same bits.)
+            blocks.clear();
+            for start in (0..n).step_by(8) {
+                let on_linear = match &state {
+                    _ if gated => false,
+                    Some(st) => st.modes[start..start + 8].contains(&st.linear),
+                    None => true,
+                };
+                match blocks.last_mut() {
+                    Some(last) if on_linear && last.end == start => last.end = start + 8,
+                    _ if on_linear => blocks.push(start..start + 8),
+                    _ => {}
                 }
-                let (to, from) = (z_next.as_mut_slice(), z.as_slice());
-                self.step_t.product(to, X, from, n, first, rows.clone());
-                if order > 0 {
-                    self.filter_t.product(to, XF, from, n, first, rows);
+            }
+            for block in &blocks {
+                let split = behind.clamp(block.start, block.end);
+                for (rows, first) in [(block.start..split, X), (split..block.end, U0)] {
+                    if rows.is_empty() {
+                        continue;
+                    }
+                    let (to, from) = (z_next.as_mut_slice(), z.as_slice());
+                    self.step_t.product(to, X, from, n, first, rows.clone());
+                    if order > 0 {
+                        self.filter_t.product(to, XF, from, n, first, rows);
+                    }
                 }
             }
             // u[k+1] becomes the next step's u[k].
