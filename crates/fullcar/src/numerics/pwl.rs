@@ -1091,11 +1091,15 @@ impl Flow {
         let mut converged = length.is_none();
         for k in 1..=terms {
             factorial *= k as f64;
+            // One division a term, not one a state: the coefficient is the derivative times
+            // 1/n!, within an ulp of the quotient.
+            let inverse = 1.0 / factorial;
+            let start = self.coefficients.len();
             self.coefficients
-                .extend(head(&derivative, n).iter().map(|d| d / factorial));
+                .extend(head(&derivative, n).iter().map(|d| d * inverse));
             if let Some(length) = length {
                 power *= length;
-                let size = amax(head(&derivative, n)) * power / factorial;
+                let size = amax(&self.coefficients[start..]) * power;
                 largest = largest.max(size);
                 // Converged when a term is below rounding of the state, or of the largest term
                 // (a flow from rest, its state and rate zero, starts with its higher terms);
