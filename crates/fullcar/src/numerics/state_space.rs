@@ -24,6 +24,9 @@ pub struct StateSpace {
     a: SMatrix<f64, N_STATE, N_STATE>,
     b: SMatrix<f64, N_STATE, N_WHEELS>,
     b1: SMatrix<f64, N_STATE, N_WHEELS>,
+    /// Whether `B₁` has a nonzero entry, decided once: [`StateSpace::accelerations`] is called
+    /// at every sample of a run.
+    road_rate: bool,
 }
 
 impl StateSpace {
@@ -45,7 +48,13 @@ impl StateSpace {
                 b1[(N_DOF + i, w)] = car.road_rate_input()[(i, w)] * inverse_mass;
             }
         }
-        Self { a, b, b1 }
+        let road_rate = b1.iter().any(|&v| v != 0.0);
+        Self {
+            a,
+            b,
+            b1,
+            road_rate,
+        }
     }
 
     /// State matrix `A` (28 × 28), 1/s and 1/s².
@@ -65,7 +74,7 @@ impl StateSpace {
 
     /// Whether the road's rate drives the car (`B₁ ≠ 0`: a tyre is damped).
     pub fn has_road_rate(&self) -> bool {
-        self.b1.iter().any(|&v| v != 0.0)
+        self.road_rate
     }
 
     /// The accelerations `q̈` the model gives at state `x`, input `u` and its rate `u̇`: the
@@ -73,12 +82,11 @@ impl StateSpace {
     pub fn accelerations(&self, x: &State, u: &Input, du: &Input) -> SVector<f64, N_DOF> {
         let a_lower = self.a.fixed_view::<N_DOF, N_STATE>(N_DOF, 0);
         let b_lower = self.b.fixed_view::<N_DOF, N_WHEELS>(N_DOF, 0);
-        let rate = if self.has_road_rate() {
-            self.b1.fixed_view::<N_DOF, N_WHEELS>(N_DOF, 0) * du
-        } else {
-            SVector::zeros()
-        };
-        a_lower * x + b_lower * u + rate
+        let mut q = a_lower * x + b_lower * u;
+        if self.road_rate {
+            q += self.b1.fixed_view::<N_DOF, N_WHEELS>(N_DOF, 0) * du;
+        }
+        q
     }
 
     /// The eigenvalues of `A` (from its real Schur form), in no particular order, 1/s;
