@@ -3,8 +3,8 @@
 //! steps on its cached exact map; the unilateral and the semi-active car on the
 //! piecewise-linear model, its maps of the modes met cached per step size and built once
 //! (two seconds are driven first to build them: divan's samples are the steady state).
-//! Measured on the 2-core development machine: passive 0.93 µs a step, unilateral 0.97 µs,
-//! skyhook 3.0 µs median, 2.0-10 µs (a switch located within most steps).
+//! Measured on the 2-core development machine (24 December): passive 0.94 µs a step,
+//! unilateral 0.85 µs, skyhook 1.6 µs median, 1.4-3.2 µs (a switch located within most steps).
 
 use fullcar::model::{Contact, Control, Nonlinear, Vehicle};
 use fullcar::road::{PaperSine, Road};
