@@ -608,11 +608,10 @@ impl Kernel<'_> {
             // faster, and gives the same bits.)
             blocks.clear();
             for start in (0..n).step_by(8) {
-                let on_linear = match &state {
-                    _ if gated => false,
-                    Some(st) => st.modes[start..start + 8].contains(&st.linear),
-                    None => true,
-                };
+                let on_linear = !gated
+                    && state
+                        .as_ref()
+                        .is_none_or(|st| st.modes[start..start + 8].contains(&st.linear));
                 match blocks.last_mut() {
                     Some(last) if on_linear && last.end == start => last.end = start + 8,
                     _ if on_linear => blocks.push(start..start + 8),
@@ -909,8 +908,8 @@ impl PiecewiseState {
     /// semi-active dampers): every run off it is stepped on its own mode's map, the runs in one
     /// mode by one product of their rows; then every run that may have left its segments during
     /// the step is followed again on its own from the end its map gave, exactly, its switches
-    /// located; then the new sample's variables and corrections. `z` holds the step's start (road heights at both
-    /// ends), `z_next` its end (`u[k+1]` already in its `u[k]` columns).
+    /// located; then the new sample's variables and corrections. `z` holds the step's start
+    /// (road heights at both ends), `z_next` its end (`u[k+1]` already in its `u[k]` columns).
     #[allow(clippy::too_many_arguments)]
     fn fix_up(
         &mut self,

@@ -1092,7 +1092,7 @@ impl Flow {
         for k in 1..=terms {
             factorial *= k as f64;
             // One division a term, not one a state: the coefficient is the derivative times
-            // 1/n!, within an ulp of the quotient.
+            // 1/n!, a rounding or two from the quotient.
             let inverse = 1.0 / factorial;
             let start = self.coefficients.len();
             self.coefficients
