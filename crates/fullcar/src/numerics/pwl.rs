@@ -682,6 +682,10 @@ impl<'a> PwlModel<'a> {
             }
         }
         let mut finished = false;
+        // The map the flow follows and the time into the step it starts at: a switch that
+        // leaves the map as it was (a semi-active damper's switch that keeps its valve's
+        // setting) goes on along the same series.
+        let mut followed: Option<(Arc<ModeMap>, f64)> = None;
         for _ in 0..=MAX_EVENTS_PER_STEP {
             let remaining = dt - t;
             let u_t: Input = u0 + slope * t;
@@ -690,8 +694,15 @@ impl<'a> PwlModel<'a> {
             let mut map = None;
             if flowing {
                 let map = map.insert(cache.get(self, mode));
-                flow.follow(map, state, &u_t, &slope, remaining);
-                flow.at(remaining, end);
+                match &followed {
+                    Some((along, _)) if Arc::ptr_eq(along, map) => {}
+                    _ => {
+                        flow.follow(map, state, &u_t, &slope, remaining);
+                        followed = Some((map.clone(), t));
+                    }
+                }
+                let origin = followed.as_ref().map_or(t, |f| f.1);
+                flow.at(dt - origin, end);
             } else if let Some(mapped) = mapped.take() {
                 end.copy_from_slice(mapped);
             } else {
@@ -721,11 +732,14 @@ impl<'a> PwlModel<'a> {
                     None => cache.get(self, mode),
                 };
                 flow.follow(&map, state, &u_t, &slope, remaining);
+                followed = Some((map, t));
             }
             mapped = None;
-            match self.earliest(flow, mode, candidates, &u_t, &slope, remaining, polynomial) {
+            let offset = t - followed.as_ref().map_or(t, |f| f.1);
+            let search = (&u_t, &slope, offset, remaining);
+            match self.earliest(flow, mode, candidates, search, polynomial) {
                 Some((h, element, segment)) => {
-                    flow.at(h, state);
+                    flow.at(offset + h, state);
                     t += h;
                     events.push(Event {
                         time: t0 + t,
@@ -799,18 +813,16 @@ impl<'a> PwlModel<'a> {
         Some(rate.eval(&sample) + road)
     }
 
-    /// The first crossing among the candidates over the flow: `(h, element, new segment)`.
+    /// The first crossing among the candidates over the flow: `(h, element, new segment)`, `h`
+    /// from now, the flow `offset` past its start and the road at `u_t` moving at `slope`.
     /// Each candidate's variable is a polynomial in time on each piece of the flow (the row
     /// applied to the state's series) plus the road's ramp, so it is searched as a scalar.
-    #[allow(clippy::too_many_arguments)]
     fn earliest(
         &self,
         flow: &Flow,
         mode: &Mode,
         candidates: &[usize],
-        u_t: &Input,
-        slope: &Input,
-        remaining: f64,
+        (u_t, slope, offset, remaining): (&Input, &Input, f64, f64),
         polynomial: &mut Vec<f64>,
     ) -> Option<(f64, usize, u16)> {
         let mut best: Option<(f64, usize, u16)> = None;
@@ -831,7 +843,7 @@ impl<'a> PwlModel<'a> {
                     _ => {}
                 }
             }
-            let s = |h: f64| flow.scalar_at(polynomial, h) + (constant + ramp * h);
+            let s = |h: f64| flow.scalar_at(polynomial, offset + h) + (constant + ramp * h);
             let limit = best.map_or(remaining, |b| b.0);
             if let Some((h, upward)) = first_exit(&s, lo, hi, limit) {
                 let next = if upward {
