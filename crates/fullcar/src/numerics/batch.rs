@@ -823,6 +823,14 @@ struct PiecewiseState {
     rates: [Vec<f64>; 2],
     /// The bounds of each element's segments, element by element.
     bounds: Vec<Vec<(f64, f64)>>,
+    /// Each element's segment bounds in each run's mode, one value per run.
+    lo: Vec<Vec<f64>>,
+    hi: Vec<Vec<f64>>,
+    /// For each correction a probe reads (in [`Piecewise::corrections`]' order), each run's
+    /// law in its mode: `[lo, hi, slope, intercept]` of its segment there, which is the law at
+    /// the run's variables while they and its switches' are on their mode's segments (the
+    /// bounds empty where that cannot be so).
+    laws: Vec<Vec<[f64; 4]>>,
     /// A group's `[u[k] u[k+1] x 1]` rows and the ends of their step, kept between steps.
     rows: Vec<f64>,
     products: Vec<f64>,
@@ -856,6 +864,9 @@ impl PiecewiseState {
             ends: vec![vec![0.0; n]; elements],
             rates: [vec![0.0; n], vec![0.0; n]],
             bounds,
+            lo: vec![vec![f64::NEG_INFINITY; n]; elements],
+            hi: vec![vec![f64::INFINITY; n]; elements],
+            laws: vec![vec![[f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0]; n]; p.corrections.len()],
             rows: Vec::new(),
             products: Vec::new(),
         }
@@ -877,12 +888,47 @@ impl PiecewiseState {
                 *segment = nonlinear[e].law.segment(self.values[e][r]) as u16;
             }
         }
+        for r in 0..n {
+            self.settle(p, r);
+        }
+    }
+
+    /// Run `r`'s bounds and laws ([`PiecewiseState::lo`], [`PiecewiseState::laws`]) from its
+    /// mode, which has just changed.
+    fn settle(&mut self, p: &Piecewise, r: usize) {
+        let mode = &self.modes[r];
+        for (e, segments) in self.bounds.iter().enumerate() {
+            let (lo, hi) = segments[usize::from(mode[e]).min(segments.len() - 1)];
+            (self.lo[e][r], self.hi[e][r]) = (lo, hi);
+        }
+        let elements = p.model.system().nonlinear();
+        for (laws, &e) in self.laws.iter_mut().zip(&p.corrections) {
+            let element = &elements[e];
+            let law = element.law_in(mode);
+            let (k, breakpoints) = (usize::from(mode[e]), law.breakpoints());
+            // A switch's mode past its last segment reads as its last one: not the law here.
+            let mut switches = element.gate.iter().flat_map(|g| &g.switches);
+            let within = k < law.segments()
+                && switches.all(|&j| usize::from(mode[j]) < elements[j].law.segments());
+            laws[r] = if within {
+                let lo = if k == 0 {
+                    f64::NEG_INFINITY
+                } else {
+                    breakpoints[k - 1]
+                };
+                let hi = breakpoints.get(k).copied().unwrap_or(f64::INFINITY);
+                let (slope, intercept) = law.affine(k);
+                [lo, hi, slope, intercept]
+            } else {
+                [f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0]
+            };
+        }
     }
 
     /// The corrections `ψ` at the current sample into their columns, those a probe reads.
     fn write_corrections(&self, p: &Piecewise, z: &mut [f64], n: usize, layout: Layout) {
         let elements = p.model.system().nonlinear();
-        for &e in &p.corrections {
+        for (&e, laws) in p.corrections.iter().zip(&self.laws) {
             let column = &mut z[(layout.psi + e) * n..(layout.psi + e + 1) * n];
             let (element, own) = (&elements[e], &self.values[e][..n]);
             // `ElementRows::value` run by run, its switches' laws and values looked up once.
@@ -890,12 +936,35 @@ impl PiecewiseState {
                 .gate
                 .iter()
                 .flat_map(|g| &g.switches)
-                .map(|&j| (&elements[j].law, &self.values[j][..n]))
+                .map(|&j| {
+                    (
+                        &elements[j].law,
+                        &self.values[j][..n],
+                        &self.lo[j],
+                        &self.hi[j],
+                    )
+                })
                 .collect();
             for (r, (c, &s)) in column.iter_mut().zip(own).enumerate() {
+                // On the segments of its mode the law is the mode's: the same slope and
+                // intercept `PiecewiseLinear::value` would find.
+                let [lo, hi, slope, intercept] = laws[r];
+                if lo <= s
+                    && s < hi
+                    && switches
+                        .iter()
+                        .all(|(_, values, lo, hi)| lo[r] <= values[r] && values[r] < hi[r])
+                {
+                    *c = slope * s + intercept;
+                    continue;
+                }
                 let law = match &element.gate {
                     Some(gate) => gate
-                        .law(switches.iter().map(|(law, values)| law.segment(values[r])))
+                        .law(
+                            switches
+                                .iter()
+                                .map(|(law, values, ..)| law.segment(values[r])),
+                        )
                         .unwrap_or(&element.law),
                     None => &element.law,
                 };
@@ -991,8 +1060,7 @@ impl PiecewiseState {
         Self::values_at(p, z_next.as_slice(), n, &mut self.ends);
         let mut restep = vec![false; n];
         for (e, (_, rate, road)) in p.variables.iter().enumerate() {
-            let segments = &self.bounds[e];
-            let bounds = |mode: &Mode| segments[usize::from(mode[e]).min(segments.len() - 1)];
+            let (lo, hi) = (&self.lo[e], &self.hi[e]);
             match rate {
                 Some(rate) => {
                     // ṡ = g·q̇ + (road coefficients)·(u[k+1] − u[k]) / dt at both ends.
@@ -1009,16 +1077,14 @@ impl PiecewiseState {
                             (self.rates[0][r] + road_rate) * dt,
                             (self.rates[1][r] + road_rate) * dt,
                         );
-                        let (lo, hi) = bounds(&self.modes[r]);
                         let (s0, s1) = (self.values[e][r], self.ends[e][r]);
-                        restep[r] |= super::pwl::may_leave(lo, hi, s0, s1, Some((m0, m1)));
+                        restep[r] |= super::pwl::may_leave(lo[r], hi[r], s0, s1, Some((m0, m1)));
                     }
                 }
                 None => {
                     for (r, again) in restep.iter_mut().enumerate() {
-                        let (lo, hi) = bounds(&self.modes[r]);
                         let (s0, s1) = (self.values[e][r], self.ends[e][r]);
-                        *again |= super::pwl::may_leave(lo, hi, s0, s1, None);
+                        *again |= super::pwl::may_leave(lo[r], hi[r], s0, s1, None);
                     }
                 }
             }
@@ -1060,6 +1126,9 @@ impl PiecewiseState {
                 self.events[r].add(event);
             }
             self.modes[r] = mode;
+            if !self.step_events.is_empty() {
+                self.settle(p, r);
+            }
             for (j, value) in x.iter().enumerate() {
                 z_next[(r, X + j)] = *value;
             }
