@@ -1026,22 +1026,17 @@ impl PiecewiseState {
                 rows.clear();
                 rows.resize(m * (inputs + 1), 0.0);
                 ends.resize(m * states, 0.0);
-                let zs = z.as_slice();
-                for c in 0..inputs {
-                    let column = &mut rows[c * m..(c + 1) * m];
-                    for (value, &r) in column.iter_mut().zip(runs) {
-                        *value = zs[c * n + r];
-                    }
-                }
+                gather(
+                    &mut rows[..inputs * m],
+                    m,
+                    &z.as_slice()[..inputs * n],
+                    n,
+                    runs,
+                );
                 rows[inputs * m..].fill(1.0);
                 map.step_operand().product(ends, 0, rows, m, 0, 0..m);
-                let next = z_next.as_mut_slice();
-                for j in 0..states {
-                    let column = &ends[j * m..(j + 1) * m];
-                    for (&value, &r) in column.iter().zip(runs) {
-                        next[(X + j) * n + r] = value;
-                    }
-                }
+                let next = &mut z_next.as_mut_slice()[X * n..(X + states) * n];
+                scatter(next, n, &ends[..states * m], m, runs);
                 continue;
             }
             // Run by run, by the same arithmetic as a row of the product: a run's step does not
@@ -1138,6 +1133,60 @@ impl PiecewiseState {
         }
         std::mem::swap(&mut self.values, &mut self.ends);
         self.write_corrections(p, z_next.as_mut_slice(), n, layout);
+    }
+}
+
+/// Columns of `m` rows (`to`) from the rows `runs` of columns of `n` (`from`), four columns at
+/// a time so that each run's index is read once for four values.
+fn gather(to: &mut [f64], m: usize, from: &[f64], n: usize, runs: &[usize]) {
+    let mut to = to.chunks_exact_mut(4 * m);
+    let mut from = from.chunks_exact(4 * n);
+    for (to, from) in (&mut to).zip(&mut from) {
+        let (t0, rest) = to.split_at_mut(m);
+        let (t1, rest) = rest.split_at_mut(m);
+        let (t2, t3) = rest.split_at_mut(m);
+        let (f0, rest) = from.split_at(n);
+        let (f1, rest) = rest.split_at(n);
+        let (f2, f3) = rest.split_at(n);
+        for (i, &r) in runs.iter().enumerate() {
+            (t0[i], t1[i], t2[i], t3[i]) = (f0[r], f1[r], f2[r], f3[r]);
+        }
+    }
+    for (to, from) in to
+        .into_remainder()
+        .chunks_mut(m)
+        .zip(from.remainder().chunks(n))
+    {
+        for (value, &r) in to.iter_mut().zip(runs) {
+            *value = from[r];
+        }
+    }
+}
+
+/// The inverse of [`gather`]: columns of `m` rows (`from`) into the rows `runs` of columns of
+/// `n` (`to`).
+fn scatter(to: &mut [f64], n: usize, from: &[f64], m: usize, runs: &[usize]) {
+    let mut to = to.chunks_exact_mut(4 * n);
+    let mut from = from.chunks_exact(4 * m);
+    for (to, from) in (&mut to).zip(&mut from) {
+        let (t0, rest) = to.split_at_mut(n);
+        let (t1, rest) = rest.split_at_mut(n);
+        let (t2, t3) = rest.split_at_mut(n);
+        let (f0, rest) = from.split_at(m);
+        let (f1, rest) = rest.split_at(m);
+        let (f2, f3) = rest.split_at(m);
+        for (i, &r) in runs.iter().enumerate() {
+            (t0[r], t1[r], t2[r], t3[r]) = (f0[i], f1[i], f2[i], f3[i]);
+        }
+    }
+    for (to, from) in to
+        .into_remainder()
+        .chunks_mut(n)
+        .zip(from.remainder().chunks(m))
+    {
+        for (&value, &r) in from.iter().zip(runs) {
+            to[r] = value;
+        }
     }
 }
 
