@@ -1089,9 +1089,7 @@ impl PiecewiseState {
         if p.model.system().reads_road_rate() {
             restep.fill(true);
         }
-        let mut any = false;
         for r in (0..n).filter(|&r| restep[r]) {
-            any = true;
             for (j, value) in x.iter_mut().enumerate() {
                 *value = z[(r, X + j)];
             }
@@ -1128,8 +1126,12 @@ impl PiecewiseState {
                 z_next[(r, X + j)] = *value;
             }
         }
-        if any {
-            Self::values_at(p, z_next.as_slice(), n, &mut self.ends);
+        // The variables of the runs followed again, at their new ends (a run's sums are the
+        // same whichever runs they are evaluated with).
+        for r in (0..n).filter(|&r| restep[r]) {
+            for ((variable, _, _), values) in p.variables.iter().zip(&mut self.ends) {
+                evaluate(values, z_next.as_slice(), n, variable, r..r + 1);
+            }
         }
         std::mem::swap(&mut self.values, &mut self.ends);
         self.write_corrections(p, z_next.as_mut_slice(), n, layout);
