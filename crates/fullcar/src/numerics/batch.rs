@@ -1138,56 +1138,48 @@ impl PiecewiseState {
     }
 }
 
-/// Columns of `m` rows (`to`) from the rows `runs` of columns of `n` (`from`), four columns at
-/// a time so that each run's index is read once for four values.
+/// Columns of `m` rows (`to`) from the rows `runs` of columns of `n` (`from`).
 fn gather(to: &mut [f64], m: usize, from: &[f64], n: usize, runs: &[usize]) {
-    let mut to = to.chunks_exact_mut(4 * m);
-    let mut from = from.chunks_exact(4 * n);
-    for (to, from) in (&mut to).zip(&mut from) {
-        let (t0, rest) = to.split_at_mut(m);
-        let (t1, rest) = rest.split_at_mut(m);
-        let (t2, t3) = rest.split_at_mut(m);
-        let (f0, rest) = from.split_at(n);
-        let (f1, rest) = rest.split_at(n);
-        let (f2, f3) = rest.split_at(n);
-        for (i, &r) in runs.iter().enumerate() {
-            (t0[i], t1[i], t2[i], t3[i]) = (f0[r], f1[r], f2[r], f3[r]);
-        }
-    }
-    for (to, from) in to
-        .into_remainder()
-        .chunks_mut(m)
-        .zip(from.remainder().chunks(n))
-    {
-        for (value, &r) in to.iter_mut().zip(runs) {
-            *value = from[r];
-        }
-    }
+    copy_columns(to, m, from, n, runs, |i, r| (i, r));
 }
 
 /// The inverse of [`gather`]: columns of `m` rows (`from`) into the rows `runs` of columns of
 /// `n` (`to`).
 fn scatter(to: &mut [f64], n: usize, from: &[f64], m: usize, runs: &[usize]) {
-    let mut to = to.chunks_exact_mut(4 * n);
-    let mut from = from.chunks_exact(4 * m);
+    copy_columns(to, n, from, m, runs, |i, r| (r, i));
+}
+
+/// Row `pair(i, runs[i]).1` of every column of `from` (columns of `from_rows`) into row
+/// `.0` of the same column of `to` (columns of `to_rows`), four columns at a time so that each
+/// run's index is read once for four values.
+#[inline(always)]
+fn copy_columns(
+    to: &mut [f64],
+    to_rows: usize,
+    from: &[f64],
+    from_rows: usize,
+    runs: &[usize],
+    pair: impl Fn(usize, usize) -> (usize, usize),
+) {
+    let mut to = to.chunks_exact_mut(4 * to_rows);
+    let mut from = from.chunks_exact(4 * from_rows);
     for (to, from) in (&mut to).zip(&mut from) {
-        let (t0, rest) = to.split_at_mut(n);
-        let (t1, rest) = rest.split_at_mut(n);
-        let (t2, t3) = rest.split_at_mut(n);
-        let (f0, rest) = from.split_at(m);
-        let (f1, rest) = rest.split_at(m);
-        let (f2, f3) = rest.split_at(m);
+        let (t0, rest) = to.split_at_mut(to_rows);
+        let (t1, rest) = rest.split_at_mut(to_rows);
+        let (t2, t3) = rest.split_at_mut(to_rows);
+        let (f0, rest) = from.split_at(from_rows);
+        let (f1, rest) = rest.split_at(from_rows);
+        let (f2, f3) = rest.split_at(from_rows);
         for (i, &r) in runs.iter().enumerate() {
-            (t0[r], t1[r], t2[r], t3[r]) = (f0[i], f1[i], f2[i], f3[i]);
+            let (t, f) = pair(i, r);
+            (t0[t], t1[t], t2[t], t3[t]) = (f0[f], f1[f], f2[f], f3[f]);
         }
     }
-    for (to, from) in to
-        .into_remainder()
-        .chunks_mut(n)
-        .zip(from.remainder().chunks(m))
-    {
-        for (&value, &r) in from.iter().zip(runs) {
-            to[r] = value;
+    let rest = to.into_remainder().chunks_mut(to_rows);
+    for (to, from) in rest.zip(from.remainder().chunks(from_rows)) {
+        for (i, &r) in runs.iter().enumerate() {
+            let (t, f) = pair(i, r);
+            to[t] = from[f];
         }
     }
 }
