@@ -905,18 +905,13 @@ impl PiecewiseState {
         for (laws, &e) in self.laws.iter_mut().zip(&p.corrections) {
             let element = &elements[e];
             let law = element.law_in(mode);
-            let (k, breakpoints) = (usize::from(mode[e]), law.breakpoints());
+            let k = usize::from(mode[e]);
             // A switch's mode past its last segment reads as its last one: not the law here.
             let mut switches = element.gate.iter().flat_map(|g| &g.switches);
             let within = k < law.segments()
                 && switches.all(|&j| usize::from(mode[j]) < elements[j].law.segments());
             laws[r] = if within {
-                let lo = if k == 0 {
-                    f64::NEG_INFINITY
-                } else {
-                    breakpoints[k - 1]
-                };
-                let hi = breakpoints.get(k).copied().unwrap_or(f64::INFINITY);
+                let (lo, hi) = law.segment_bounds(k);
                 let (slope, intercept) = law.affine(k);
                 [lo, hi, slope, intercept]
             } else {

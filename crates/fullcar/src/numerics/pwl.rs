@@ -20,7 +20,7 @@ use super::discretise::{DiscretiseError, MAX_EVENT_RATE, MAX_SCALE, first_order_
 use super::product::Operand;
 use super::state_space::{Input, N_STATE};
 use super::stepper::Stepper;
-use super::system::{ElementRows, Sample, System, Var};
+use super::system::{Sample, System, Var};
 use crate::model::{N_DOF, N_WHEELS};
 
 /// The segment each nonlinear element is on, in the system's order.
@@ -609,7 +609,7 @@ impl<'a> PwlModel<'a> {
     /// The bounds `[lo, hi)` of an element's segment.
     pub fn segment_bounds(&self, element: usize, segment: usize) -> (f64, f64) {
         match self.system.nonlinear().get(element) {
-            Some(rows) => bounds(rows, segment),
+            Some(rows) => rows.law.segment_bounds(segment),
             None => (f64::NEG_INFINITY, f64::INFINITY),
         }
     }
@@ -829,7 +829,7 @@ impl<'a> PwlModel<'a> {
         for &e in candidates {
             let rows = &self.system.nonlinear()[e];
             let segment = usize::from(mode[e]);
-            let (lo, hi) = bounds(rows, segment);
+            let (lo, hi) = rows.law.segment_bounds(segment);
             flow.project(rows.variable.terms(), polynomial);
             let (mut constant, mut ramp) = (0.0, 0.0);
             for &(var, c) in rows.variable.terms() {
@@ -878,18 +878,6 @@ fn spectral_bound(a: &DMatrix<f64>) -> f64 {
         .map(|r| r.iter().map(|x| x.abs()).sum::<f64>())
         .fold(0.0, f64::max);
     scale * norm.powf(1.0 / 16.0)
-}
-
-/// The bounds `[lo, hi)` of an element's segment.
-fn bounds(rows: &ElementRows, segment: usize) -> (f64, f64) {
-    let breakpoints = rows.law.breakpoints();
-    let lo = if segment == 0 {
-        f64::NEG_INFINITY
-    } else {
-        breakpoints[segment - 1]
-    };
-    let hi = breakpoints.get(segment).copied().unwrap_or(f64::INFINITY);
-    (lo, hi)
 }
 
 /// Whether a variable on the segment `[lo, hi)` may have left it during a step: it ends off

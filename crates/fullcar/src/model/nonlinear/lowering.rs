@@ -103,6 +103,21 @@ impl PiecewiseLinear {
         self.breakpoints.partition_point(|&b| b <= s)
     }
 
+    /// The bounds `[lo, hi)` of segment `k`: the breakpoints either side of it, infinite past
+    /// the first and the last.
+    pub fn segment_bounds(&self, k: usize) -> (f64, f64) {
+        let lo = match k {
+            0 => f64::NEG_INFINITY,
+            k => self
+                .breakpoints
+                .get(k - 1)
+                .copied()
+                .unwrap_or(f64::INFINITY),
+        };
+        let hi = self.breakpoints.get(k).copied().unwrap_or(f64::INFINITY);
+        (lo, hi)
+    }
+
     /// The law on segment `k` as `(slope, intercept)`: `ψ = slope·s + intercept`.
     pub fn affine(&self, k: usize) -> (f64, f64) {
         let k = k.min(self.slopes.len() - 1);
