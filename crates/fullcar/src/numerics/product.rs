@@ -21,7 +21,13 @@ const MR: usize = 8;
 pub(crate) struct Operand {
     matrix: DMatrix<f64>,
     panels: Vec<f64>,
+    /// `B` row by row, each row padded with zeros to whole vectors of [`WIDTH`], for
+    /// [`Operand::product_row`].
+    rows: Vec<f64>,
 }
+
+/// Doubles in one AVX2 vector.
+const WIDTH: usize = 4;
 
 impl Operand {
     pub(crate) fn new(matrix: DMatrix<f64>) -> Self {
@@ -35,7 +41,18 @@ impl Operand {
                 }
             }
         }
-        Operand { matrix, panels }
+        let stride = m.div_ceil(WIDTH) * WIDTH;
+        let mut rows = vec![0.0; k * stride];
+        for row in 0..k {
+            for i in 0..m {
+                rows[row * stride + i] = matrix[(row, i)];
+            }
+        }
+        Operand {
+            matrix,
+            panels,
+            rows,
+        }
     }
 
     /// The operand as a matrix.
@@ -106,7 +123,7 @@ impl Operand {
         {
             if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
                 // SAFETY: the features were just detected.
-                unsafe { product_row_fma(z, &self.panels, out) };
+                unsafe { product_row_fma(z, &self.rows, out) };
                 return;
             }
         }
@@ -115,27 +132,73 @@ impl Operand {
 }
 
 /// [`Operand::product_row`] where the processor has AVX2 and FMA (called only where they were
-/// detected): each output's chain of fused multiply-adds, four panels' chains at a time so that
-/// their latencies overlap.
+/// detected): the outputs [`CHUNK`] vectors at a time, each vector's four chains of fused
+/// multiply-adds over `B`'s rows (`rows`, padded row by row to whole vectors) advanced by one
+/// instruction, so that every output takes the micro-kernel's arithmetic in its order.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn product_row_fma(z: &[f64], panels: &[f64], out: &mut [f64]) {
-    const AT_ONCE: usize = 4;
-    let k = z.len();
-    for (q, outputs) in out.chunks_mut(AT_ONCE * NR).enumerate() {
-        let mut acc = [[0.0_f64; NR]; AT_ONCE];
-        let used = outputs.len().div_ceil(NR);
-        for (row, &zr) in z.iter().enumerate() {
-            for (p, acc) in acc.iter_mut().enumerate().take(used) {
-                let start = ((q * AT_ONCE + p) * k + row) * NR;
-                for (a, &b) in acc.iter_mut().zip(&panels[start..start + NR]) {
-                    *a = zr.mul_add(b, *a);
-                }
+fn product_row_fma(z: &[f64], rows: &[f64], out: &mut [f64]) {
+    let stride = out.len().div_ceil(WIDTH) * WIDTH;
+    let mut first = 0;
+    while first < stride {
+        let vectors = ((stride - first) / WIDTH).min(CHUNK);
+        let end = (first + vectors * WIDTH).min(out.len());
+        let outputs = &mut out[first..end];
+        // SAFETY: the features were detected by the caller; `rows` holds `z.len()` rows of
+        // `stride`, and `first + vectors · WIDTH <= stride`.
+        unsafe {
+            match vectors {
+                1 => row_chunk::<1>(z, rows, stride, first, outputs),
+                2 => row_chunk::<2>(z, rows, stride, first, outputs),
+                3 => row_chunk::<3>(z, rows, stride, first, outputs),
+                4 => row_chunk::<4>(z, rows, stride, first, outputs),
+                5 => row_chunk::<5>(z, rows, stride, first, outputs),
+                6 => row_chunk::<6>(z, rows, stride, first, outputs),
+                7 => row_chunk::<7>(z, rows, stride, first, outputs),
+                _ => row_chunk::<CHUNK>(z, rows, stride, first, outputs),
             }
         }
-        for (o, a) in outputs.iter_mut().zip(acc.iter().flatten()) {
-            *o = *a;
+        first += vectors * WIDTH;
+    }
+}
+
+/// Vectors of outputs [`product_row_fma`] keeps in registers at once: eight of the sixteen,
+/// leaving room for the broadcast and the loads.
+#[cfg(target_arch = "x86_64")]
+const CHUNK: usize = 8;
+
+/// Outputs `first..first + V · WIDTH` of one run's product (the padding dropped on the way
+/// out).
+///
+/// # Safety
+/// The processor has AVX2 and FMA; `rows` holds `z.len()` rows of `stride` doubles, and
+/// `first + V · WIDTH <= stride`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn row_chunk<const V: usize>(
+    z: &[f64],
+    rows: &[f64],
+    stride: usize,
+    first: usize,
+    out: &mut [f64],
+) {
+    use std::arch::x86_64::*;
+    assert!(rows.len() >= z.len() * stride && first + V * WIDTH <= stride);
+    // SAFETY: the assertion bounds every load; the features are the caller's promise.
+    unsafe {
+        let mut acc = [_mm256_setzero_pd(); V];
+        for (row, zr) in z.iter().enumerate() {
+            let zr = _mm256_set1_pd(*zr);
+            let b = rows.as_ptr().add(row * stride + first);
+            for (v, acc) in acc.iter_mut().enumerate() {
+                *acc = _mm256_fmadd_pd(zr, _mm256_loadu_pd(b.add(v * WIDTH)), *acc);
+            }
         }
+        let mut all = [0.0; WIDTH * CHUNK];
+        for (v, acc) in acc.iter().enumerate() {
+            _mm256_storeu_pd(all.as_mut_ptr().add(v * WIDTH), *acc);
+        }
+        out.copy_from_slice(&all[..out.len()]);
     }
 }
 
