@@ -545,7 +545,7 @@ impl Kernel<'_> {
             .is_some_and(|p| p.model.system().has_gates());
         if let (Some(p), Some(st)) = (&self.piecewise, &mut state) {
             st.start(p, z.as_slice(), n);
-            st.write_corrections(p, z.as_mut_slice(), n, self.layout);
+            st.write_corrections(p, z.as_mut_slice(), n, self.layout, None);
         }
         let ends: Vec<Option<f64>> = runs.iter().map(|r| roads[r.road].zero_beyond()).collect();
         // Whether each run's road heights are non-zero at the start and the end of the step.
@@ -804,6 +804,29 @@ fn tallies(runs: &[BatchRun], dt: f64) -> Vec<EventTally> {
 /// 8 gave the same bytes as 4 and no less CPU on the skyhook and stops sweeps.
 const GROUPED: usize = 4;
 
+/// One force's law in each run's mode, one value per run: the bounds, slope and intercept of
+/// its segment there, which is the law at the run's variables while they and its switches'
+/// are on their mode's segments (the bounds empty where that cannot be so).
+#[derive(Clone)]
+struct Laws {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    slope: Vec<f64>,
+    intercept: Vec<f64>,
+}
+
+impl Laws {
+    /// Laws that hold nowhere, for `n` runs.
+    fn new(n: usize) -> Self {
+        Laws {
+            lo: vec![f64::INFINITY; n],
+            hi: vec![f64::NEG_INFINITY; n],
+            slope: vec![0.0; n],
+            intercept: vec![0.0; n],
+        }
+    }
+}
+
 /// Each run's mode, events and element variables in a piecewise-linear batch.
 struct PiecewiseState {
     modes: Vec<Mode>,
@@ -827,10 +850,8 @@ struct PiecewiseState {
     lo: Vec<Vec<f64>>,
     hi: Vec<Vec<f64>>,
     /// For each correction a probe reads (in [`Piecewise::corrections`]' order), each run's
-    /// law in its mode: `[lo, hi, slope, intercept]` of its segment there, which is the law at
-    /// the run's variables while they and its switches' are on their mode's segments (the
-    /// bounds empty where that cannot be so).
-    laws: Vec<Vec<[f64; 4]>>,
+    /// law in its mode.
+    laws: Vec<Laws>,
     /// A group's `[u[k] u[k+1] x 1]` rows and the ends of their step, kept between steps.
     rows: Vec<f64>,
     products: Vec<f64>,
@@ -866,7 +887,7 @@ impl PiecewiseState {
             bounds,
             lo: vec![vec![f64::NEG_INFINITY; n]; elements],
             hi: vec![vec![f64::INFINITY; n]; elements],
-            laws: vec![vec![[f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0]; n]; p.corrections.len()],
+            laws: vec![Laws::new(n); p.corrections.len()],
             rows: Vec::new(),
             products: Vec::new(),
         }
@@ -910,18 +931,30 @@ impl PiecewiseState {
             let mut switches = element.gate.iter().flat_map(|g| &g.switches);
             let within = k < law.segments()
                 && switches.all(|&j| usize::from(mode[j]) < elements[j].law.segments());
-            laws[r] = if within {
-                let (lo, hi) = law.segment_bounds(k);
-                let (slope, intercept) = law.affine(k);
-                [lo, hi, slope, intercept]
+            let ((lo, hi), (slope, intercept)) = if within {
+                (law.segment_bounds(k), law.affine(k))
             } else {
-                [f64::INFINITY, f64::NEG_INFINITY, 0.0, 0.0]
+                ((f64::INFINITY, f64::NEG_INFINITY), (0.0, 0.0))
             };
+            (laws.lo[r], laws.hi[r]) = (lo, hi);
+            (laws.slope[r], laws.intercept[r]) = (slope, intercept);
         }
     }
 
     /// The corrections `ψ` at the current sample into their columns, those a probe reads.
-    fn write_corrections(&self, p: &Piecewise, z: &mut [f64], n: usize, layout: Layout) {
+    ///
+    /// `followed` marks the runs whose variables may be off their mode's segments (those just
+    /// followed again, switched or not; `None`: any run): every other run's variables were
+    /// checked on them by [`may_leave`](super::pwl::may_leave) against the same bounds, so its
+    /// switches need no second look.
+    fn write_corrections(
+        &self,
+        p: &Piecewise,
+        z: &mut [f64],
+        n: usize,
+        layout: Layout,
+        followed: Option<&[bool]>,
+    ) {
         let elements = p.model.system().nonlinear();
         for (&e, laws) in p.corrections.iter().zip(&self.laws) {
             let column = &mut z[(layout.psi + e) * n..(layout.psi + e + 1) * n];
@@ -940,17 +973,25 @@ impl PiecewiseState {
                     )
                 })
                 .collect();
+            // Every run by its mode's law, which vectorises; then the runs it may not hold for.
+            let Laws {
+                lo,
+                hi,
+                slope,
+                intercept,
+            } = laws;
+            for (((c, s), slope), intercept) in column.iter_mut().zip(own).zip(slope).zip(intercept)
+            {
+                *c = slope * s + intercept;
+            }
             for (r, (c, &s)) in column.iter_mut().zip(own).enumerate() {
-                // On the segments of its mode the law is the mode's: the same slope and
-                // intercept `PiecewiseLinear::value` would find.
-                let [lo, hi, slope, intercept] = laws[r];
-                if lo <= s
-                    && s < hi
-                    && switches
-                        .iter()
-                        .all(|(_, values, lo, hi)| lo[r] <= values[r] && values[r] < hi[r])
+                if lo[r] <= s
+                    && s < hi[r]
+                    && (followed.is_some_and(|f| !f[r])
+                        || switches
+                            .iter()
+                            .all(|(_, values, lo, hi)| lo[r] <= values[r] && values[r] < hi[r]))
                 {
-                    *c = slope * s + intercept;
                     continue;
                 }
                 let law = match &element.gate {
@@ -1072,9 +1113,11 @@ impl PiecewiseState {
                     }
                 }
                 None => {
-                    for (r, again) in restep.iter_mut().enumerate() {
-                        let (s0, s1) = (self.values[e][r], self.ends[e][r]);
-                        *again |= super::pwl::may_leave(lo[r], hi[r], s0, s1, None);
+                    // `may_leave` without rates, written so that it vectorises.
+                    for (((again, s1), lo), hi) in
+                        restep.iter_mut().zip(&self.ends[e]).zip(lo).zip(hi)
+                    {
+                        *again |= !(lo <= s1 && s1 < hi);
                     }
                 }
             }
@@ -1129,7 +1172,7 @@ impl PiecewiseState {
             }
         }
         std::mem::swap(&mut self.values, &mut self.ends);
-        self.write_corrections(p, z_next.as_mut_slice(), n, layout);
+        self.write_corrections(p, z_next.as_mut_slice(), n, layout, Some(&restep));
     }
 }
 
