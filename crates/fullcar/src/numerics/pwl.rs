@@ -189,16 +189,21 @@ struct Sparse {
     /// `(row, column, value)` of each row of one term.
     singles: Vec<(usize, usize, f64)>,
     /// Each other row and the range of its `(column, value)` terms in `entries` (a row of
-    /// zeros has none).
+    /// zeros has none), padded to whole fours by terms `(columns, 0.0)`.
     rows: Vec<(usize, std::ops::Range<usize>)>,
     entries: Vec<(usize, f64)>,
+    /// The matrix's columns; `z` holds one entry more, a zero, which the padding reads.
+    columns: usize,
 }
 
 impl Sparse {
     /// The nonzero entries of the column-major `m` of `rows` rows.
     fn new(m: &[f64], rows: usize) -> Self {
         let columns = m.len() / rows.max(1);
-        let mut out = Self::default();
+        let mut out = Self {
+            columns,
+            ..Self::default()
+        };
         for i in 0..rows {
             let terms = (0..columns)
                 .map(|j| (j, m[j * rows + i]))
@@ -209,32 +214,37 @@ impl Sparse {
                 out.entries.truncate(start);
                 out.singles.push((i, j, v));
             } else {
+                let len = out.entries.len() - start;
+                out.entries
+                    .resize(start + len.div_ceil(4) * 4, (columns, 0.0));
                 out.rows.push((i, start..out.entries.len()));
             }
         }
         out
     }
 
-    /// `y = M z`, `z` one entry per column: each row's terms summed in four interleaved
-    /// partial sums (term `k` into sum `k mod 4`), added as `(s0 + s1) + (s2 + s3)`, so that four
-    /// additions are in flight at once and the result is the same on every machine. For a row
-    /// of one term `t` that is `(t + 0) + (0 + 0)`, which is `t + 0`.
+    /// `y = M z`, `z` one entry per column and a last entry zero: each row's terms summed in
+    /// four interleaved partial sums (term `k` into sum `k mod 4`), added as
+    /// `(s0 + s1) + (s2 + s3)`, so that four additions are in flight at once and the result is
+    /// the same on every machine. For a row of one term `t` that is `(t + 0) + (0 + 0)`, which
+    /// is `t + 0`. The padding adds `0 · 0 = +0` to sums that started at `+0`, which no sum of
+    /// terms turns into `−0`: it changes no bit, and spares each row a loop over its remainder.
     #[inline]
     fn product(&self, z: &[f64], y: &mut [f64]) {
+        assert!(
+            z.len() > self.columns && z[self.columns] == 0.0,
+            "z ends in a zero"
+        );
         for &(i, j, v) in &self.singles {
             y[i] = v * z[j] + 0.0;
         }
         for (i, range) in &self.rows {
             let row = &self.entries[range.clone()];
             let mut sums = [0.0; 4];
-            let mut quads = row.chunks_exact(4);
-            for quad in &mut quads {
+            for quad in row.chunks_exact(4) {
                 for (sum, &(j, v)) in sums.iter_mut().zip(quad) {
                     *sum += v * z[j];
                 }
-            }
-            for (sum, &(j, v)) in sums.iter_mut().zip(quads.remainder()) {
-                *sum += v * z[j];
             }
             y[*i] = (sums[0] + sums[1]) + (sums[2] + sums[3]);
         }
@@ -1072,9 +1082,10 @@ impl Flow {
                 .chain(u.iter())
                 .copied()
                 .chain([1.0])
-                .chain(slope.iter().copied()),
+                .chain(slope.iter().copied())
+                .chain([0.0]),
         );
-        next.resize(n + 2 * N_WHEELS + 1, 0.0);
+        next.resize(n + 2 * N_WHEELS + 2, 0.0);
         map.rate.product(&derivative, &mut next[..n]);
         std::mem::swap(&mut derivative, &mut next);
         derivative[n..n + N_WHEELS].copy_from_slice(slope.as_slice());
@@ -1300,7 +1311,10 @@ mod tests {
         }
         let sparse = Sparse::new(&m, rows);
         assert_eq!(sparse.singles.len(), 1, "row 1 is one term");
-        let z: Vec<f64> = (0..columns).map(|j| 0.3 - 0.11 * j as f64).collect();
+        let z: Vec<f64> = (0..columns)
+            .map(|j| 0.3 - 0.11 * j as f64)
+            .chain([0.0])
+            .collect();
         let mut y = vec![f64::NAN; rows];
         sparse.product(&z, &mut y);
         for (i, &yi) in y.iter().enumerate() {
