@@ -232,11 +232,25 @@ pub fn batch_reduce_until(
             .view_mut((XF, 0), (order, order))
             .copy_from(&phi_f.transpose());
     }
+    // The corrections that are zero whatever the state (a semi-active damper's switches,
+    // whose laws exert nothing): a term on one adds `c · 0`, a signed zero, to a sum that
+    // starts at +0 and so can never be −0, which changes no bit; it is left out.
+    let nothing: Vec<usize> = match stepping {
+        Stepping::Piecewise(model) => model
+            .system()
+            .nonlinear()
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.gate.is_none() && e.law.is_zero())
+            .map(|(e, _)| layout.psi + e)
+            .collect(),
+        Stepping::Linear(_) => Vec::new(),
+    };
     let sparse = |terms: &[(Var, f64)]| -> Sparse {
         terms
             .iter()
             .map(|&(var, c)| (layout.column(var), c))
-            .filter(|(j, _)| *j < layout.columns())
+            .filter(|(j, _)| *j < layout.columns() && !nothing.contains(j))
             .collect()
     };
     let reads_rates = probes.iter().any(|p| {
@@ -270,7 +284,7 @@ pub fn batch_reduce_until(
         Stepping::Piecewise(model) => Some(Piecewise {
             model,
             // Only the corrections `ψ` a probe reads (a stop's force) are written: a
-            // semi-active damper's switches exert no force, and none reads theirs.
+            // semi-active damper's switches exert no force, and no probe's row keeps theirs.
             corrections: (0..model.system().nonlinear().len())
                 .filter(|&e| read(layout.psi + e))
                 .collect(),

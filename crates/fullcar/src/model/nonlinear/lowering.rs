@@ -124,6 +124,14 @@ impl PiecewiseLinear {
         (self.slopes[k], self.intercepts[k])
     }
 
+    /// Whether `ψ` is zero on every segment (a switch's law: it chooses, and exerts nothing).
+    pub fn is_zero(&self) -> bool {
+        self.slopes
+            .iter()
+            .chain(&self.intercepts)
+            .all(|&x| x == 0.0)
+    }
+
     /// `ψ(s)`.
     pub fn value(&self, s: f64) -> f64 {
         let (slope, intercept) = self.affine(self.segment(s));
@@ -400,6 +408,11 @@ mod tests {
             assert!((law.value(s) - (slope * s + intercept)).abs() < 1e-15);
         }
         assert_eq!(law.value(0.05), 0.0);
+        assert!(!law.is_zero(), "zero on one segment only");
+        let switch = PiecewiseLinear::new(vec![0.0], vec![0.0, 0.0], 0.0).unwrap();
+        assert!(switch.is_zero() && switch.value(-2.0) == 0.0);
+        let offset = PiecewiseLinear::new(vec![0.0], vec![0.0, 0.0], 1.0).unwrap();
+        assert!(!offset.is_zero(), "flat but not zero");
         assert!((law.value(-0.3) - 3.0 * -0.2).abs() < 1e-15);
         assert!((law.value(0.5) - 5.0 * 0.3).abs() < 1e-15);
         let eps = 1e-12;
