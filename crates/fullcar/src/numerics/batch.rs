@@ -1127,11 +1127,12 @@ impl PiecewiseState {
                     }
                 }
                 None => {
-                    // `may_leave` without rates, written so that it vectorises.
-                    for (((again, s1), lo), hi) in
-                        restep.iter_mut().zip(&self.ends[e]).zip(lo).zip(hi)
+                    // Run by run over the zipped columns, which vectorises.
+                    let ends = self.values[e].iter().zip(&self.ends[e]);
+                    for (((again, (&s0, &s1)), &lo), &hi) in
+                        restep.iter_mut().zip(ends).zip(lo).zip(hi)
                     {
-                        *again |= !(lo <= s1 && s1 < hi);
+                        *again |= super::pwl::may_leave(lo, hi, s0, s1, None);
                     }
                 }
             }
